@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.25)
+project(libpattern VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+# Debian's default -O3 buys nothing measurable here and Debug is ~20x slower (toolchain notes).
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+
+option(PATTERN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(PATTERN_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(PATTERN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+if(PATTERN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Order matters: Eigen's own config must come before CGAL, whose FindEigen3 creates no target.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL 5.5 REQUIRED)
+include(CGAL_Eigen3_support)
+find_package(assimp 5.2 REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(SuiteSparseCholmod)
+
+add_subdirectory(libpattern)
+add_subdirectory(tools)
+if(PATTERN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PATTERN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,94 @@
+// The data model: a garment is one or more pieces, each a triangle mesh of fabric as worn,
+// with its boundary edges classified, its anchors, and, once solved, its relaxed lengths and
+// flat pattern.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pattern/mesh/triangle_mesh.h"
+
+namespace pattern {
+
+enum class EdgeKind {
+  interior,  // has a face on both sides
+  free,      // an opening left unsewn: a cuff, a hem
+  sewn,      // sewn to a seam: to another piece, or to another part of this piece's boundary
+};
+std::string_view to_string(EdgeKind kind);
+
+enum class AnchorTarget { pressure, strain };
+
+struct Anchor {
+  AnchorTarget target = AnchorTarget::pressure;
+  double value = 0.0;  // Pa for pressure, dimensionless for strain
+  Vec3 point = Vec3::Zero();  // as given in the scene, in mm
+  int vertex = -1;            // the nearest vertex of the piece
+  double snap_distance = 0.0; // |point - position(vertex)|, mm
+};
+
+enum class PressureModel {
+  membrane,  // p = normal component of the net bar force / vertex area (Laplace's law)
+  paper,     // the paper's eq. 5, p = s / (2 pi kappa_H) sum (-t.n) theta eps
+};
+std::string_view to_string(PressureModel model);
+
+struct Material {
+  PressureModel pressure_model = PressureModel::membrane;
+  double stiffness = 10.04;  // membrane stiffness, N/m (= N/mm * 1000); used by `membrane`
+  double s = 242.56;         // the paper's material coefficient; used by `paper`
+};
+
+struct Piece {
+  std::string name;
+  std::string source;  // the file (and group) it was read from, for messages
+  TriangleMesh mesh;   // mm
+  Topology topology;   // always built from `mesh`; rebuild after changing the mesh
+
+  std::vector<EdgeKind> edge_kind;  // #E
+  std::vector<int> edge_seam;       // #E, index into Garment::seams, or -1
+  std::vector<Anchor> anchors;
+
+  // Results. Empty until the stage that provides them has run.
+  std::vector<double> rest_lengths;  // #E, relaxed (cut) lengths l0, mm
+  std::vector<double> strains;       // #E, eps = l / l0 - 1
+  std::vector<Vec2> flat_positions;  // #V, the pattern in the plane, mm
+
+  // Sets edge_kind from the topology alone: boundary edges free, the rest interior;
+  // clears seams. Call after the mesh or topology changed.
+  void reset_edge_kinds();
+};
+
+// A vertex of one piece.
+struct VertexRef {
+  int piece = -1;
+  int vertex = -1;
+  friend bool operator==(const VertexRef&, const VertexRef&) = default;
+  friend auto operator<=>(const VertexRef&, const VertexRef&) = default;
+};
+
+// Two runs of boundary edges sewn to each other. A self-seam has side_a.piece == side_b.piece.
+struct Seam {
+  struct Side {
+    int piece = -1;
+    std::vector<int> edges;     // boundary edges of that piece, in order along the seam
+    std::vector<int> vertices;  // their vertices in order, edges.size() + 1 of them (or equal for a closed seam)
+  };
+  std::string name;
+  Side side_a, side_b;  // side_a.vertices[i] is sewn to side_b.vertices[i]
+};
+
+struct Garment {
+  std::vector<Piece> pieces;
+  std::vector<Seam> seams;
+  // Groups of vertices sewn into one node (eq. 6 of the paper): every group has >= 2 members,
+  // sorted, and the groups are sorted by their first member.
+  std::vector<std::vector<VertexRef>> sewn_nodes;
+  Material material;
+
+  int piece_index(std::string_view name) const;  // -1 if absent
+};
+
+}  // namespace pattern

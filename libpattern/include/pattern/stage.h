@@ -1,0 +1,73 @@
+// A stage: a thin, self-describing adapter that reads the scene and the garment, calls one
+// algorithm, and writes the results back with its figures.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pattern/garment.h"
+#include "pattern/io/output_dir.h"
+#include "pattern/io/scene.h"
+#include "pattern/options.h"
+#include "pattern/report.h"
+
+namespace pattern {
+
+// What a stage can need and provide; the runner checks a chain with these before it runs.
+namespace facts {
+inline constexpr std::string_view mesh = "mesh";                // pieces with meshes, in mm
+inline constexpr std::string_view valid_mesh = "valid_mesh";    // validated, topology built
+inline constexpr std::string_view pieces_cut = "pieces_cut";    // cut along seam curves
+inline constexpr std::string_view edge_kinds = "edge_kinds";    // boundary edges free or sewn
+inline constexpr std::string_view rest_lengths = "rest_lengths";
+inline constexpr std::string_view flat_pattern = "flat_pattern";
+inline constexpr std::string_view baselines = "baselines";
+inline constexpr std::string_view files = "files";
+}  // namespace facts
+
+struct StageInfo {
+  std::string name;     // "solve.relax"
+  std::string summary;  // one line
+  std::string section;  // the scene key holding its options ("solver"), or empty
+  std::vector<OptionSpec> options;
+  std::vector<std::string> needs;
+  std::vector<std::string> provides;
+};
+
+// Progress of a long stage: fraction in [0, 1] and a short message. The tool decides whether
+// and how to show it; the library never prints.
+using ProgressFn = std::function<void(std::string_view stage, double fraction, std::string_view message)>;
+
+struct StageContext {
+  const Scene& scene;
+  const Options& options;  // this stage's section, checked, defaults filled in
+  Garment& garment;
+  OutputDir& output;
+  RunReport& report;
+  StageRecord& record;  // this stage's entry: figures and warnings go here
+  ProgressFn progress;  // may be empty
+
+  // The report entry of one piece, where per-piece figures go.
+  nlohmann::json& piece_report(const std::string& piece) { return report.pieces[piece]; }
+  void warn(std::string text) { record.warnings.push_back(std::move(text)); }
+  // Called by a stage that found at run time that it has nothing to do.
+  void skip(std::string reason) { skipped_because = std::move(reason); }
+  std::optional<std::string> skipped_because;
+};
+
+class Stage {
+ public:
+  virtual ~Stage() = default;
+  virtual const StageInfo& info() const = 0;
+  // Why this scene does not need the stage (nothing to do), or nullopt if it does.
+  virtual std::optional<std::string> not_needed(const Scene& scene, const Options& options) const {
+    return std::nullopt;
+  }
+  // Throws Error on failure; the runner prefixes the stage's name.
+  virtual void run(StageContext& context) const = 0;
+};
+
+}  // namespace pattern

@@ -1,0 +1,36 @@
+#include "pattern/garment.h"
+
+namespace pattern {
+
+std::string_view to_string(EdgeKind kind) {
+  switch (kind) {
+    case EdgeKind::interior: return "interior";
+    case EdgeKind::free: return "free";
+    case EdgeKind::sewn: return "sewn";
+  }
+  return "?";
+}
+
+std::string_view to_string(PressureModel model) {
+  switch (model) {
+    case PressureModel::membrane: return "membrane";
+    case PressureModel::paper: return "paper";
+  }
+  return "?";
+}
+
+void Piece::reset_edge_kinds() {
+  const int ne = topology.edge_count();
+  edge_kind.assign(ne, EdgeKind::interior);
+  edge_seam.assign(ne, -1);
+  for (int e = 0; e < ne; ++e)
+    if (topology.is_boundary_edge(e)) edge_kind[e] = EdgeKind::free;
+}
+
+int Garment::piece_index(std::string_view name) const {
+  for (size_t i = 0; i < pieces.size(); ++i)
+    if (pieces[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace pattern
