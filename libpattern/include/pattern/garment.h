@@ -41,6 +41,13 @@ struct Material {
   double s = 242.56;         // the paper's material coefficient; used by `paper`
 };
 
+// A layout of a piece computed by a baseline method (LSCM, ARAP, shrink), kept for comparison.
+struct BaselineLayout {
+  std::string name;                  // "lscm", "arap", "shrink"
+  std::vector<Vec2> flat_positions;  // #V, mm
+  double seconds = 0.0;
+};
+
 struct Piece {
   std::string name;
   std::string source;  // the file (and group) it was read from, for messages
@@ -55,6 +62,7 @@ struct Piece {
   std::vector<double> rest_lengths;  // #E, relaxed (cut) lengths l0, mm
   std::vector<double> strains;       // #E, eps = l / l0 - 1
   std::vector<Vec2> flat_positions;  // #V, the pattern in the plane, mm
+  std::vector<BaselineLayout> baselines;  // in the order the baseline stages ran
 
   // Sets edge_kind from the topology alone: boundary edges free, the rest interior;
   // clears seams. Call after the mesh or topology changed.
