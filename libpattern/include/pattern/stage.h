@@ -22,6 +22,7 @@ inline constexpr std::string_view mesh = "mesh";                // pieces with m
 inline constexpr std::string_view valid_mesh = "valid_mesh";    // validated, topology built
 inline constexpr std::string_view pieces_cut = "pieces_cut";    // cut along seam curves
 inline constexpr std::string_view edge_kinds = "edge_kinds";    // boundary edges free or sewn
+inline constexpr std::string_view anchors = "anchors";          // anchors snapped to vertices
 inline constexpr std::string_view rest_lengths = "rest_lengths";
 inline constexpr std::string_view flat_pattern = "flat_pattern";
 inline constexpr std::string_view baselines = "baselines";

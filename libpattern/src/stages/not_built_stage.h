@@ -9,8 +9,15 @@ namespace pattern::stages {
 
 class NotBuiltStage final : public Stage {
  public:
-  NotBuiltStage(StageInfo info, std::string issue) : info_(std::move(info)), issue_(std::move(issue)) {}
+  // `only_with_section`: the scene asks for this stage by having its section (e.g. "remesh").
+  NotBuiltStage(StageInfo info, std::string issue, bool only_with_section = false)
+      : info_(std::move(info)), issue_(std::move(issue)), only_with_section_(only_with_section) {}
   const StageInfo& info() const override { return info_; }
+  std::optional<std::string> not_needed(const Scene& scene, const Options&) const override {
+    if (only_with_section_ && !scene.sections.contains(info_.section))
+      return "the scene has no \"" + info_.section + "\" section";
+    return std::nullopt;
+  }
   void run(StageContext&) const override {
     throw Error(ErrorCode::not_built_yet, info_.name + " is not built yet (" + issue_ + ")",
                 "skip it with --skip " + info_.name + ", or use a build that includes it");
@@ -19,6 +26,7 @@ class NotBuiltStage final : public Stage {
  private:
   StageInfo info_;
   std::string issue_;
+  bool only_with_section_;
 };
 
 }  // namespace pattern::stages

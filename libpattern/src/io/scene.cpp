@@ -1,0 +1,272 @@
+#include "pattern/io/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "pattern/error.h"
+
+namespace pattern {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::vector<std::string>& scene_structural_keys() {
+  static const std::vector<std::string> keys{"version", "units", "pieces", "seams", "anchors",
+                                             "material", "baselines", "output"};
+  return keys;
+}
+
+namespace {
+
+[[noreturn]] void fail(const std::string& key, const std::string& what, const std::string& hint) {
+  throw Error(ErrorCode::bad_scene, key + ": " + what, hint);
+}
+
+std::string type_of(const json& j) { return j.type_name(); }
+
+void refuse_unknown(const json& object, const std::string& where, const std::vector<std::string>& allowed) {
+  for (const auto& [key, value] : object.items())
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(where + "." + key, "unknown key", "allowed keys here: " + list);
+    }
+}
+
+const json& require(const json& object, const std::string& key, const std::string& where, const char* hint) {
+  if (!object.contains(key)) fail(where.empty() ? key : where + "." + key, "is missing", hint);
+  return object.at(key);
+}
+
+std::string get_string(const json& value, const std::string& key) {
+  if (!value.is_string()) fail(key, "is " + type_of(value) + ", not a string", "write it in double quotes");
+  return value.get<std::string>();
+}
+
+double get_number(const json& value, const std::string& key, double min, const std::string& unit) {
+  if (!value.is_number()) fail(key, "is " + type_of(value) + ", not a number", "give a number in " + unit);
+  const double x = value.get<double>();
+  if (!std::isfinite(x) || x < min)
+    fail(key, "is " + value.dump() + ", must be a finite number >= " + std::to_string(min), "give a number in " + unit);
+  return x;
+}
+
+Vec3 get_point(const json& value, const std::string& key, double scale) {
+  if (!value.is_array() || value.size() != 3)
+    fail(key, "must be a list of 3 numbers [x, y, z]", "give the point in the scene's units");
+  Vec3 p;
+  for (int i = 0; i < 3; ++i) {
+    if (!value[i].is_number() || !std::isfinite(value[i].get<double>()))
+      fail(key + "[" + std::to_string(i) + "]", "is " + value[i].dump() + ", not a finite number", "give the point in the scene's units");
+    p[i] = value[i].get<double>() * scale;
+  }
+  return p;
+}
+
+const std::vector<std::string> known_repairs{"drop_degenerate", "drop_unreferenced", "orient", "split_nonmanifold",
+                                             "largest_component"};
+
+}  // namespace
+
+Scene parse_scene(const json& j, const fs::path& base_dir, const fs::path& file) {
+  if (!j.is_object()) fail("scene", "is " + type_of(j) + ", not a JSON object", "see docs/scene.md for the format");
+  Scene scene;
+  scene.file = file;
+  scene.base_dir = base_dir;
+
+  if (j.contains("version")) {
+    if (!j["version"].is_number_integer() || j["version"].get<int>() != 1)
+      fail("version", "is " + j["version"].dump() + "; this build reads version 1", "set \"version\": 1");
+  }
+
+  const auto& units = require(j, "units", "", "state the unit of the mesh files: \"units\": \"mm\" (or cm, dm, m)");
+  const auto unit = parse_length_unit(get_string(units, "units"));
+  if (!unit) fail("units", "is \"" + units.get<std::string>() + "\", not one of mm, cm, dm, m", "MakeHuman meshes are in dm");
+  scene.units = *unit;
+  const double scale = millimetres_per(scene.units);
+
+  const auto& pieces = require(j, "pieces", "", "list the pieces: \"pieces\": [{\"name\": \"sleeve\", \"mesh\": \"sleeve.obj\"}]");
+  if (!pieces.is_array() || pieces.empty()) fail("pieces", "must be a non-empty list", "give at least one piece");
+  static const std::regex name_pattern("[A-Za-z0-9][A-Za-z0-9_.-]*");
+  for (size_t i = 0; i < pieces.size(); ++i) {
+    const std::string where = "pieces[" + std::to_string(i) + "]";
+    const auto& p = pieces[i];
+    if (!p.is_object()) fail(where, "is " + type_of(p) + ", not an object", "give {\"name\": ..., \"mesh\": ...}");
+    refuse_unknown(p, where, {"name", "mesh", "group", "repair"});
+    PieceSpec spec;
+    spec.name = get_string(require(p, "name", where, "name the piece; the name becomes its output folder"), where + ".name");
+    if (!std::regex_match(spec.name, name_pattern))
+      fail(where + ".name", "\"" + spec.name + "\" is not a valid piece name",
+           "use letters, digits, '_', '-' and '.', starting with a letter or digit (it becomes a folder name)");
+    for (const auto& other : scene.pieces)
+      if (other.name == spec.name) fail(where + ".name", "\"" + spec.name + "\" is used by two pieces", "give each piece its own name");
+    const std::string mesh = get_string(require(p, "mesh", where, "give the mesh file, relative to the scene file"), where + ".mesh");
+    spec.mesh = (base_dir / mesh).lexically_normal();
+    std::error_code ec;
+    if (!fs::is_regular_file(spec.mesh, ec))
+      fail(where + ".mesh", "file " + spec.mesh.string() + " does not exist",
+           "paths are relative to the scene file's folder (" + base_dir.string() + ")");
+    if (p.contains("group")) spec.group = get_string(p["group"], where + ".group");
+    if (p.contains("repair")) {
+      if (!p["repair"].is_array()) fail(where + ".repair", "must be a list", "e.g. [\"drop_degenerate\", \"orient\"]");
+      for (const auto& r : p["repair"]) {
+        const auto name = get_string(r, where + ".repair");
+        if (std::find(known_repairs.begin(), known_repairs.end(), name) == known_repairs.end())
+          fail(where + ".repair", "\"" + name + "\" is not a known repair",
+               "known repairs: drop_degenerate, drop_unreferenced, orient, split_nonmanifold, largest_component");
+        spec.repair.push_back(name);
+      }
+    }
+    scene.pieces.push_back(std::move(spec));
+  }
+  auto check_piece = [&](const std::string& name, const std::string& key) {
+    for (const auto& p : scene.pieces)
+      if (p.name == name) return;
+    fail(key, "names piece \"" + name + "\", which the scene does not have", "use one of the names under \"pieces\"");
+  };
+
+  if (j.contains("seams")) {
+    const auto& seams = j["seams"];
+    if (seams.is_string()) {
+      const auto mode = seams.get<std::string>();
+      if (mode == "auto") scene.seam_mode = SeamMode::automatic;
+      else if (mode == "none") scene.seam_mode = SeamMode::none;
+      else fail("seams", "is \"" + mode + "\"", "use \"auto\", \"none\", or a list of {\"name\", \"pieces\": [a, b]}");
+    } else if (seams.is_array()) {
+      scene.seam_mode = SeamMode::listed;
+      for (size_t i = 0; i < seams.size(); ++i) {
+        const std::string where = "seams[" + std::to_string(i) + "]";
+        const auto& s = seams[i];
+        if (!s.is_object()) fail(where, "is " + type_of(s) + ", not an object", "give {\"name\": ..., \"pieces\": [a, b]}");
+        refuse_unknown(s, where, {"name", "pieces"});
+        SeamSpec spec;
+        spec.name = get_string(require(s, "name", where, "name the seam; the SVG labels sewn edges with it"), where + ".name");
+        const auto& between = require(s, "pieces", where, "give the two pieces it sews, or one piece twice for a self-seam");
+        if (!between.is_array() || between.size() != 2)
+          fail(where + ".pieces", "must list exactly two piece names", "repeat a name for a self-seam");
+        spec.piece_a = get_string(between[0], where + ".pieces[0]");
+        spec.piece_b = get_string(between[1], where + ".pieces[1]");
+        check_piece(spec.piece_a, where + ".pieces[0]");
+        check_piece(spec.piece_b, where + ".pieces[1]");
+        scene.seams.push_back(std::move(spec));
+      }
+    } else {
+      fail("seams", "is " + type_of(seams), "use \"auto\", \"none\", or a list of {\"name\", \"pieces\": [a, b]}");
+    }
+  }
+
+  if (j.contains("anchors")) {
+    const auto& anchors = j["anchors"];
+    if (!anchors.is_array()) fail("anchors", "must be a list", "give [{\"point\": [x, y, z], \"pressure\": 50, \"unit\": \"Pa\"}]");
+    for (size_t i = 0; i < anchors.size(); ++i) {
+      const std::string where = "anchors[" + std::to_string(i) + "]";
+      const auto& a = anchors[i];
+      if (!a.is_object()) fail(where, "is " + type_of(a) + ", not an object", "give {\"point\": [x, y, z], \"pressure\": 50}");
+      refuse_unknown(a, where, {"point", "pressure", "strain", "unit", "piece"});
+      AnchorSpec spec;
+      spec.point = get_point(require(a, "point", where, "give the anchor's point [x, y, z] in the scene's units"), where + ".point", scale);
+      const bool has_p = a.contains("pressure"), has_s = a.contains("strain");
+      if (has_p == has_s)
+        fail(where, has_p ? "gives both pressure and strain" : "gives neither pressure nor strain",
+             "an anchor prescribes one of them");
+      if (has_p) {
+        PressureUnit unit = PressureUnit::pa;
+        if (a.contains("unit")) {
+          const auto u = parse_pressure_unit(get_string(a["unit"], where + ".unit"));
+          if (!u) fail(where + ".unit", "is " + a["unit"].dump() + ", not Pa or mmHg", "1 mmHg = 133.322 Pa");
+          unit = *u;
+        }
+        spec.target = AnchorTarget::pressure;
+        spec.value = get_number(a["pressure"], where + ".pressure", 0.0, to_string(unit).data()) * pascals_per(unit);
+      } else {
+        if (a.contains("unit")) fail(where + ".unit", "is given with a strain", "a strain has no unit; drop \"unit\"");
+        spec.target = AnchorTarget::strain;
+        spec.value = get_number(a["strain"], where + ".strain", 0.0, "strain (0.2 = 20% stretch)");
+      }
+      if (a.contains("piece")) {
+        spec.piece = get_string(a["piece"], where + ".piece");
+        check_piece(*spec.piece, where + ".piece");
+      }
+      scene.anchors.push_back(std::move(spec));
+    }
+  }
+
+  if (j.contains("material")) {
+    const auto& m = j["material"];
+    if (!m.is_object()) fail("material", "is " + type_of(m) + ", not an object", "give {\"pressure_model\": \"membrane\", \"stiffness\": 10.04}");
+    refuse_unknown(m, "material", {"pressure_model", "stiffness", "s"});
+    if (m.contains("pressure_model")) {
+      const auto model = get_string(m["pressure_model"], "material.pressure_model");
+      if (model == "membrane") scene.material.pressure_model = PressureModel::membrane;
+      else if (model == "paper") scene.material.pressure_model = PressureModel::paper;
+      else fail("material.pressure_model", "is \"" + model + "\"", "use \"membrane\" (Laplace's law) or \"paper\" (eq. 5)");
+    }
+    if (m.contains("stiffness")) {
+      scene.material.stiffness = get_number(m["stiffness"], "material.stiffness", 0.0, "N/m");
+      if (scene.material.stiffness <= 0) fail("material.stiffness", "must be positive", "membrane stiffness in N/m, e.g. 10.04");
+    }
+    if (m.contains("s")) {
+      scene.material.s = get_number(m["s"], "material.s", 0.0, "the paper's units");
+      if (scene.material.s <= 0) fail("material.s", "must be positive", "the paper calibrates s = 242.56");
+    }
+  }
+
+  if (j.contains("baselines")) {
+    const auto& b = j["baselines"];
+    if (!b.is_array()) fail("baselines", "must be a list", "e.g. [\"lscm\", \"arap\", \"shrink\"]");
+    for (const auto& item : b) {
+      const auto name = get_string(item, "baselines");
+      if (name != "lscm" && name != "arap" && name != "shrink")
+        fail("baselines", "\"" + name + "\" is not a baseline", "choose from lscm, arap, shrink");
+      if (std::find(scene.baselines.begin(), scene.baselines.end(), name) == scene.baselines.end()) scene.baselines.push_back(name);
+    }
+  }
+
+  scene.output = (base_dir / (j.contains("output") ? get_string(j["output"], "output") : std::string("out"))).lexically_normal();
+
+  const auto& structural = scene_structural_keys();
+  for (const auto& [key, value] : j.items())
+    if (std::find(structural.begin(), structural.end(), key) == structural.end()) scene.sections[key] = value;
+  return scene;
+}
+
+Scene load_scene(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in)
+    throw Error(ErrorCode::bad_scene, "cannot read the scene file " + file.string(), "check the path");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  json j;
+  try {
+    j = json::parse(text, nullptr, true, /*ignore_comments=*/true);
+  } catch (const json::parse_error& e) {
+    // Turn the byte offset into a line and column a person can find.
+    size_t line = 1, column = 1;
+    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    std::string what = e.what();
+    const auto colon = what.rfind(": ");
+    throw Error(ErrorCode::bad_scene,
+                file.string() + ":" + std::to_string(line) + ":" + std::to_string(column) + ": invalid JSON" +
+                    (colon != std::string::npos ? what.substr(colon) : ""),
+                "fix the JSON syntax (comments with // are allowed)");
+  }
+  const fs::path absolute = fs::absolute(file).lexically_normal();
+  try {
+    return parse_scene(j, absolute.parent_path(), absolute);
+  } catch (const Error& e) {
+    throw e.with_context(file.string());
+  }
+}
+
+}  // namespace pattern

@@ -1,0 +1,163 @@
+#include "pattern/pipeline/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <set>
+
+#include "pattern/error.h"
+
+namespace pattern {
+namespace {
+
+bool contains(const std::vector<std::string>& list, const std::string& item) {
+  return std::find(list.begin(), list.end(), item) != list.end();
+}
+
+void check_stage_names(const Registry& registry, const std::vector<std::string>& names, const char* flag) {
+  for (const auto& name : names)
+    if (!registry.find(name)) {
+      std::string known;
+      for (const auto& s : registry.stages()) known += (known.empty() ? "" : ", ") + s->info().name;
+      throw Error(ErrorCode::bad_usage, std::string(flag) + " " + name + ": no such stage", "stages: " + known);
+    }
+}
+
+}  // namespace
+
+Plan plan_run(const Registry& registry, const Scene& scene, const RunOptions& options) {
+  check_stage_names(registry, options.only, "--only");
+  check_stage_names(registry, options.skip, "--skip");
+  for (const auto& name : options.only)
+    if (contains(options.skip, name))
+      throw Error(ErrorCode::bad_usage, name + " is given to both --only and --skip", "give it to one of them");
+
+  // Every section of the scene must belong to a stage.
+  for (const auto& [key, value] : scene.sections.items())
+    if (!registry.owner_of_section(key)) {
+      std::string allowed;
+      for (const auto& k : scene_structural_keys()) allowed += (allowed.empty() ? "" : ", ") + k;
+      for (const auto& s : registry.stages())
+        if (!s->info().section.empty()) allowed += ", " + s->info().section;
+      throw Error(ErrorCode::bad_scene, key + ": unknown key", "allowed top-level keys: " + allowed);
+    }
+
+  Plan plan;
+  for (const auto& stage : registry.stages()) {
+    const StageInfo& info = stage->info();
+    PlannedStage planned;
+    planned.stage = stage.get();
+    planned.runs = true;
+    nlohmann::json section;
+    if (!info.section.empty() && scene.sections.contains(info.section)) section = scene.sections[info.section];
+    if (section.is_boolean()) {
+      if (!section.get<bool>()) {
+        planned.runs = false;
+        planned.reason = "disabled in the scene (\"" + info.section + "\": false)";
+      }
+      section = nullptr;
+    }
+    planned.options = Options::parse(info.options, section, info.section.empty() ? info.name : info.section);
+    if (planned.runs && contains(options.skip, info.name)) {
+      planned.runs = false;
+      planned.reason = "skipped by --skip " + info.name;
+    }
+    if (planned.runs) {
+      if (auto why = stage->not_needed(scene, planned.options)) {
+        planned.runs = false;
+        planned.reason = *why;
+      }
+    }
+    plan.stages.push_back(std::move(planned));
+  }
+
+  if (!options.only.empty()) {
+    // Keep the named stages and, walking backwards, every running stage that provides a fact
+    // a kept stage needs.
+    std::set<std::string> wanted;
+    for (auto it = plan.stages.rbegin(); it != plan.stages.rend(); ++it) {
+      const StageInfo& info = it->stage->info();
+      const bool named = contains(options.only, info.name);
+      bool provides_wanted = false;
+      for (const auto& fact : info.provides) provides_wanted |= wanted.count(fact) > 0;
+      if (named && !it->runs)
+        throw Error(ErrorCode::bad_usage, "--only " + info.name + ": the stage cannot run: " + it->reason,
+                    "change the scene so that it needs " + info.name);
+      if (it->runs && (named || provides_wanted)) {
+        for (const auto& fact : info.needs) wanted.insert(fact);
+      } else if (it->runs) {
+        it->runs = false;
+        std::string list;
+        for (const auto& n : options.only) list += (list.empty() ? "" : " ") + n;
+        it->reason = "not asked for (--only " + list + ")";
+      }
+    }
+  }
+
+  // Needs are checked before anything runs.
+  std::set<std::string> available;
+  const bool by_flags = !options.only.empty() || !options.skip.empty();
+  for (const auto& planned : plan.stages) {
+    if (!planned.runs) continue;
+    const StageInfo& info = planned.stage->info();
+    for (const auto& need : info.needs)
+      if (!available.count(need)) {
+        std::string providers;
+        for (const auto& p : plan.stages)
+          if (contains(p.stage->info().provides, need))
+            providers += (providers.empty() ? "" : ", ") + p.stage->info().name + (p.runs ? "" : " (skipped: " + p.reason + ")");
+        throw Error(by_flags ? ErrorCode::bad_usage : ErrorCode::bad_scene,
+                    info.name + " needs " + need + ", which no stage before it provides",
+                    providers.empty() ? "no stage provides it" : "it comes from " + providers);
+      }
+    for (const auto& fact : info.provides) available.insert(fact);
+  }
+  return plan;
+}
+
+RunResult run_scene(const Registry& registry, const Scene& scene, const RunOptions& options) {
+  const Plan plan = plan_run(registry, scene, options);
+  OutputDir output(options.output ? *options.output : scene.output);
+  Garment garment;
+  garment.material = scene.material;
+  RunResult result;
+  RunReport& report = result.report;
+  report.scene = scene.file.string();
+  report.versions = library_versions();
+
+  for (const auto& planned : plan.stages) {
+    StageRecord& record = report.stages.emplace_back();
+    record.name = planned.stage->info().name;
+    if (!planned.runs) {
+      record.status = StageStatus::skipped;
+      record.reason = planned.reason;
+      continue;
+    }
+    StageContext context{scene, planned.options, garment, output, report, record, options.progress, std::nullopt};
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      if (options.progress) options.progress(record.name, 0.0, "");
+      planned.stage->run(context);
+      if (options.progress) options.progress(record.name, 1.0, "");
+    } catch (const Error& e) {
+      throw e.with_context(record.name);
+    } catch (const std::bad_alloc&) {
+      throw Error(ErrorCode::solver_failed, record.name + ": out of memory", "try a coarser mesh (a larger edge length)");
+    } catch (const std::exception& e) {
+      throw Error(ErrorCode::internal, record.name + ": " + e.what(), "this is a bug; please report it with the scene");
+    }
+    StageRecord& done = report.stages.back();
+    done.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (context.skipped_because) {
+      done.status = StageStatus::skipped;
+      done.reason = *context.skipped_because;
+    } else {
+      done.status = StageStatus::ran;
+    }
+  }
+  write_text_file(output.file("report.json"), report.to_json().dump(2) + "\n");
+  output.commit();
+  result.output = output.final_path();
+  return result;
+}
+
+}  // namespace pattern

@@ -1,0 +1,105 @@
+#include <cmath>
+#include <sstream>
+
+#include "pattern/error.h"
+#include "pattern/mesh/geometry.h"
+#include "stages/stages.h"
+
+namespace pattern::stages {
+namespace {
+
+std::string point_text(const Vec3& p) {
+  std::ostringstream out;
+  out << "(" << p.x() << ", " << p.y() << ", " << p.z() << ") mm";
+  return out.str();
+}
+
+class AnchorsPlaceStage final : public Stage {
+ public:
+  AnchorsPlaceStage() {
+    info_.name = "anchors.place";
+    info_.summary = "snap each anchor of the scene to the nearest vertex of its piece";
+    info_.section = "anchoring";
+    info_.options = {
+        {.name = "max_distance",
+         .type = OptionType::number,
+         .min = 0.0,
+         .unit = "mm",
+         .help = "an anchor farther than this from every vertex is an error; default: 3 mean edge lengths of the piece"},
+    };
+    info_.needs = {std::string(facts::valid_mesh)};
+    info_.provides = {std::string(facts::anchors)};
+  }
+  const StageInfo& info() const override { return info_; }
+
+  std::optional<std::string> not_needed(const Scene& scene, const Options&) const override {
+    if (scene.anchors.empty()) return "the scene has no anchors: no pressure or strain rows";
+    return std::nullopt;
+  }
+
+  void run(StageContext& ctx) const override {
+    Garment& garment = ctx.garment;
+    std::vector<double> mean_edge(garment.pieces.size(), 0.0);
+    for (size_t p = 0; p < garment.pieces.size(); ++p) {
+      garment.pieces[p].anchors.clear();
+      const auto lengths = edge_lengths(garment.pieces[p].mesh, garment.pieces[p].topology);
+      for (double l : lengths) mean_edge[p] += l / static_cast<double>(lengths.size());
+    }
+    nlohmann::json placed = nlohmann::json::array();
+    for (size_t i = 0; i < ctx.scene.anchors.size(); ++i) {
+      const AnchorSpec& spec = ctx.scene.anchors[i];
+      const std::string where = "anchors[" + std::to_string(i) + "]";
+      int best_piece = -1, best_vertex = -1;
+      double best = INFINITY;
+      for (size_t p = 0; p < garment.pieces.size(); ++p) {
+        if (spec.piece && garment.pieces[p].name != *spec.piece) continue;
+        const auto& positions = garment.pieces[p].mesh.positions;
+        for (size_t v = 0; v < positions.size(); ++v) {
+          const double d = (positions[v] - spec.point).squaredNorm();
+          if (d < best) {
+            best = d;
+            best_piece = static_cast<int>(p);
+            best_vertex = static_cast<int>(v);
+          }
+        }
+      }
+      if (best_piece < 0)
+        throw Error(ErrorCode::bad_scene, where + ": piece " + spec.piece.value_or("?") + " does not exist after cutting",
+                    "name one of the garment's pieces");
+      const double distance = std::sqrt(best);
+      const double limit = ctx.options.has("max_distance") ? ctx.options.number("max_distance") : 3.0 * mean_edge[best_piece];
+      Piece& piece = garment.pieces[best_piece];
+      if (distance > limit)
+        throw Error(ErrorCode::bad_scene,
+                    where + ": point " + point_text(spec.point) + " is " + std::to_string(distance) +
+                        " mm from the nearest vertex (vertex " + std::to_string(best_vertex) + " of piece " + piece.name +
+                        " at " + point_text(piece.mesh.positions[best_vertex]) + "), more than " + std::to_string(limit) + " mm",
+                    "the anchor is off the surface: check its coordinates and the scene's \"units\", or raise anchoring.max_distance");
+      for (const auto& other : piece.anchors)
+        if (other.vertex == best_vertex)
+          throw Error(ErrorCode::bad_scene,
+                      where + ": snaps to vertex " + std::to_string(best_vertex) + " of piece " + piece.name +
+                          ", which another anchor already prescribes",
+                      "anchors closer than an edge length contradict each other; merge them or move one");
+      Anchor anchor;
+      anchor.target = spec.target;
+      anchor.value = spec.value;
+      anchor.point = spec.point;
+      anchor.vertex = best_vertex;
+      anchor.snap_distance = distance;
+      piece.anchors.push_back(anchor);
+      placed.push_back({{"piece", piece.name}, {"vertex", best_vertex}, {"distance_mm", distance},
+                        {spec.target == AnchorTarget::pressure ? "pressure_pa" : "strain", spec.value}});
+    }
+    ctx.record.figures["anchors"] = placed;
+  }
+
+ private:
+  StageInfo info_;
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> make_anchors_place_stage() { return std::make_unique<AnchorsPlaceStage>(); }
+
+}  // namespace pattern::stages

@@ -1,0 +1,203 @@
+#include "pattern/pipeline/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+
+#include "pattern/error.h"
+#include "support/run_tool.h"
+
+namespace pattern {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A stage for testing the runner: it logs that it ran, optionally fails, and needs/provides
+// what it is told.
+class FakeStage final : public Stage {
+ public:
+  FakeStage(std::string name, std::vector<std::string> needs, std::vector<std::string> provides, std::vector<std::string>* log,
+            std::string section = {}, std::optional<std::string> not_needed_reason = {}, bool fails = false)
+      : log_(log), not_needed_(std::move(not_needed_reason)), fails_(fails) {
+    info_.name = std::move(name);
+    info_.summary = "fake";
+    info_.section = std::move(section);
+    info_.needs = std::move(needs);
+    info_.provides = std::move(provides);
+    if (!info_.section.empty())
+      info_.options = {{.name = "level", .type = OptionType::integer, .default_value = 3, .min = 0.0, .max = 10.0, .help = "a level"}};
+  }
+  const StageInfo& info() const override { return info_; }
+  std::optional<std::string> not_needed(const Scene&, const Options&) const override { return not_needed_; }
+  void run(StageContext& ctx) const override {
+    log_->push_back(info_.name);
+    if (!info_.section.empty()) ctx.record.figures["level"] = ctx.options.integer("level");
+    write_text_file(ctx.output.file(info_.name + ".txt"), "ran\n");
+    if (fails_) throw Error(ErrorCode::solver_failed, "it broke", "fix it");
+  }
+
+ private:
+  StageInfo info_;
+  std::vector<std::string>* log_;
+  std::optional<std::string> not_needed_;
+  bool fails_;
+};
+
+struct Fixture {
+  std::vector<std::string> log;
+  Registry registry;
+  Scene scene;
+  testing::TempDir dir;
+  Fixture(bool fail_last = false) {
+    registry.add(std::make_unique<FakeStage>("a.read", std::vector<std::string>{}, std::vector<std::string>{"mesh"}, &log));
+    registry.add(std::make_unique<FakeStage>("b.optional", std::vector<std::string>{"mesh"}, std::vector<std::string>{"mesh"}, &log,
+                                             "optional", "the scene does not ask for it"));
+    registry.add(std::make_unique<FakeStage>("c.solve", std::vector<std::string>{"mesh"}, std::vector<std::string>{"lengths"}, &log,
+                                             "solver"));
+    registry.add(std::make_unique<FakeStage>("d.flat", std::vector<std::string>{"lengths"}, std::vector<std::string>{"pattern"}, &log));
+    registry.add(std::make_unique<FakeStage>("e.write", std::vector<std::string>{"mesh"}, std::vector<std::string>{"files"}, &log,
+                                             "", std::nullopt, fail_last));
+    scene.output = dir / "out";
+  }
+};
+
+std::string status_of(const RunReport& report, const std::string& name) {
+  for (const auto& s : report.stages)
+    if (s.name == name) return std::string(to_string(s.status)) + (s.reason.empty() ? "" : ": " + s.reason);
+  return "absent";
+}
+
+TEST(pipeline, runs_stages_in_order_and_reports_why_one_was_skipped) {
+  Fixture f;
+  f.scene.sections["solver"] = {{"level", 7}};
+  const RunResult result = run_scene(f.registry, f.scene, {});
+  EXPECT_EQ(f.log, (std::vector<std::string>{"a.read", "c.solve", "d.flat", "e.write"}));
+  EXPECT_EQ(status_of(result.report, "b.optional"), "skipped: the scene does not ask for it");
+  EXPECT_EQ(result.report.stages[2].figures["level"], 7);
+  EXPECT_TRUE(fs::is_regular_file(f.dir / "out" / "report.json"));
+  const auto report = nlohmann::json::parse(testing::read_file(f.dir / "out" / "report.json"));
+  EXPECT_EQ(report["stages"][1]["status"], "skipped");
+  EXPECT_TRUE(report["versions"].contains("cgal"));
+}
+
+TEST(pipeline, a_section_set_to_false_disables_its_stage) {
+  Fixture f;
+  f.scene.sections["solver"] = false;
+  EXPECT_THROW(
+      {
+        try {
+          plan_run(f.registry, f.scene, {});
+        } catch (const Error& e) {
+          EXPECT_EQ(e.code(), ErrorCode::bad_scene);
+          EXPECT_NE(e.message().find("d.flat needs lengths"), std::string::npos) << e.message();
+          EXPECT_NE(e.hint().find("c.solve (skipped: disabled in the scene"), std::string::npos) << e.hint();
+          throw;
+        }
+      },
+      Error);
+  EXPECT_TRUE(f.log.empty());
+}
+
+TEST(pipeline, skip_that_starves_a_later_stage_is_an_error_before_anything_runs) {
+  Fixture f;
+  RunOptions options;
+  options.skip = {"c.solve"};
+  try {
+    run_scene(f.registry, f.scene, options);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::bad_usage);
+  }
+  EXPECT_TRUE(f.log.empty());
+  EXPECT_FALSE(fs::exists(f.dir / "out"));
+}
+
+TEST(pipeline, only_runs_the_named_stage_and_what_it_needs) {
+  Fixture f;
+  RunOptions options;
+  options.only = {"d.flat"};
+  const RunResult result = run_scene(f.registry, f.scene, options);
+  EXPECT_EQ(f.log, (std::vector<std::string>{"a.read", "c.solve", "d.flat"}));
+  EXPECT_EQ(status_of(result.report, "e.write"), "skipped: not asked for (--only d.flat)");
+}
+
+TEST(pipeline, unknown_stage_names_and_sections_are_refused) {
+  Fixture f;
+  RunOptions options;
+  options.only = {"solve.magic"};
+  try {
+    plan_run(f.registry, f.scene, options);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::bad_usage);
+    EXPECT_NE(e.hint().find("a.read"), std::string::npos);
+  }
+  f.scene.sections["solvr"] = nlohmann::json::object();
+  try {
+    plan_run(f.registry, f.scene, {});
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::bad_scene);
+    EXPECT_NE(e.message().find("solvr: unknown key"), std::string::npos);
+  }
+}
+
+TEST(pipeline, a_failed_run_leaves_no_output_folder_and_keeps_the_previous_one) {
+  Fixture ok;
+  run_scene(ok.registry, ok.scene, {});
+  ASSERT_TRUE(fs::exists(ok.dir / "out" / "e.write.txt"));
+
+  Fixture failing(true);
+  failing.scene.output = ok.dir / "out";
+  try {
+    run_scene(failing.registry, failing.scene, {});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::solver_failed);
+    EXPECT_EQ(e.message(), "e.write: it broke");
+  }
+  // The earlier good output is untouched and no temporary folder is left behind.
+  EXPECT_TRUE(fs::exists(ok.dir / "out" / "report.json"));
+  int entries = 0;
+  for (const auto& entry : fs::directory_iterator(ok.dir.path())) entries += entry.path().filename() != "out";
+  EXPECT_EQ(entries, 0);
+
+  Fixture fresh(true);
+  EXPECT_THROW(run_scene(fresh.registry, fresh.scene, {}), Error);
+  EXPECT_FALSE(fs::exists(fresh.dir / "out"));
+}
+
+TEST(registry, builtin_stages_form_a_valid_chain_with_documented_options) {
+  const Registry& registry = builtin_registry();
+  std::set<std::string> names, sections, available;
+  for (const auto& stage : registry.stages()) {
+    const auto& info = stage->info();
+    EXPECT_TRUE(names.insert(info.name).second) << info.name;
+    if (!info.section.empty()) EXPECT_TRUE(sections.insert(info.section).second) << info.section;
+    EXPECT_FALSE(info.summary.empty()) << info.name;
+    for (const auto& need : info.needs) EXPECT_TRUE(available.count(need)) << info.name << " needs " << need;
+    for (const auto& fact : info.provides) available.insert(fact);
+    for (const auto& option : info.options) EXPECT_FALSE(option.help.empty()) << info.name << "." << option.name;
+  }
+  for (const char* expected : {"io.import", "mesh.validate", "mesh.remesh", "seams.cut", "seams.tag", "solve.relax",
+                               "flatten.lengths", "baseline.lscm", "baseline.arap", "baseline.shrink", "io.export"})
+    EXPECT_TRUE(names.count(expected)) << expected;
+}
+
+TEST(options, defaults_fill_in_and_values_are_checked) {
+  const std::vector<OptionSpec> specs = {
+      {.name = "mode", .type = OptionType::choice, .default_value = "default", .choices = {"default", "paper"}, .help = "m"},
+      {.name = "iterations", .type = OptionType::integer, .default_value = 500, .min = 1.0, .help = "i"},
+      {.name = "edge", .type = OptionType::number, .unit = "mm", .help = "e"},
+  };
+  const Options o = Options::parse(specs, nlohmann::json::object(), "solver");
+  EXPECT_EQ(o.string("mode"), "default");
+  EXPECT_EQ(o.integer("iterations"), 500);
+  EXPECT_FALSE(o.has("edge"));
+  for (const char* bad : {R"({"mode": "fast"})", R"({"iterations": 0})", R"({"iterations": 2.5})", R"({"edge": "4"})", R"({"x": 1})"})
+    EXPECT_THROW(Options::parse(specs, nlohmann::json::parse(bad), "solver"), Error) << bad;
+}
+
+}  // namespace
+}  // namespace pattern

@@ -1,0 +1,110 @@
+// `pattern run SCENE` and `pattern validate SCENE`.
+#include <unistd.h>
+
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "pattern/pipeline/pipeline.h"
+
+namespace pattern::tool {
+namespace {
+
+struct RunArgs {
+  std::string scene;
+  std::string output;
+  std::vector<std::string> only, skip;
+  bool quiet = false;
+  bool json = false;
+};
+
+RunOptions run_options(const RunArgs& args) {
+  RunOptions options;
+  if (!args.output.empty()) options.output = std::filesystem::absolute(args.output);
+  options.only = args.only;
+  options.skip = args.skip;
+  return options;
+}
+
+void add_common(CLI::App* cmd, RunArgs& args) {
+  cmd->add_option("scene", args.scene, "scene file (JSON, see docs/scene.md)")->required();
+  cmd->add_option("--only", args.only, "run only these stages and the stages they need")->take_all();
+  cmd->add_option("--skip", args.skip, "never run these stages")->take_all();
+}
+
+void print_plan(const Plan& plan) {
+  for (const auto& p : plan.stages)
+    std::cout << "  " << std::left << std::setw(18) << p.stage->info().name << (p.runs ? "runs" : "skipped: " + p.reason) << "\n";
+}
+
+void print_summary(const RunResult& result) {
+  const auto& report = result.report;
+  std::cout << "stages:\n";
+  for (const auto& s : report.stages) {
+    std::cout << "  " << std::left << std::setw(18) << s.name;
+    if (s.status == StageStatus::ran)
+      std::cout << std::fixed << std::setprecision(3) << s.seconds << " s";
+    else
+      std::cout << "skipped: " << s.reason;
+    std::cout << "\n";
+    for (const auto& w : s.warnings) std::cout << "    warning: " << w << "\n";
+  }
+  std::cout << "pieces:\n";
+  for (const auto& [name, piece] : report.pieces.items()) {
+    std::cout << "  " << name;
+    if (piece.contains("import")) {
+      const auto& im = piece["import"];
+      if (im.contains("vertices")) std::cout << ": " << im["vertices"] << " vertices, " << im["faces"] << " faces";
+    }
+    if (piece.contains("solve")) {
+      const auto& s = piece["solve"];
+      if (s.contains("converged")) std::cout << "; solve " << (s["converged"].get<bool>() ? "converged" : "did NOT converge");
+      if (s.contains("iterations")) std::cout << " in " << s["iterations"] << " iterations";
+      if (s.contains("strain")) std::cout << "; strain " << s["strain"].dump();
+    }
+    std::cout << "\n";
+  }
+  std::cout << "output: " << result.output.string() << "\n";
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  auto* cmd = app.add_subcommand("run", "run a scene: import, (remesh, cut, sew,) solve, flatten, export");
+  add_common(cmd, *args);
+  cmd->add_option("-o,--output", args->output, "output folder (default: the scene's \"output\")");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress on stderr");
+  cmd->add_flag("--json", args->json, "print report.json to stdout instead of the summary");
+  cmd->callback([args] {
+    const Scene scene = load_scene(args->scene);
+    RunOptions options = run_options(*args);
+    if (!args->quiet && isatty(2))
+      options.progress = [](std::string_view stage, double fraction, std::string_view message) {
+        std::cerr << "\r" << stage << " " << static_cast<int>(100 * fraction) << "% " << message << "\033[K" << std::flush;
+        if (fraction >= 1.0) std::cerr << "\r\033[K" << std::flush;
+      };
+    const RunResult result = run_scene(builtin_registry(), scene, options);
+    if (args->json)
+      std::cout << result.report.to_json().dump(2) << "\n";
+    else
+      print_summary(result);
+    exit_status = 0;
+  });
+}
+
+void add_validate_command(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  auto* cmd = app.add_subcommand("validate", "check a scene and show the plan, without running anything");
+  add_common(cmd, *args);
+  cmd->callback([args] {
+    const Scene scene = load_scene(args->scene);
+    const Plan plan = plan_run(builtin_registry(), scene, run_options(*args));
+    std::cout << args->scene << ": valid scene, " << scene.pieces.size() << " piece(s); plan:\n";
+    print_plan(plan);
+    exit_status = 0;
+  });
+}
+
+}  // namespace pattern::tool
