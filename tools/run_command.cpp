@@ -29,8 +29,10 @@ RunOptions run_options(const RunArgs& args) {
 
 void add_common(CLI::App* cmd, RunArgs& args) {
   cmd->add_option("scene", args.scene, "scene file (JSON, see docs/scene.md)")->required();
-  cmd->add_option("--only", args.only, "run only these stages and the stages they need")->take_all();
-  cmd->add_option("--skip", args.skip, "never run these stages")->take_all();
+  cmd->add_option("--only", args.only, "run only this stage and the stages it needs (repeatable, or a,b)")
+      ->expected(1)
+      ->delimiter(',');
+  cmd->add_option("--skip", args.skip, "never run this stage (repeatable, or a,b)")->expected(1)->delimiter(',');
 }
 
 void print_plan(const Plan& plan) {

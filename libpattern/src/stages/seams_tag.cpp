@@ -1,10 +1,57 @@
+#include <array>
+#include <string>
+
 #include "pattern/error.h"
+#include "pattern/io/output_dir.h"
 #include "pattern/mesh/geometry.h"
 #include "pattern/mesh/sew.h"
 #include "stages/stages.h"
 
 namespace pattern::stages {
 namespace {
+
+// A PLY of every piece on the body, faces coloured by piece, and the boundary edges as PLY
+// edge elements: sewn edges coloured by seam, free edges black. A designer checks the cut in
+// any mesh viewer (MeshLab shows edges) before solving.
+std::string seams_preview_ply(const Garment& garment) {
+  static const std::array<std::array<int, 3>, 8> palette{{{230, 159, 0}, {86, 180, 233}, {0, 158, 115}, {240, 228, 66},
+                                                           {0, 114, 178}, {213, 94, 0}, {204, 121, 167}, {150, 150, 150}}};
+  size_t vertices = 0, faces = 0, edges = 0;
+  for (const auto& piece : garment.pieces) {
+    vertices += piece.mesh.positions.size();
+    faces += piece.mesh.triangles.size();
+    for (auto kind : piece.edge_kind) edges += kind != EdgeKind::interior;
+  }
+  std::string out = "ply\nformat ascii 1.0\ncomment libpattern seams.tag preview: faces by piece, sewn edges by seam, free edges black\n";
+  out += "element vertex " + std::to_string(vertices) + "\nproperty double x\nproperty double y\nproperty double z\n";
+  out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  out += "element face " + std::to_string(faces) + "\nproperty list uchar int vertex_indices\n";
+  out += "element edge " + std::to_string(edges) + "\nproperty int vertex1\nproperty int vertex2\n";
+  out += "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
+  auto rgb = [](const std::array<int, 3>& c) {
+    return std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]);
+  };
+  for (size_t p = 0; p < garment.pieces.size(); ++p)
+    for (const auto& v : garment.pieces[p].mesh.positions)
+      out += full_precision(v.x()) + " " + full_precision(v.y()) + " " + full_precision(v.z()) + " " + rgb(palette[p % 8]) + "\n";
+  size_t base = 0;
+  for (const auto& piece : garment.pieces) {
+    for (const auto& t : piece.mesh.triangles)
+      out += "3 " + std::to_string(base + t[0]) + " " + std::to_string(base + t[1]) + " " + std::to_string(base + t[2]) + "\n";
+    base += piece.mesh.positions.size();
+  }
+  base = 0;
+  for (const auto& piece : garment.pieces) {
+    for (int e = 0; e < piece.topology.edge_count(); ++e) {
+      if (piece.edge_kind[e] == EdgeKind::interior) continue;
+      const auto colour = piece.edge_kind[e] == EdgeKind::sewn ? palette[(piece.edge_seam[e] + 5) % 8] : std::array<int, 3>{0, 0, 0};
+      out += std::to_string(base + piece.topology.edges[e][0]) + " " + std::to_string(base + piece.topology.edges[e][1]) + " " +
+             rgb(colour) + "\n";
+    }
+    base += piece.mesh.positions.size();
+  }
+  return out;
+}
 
 class SeamsTagStage final : public Stage {
  public:
@@ -76,6 +123,8 @@ class SeamsTagStage final : public Stage {
                        {"length_mm", side_length(seam.side_a)}});
     }
     ctx.record.figures["seams"] = seams;
+    write_text_file(ctx.output.file("seams_preview.ply"), seams_preview_ply(garment));
+    ctx.record.figures["preview"] = "seams_preview.ply";
     ctx.record.figures["sewn_nodes"] = result.sewn_nodes;
     for (const auto& piece : garment.pieces) {
       int sewn = 0, free = 0;

@@ -1,0 +1,154 @@
+// The `pattern` tool as a user meets it: exit statuses, messages, the output contract.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support/run_tool.h"
+
+namespace pattern {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::read_file;
+using testing::run_tool;
+using testing::source_dir;
+
+const fs::path demo_scene = source_dir() / "meshes/scenes/demo_cylinder_sleeve.json";
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(tool, usage_errors_exit_with_status_2) {
+  EXPECT_EQ(run_tool({"--version"}).exit_code, 0);
+  EXPECT_EQ(run_tool({}).exit_code, 2);
+  EXPECT_EQ(run_tool({"frobnicate"}).exit_code, 2);
+  EXPECT_EQ(run_tool({"run"}).exit_code, 2);
+  EXPECT_EQ(run_tool({"run", demo_scene, "--bogus-flag"}).exit_code, 2);
+  const auto r = run_tool({"validate", demo_scene, "--only", "solve.magic"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("solve.magic: no such stage"), std::string::npos) << r.err;
+}
+
+TEST(tool, validate_prints_the_plan_and_runs_nothing) {
+  const auto r = run_tool({"validate", demo_scene});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("seams.tag"), std::string::npos);
+  EXPECT_NE(r.out.find("skipped: the scene has no \"remesh\" section"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(source_dir() / "out/demo_cylinder_sleeve.tmp"));
+}
+
+TEST(tool, bad_scenes_exit_2_and_name_the_problem) {
+  testing::TempDir dir;
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const std::string mesh = (source_dir() / "meshes/generated/cylinder_r54.75_front.obj").string();
+  struct Case {
+    std::string text, expected;
+  };
+  const Case cases[] = {
+      {"{", "invalid JSON"},
+      {"[]", "not a JSON object"},
+      {R"({"pieces": [{"name": "a", "mesh": ")" + mesh + R"("}]})", "units: is missing"},
+      {R"({"units": "mm", "pieces": [{"name": "a", "mesh": "missing.obj"}]})", "does not exist"},
+      {R"({"units": "mm", "pieces": [{"name": "a", "mesh": ")" + mesh + R"("}], "solvr": {}})", "solvr: unknown key"},
+      {R"({"units": "mm", "pieces": [{"name": "a", "mesh": ")" + mesh + R"("}], "material": {"stiffness": -3}})", "material.stiffness"},
+  };
+  int i = 0;
+  for (const auto& c : cases) {
+    const auto file = write("scene" + std::to_string(i++) + ".json", c.text);
+    for (const char* command : {"validate", "run"}) {
+      std::vector<std::string> args{command, file};
+      if (std::string(command) == "run") args.insert(args.end(), {"--output", (dir / "out").string()});
+      const auto r = run_tool(args);
+      EXPECT_EQ(r.exit_code, 2) << c.text << "\n" << r.err;
+      EXPECT_NE(r.err.find(c.expected), std::string::npos) << c.text << "\n" << r.err;
+      EXPECT_FALSE(fs::exists(dir / "out")) << c.text;
+    }
+  }
+  EXPECT_EQ(run_tool({"validate", (dir / "nothing-here.json").string()}).exit_code, 2);
+}
+
+TEST(tool, stages_json_lists_every_stage_with_its_options) {
+  const auto r = run_tool({"stages", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  std::vector<std::string> names;
+  for (const auto& s : j) names.push_back(s["name"]);
+  EXPECT_EQ(names.front(), "io.import");
+  EXPECT_EQ(names.back(), "io.export");
+  EXPECT_EQ(run_tool({"stages", "no.such"}).exit_code, 2);
+}
+
+TEST(tool, generated_meshes_in_the_repository_are_what_generate_writes) {
+  testing::TempDir dir;
+  const auto r = run_tool({"generate", "cylinder-halves", "--radius", "54.75", "--height", "100", "--edge-length", "8", "-o",
+                           (dir / "cylinder_r54.75.obj").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* side : {"front", "back"}) {
+    const std::string name = std::string("cylinder_r54.75_") + side + ".obj";
+    EXPECT_EQ(read_file(dir / name), read_file(source_dir() / "meshes/generated" / name)) << name;
+  }
+  EXPECT_EQ(run_tool({"generate", "cap", "--radius", "-1", "-o", (dir / "x.obj").string()}).exit_code, 2);
+}
+
+// The output contract that later checks rely on, on the demo scene.
+TEST(tool, demo_run_writes_the_output_contract_bit_identically_twice) {
+  testing::TempDir dir;
+  std::string first_pattern;
+  for (int run = 0; run < 2; ++run) {
+    const fs::path out = dir / ("run" + std::to_string(run));
+    const auto r = run_tool({"run", demo_scene, "--output", out.string(), "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto report = nlohmann::json::parse(read_file(out / "report.json"));
+    ASSERT_TRUE(report.contains("stages"));
+    for (const char* piece : {"front", "back"}) {
+      const fs::path dirp = out / piece;
+      for (const char* file : {"mesh.obj", "pattern.obj", "edges.csv", "pattern.svg"})
+        ASSERT_TRUE(fs::is_regular_file(dirp / file)) << piece << "/" << file;
+      const auto mesh = lines_of(read_file(dirp / "mesh.obj"));
+      const auto flat = lines_of(read_file(dirp / "pattern.obj"));
+      int mesh_v = 0, flat_v = 0;
+      std::vector<std::string> mesh_f, flat_f;
+      for (const auto& l : mesh) {
+        mesh_v += l.rfind("v ", 0) == 0;
+        if (l.rfind("f ", 0) == 0) mesh_f.push_back(l);
+      }
+      for (const auto& l : flat) {
+        if (l.rfind("v ", 0) == 0) {
+          ++flat_v;
+          EXPECT_EQ(l.substr(l.rfind(' ') + 1), "0") << "pattern.obj vertex not at z = 0: " << l;
+        }
+        if (l.rfind("f ", 0) == 0) flat_f.push_back(l);
+      }
+      EXPECT_EQ(mesh_v, flat_v);
+      EXPECT_EQ(mesh_f, flat_f);
+      const auto edges = lines_of(read_file(dirp / "edges.csv"));
+      ASSERT_GT(edges.size(), 1u);
+      EXPECT_EQ(edges[0], "v0,v1,length,rest_length,strain,kind");
+      int sewn = 0;
+      for (size_t i = 1; i < edges.size(); ++i) {
+        const auto kind = edges[i].substr(edges[i].rfind(',') + 1);
+        EXPECT_TRUE(kind == "interior" || kind == "free" || kind == "sewn") << edges[i];
+        sewn += kind == "sewn";
+      }
+      EXPECT_GT(sewn, 0);
+      if (run == 0 && std::string(piece) == "front") first_pattern = read_file(dirp / "pattern.obj");
+    }
+  }
+  // Same input, same output, bit for bit (report.json differs only in its timings).
+  for (const char* piece : {"front", "back"})
+    for (const char* file : {"mesh.obj", "pattern.obj", "edges.csv", "pattern.svg"})
+      EXPECT_EQ(read_file(dir / "run0" / piece / file), read_file(dir / "run1" / piece / file)) << piece << "/" << file;
+  EXPECT_FALSE(first_pattern.empty());
+}
+
+}  // namespace
+}  // namespace pattern
