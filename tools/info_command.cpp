@@ -123,6 +123,7 @@ void add_info_command(CLI::App& app) {
   cmd->add_flag("--json", args->json, "print the figures as JSON");
   cmd->add_option("--group", args->group, "only this OBJ group / object or assimp mesh/node name");
   cmd->add_option("--unit", args->unit, "the file's length unit, converted to mm")
+      ->capture_default_str()
       ->check(CLI::IsMember({"mm", "cm", "dm", "m"}));
   cmd->add_option("--reader", args->reader, "auto: double-precision OBJ/OFF/PLY readers; assimp: assimp for all")
       ->check(CLI::IsMember({"auto", "assimp"}));

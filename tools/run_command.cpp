@@ -1,6 +1,7 @@
 // `pattern run SCENE` and `pattern validate SCENE`.
 #include <unistd.h>
 
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -19,20 +20,36 @@ struct RunArgs {
   bool json = false;
 };
 
+std::vector<std::string> split_commas(const std::vector<std::string>& values) {
+  std::vector<std::string> out;
+  for (const auto& value : values) {
+    size_t start = 0;
+    while (start <= value.size()) {
+      const size_t comma = std::min(value.find(',', start), value.size());
+      if (comma > start) out.push_back(value.substr(start, comma - start));
+      start = comma + 1;
+    }
+  }
+  return out;
+}
+
 RunOptions run_options(const RunArgs& args) {
   RunOptions options;
   if (!args.output.empty()) options.output = std::filesystem::absolute(args.output);
-  options.only = args.only;
-  options.skip = args.skip;
+  options.only = split_commas(args.only);
+  options.skip = split_commas(args.skip);
   return options;
 }
 
 void add_common(CLI::App* cmd, RunArgs& args) {
   cmd->add_option("scene", args.scene, "scene file (JSON, see docs/scene.md)")->required();
+  // One value per occurrence, so that a stage list never swallows the scene; commas split.
   cmd->add_option("--only", args.only, "run only this stage and the stages it needs (repeatable, or a,b)")
       ->expected(1)
-      ->delimiter(',');
-  cmd->add_option("--skip", args.skip, "never run this stage (repeatable, or a,b)")->expected(1)->delimiter(',');
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--skip", args.skip, "never run this stage (repeatable, or a,b)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
 
 void print_plan(const Plan& plan) {

@@ -152,3 +152,21 @@ TEST(tool, demo_run_writes_the_output_contract_bit_identically_twice) {
 
 }  // namespace
 }  // namespace pattern
+
+namespace pattern {
+namespace {
+
+TEST(tool, stage_lists_accept_repeats_and_commas) {
+  for (const std::vector<std::string>& flags :
+       {std::vector<std::string>{"--skip", "baseline.lscm", "--skip", "baseline.shrink"},
+        std::vector<std::string>{"--skip", "baseline.lscm,baseline.shrink"}, std::vector<std::string>{"--skip=baseline.lscm,baseline.shrink"}}) {
+    std::vector<std::string> args{"validate", demo_scene.string()};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const auto r = run_tool(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("skipped by --skip baseline.shrink"), std::string::npos) << r.out;
+  }
+}
+
+}  // namespace
+}  // namespace pattern

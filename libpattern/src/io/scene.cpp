@@ -243,10 +243,13 @@ Scene load_scene(const fs::path& file) {
   json j;
   try {
     j = json::parse(text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const json::parse_error& e) {
-    // Turn the byte offset into a line and column a person can find.
+  } catch (const json::exception& e) {
+    // Turn the byte offset into a line and column a person can find (parse errors carry it;
+    // others, such as a number too large for a double, do not).
+    const auto* parse_error = dynamic_cast<const json::parse_error*>(&e);
+    const size_t byte = parse_error ? parse_error->byte : 0;
     size_t line = 1, column = 1;
-    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+    for (size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
       if (text[i] == '\n') {
         ++line;
         column = 1;

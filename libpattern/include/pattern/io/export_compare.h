@@ -1,0 +1,31 @@
+// The comparison of our pattern with the baselines: DIR/compare.md, a table per piece of what
+// each layout gives when worn (E_P at the anchors, strain min/mean/max, fraction of bars in
+// compression, E_L, validity, seconds).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pattern/flatten/wear.h"
+#include "pattern/garment.h"
+
+namespace pattern {
+
+struct CompareRow {
+  std::string method;  // "ours", "lscm", ...
+  WearFigures wear;
+  std::optional<double> seconds;
+  std::string note;  // e.g. why a baseline is missing; the row then has no figures
+  bool missing = false;
+};
+
+struct ComparePiece {
+  std::string piece;
+  std::vector<CompareRow> rows;
+};
+
+// The Markdown text of compare.md. `material` says which pressure model E_P used.
+std::string compare_markdown(const std::vector<ComparePiece>& pieces, const Material& material);
+
+}  // namespace pattern

@@ -1,0 +1,28 @@
+// The figures of flat patterns as report JSON: validity, flattening convergence, and what a
+// layout gives when worn. Shared by the flatten, baseline and export stages.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "pattern/flatten/from_lengths.h"
+#include "pattern/flatten/pattern_metrics.h"
+#include "pattern/flatten/pattern_validity.h"
+
+namespace pattern {
+
+nlohmann::json to_json(const PatternValidity& validity);
+nlohmann::json to_json(const StrainSummary& summary);
+nlohmann::json to_json(const SeamLengthCheck& check);
+// The flattening's figures: E_L of the layout and after refinement, iterations, validity.
+nlohmann::json to_json(const FlattenResult& result);
+
+}  // namespace pattern
+
+#include "pattern/flatten/wear.h"
+
+namespace pattern {
+// A layout's wear figures for the report and the comparison: E_P, strain min/mean/max,
+// fraction in compression, E_L, validity, and `seconds` when given (>= 0).
+nlohmann::json to_json(const WearFigures& wear, double seconds = -1.0);
+}  // namespace pattern

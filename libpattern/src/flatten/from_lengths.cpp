@@ -1,0 +1,74 @@
+#include "pattern/flatten/from_lengths.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "pattern/flatten/baseline.h"
+#include "pattern/flatten/pattern_metrics.h"
+
+namespace pattern {
+
+void make_upright(const TriangleMesh& mesh, std::vector<Vec2>& flat) {
+  std::vector<char> used(mesh.positions.size(), 0);
+  for (const auto& t : mesh.triangles)
+    for (int v : t) used[v] = 1;
+  // z = a . p + c in least squares over the used vertices, centred for conditioning.
+  Vec2 centre = Vec2::Zero();
+  double z0 = 0.0, extent = 0.0;
+  int n = 0;
+  for (size_t v = 0; v < used.size(); ++v)
+    if (used[v]) {
+      centre += flat[v];
+      z0 += mesh.positions[v].z();
+      ++n;
+    }
+  if (n < 3) return;
+  centre /= n;
+  z0 /= n;
+  Eigen::Matrix2d m = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d r = Eigen::Vector2d::Zero();
+  for (size_t v = 0; v < used.size(); ++v)
+    if (used[v]) {
+      const Vec2 d = flat[v] - centre;
+      m += d * d.transpose();
+      r += d * (mesh.positions[v].z() - z0);
+      extent = std::max(extent, d.norm());
+    }
+  const Eigen::Vector2d a = m.ldlt().solve(r);
+  if (a.allFinite() && a.norm() > 1e-9) {  // dz per mm of pattern
+    const double angle = std::atan2(1.0, 0.0) - std::atan2(a.y(), a.x());
+    const double c = std::cos(angle), s = std::sin(angle);
+    for (auto& p : flat) p = Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y());
+  }
+  move_to_origin(mesh, flat);
+}
+
+FlattenResult flatten_from_lengths(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& rest_lengths,
+                                   const FlattenOptions& options) {
+  FlattenResult result;
+  result.layout = layout_from_lengths(mesh, topo, rest_lengths, options.layout);
+  if (options.refine_enabled) {
+    std::vector<Vec2> start = result.layout.positions;
+    if (options.tutte_fallback && topo.component_count == 1 && topo.boundary_loops.size() == 1 &&
+        !check_pattern(mesh, topo, start).valid()) {
+      tutte_layout(mesh, topo, rest_lengths, start);
+      result.started_from_tutte = true;
+    }
+    result.refine = refine_layout(mesh, topo, rest_lengths, start, options.refine);
+    result.positions = result.refine.positions;
+  } else {
+    result.positions = result.layout.positions;
+  }
+  if (options.upright) {
+    // A rigid motion changes no length, but round-off could flip a sliver: keep it only if not.
+    std::vector<Vec2> turned = result.positions;
+    make_upright(mesh, turned);
+    if (check_pattern(mesh, topo, turned).flipped_triangles <= check_pattern(mesh, topo, result.positions).flipped_triangles)
+      result.positions.swap(turned);
+  }
+  result.validity = check_pattern(mesh, topo, result.positions);
+  result.length_error = length_error(topo, result.positions, rest_lengths);
+  return result;
+}
+
+}  // namespace pattern

@@ -1,0 +1,52 @@
+#include "pattern/io/export_compare.h"
+
+#include <cstdio>
+
+namespace pattern {
+namespace {
+
+std::string g4(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.4g", v);
+  return buffer;
+}
+
+std::string pct(double v) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.2f%%", 100.0 * v);
+  return buffer;
+}
+
+}  // namespace
+
+std::string compare_markdown(const std::vector<ComparePiece>& pieces, const Material& material) {
+  std::string out = "# Patterns compared\n\n";
+  out += "What each flat pattern gives when worn on the 3D mesh: strain per bar = 3D length / flat length - 1; ";
+  out += "E_P = mean |p - p0| over the pressure anchors (paper eq. 21) under the ";
+  switch (material.pressure_model) {
+    case PressureModel::membrane: out += "membrane model (stiffness " + g4(material.stiffness) + " N/m)"; break;
+    case PressureModel::paper: out += "paper's eq. 5 (s = " + g4(material.s) + ")"; break;
+  }
+  out += "; E_L = mean |l0 - l*| / l0 (paper eq. 25) against the relaxed lengths (against the 3D lengths when the ";
+  out += "piece has none). \"ours\" is flatten.lengths; its seconds are the flattening's only.\n";
+  for (const auto& piece : pieces) {
+    out += "\n## " + piece.piece + "\n\n";
+    out += "| method | E_P (Pa) | strain min | strain mean | strain max | bars in compression | E_L | flipped | boundary crossings | seconds |\n";
+    out += "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& row : piece.rows) {
+      if (row.missing) {
+        out += "| " + row.method + " | " + row.note + " | | | | | | | | |\n";
+        continue;
+      }
+      const auto& w = row.wear;
+      out += "| " + row.method + " | " + (w.pressure_error ? g4(*w.pressure_error) : std::string("-")) + " | " +
+             pct(w.strain.min) + " | " + pct(w.strain.mean) + " | " + pct(w.strain.max) + " | " +
+             pct(w.strain.compressed_fraction) + " | " + g4(w.length_error) + " | " +
+             std::to_string(w.validity.flipped_triangles) + " | " + std::to_string(w.validity.boundary_crossings) + " | " +
+             (row.seconds ? g4(*row.seconds) : std::string("-")) + " |\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace pattern

@@ -1,0 +1,145 @@
+#include "pattern/io/export_mesh.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "pattern/io/output_dir.h"
+#include "pattern/mesh/geometry.h"
+
+namespace pattern {
+namespace {
+
+
+void append_faces(std::string& out, const TriangleMesh& mesh, bool with_uv) {
+  for (const auto& t : mesh.triangles) {
+    out += 'f';
+    for (int v : t) {
+      const std::string i = std::to_string(v + 1);
+      out += ' ';
+      out += i;
+      if (with_uv) {
+        out += '/';
+        out += i;
+      }
+    }
+    out += '\n';
+  }
+}
+
+void append_comment(std::string& out, const std::string& comment) {
+  if (comment.empty()) return;
+  size_t start = 0;
+  while (start <= comment.size()) {
+    const size_t end = comment.find('\n', start);
+    out += "# " + comment.substr(start, end == std::string::npos ? std::string::npos : end - start) + "\n";
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+}
+
+}  // namespace
+
+std::string mesh_obj(const TriangleMesh& mesh, const std::string& comment) {
+  std::string out;
+  append_comment(out, comment);
+  out += "# units: mm\n";
+  for (const auto& p : mesh.positions)
+    out += "v " + full_precision(p.x()) + " " + full_precision(p.y()) + " " + full_precision(p.z()) + "\n";
+  append_faces(out, mesh, false);
+  return out;
+}
+
+std::string pattern_obj(const TriangleMesh& mesh, const std::vector<Vec2>& flat, const std::string& comment) {
+  std::string out;
+  append_comment(out, comment);
+  out += "# units: mm; the pattern lies in z = 0, vertices and faces as in mesh.obj\n";
+  for (const auto& p : flat) out += "v " + full_precision(p.x()) + " " + full_precision(p.y()) + " 0\n";
+  append_faces(out, mesh, false);
+  return out;
+}
+
+std::string pattern_uv_obj(const TriangleMesh& mesh, const std::vector<Vec2>& flat) {
+  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& t : mesh.triangles)
+    for (int v : t) {
+      lo = lo.cwiseMin(flat[v]);
+      hi = hi.cwiseMax(flat[v]);
+    }
+  double side = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  if (!(side > 0) || !std::isfinite(side)) {
+    side = 1.0;
+    lo = Vec2::Zero();
+  }
+  std::string out = "# units: mm; texture coordinates = (pattern - (" + full_precision(lo.x()) + ", " +
+                    full_precision(lo.y()) + ")) / " + full_precision(side) + " mm\n";
+  for (const auto& p : mesh.positions)
+    out += "v " + full_precision(p.x()) + " " + full_precision(p.y()) + " " + full_precision(p.z()) + "\n";
+  for (const auto& p : flat) {
+    const Vec2 uv = (p - lo) / side;
+    out += "vt " + full_precision(uv.x()) + " " + full_precision(uv.y()) + "\n";
+  }
+  append_faces(out, mesh, true);
+  return out;
+}
+
+std::string edges_csv(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& rest_lengths,
+                      const std::vector<double>& strains, const std::vector<EdgeKind>& kinds) {
+  const auto lengths = edge_lengths(mesh, topo);
+  std::string out = "v0,v1,length,rest_length,strain,kind\n";
+  for (int e = 0; e < topo.edge_count(); ++e) {
+    out += std::to_string(topo.edges[e][0]) + "," + std::to_string(topo.edges[e][1]) + "," + full_precision(lengths[e]) +
+           "," + full_precision(rest_lengths[e]) + "," + full_precision(strains[e]) + "," +
+           std::string(to_string(kinds[e])) + "\n";
+  }
+  return out;
+}
+
+std::vector<double> vertex_strains(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& strains) {
+  std::vector<double> out(mesh.positions.size(), 0.0);
+  for (int v = 0; v < mesh.vertex_count(); ++v) {
+    const int n = topo.vertex_edges.size(v);
+    if (n == 0) continue;
+    double sum = 0.0;
+    for (const int* e = topo.vertex_edges.begin(v); e != topo.vertex_edges.end(v); ++e) sum += strains[*e];
+    out[v] = sum / n;
+  }
+  return out;
+}
+
+Rgb strain_colour(double t) {
+  if (!std::isfinite(t)) t = 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  // Blue (slack) through cyan, green and yellow to red (most stretched).
+  static constexpr std::array<std::array<double, 3>, 5> stops = {
+      {{49, 54, 149}, {69, 171, 207}, {116, 196, 118}, {254, 224, 80}, {215, 48, 39}}};
+  const double x = t * (stops.size() - 1);
+  const int i = std::min(static_cast<int>(x), static_cast<int>(stops.size()) - 2);
+  const double f = x - i;
+  auto mix = [&](int c) { return static_cast<int>(std::lround(stops[i][c] + f * (stops[i + 1][c] - stops[i][c]))); };
+  return {mix(0), mix(1), mix(2)};
+}
+
+std::string strain_ply(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& strains, double lo,
+                       double hi) {
+  const auto per_vertex = vertex_strains(mesh, topo, strains);
+  std::string out = "ply\nformat ascii 1.0\ncomment units mm; colour ramp from strain " + full_precision(lo) + " (blue) to " +
+                    full_precision(hi) + " (red)\n";
+  out += "element vertex " + std::to_string(mesh.vertex_count()) +
+         "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
+         "property uchar blue\nproperty double strain\n";
+  out += "element face " + std::to_string(mesh.face_count()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  const double span = hi - lo;
+  for (int v = 0; v < mesh.vertex_count(); ++v) {
+    const auto& p = mesh.positions[v];
+    const Rgb c = strain_colour(span > 0 ? (per_vertex[v] - lo) / span : 0.5);
+    out += full_precision(p.x()) + " " + full_precision(p.y()) + " " + full_precision(p.z()) + " " + std::to_string(c.r) +
+           " " + std::to_string(c.g) + " " + std::to_string(c.b) + " " + full_precision(per_vertex[v]) + "\n";
+  }
+  for (const auto& t : mesh.triangles)
+    out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
+  return out;
+}
+
+}  // namespace pattern

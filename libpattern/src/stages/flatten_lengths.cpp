@@ -1,0 +1,104 @@
+// flatten.lengths: lays every piece's relaxed lengths flat (flatten/from_lengths.h).
+#include <chrono>
+
+#include "pattern/error.h"
+#include "pattern/flatten/from_lengths.h"
+#include "pattern/io/export_report.h"
+#include "pattern/mesh/geometry.h"
+#include "stages/stages.h"
+
+namespace pattern::stages {
+namespace {
+
+class FlattenLengthsStage final : public Stage {
+ public:
+  FlattenLengthsStage() {
+    info_.name = "flatten.lengths";
+    info_.summary = "lay the relaxed lengths flat: angle-based least squares, then Gauss-Newton on the lengths";
+    info_.section = "flatten";
+    // Needs only a valid mesh: without the solver's rest lengths it lays out the 3D lengths (a
+    // geometric pattern, said so in the report), so `--skip solve.relax` still gives patterns.
+    info_.needs = {std::string(facts::valid_mesh)};
+    info_.provides = {std::string(facts::flat_pattern)};
+    info_.options = {
+        {"refine", OptionType::boolean, true, {}, {}, {}, "",
+         "refine the least-squares layout by Gauss-Newton on the relative length errors"},
+        {"max_iterations", OptionType::integer, 100, 1, 10000, {}, "", "Gauss-Newton iterations at most"},
+        {"tolerance", OptionType::number, 1e-13, 0.0, 1.0, {}, "",
+         "stop when every relative length error |l - l0| / l0 is below this"},
+        {"seam_tolerance", OptionType::number, 1e-6, 0.0, 1.0, {}, "",
+         "relative difference allowed between the flat lengths of a seam's two sides"},
+        {"require_valid", OptionType::boolean, true, {}, {}, {}, "",
+         "fail the run when a pattern has flipped triangles or a self-overlapping boundary (false: write it, with a "
+         "warning)"},
+    };
+  }
+  const StageInfo& info() const override { return info_; }
+
+  void run(StageContext& ctx) const override {
+    FlattenOptions options;
+    options.refine_enabled = ctx.options.boolean("refine");
+    options.refine.max_iterations = ctx.options.integer("max_iterations");
+    options.refine.residual_tolerance = ctx.options.number("tolerance");
+    int flattened = 0;
+    for (auto& piece : ctx.garment.pieces) {
+      // A closed piece has no outline to cut along: the least squares would give a folded sheet.
+      if (piece.topology.boundary_loops.empty())
+        throw Error(ErrorCode::bad_mesh,
+                    piece.name + ": the piece is closed (it has no boundary edge), so it cannot be laid flat as one pattern",
+                    "cut it open along seam curves (a \"cut\" section, seams.cut) or give the mesh its openings");
+      const bool geometric = piece.rest_lengths.size() != piece.topology.edges.size();
+      if (geometric)
+        ctx.warn(piece.name + ": no rest lengths (solve.relax did not run): the pattern is geometric, laid out "
+                              "from the 3D lengths");
+      const auto start = std::chrono::steady_clock::now();
+      FlattenResult result;
+      try {
+        result = flatten_from_lengths(piece.mesh, piece.topology,
+                                      geometric ? edge_lengths(piece.mesh, piece.topology) : piece.rest_lengths, options);
+      } catch (const Error& e) {
+        throw e.with_context(piece.name);
+      }
+      piece.flat_positions = result.positions;
+      nlohmann::json figures = to_json(result);
+      figures["geometric"] = geometric;
+      figures["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      ctx.piece_report(piece.name)["flatten"] = figures;
+      if (!result.validity.valid() && ctx.options.boolean("require_valid"))
+        throw Error(ErrorCode::infeasible,
+                    piece.name + ": the flat pattern is not valid: " + std::to_string(result.validity.flipped_triangles) +
+                        " flipped triangles, " + std::to_string(result.validity.boundary_crossings) +
+                        " boundary crossings (a piece with " + std::to_string(piece.topology.boundary_loops.size()) +
+                        " boundary loops, E_L " + std::to_string(result.length_error) + ")",
+                    "cut the piece into disks along seams (seams.cut) or remesh it; \"flatten\": {\"require_valid\": "
+                    "false} writes it anyway");
+      if (!result.validity.valid())
+        ctx.warn(piece.name + ": the pattern is not valid (" + std::to_string(result.validity.flipped_triangles) +
+                 " flipped triangles, " + std::to_string(result.validity.boundary_crossings) + " boundary crossings)");
+      if (options.refine_enabled && !result.refine.converged)
+        ctx.warn(piece.name + ": the refinement did not converge (" + result.refine.stop_reason + ")");
+      ++flattened;
+    }
+    // Seams: both sides must come out of the flattening with one length.
+    std::vector<const std::vector<Vec2>*> layouts;
+    for (const auto& piece : ctx.garment.pieces) layouts.push_back(piece.flat_positions.empty() ? nullptr : &piece.flat_positions);
+    nlohmann::json seams = nlohmann::json::array();
+    for (const auto& check : check_seam_lengths(ctx.garment, layouts, ctx.options.number("seam_tolerance"))) {
+      seams.push_back(to_json(check));
+      if (!check.equal)
+        ctx.warn("seam " + check.seam + ": its sides differ in flat length by " +
+                 std::to_string(check.relative_difference * 100) + "%");
+    }
+    ctx.record.figures["pieces_flattened"] = flattened;
+    ctx.record.figures["seams"] = seams;
+  }
+
+ private:
+  StageInfo info_;
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> make_flatten_lengths_stage() { return std::make_unique<FlattenLengthsStage>(); }
+
+}  // namespace pattern::stages

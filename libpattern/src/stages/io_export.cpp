@@ -1,0 +1,155 @@
+// io.export: writes what exists for every piece (docs/export.md):
+//   DIR/<piece>/mesh.obj, edges.csv                    always
+//   DIR/<piece>/pattern.obj, pattern.svg, pattern_uv.obj, strain.ply   when the piece is flat
+//   DIR/<piece>/overlay.svg, DIR/compare.md            when baselines ran
+//   DIR/pattern.dxf                                    one block per flat piece
+#include <algorithm>
+#include <cmath>
+
+#include "pattern/error.h"
+
+#include "pattern/flatten/wear.h"
+#include "pattern/io/export_compare.h"
+#include "pattern/io/export_dxf.h"
+#include "pattern/io/export_mesh.h"
+#include "pattern/io/export_report.h"
+#include "pattern/io/export_svg.h"
+#include "pattern/mesh/geometry.h"
+#include "stages/stages.h"
+
+namespace pattern::stages {
+namespace {
+
+class IoExportStage final : public Stage {
+ public:
+  IoExportStage() {
+    info_.name = "io.export";
+    info_.summary = "write meshes, patterns, edges.csv, SVG, DXF and strain maps";
+    info_.section = "export";
+    info_.needs = {std::string(facts::valid_mesh)};
+    info_.provides = {std::string(facts::files)};
+    info_.options = {
+        {"seam_allowance", OptionType::number, 0.0, 0.0, 100.0, {}, "mm",
+         "width of the seam allowance added outside the sew line in pattern.svg and pattern.dxf (0: cut on the sew line)"},
+        {"notch_spacing", OptionType::number, 50.0, 0.0, 10000.0, {}, "mm",
+         "3D seam length between notches at matching points of a seam's two sides (0: only at the ends)"},
+        {"notch_length", OptionType::number, 5.0, 0.0, 100.0, {}, "mm", "length of a notch, inward from the sew line"},
+    };
+  }
+  const StageInfo& info() const override { return info_; }
+
+  void run(StageContext& ctx) const override {
+    OutlineOptions outline;
+    outline.seam_allowance = ctx.options.number("seam_allowance");
+    outline.notch_spacing = ctx.options.number("notch_spacing");
+    outline.notch_length = ctx.options.number("notch_length");
+    Garment& garment = ctx.garment;
+    std::vector<DxfPiece> dxf_pieces;
+    std::vector<ComparePiece> comparisons;
+    nlohmann::json written = nlohmann::json::array();
+    auto write = [&](const std::string& relative, const std::string& text) {
+      write_text_file(ctx.output.file(relative), text);
+      written.push_back(relative);
+    };
+
+    for (int p = 0; p < static_cast<int>(garment.pieces.size()); ++p) {
+      const Piece& piece = garment.pieces[p];
+      const Topology& topo = piece.topology;
+      nlohmann::json& entry = ctx.piece_report(piece.name)["export"];
+      const std::string dir = piece.name + "/";
+      const bool has_rest = piece.rest_lengths.size() == topo.edges.size();
+      const auto lengths = edge_lengths(piece.mesh, topo);
+      const std::vector<double>& rest = has_rest ? piece.rest_lengths : lengths;
+      std::vector<double> strains(topo.edges.size(), 0.0);
+      if (has_rest && piece.strains.size() == topo.edges.size()) strains = piece.strains;
+      else if (has_rest)
+        for (size_t e = 0; e < strains.size(); ++e) strains[e] = lengths[e] / rest[e] - 1.0;
+      const std::vector<EdgeKind> kinds = piece.edge_kind.size() == topo.edges.size() ? piece.edge_kind : [&] {
+        std::vector<EdgeKind> k(topo.edges.size(), EdgeKind::interior);
+        for (int e = 0; e < topo.edge_count(); ++e)
+          if (topo.is_boundary_edge(e)) k[e] = EdgeKind::free;
+        return k;
+      }();
+      // No NaN or infinity may reach a file: refuse, naming the element, rather than write "nan".
+      for (int e = 0; e < topo.edge_count(); ++e)
+        if (!std::isfinite(strains[e]) || !std::isfinite(rest[e]))
+          throw Error(ErrorCode::internal, piece.name + ": edge " + std::to_string(e) + " has a non-finite rest length or strain",
+                      "report this as a bug, with the scene");
+      for (size_t v = 0; v < piece.flat_positions.size(); ++v)
+        if (!piece.flat_positions[v].allFinite())
+          throw Error(ErrorCode::internal, piece.name + ": flat vertex " + std::to_string(v) + " is not finite",
+                      "report this as a bug, with the scene");
+      entry["geometric"] = !has_rest;
+      if (!has_rest)
+        ctx.warn(piece.name + ": no rest lengths (the solver did not run): edges.csv has rest_length = length and "
+                              "strain = 0, and any pattern is geometric");
+
+      write(dir + "mesh.obj", mesh_obj(piece.mesh, "piece " + piece.name + " as solved (3D)"));
+      write(dir + "edges.csv", edges_csv(piece.mesh, topo, rest, strains, kinds));
+
+      const bool flat = piece.flat_positions.size() == piece.mesh.positions.size();
+      entry["pattern"] = flat;
+      if (flat) {
+        const auto [lo, hi] = std::minmax_element(strains.begin(), strains.end());
+        const double s_lo = strains.empty() ? 0.0 : *lo, s_hi = strains.empty() ? 0.0 : *hi;
+        write(dir + "pattern.obj", pattern_obj(piece.mesh, piece.flat_positions, "pattern of piece " + piece.name + " (2D)"));
+        SvgOptions svg;
+        svg.outline = outline;
+        if (!has_rest) svg.note = "geometric pattern: no rest lengths";
+        write(dir + "pattern.svg", pattern_svg(garment, p, piece.flat_positions, strains, svg));
+        write(dir + "pattern_uv.obj", pattern_uv_obj(piece.mesh, piece.flat_positions));
+        write(dir + "strain.ply", strain_ply(piece.mesh, topo, strains, s_lo, s_hi));
+        dxf_pieces.push_back({p, &piece.flat_positions});
+      } else {
+        ctx.warn(piece.name + ": no flat pattern (flatten.lengths did not run): pattern files skipped");
+      }
+
+      // Our pattern as worn, and the comparison with the baselines.
+      ComparePiece cmp{piece.name, {}};
+      std::vector<OverlayLayout> overlay;
+      if (flat) {
+        const WearFigures ours = wear_figures(piece, garment.material, piece.flat_positions);
+        std::optional<double> our_seconds;
+        const auto& report_piece = ctx.piece_report(piece.name);
+        if (report_piece.contains("flatten") && report_piece["flatten"].contains("seconds"))
+          our_seconds = report_piece["flatten"]["seconds"].get<double>();
+        ctx.piece_report(piece.name)["pattern"] = to_json(ours, our_seconds.value_or(-1.0));
+        cmp.rows.push_back({"ours", ours, our_seconds, "", false});
+        overlay.push_back({"ours", &piece.flat_positions});
+      } else if (!piece.baselines.empty()) {
+        cmp.rows.push_back({"ours", {}, {}, "not computed: no flat pattern", true});
+      }
+      if (piece.baselines.empty()) continue;
+      for (const auto& b : piece.baselines) {
+        cmp.rows.push_back({b.name, wear_figures(piece, garment.material, b.flat_positions), b.seconds, "", false});
+        overlay.push_back({b.name, &b.flat_positions});
+      }
+      const auto& baselines_report = ctx.piece_report(piece.name)["baselines"];
+      for (auto it = baselines_report.begin(); it != baselines_report.end(); ++it)
+        if (it.value().contains("skipped"))
+          cmp.rows.push_back({it.key(), {}, {}, "not computed: " + it.value()["skipped"].get<std::string>(), true});
+      nlohmann::json table = nlohmann::json::object();
+      for (const auto& row : cmp.rows)
+        if (!row.missing) table[row.method] = to_json(row.wear, row.seconds.value_or(-1.0));
+      ctx.piece_report(piece.name)["compare"] = table;
+      write(dir + "overlay.svg", overlay_svg(garment, p, overlay));
+      comparisons.push_back(std::move(cmp));
+    }
+    if (!dxf_pieces.empty()) {
+      DxfOptions dxf;
+      dxf.outline = outline;
+      write("pattern.dxf", pattern_dxf(garment, dxf_pieces, dxf));
+    }
+    if (!comparisons.empty()) write("compare.md", compare_markdown(comparisons, garment.material));
+    ctx.record.figures["files"] = written;
+  }
+
+ private:
+  StageInfo info_;
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> make_io_export_stage() { return std::make_unique<IoExportStage>(); }
+
+}  // namespace pattern::stages

@@ -1,0 +1,311 @@
+// io.export through its stage, on a garment of two half-cylinders sewn on two seams: the output
+// contract (mesh.obj, pattern.obj, edges.csv, pattern.svg), the DXF read back by ezdxf, the SVG
+// parsed as XML, and the comparison with a baseline.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "pattern/flatten/from_lengths.h"
+#include "pattern/io/output_dir.h"
+#include "pattern/mesh/generate.h"
+#include "pattern/mesh/geometry.h"
+#include "pattern/mesh/sew.h"
+#include "pattern/pipeline/registry.h"
+#include "support/run_tool.h"
+
+namespace pattern {
+namespace {
+
+using testing::TempDir;
+
+Garment sewn_half_cylinders(bool with_rest_lengths) {
+  Garment g;
+  const auto shells = make_cylinder_half_shells({});
+  const char* names[] = {"front", "back"};
+  for (int i = 0; i < 2; ++i) {
+    Piece p;
+    p.name = names[i];
+    p.mesh = shells[i];
+    p.topology = build_topology(p.mesh, p.name);
+    p.reset_edge_kinds();
+    p.edge_seam.assign(p.topology.edges.size(), -1);
+    g.pieces.push_back(std::move(p));
+  }
+  sew_coincident_boundaries(g, {});
+  if (with_rest_lengths)
+    for (auto& p : g.pieces) {
+      p.rest_lengths = edge_lengths(p.mesh, p.topology);
+      for (double& l : p.rest_lengths) l *= 0.9;  // 10% shorter: every bar stretched by 1/0.9 - 1
+      p.strains.assign(p.rest_lengths.size(), 1.0 / 0.9 - 1.0);
+    }
+  return g;
+}
+
+// Runs one built-in stage on `garment` with an empty section, inside `output`.
+void run_stage(const std::string& name, Garment& garment, OutputDir& output, RunReport& report, const Scene& scene) {
+  const Stage* stage = builtin_registry().find(name);
+  ASSERT_NE(stage, nullptr) << name;
+  const Options options = Options::parse(stage->info().options, nlohmann::json::object(), name);
+  StageRecord record;
+  record.name = name;
+  StageContext ctx{scene, options, garment, output, report, record, {}};
+  stage->run(ctx);
+}
+
+std::vector<std::string> lines_of(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// Runs /usr/bin/python3 on `script` with `args`; returns the exit status and the output.
+std::pair<int, std::string> python(const TempDir& dir, const std::string& script, const std::string& args) {
+  const auto file = dir / "check.py";
+  std::ofstream(file) << script;
+  const std::string command = "/usr/bin/python3 " + file.string() + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  char buffer[4096];
+  while (pipe && fgets(buffer, sizeof buffer, pipe)) out += buffer;
+  const int status = pipe ? pclose(pipe) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class ExportStage : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    garment = sewn_half_cylinders(true);
+    ASSERT_EQ(garment.seams.size(), 2u);
+    output = std::make_unique<OutputDir>(dir / "out");
+    scene.baselines = {"lscm"};
+    run_stage("flatten.lengths", garment, *output, report, scene);
+    run_stage("baseline.lscm", garment, *output, report, scene);
+    run_stage("io.export", garment, *output, report, scene);
+    output->commit();
+    out = dir / "out";
+  }
+  TempDir dir;
+  Garment garment;
+  Scene scene;
+  RunReport report;
+  std::unique_ptr<OutputDir> output;
+  std::filesystem::path out;
+};
+
+TEST_F(ExportStage, pattern_obj_has_the_mesh_vertices_in_order_the_same_faces_and_z_zero) {
+  const auto mesh_lines = lines_of(out / "front/mesh.obj");
+  const auto pattern_lines = lines_of(out / "front/pattern.obj");
+  const Piece& piece = garment.pieces[0];
+  std::vector<std::string> mesh_faces, pattern_faces;
+  int vertices = 0;
+  for (const auto& l : mesh_lines)
+    if (l.rfind("f ", 0) == 0) mesh_faces.push_back(l);
+  for (const auto& l : pattern_lines) {
+    if (l.rfind("f ", 0) == 0) pattern_faces.push_back(l);
+    if (l.rfind("v ", 0) != 0) continue;
+    std::istringstream in(l.substr(2));
+    double x, y, z;
+    in >> x >> y >> z;
+    ASSERT_LT(vertices, piece.mesh.vertex_count());
+    // 17 significant digits: the numbers read back bit for bit.
+    EXPECT_EQ(x, piece.flat_positions[vertices].x());
+    EXPECT_EQ(y, piece.flat_positions[vertices].y());
+    EXPECT_EQ(z, 0.0);
+    ++vertices;
+  }
+  EXPECT_EQ(vertices, piece.mesh.vertex_count());
+  EXPECT_EQ(mesh_faces, pattern_faces);
+  EXPECT_EQ(static_cast<int>(mesh_faces.size()), piece.mesh.face_count());
+}
+
+TEST_F(ExportStage, edges_csv_lists_every_edge_with_rest_length_strain_and_kind) {
+  const auto lines = lines_of(out / "back/edges.csv");
+  const Piece& piece = garment.pieces[1];
+  ASSERT_EQ(static_cast<int>(lines.size()), piece.topology.edge_count() + 1);
+  EXPECT_EQ(lines[0], "v0,v1,length,rest_length,strain,kind");
+  int sewn = 0, free = 0;
+  for (int e = 0; e < piece.topology.edge_count(); ++e) {
+    std::istringstream in(lines[e + 1]);
+    std::string field;
+    std::vector<std::string> f;
+    while (std::getline(in, field, ',')) f.push_back(field);
+    ASSERT_EQ(f.size(), 6u);
+    EXPECT_EQ(std::stoi(f[0]), piece.topology.edges[e][0]);
+    EXPECT_EQ(std::stoi(f[1]), piece.topology.edges[e][1]);
+    EXPECT_EQ(std::stod(f[3]), piece.rest_lengths[e]);
+    EXPECT_NEAR(std::stod(f[2]) / std::stod(f[3]) - 1.0, std::stod(f[4]), 1e-12);
+    sewn += f[5] == "sewn";
+    free += f[5] == "free";
+  }
+  EXPECT_GT(sewn, 0);
+  EXPECT_GT(free, 0);
+}
+
+TEST_F(ExportStage, svg_parses_and_holds_strain_faces_cut_line_seams_notches_legend_and_name) {
+  const std::string script = R"(
+import sys, xml.etree.ElementTree as ET
+ns = {'s': 'http://www.w3.org/2000/svg'}
+root = ET.parse(sys.argv[1]).getroot()
+assert root.get('width').endswith('mm'), root.get('width')
+groups = {g.get('id'): g for g in root.iter('{http://www.w3.org/2000/svg}g')}
+for name in ['strain', 'cut-line', 'seams', 'seam-labels', 'notches', 'legend', 'name']:
+    assert name in groups, name
+faces = groups['strain'].findall('s:polygon', ns)
+assert len(faces) == int(sys.argv[2]), (len(faces), sys.argv[2])
+assert len(groups['seams'].findall('s:polyline', ns)) == 2
+labels = [t.text for t in groups['seam-labels'].findall('s:text', ns)]
+assert all('to back' in l for l in labels), labels
+assert len(groups['notches'].findall('s:line', ns)) >= 4
+assert any(t.text == 'front' for t in groups['name'].findall('s:text', ns))
+print('ok')
+)";
+  const auto [status, text] =
+      python(dir, script, (out / "front/pattern.svg").string() + " " + std::to_string(garment.pieces[0].mesh.face_count()));
+  EXPECT_EQ(status, 0) << text;
+}
+
+TEST_F(ExportStage, dxf_reads_back_in_ezdxf_with_one_block_per_piece_and_aama_layers) {
+  const std::string script = R"(
+import sys, ezdxf
+doc = ezdxf.readfile(sys.argv[1])
+blocks = [b.name for b in doc.blocks if not b.name.startswith('*')]
+assert sorted(blocks) == ['back', 'front'], blocks
+inserts = [e.dxf.name for e in doc.modelspace() if e.dxftype() == 'INSERT']
+assert sorted(inserts) == ['back', 'front'], inserts
+for name, n in [('front', int(sys.argv[2])), ('back', int(sys.argv[3]))]:
+    b = doc.blocks[name]
+    cut = [e for e in b if e.dxftype() == 'POLYLINE' and e.dxf.layer == '1']
+    assert len(cut) == 1 and cut[0].is_closed, name
+    assert len(list(cut[0].vertices)) == n, (name, len(list(cut[0].vertices)), n)
+    assert len([e for e in b if e.dxftype() == 'POLYLINE' and e.dxf.layer == '14']) == 2, name
+    assert len([e for e in b if e.dxftype() == 'LINE' and e.dxf.layer == '4']) >= 4, name
+    texts = [e.dxf.text for e in b if e.dxftype() == 'TEXT']
+    assert 'Piece Name: ' + name in texts, texts
+print('ok')
+)";
+  const auto [status, text] = python(dir, script,
+                                     (out / "pattern.dxf").string() + " " +
+                                         std::to_string(garment.pieces[0].topology.boundary_loops[0].size()) + " " +
+                                         std::to_string(garment.pieces[1].topology.boundary_loops[0].size()));
+  EXPECT_EQ(status, 0) << text;
+}
+
+TEST_F(ExportStage, comparison_table_and_overlay_put_ours_beside_the_baseline) {
+  const std::string md = testing::read_file(out / "compare.md");
+  EXPECT_NE(md.find("| ours |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| lscm |"), std::string::npos) << md;
+  EXPECT_TRUE(std::filesystem::exists(out / "front/overlay.svg"));
+  EXPECT_TRUE(std::filesystem::exists(out / "baselines/lscm/front/pattern.obj"));
+  const auto& cmp = report.pieces["front"]["compare"];
+  // Ours is 10% short everywhere: every bar stretches by 1/0.9 - 1 when worn. LSCM is an isometry.
+  EXPECT_NEAR(cmp["ours"]["strain"]["mean"].get<double>(), 1.0 / 0.9 - 1.0, 1e-8);
+  EXPECT_NEAR(cmp["lscm"]["strain"]["mean"].get<double>(), 0.0, 1e-8);
+  EXPECT_EQ(cmp["ours"]["validity"]["valid"], true);
+}
+
+TEST_F(ExportStage, seams_keep_equal_flat_lengths_on_both_sides) {
+  std::vector<const std::vector<Vec2>*> layouts = {&garment.pieces[0].flat_positions, &garment.pieces[1].flat_positions};
+  const auto checks = check_seam_lengths(garment, layouts);
+  ASSERT_EQ(checks.size(), 2u);
+  for (const auto& c : checks) EXPECT_TRUE(c.equal) << c.seam << " " << c.relative_difference;
+}
+
+TEST(ExportStageGeometric, without_rest_lengths_edges_csv_has_rest_equal_length_and_no_pattern_files) {
+  TempDir dir;
+  Garment garment = sewn_half_cylinders(false);
+  Scene scene;
+  RunReport report;
+  OutputDir output(dir / "out");
+  run_stage("io.export", garment, output, report, scene);
+  output.commit();
+  const auto lines = lines_of(dir / "out/front/edges.csv");
+  ASSERT_GT(lines.size(), 1u);
+  for (size_t i = 1; i < lines.size(); ++i) {
+    std::istringstream in(lines[i]);
+    std::vector<std::string> f;
+    for (std::string field; std::getline(in, field, ',');) f.push_back(field);
+    ASSERT_EQ(f.size(), 6u);
+    EXPECT_EQ(f[2], f[3]);
+    EXPECT_EQ(f[4], "0");
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/front/mesh.obj"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/front/pattern.obj"));
+  EXPECT_EQ(report.pieces["front"]["export"]["geometric"], true);
+}
+
+}  // namespace
+}  // namespace pattern
+
+namespace pattern {
+namespace {
+
+TEST_F(ExportStage, uv_obj_maps_the_pattern_into_the_unit_square_and_back_to_mm) {
+  const auto lines = lines_of(out / "front/pattern_uv.obj");
+  const Piece& piece = garment.pieces[0];
+  std::vector<Vec2> uv;
+  int v = 0, f = 0;
+  for (const auto& l : lines) {
+    if (l.rfind("vt ", 0) == 0) {
+      std::istringstream in(l.substr(3));
+      double a, b;
+      in >> a >> b;
+      uv.emplace_back(a, b);
+    } else if (l.rfind("v ", 0) == 0) {
+      ++v;
+    } else if (l.rfind("f ", 0) == 0) {
+      ++f;
+      EXPECT_NE(l.find('/'), std::string::npos) << l;
+    }
+  }
+  ASSERT_EQ(static_cast<int>(uv.size()), piece.mesh.vertex_count());
+  EXPECT_EQ(v, piece.mesh.vertex_count());
+  EXPECT_EQ(f, piece.mesh.face_count());
+  double lo = 1, hi = 0;
+  for (const auto& t : uv) {
+    lo = std::min({lo, t.x(), t.y()});
+    hi = std::max({hi, t.x(), t.y()});
+  }
+  EXPECT_GE(lo, 0.0);
+  EXPECT_LE(hi, 1.0);
+  EXPECT_NEAR(hi, 1.0, 1e-12);  // the larger side spans [0, 1]
+  // Distances in uv are the pattern's distances over one common scale.
+  const double s = (piece.flat_positions[1] - piece.flat_positions[0]).norm() / (uv[1] - uv[0]).norm();
+  for (int k = 2; k < 20; ++k)
+    EXPECT_NEAR((piece.flat_positions[k] - piece.flat_positions[0]).norm(), s * (uv[k] - uv[0]).norm(), 1e-9 * s);
+}
+
+TEST_F(ExportStage, strain_ply_has_a_coloured_vertex_per_mesh_vertex_with_its_mean_bar_strain) {
+  const auto lines = lines_of(out / "front/strain.ply");
+  const Piece& piece = garment.pieces[0];
+  ASSERT_GT(lines.size(), 12u);
+  EXPECT_EQ(lines[0], "ply");
+  EXPECT_EQ(lines[1], "format ascii 1.0");
+  size_t header_end = 0;
+  while (header_end < lines.size() && lines[header_end] != "end_header") ++header_end;
+  ASSERT_LT(header_end, lines.size());
+  bool has_vertex_count = false, has_strain = false;
+  for (size_t i = 0; i < header_end; ++i) {
+    has_vertex_count |= lines[i] == "element vertex " + std::to_string(piece.mesh.vertex_count());
+    has_strain |= lines[i] == "property double strain";
+  }
+  EXPECT_TRUE(has_vertex_count);
+  EXPECT_TRUE(has_strain);
+  ASSERT_EQ(lines.size(), header_end + 1 + piece.mesh.vertex_count() + piece.mesh.face_count());
+  // Every bar has strain 1/0.9 - 1, so every vertex has that mean strain.
+  for (int v = 0; v < piece.mesh.vertex_count(); ++v) {
+    std::istringstream in(lines[header_end + 1 + v]);
+    double x, y, z, strain;
+    int r, g, b;
+    in >> x >> y >> z >> r >> g >> b >> strain;
+    EXPECT_EQ(x, piece.mesh.positions[v].x());
+    EXPECT_NEAR(strain, 1.0 / 0.9 - 1.0, 1e-12);
+    EXPECT_TRUE(r >= 0 && r <= 255 && g >= 0 && g <= 255 && b >= 0 && b <= 255);
+  }
+}
+
+}  // namespace
+}  // namespace pattern

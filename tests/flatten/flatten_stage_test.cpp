@@ -1,0 +1,76 @@
+// flatten.lengths as a stage: what it refuses (a closed piece, an invalid pattern) and what it
+// reports.
+#include <gtest/gtest.h>
+
+#include "pattern/error.h"
+#include "pattern/io/output_dir.h"
+#include "pattern/mesh/generate.h"
+#include "pattern/mesh/geometry.h"
+#include "pattern/pipeline/registry.h"
+#include "support/run_tool.h"
+
+namespace pattern {
+namespace {
+
+Piece piece_of(const TriangleMesh& mesh, bool rest_lengths) {
+  Piece p;
+  p.name = "p";
+  p.mesh = mesh;
+  p.topology = build_topology(p.mesh, p.name);
+  p.reset_edge_kinds();
+  if (rest_lengths) p.rest_lengths = edge_lengths(p.mesh, p.topology);
+  return p;
+}
+
+// Runs flatten.lengths with `section`; returns the report of piece "p".
+nlohmann::json run_flatten(Garment& garment, const nlohmann::json& section = nlohmann::json::object()) {
+  testing::TempDir dir;
+  OutputDir output(dir / "out");
+  const Stage* stage = builtin_registry().find("flatten.lengths");
+  const Options options = Options::parse(stage->info().options, section, "flatten");
+  Scene scene;
+  RunReport report;
+  StageRecord record;
+  StageContext ctx{scene, options, garment, output, report, record, {}};
+  stage->run(ctx);
+  return report.pieces["p"]["flatten"];
+}
+
+TEST(FlattenStage, a_closed_piece_is_refused_as_a_bad_mesh_with_a_cut_hint) {
+  // A tetrahedron: closed, every edge has two faces.
+  TriangleMesh tetra;
+  tetra.positions = {Vec3(0, 0, 0), Vec3(10, 0, 0), Vec3(0, 10, 0), Vec3(0, 0, 10)};
+  tetra.triangles = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
+  Garment g;
+  g.pieces.push_back(piece_of(tetra, true));
+  try {
+    run_flatten(g);
+    FAIL() << "a closed piece was flattened";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::bad_mesh);
+    EXPECT_NE(e.message().find("closed"), std::string::npos) << e.message();
+    EXPECT_NE(e.hint().find("seams.cut"), std::string::npos) << e.hint();
+  }
+}
+
+TEST(FlattenStage, a_tube_cannot_be_laid_flat_validly_and_fails_unless_allowed) {
+  Garment g;
+  g.pieces.push_back(piece_of(make_cylinder_tube({}), true));
+  EXPECT_THROW(run_flatten(g), Error);
+  const auto figures = run_flatten(g, {{"require_valid", false}});
+  EXPECT_EQ(figures["validity"]["valid"], false);
+  EXPECT_EQ(g.pieces[0].flat_positions.size(), g.pieces[0].mesh.positions.size());
+}
+
+TEST(FlattenStage, without_rest_lengths_the_pattern_is_geometric_and_said_so) {
+  Garment g;
+  g.pieces.push_back(piece_of(make_cylinder_cut_open({}), false));
+  const auto figures = run_flatten(g);
+  EXPECT_EQ(figures["geometric"], true);
+  EXPECT_LE(figures["E_L"].get<double>(), 1e-9);
+  EXPECT_EQ(figures["validity"]["valid"], true);
+  EXPECT_LE(figures["refine"]["E_L_after"].get<double>(), figures["refine"]["E_L_before"].get<double>());
+}
+
+}  // namespace
+}  // namespace pattern
