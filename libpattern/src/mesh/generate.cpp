@@ -131,17 +131,18 @@ TriangleMesh make_truncated_cone(const ConeSpec& spec) {
 
 namespace {
 
-// Rings of constant polar angle from the rim (ring 0) to a single pole vertex; `place(rho, t)`
-// maps ring parameter rho in [0, 1] (1 = rim) and angle fraction t to a position.
-template <class Place>
-TriangleMesh polar_rings(double rim_circumference, double radial_length, double edge_length, Place place) {
+// Rings from the rim (rho = 1) to a single pole vertex (rho = 0), equally spaced in
+// rho; each ring has as many vertices as its circumference(rho) holds edges, and
+// place(rho, t) maps rho and the angle fraction t to a position.
+template <class Circumference, class Place>
+TriangleMesh polar_rings(double radial_length, double edge_length, Circumference circumference, Place place) {
   const int rings = divisions(radial_length, edge_length, 1);
   TriangleMesh mesh;
   std::vector<int> previous;
   std::vector<double> previous_t;
   for (int k = rings; k >= 1; --k) {
     const double rho = static_cast<double>(k) / rings;
-    const int n = divisions(rim_circumference * rho, edge_length, 6);
+    const int n = divisions(circumference(rho), edge_length, 6);
     std::vector<int> ring;
     std::vector<double> ring_t;
     for (int i = 0; i < n; ++i) {
@@ -167,42 +168,23 @@ TriangleMesh make_hemisphere_cap(const CapSpec& spec) {
   require_positive(spec.radius, "radius");
   require_positive(spec.edge_length, "edge length");
   const double r = spec.radius;
-  // rho is the polar angle from the pole as a fraction of pi/2; rings are equally spaced in arc
-  // length, and the ring's vertex count follows its circumference sin(polar) * 2 pi r.
-  const int rings = divisions(0.5 * pi * r, spec.edge_length, 1);
-  TriangleMesh mesh;
-  std::vector<int> previous;
-  std::vector<double> previous_t;
-  for (int k = rings; k >= 1; --k) {
-    const double polar = 0.5 * pi * k / rings;
-    const int n = divisions(2 * pi * r * std::sin(polar), spec.edge_length, 6);
-    std::vector<int> ring;
-    std::vector<double> ring_t;
-    for (int i = 0; i < n; ++i) {
-      const double t = static_cast<double>(i) / n, angle = 2 * pi * t;
-      ring.push_back(mesh.vertex_count());
-      ring_t.push_back(t);
-      mesh.positions.emplace_back(r * std::sin(polar) * std::cos(angle), r * std::sin(polar) * std::sin(angle),
-                                  r * std::cos(polar));
-    }
-    if (!previous.empty()) stitch_rings(mesh, previous, previous_t, ring, ring_t, true);
-    previous = std::move(ring);
-    previous_t = std::move(ring_t);
-  }
-  const int pole = mesh.vertex_count();
-  mesh.positions.emplace_back(0.0, 0.0, r);
-  for (size_t i = 0; i < previous.size(); ++i)
-    mesh.triangles.push_back({previous[i], previous[(i + 1) % previous.size()], pole});
-  return mesh;
+  // rho is the polar angle from the pole as a fraction of pi / 2, so rings are equally spaced
+  // in arc length along the meridian.
+  return polar_rings(
+      0.5 * pi * r, spec.edge_length, [r](double rho) { return 2 * pi * r * std::sin(0.5 * pi * rho); },
+      [r](double rho, double t) {
+        const double polar = 0.5 * pi * rho, angle = 2 * pi * t;
+        return Vec3(r * std::sin(polar) * std::cos(angle), r * std::sin(polar) * std::sin(angle), r * std::cos(polar));
+      });
 }
 
 TriangleMesh make_flat_disk(const CapSpec& spec) {
   require_positive(spec.radius, "radius");
   require_positive(spec.edge_length, "edge length");
   const double r = spec.radius;
-  return polar_rings(2 * pi * r, r, spec.edge_length, [r](double rho, double t) {
-    return Vec3(r * rho * std::cos(2 * pi * t), r * rho * std::sin(2 * pi * t), 0.0);
-  });
+  return polar_rings(
+      r, spec.edge_length, [r](double rho) { return 2 * pi * r * rho; },
+      [r](double rho, double t) { return Vec3(r * rho * std::cos(2 * pi * t), r * rho * std::sin(2 * pi * t), 0.0); });
 }
 
 TriangleMesh make_saddle(const SaddleSpec& spec) {
