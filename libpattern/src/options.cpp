@@ -16,6 +16,7 @@ std::string_view to_string(OptionType type) {
     case OptionType::string: return "string";
     case OptionType::choice: return "choice";
     case OptionType::string_list: return "list of strings";
+    case OptionType::json: return "JSON value";
   }
   return "?";
 }
@@ -77,6 +78,8 @@ void check_value(const OptionSpec& spec, const nlohmann::json& value, const std:
       }
       break;
     }
+    case OptionType::json:
+      break;
   }
 }
 

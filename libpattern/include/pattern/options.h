@@ -10,7 +10,9 @@
 
 namespace pattern {
 
-enum class OptionType { number, integer, boolean, string, choice, string_list };
+// `json` takes any JSON value (an object of nested settings, say); the stage checks its
+// contents itself and reports errors with the option's name.
+enum class OptionType { number, integer, boolean, string, choice, string_list, json };
 std::string_view to_string(OptionType type);
 
 struct OptionSpec {
@@ -39,6 +41,7 @@ class Options {
   bool boolean(std::string_view name) const;
   const std::string& string(std::string_view name) const;  // also for choice
   std::vector<std::string> string_list(std::string_view name) const;
+  const nlohmann::json& json(std::string_view name) const { return get(name); }
   const nlohmann::json& values() const { return values_; }
 
  private:
