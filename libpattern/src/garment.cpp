@@ -27,6 +27,24 @@ void Piece::reset_edge_kinds() {
     if (topology.is_boundary_edge(e)) edge_kind[e] = EdgeKind::free;
 }
 
+void Piece::set_mesh(TriangleMesh new_mesh, const std::string& what) {
+  mesh = std::move(new_mesh);
+  topology = build_topology(mesh, what.empty() ? name : what);
+  reset_edge_kinds();
+  rest_lengths.clear();
+  strains.clear();
+  flat_positions.clear();
+  baselines.clear();
+}
+
+Piece make_piece(std::string name, TriangleMesh mesh, std::string source) {
+  Piece piece;
+  piece.name = std::move(name);
+  piece.source = std::move(source);
+  piece.set_mesh(std::move(mesh), piece.source.empty() ? piece.name : piece.source);
+  return piece;
+}
+
 int Garment::piece_index(std::string_view name) const {
   for (size_t i = 0; i < pieces.size(); ++i)
     if (pieces[i].name == name) return static_cast<int>(i);

@@ -6,16 +6,12 @@
 
 #include "pattern/error.h"
 #include "pattern/mesh/generate.h"
+#include "support/mesh_fixtures.h"
 
 namespace pattern {
 namespace {
 
-TriangleMesh octahedron() {
-  TriangleMesh m;
-  m.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  m.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  return m;
-}
+using testing::octahedron;
 
 std::string thrown_message(const TriangleMesh& m) {
   try {

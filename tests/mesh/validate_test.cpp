@@ -10,6 +10,7 @@
 #include "pattern/error.h"
 #include "pattern/io/import_mesh.h"
 #include "pattern/mesh/generate.h"
+#include "support/mesh_fixtures.h"
 #include "pattern/mesh/mesh_info.h"
 #include "support/run_tool.h"
 #include "support/shared_meshes.h"
@@ -17,12 +18,7 @@
 namespace pattern {
 namespace {
 
-TriangleMesh octahedron() {
-  TriangleMesh m;
-  m.positions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-  m.triangles = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
-  return m;
-}
+using testing::octahedron;
 
 // A square split into two triangles, shifted by `dx`.
 TriangleMesh square(double dx = 0.0) {

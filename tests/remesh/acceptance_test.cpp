@@ -17,15 +17,6 @@
 namespace pattern {
 namespace {
 
-Piece make_piece(std::string name, TriangleMesh mesh) {
-  Piece piece;
-  piece.name = std::move(name);
-  piece.mesh = std::move(mesh);
-  piece.topology = build_topology(piece.mesh, piece.name);
-  piece.reset_edge_kinds();
-  return piece;
-}
-
 int count_kind(const Piece& piece, EdgeKind kind) {
   return static_cast<int>(std::count(piece.edge_kind.begin(), piece.edge_kind.end(), kind));
 }

@@ -18,15 +18,6 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-Piece make_piece(std::string name, TriangleMesh mesh) {
-  Piece piece;
-  piece.name = std::move(name);
-  piece.mesh = std::move(mesh);
-  piece.topology = build_topology(piece.mesh);
-  piece.reset_edge_kinds();
-  return piece;
-}
-
 double total_area(const TriangleMesh& mesh) {
   double a = 0.0;
   for (double x : face_areas(mesh)) a += x;

@@ -12,15 +12,6 @@
 namespace pattern {
 namespace {
 
-Piece make_piece(std::string name, TriangleMesh mesh) {
-  Piece piece;
-  piece.name = std::move(name);
-  piece.mesh = std::move(mesh);
-  piece.topology = build_topology(piece.mesh);
-  piece.reset_edge_kinds();
-  return piece;
-}
-
 // Largest distance from a point on the cylinder of radius r (axis z) to that cylinder.
 double max_radial_error(const TriangleMesh& mesh, double r) {
   double worst = 0.0;

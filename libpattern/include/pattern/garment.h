@@ -67,7 +67,14 @@ struct Piece {
   // Sets edge_kind from the topology alone: boundary edges free, the rest interior;
   // clears seams. Call after the mesh or topology changed.
   void reset_edge_kinds();
+
+  // Replaces the mesh: builds its topology (throwing Error(bad_mesh) named by `what`, or by
+  // the piece's name), resets the edge kinds, and clears every result computed on the old mesh.
+  void set_mesh(TriangleMesh new_mesh, const std::string& what = {});
 };
+
+// A piece with `mesh`, its topology built and every boundary edge free.
+Piece make_piece(std::string name, TriangleMesh mesh, std::string source = {});
 
 // A vertex of one piece.
 struct VertexRef {

@@ -117,13 +117,7 @@ class MeshRemeshStage final : public Stage {
     ctx.record.figures["fixed_vertices"] = result.fixed_vertices;
     for (size_t p = 0; p < garment.pieces.size(); ++p) {
       Piece& piece = garment.pieces[p];
-      piece.mesh = result.meshes[p];
-      piece.topology = build_topology(piece.mesh, piece.name + " (remeshed)");
-      piece.reset_edge_kinds();
-      piece.rest_lengths.clear();
-      piece.strains.clear();
-      piece.flat_positions.clear();
-      piece.baselines.clear();
+      piece.set_mesh(result.meshes[p], piece.name + " (remeshed)");
       for (auto& anchor : piece.anchors) {  // vertex ids changed: snap again
         int best = 0;
         for (int v = 1; v < piece.mesh.vertex_count(); ++v)

@@ -206,12 +206,7 @@ class SeamsCutStage final : public Stage {
     garment.sewn_nodes.clear();
     json pieces = json::array();
     for (const auto& cut : result.pieces) {
-      Piece piece;
-      piece.name = cut.name;
-      piece.source = source + " cut '" + cut.name + "'";
-      piece.mesh = cut.mesh;
-      piece.topology = build_topology(piece.mesh, piece.source);
-      piece.reset_edge_kinds();
+      Piece piece = make_piece(cut.name, cut.mesh, source + " cut '" + cut.name + "'");
       pieces.push_back({{"name", piece.name},
                         {"faces", piece.mesh.face_count()},
                         {"vertices", piece.mesh.vertex_count()},
