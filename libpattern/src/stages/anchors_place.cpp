@@ -32,13 +32,14 @@ class AnchorsPlaceStage final : public Stage {
   }
   const StageInfo& info() const override { return info_; }
 
-  std::optional<std::string> not_needed(const Scene& scene, const Options&) const override {
-    if (scene.anchors.empty()) return "the scene has no anchors: no pressure or strain rows";
-    return std::nullopt;
-  }
-
+  // Always planned, so that solve.relax can need its fact; with no anchors it skips at run time.
   void run(StageContext& ctx) const override {
     Garment& garment = ctx.garment;
+    if (ctx.scene.anchors.empty()) {
+      for (auto& piece : garment.pieces) piece.anchors.clear();
+      ctx.skip("the scene has no anchors: no pressure or strain rows");
+      return;
+    }
     std::vector<double> mean_edge(garment.pieces.size(), 0.0);
     for (size_t p = 0; p < garment.pieces.size(); ++p) {
       garment.pieces[p].anchors.clear();

@@ -1,0 +1,106 @@
+// The relaxed-length solver (stage solve.relax): for every bar of the garment, the relaxed
+// (cut) length l0 = l / (1 + eps) such that the bars' forces balance in the tangent planes
+// (eq. 3 and 6), the anchors get their pressure (eq. 5, or the membrane model) or strain, the
+// sewn-boundary bars stay unstretched (Assumption 5), and the relaxed lengths lay flat
+// (eq. 7-9). docs/solver.md describes both modes and what was measured.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pattern/garment.h"
+#include "pattern/solve/relax_model.h"
+#include "pattern/solve/sparse_cholesky.h"
+
+namespace pattern {
+
+struct RelaxOptions {
+  RelaxMode mode = RelaxMode::standard;
+  int max_iterations = 500;
+  // Stop when ||delta||^2 < tolerance. Unset: 1e-5 in paper mode (the paper's), 1e-12 in default.
+  std::optional<double> tolerance;
+  double developability_weight = 5.0;  // paper mode: weight of eq. 15 rows
+  // Paper mode: the initial x_b = sqrt(initial_strain) on every non-sewn bar (sewn bars start
+  // at 0). Unset: the uniform strain that meets the anchors' targets on average (for pressure
+  // anchors, target / sum of the row's coefficients), or 0.05 with no anchors. x = 0 itself is
+  // a stationary point of the paper's iteration (every Jacobian entry is 2 x), so it is never
+  // the start.
+  std::optional<double> initial_strain;
+  CholeskyBackend backend = CholeskyBackend::automatic;
+  // Default mode: the floor of the Levenberg-Marquardt damping, relative to the mean diagonal
+  // of the least-squares normal matrix. It holds the directions no row determines (bars that
+  // carry no force and no flatness condition) where the iteration put them.
+  double regularization = 1e-7;
+  // Default mode: the largest angle defect (rad) at which the relaxed lengths count as flat.
+  double flatness_tolerance = 1e-11;
+};
+
+struct RelaxIteration {
+  double delta_norm2 = 0;     // ||delta||^2 of the step taken (in the mode's variables)
+  double residual_norm2 = 0;  // ||b_a||^2 + ||b_i||^2 (paper: weighted rows; default: weighted objective rows)
+  double max_angle_defect = 0;  // rad, over interior vertices, before the step
+  double step = 1.0;            // line-search step length (1 in paper mode)
+  int bars_at_zero = 0;         // default mode: bars held at eps = 0 by the bound
+};
+
+struct RelaxMetrics {
+  std::optional<double> E_P;           // eq. 21, Pa (absent without pressure anchors)
+  std::optional<double> E_P_relative;  // E_P / mean |p0|
+  double E_F = 0;           // eq. 22: sum over nodes of the squared tangent components of sum t_e eps_e
+  double equilibrium_rms = 0;  // RMS of the mode's equilibrium rows (Pa for membrane forces)
+  double E_theta_mean = 0;  // eq. 23, rad, over interior vertices
+  double E_theta_max = 0;   // eq. 24, rad
+  double strain_min = 0, strain_mean = 0, strain_max = 0;
+  int bars = 0;
+  int bars_at_zero = 0;  // eps == 0 exactly (default) or eps < 1e-12 (paper)
+  int interior_vertices = 0;
+};
+
+struct AnchorResult {
+  int index = -1;   // into Piece::anchors
+  int vertex = -1;
+  AnchorTarget target = AnchorTarget::pressure;
+  double value = 0;                 // asked
+  std::optional<double> achieved;   // pressure (Pa) or mean strain of its bars; absent if undefined
+};
+
+struct PieceRelaxResult {
+  std::string name;
+  std::vector<double> rest_lengths;  // #E, mm
+  std::vector<double> strains;       // #E, eps = l / l0 - 1
+  RelaxMetrics metrics;
+  std::vector<AnchorResult> anchors;
+};
+
+// Where no tensile solution exists, or an anchor cannot be honoured.
+struct RelaxDiagnosis {
+  std::string kind;  // "undefined_pressure", "pressure_not_reached", "concave_anchor", "needs_compression"
+  int piece = -1, vertex = -1, anchor = -1;
+  std::string message;
+};
+
+struct RelaxResult {
+  RelaxMode mode = RelaxMode::standard;
+  PressureModel pressure_model = PressureModel::membrane;
+  std::vector<PieceRelaxResult> pieces;  // in garment order
+  std::vector<RelaxIteration> history;
+  int iterations = 0;
+  bool converged = false;
+  double tolerance = 0;
+  double final_delta_norm2 = 0;
+  double final_residual_norm2 = 0;
+  double initial_strain = 0;  // paper mode: the start
+  double seconds = 0;
+  std::string backend;  // which sparse Cholesky ran
+  std::vector<std::string> warnings;
+  std::vector<RelaxDiagnosis> diagnoses;
+};
+
+// Solves the whole garment at once (sewn nodes couple pieces). Throws Error(bad_mesh) or
+// Error(internal) for unusable input, Error(solver_failed) when no Cholesky backend can factorise
+// the system; "did not converge" and infeasibility are data in the result. Every number in the
+// result is finite.
+RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options);
+
+}  // namespace pattern

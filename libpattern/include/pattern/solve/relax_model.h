@@ -1,0 +1,133 @@
+// The rows of the relaxed-length problem (the paper's eq. 11-18), evaluated with their
+// Jacobian. relax_lengths() solves them; they are public so that tests can check every row's
+// Jacobian against finite differences.
+//
+// Unknowns are one value per bar (edge) of the whole garment: bar b of piece p is
+// model.bar_offset[p] + e. In `strain` variables the value is eps_b; in `root` variables it is
+// the paper's x_b with eps_b = x_b^2. The relaxed length is l0_b = l_b / (1 + eps_b).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pattern/garment.h"
+
+namespace pattern {
+
+enum class RelaxMode {
+  standard,  // "default": membrane pressure, exact flatness, LM-style convergence, eps >= 0
+  paper,     // "paper": the paper as written (eq. 5, weighted least squares, x <- x + delta)
+};
+std::string_view to_string(RelaxMode mode);  // "default" or "paper"
+
+enum class RowKind {
+  equilibrium,     // eq. 12-13 (and eq. 6 at sewn nodes): a tangent component of the net bar force
+  pressure,        // eq. 14: pressure at a pressure anchor minus its target
+  strain_anchor,   // eps of a bar at a strain anchor minus its target
+  developability,  // eq. 15: angle sum of relaxed lengths minus 2 pi at an interior vertex
+  boundary_angle,  // eq. 8 violated: angle sum minus 2 pi at a boundary vertex (active set)
+  triangle,        // eq. 16: l0_i + l0_j - l0_k - margin * l0_k for the longest side k (active set)
+  sewn,            // eq. 17: x_b of a sewn bar (root variables only)
+  damping,         // eq. 18: delta_b = 0, residual 0 (root variables only)
+};
+std::string_view to_string(RowKind kind);
+
+enum class RelaxVariables { strain, root };
+
+struct RelaxModelOptions {
+  RelaxMode mode = RelaxMode::standard;
+  double developability_weight = 5.0;  // paper: 5.0 on eq. 15 rows (and on active eq. 8 rows)
+  double triangle_margin = 1e-3;       // relative slack kept in the triangle inequality
+};
+
+struct RelaxModel {
+  const Garment* garment = nullptr;
+  RelaxMode mode = RelaxMode::standard;
+  PressureModel pressure_model = PressureModel::membrane;  // eq. 5 in paper mode
+  int bar_count = 0;
+  std::vector<int> bar_offset;      // #pieces + 1
+  std::vector<double> lengths;      // #bars, 3D lengths l_b, mm
+  std::vector<std::uint8_t> sewn;   // #bars
+  std::vector<int> face_offset;     // #pieces + 1
+  std::vector<std::array<int, 3>> face_bars;  // #faces (global): bar opposite corner k
+
+  // Nodes: a vertex, or a group of sewn vertices (eq. 6).
+  std::vector<std::vector<VertexRef>> nodes;
+  std::vector<std::vector<int>> node_of;  // [piece][vertex] -> node
+  std::vector<Vec3> node_normal;
+  std::vector<std::array<Vec3, 2>> node_tangents;
+  std::vector<double> node_area;  // mixed Voronoi, summed over members, mm^2
+
+  // Rows linear in eps: residual = sum coeff * eps - target.
+  struct LinearRow {
+    RowKind kind = RowKind::equilibrium;
+    std::vector<std::pair<int, double>> coeffs;  // (bar, coefficient), bars ascending
+    double target = 0.0;
+    double weight = 1.0;
+    int node = -1;
+    int anchor_piece = -1, anchor_index = -1;  // for anchor rows
+  };
+  std::vector<LinearRow> linear_rows;
+  // Unit-weight (paper eq. 22) equilibrium coefficients, for E_F in every mode: 2 per node.
+  std::vector<std::array<std::vector<std::pair<int, double>>, 2>> paper_equilibrium;
+
+  // Angle-sum rows, one per vertex of every piece (interior: developability; boundary: eq. 8).
+  struct AngleRow {
+    int piece = -1, vertex = -1;
+    bool interior = true;
+    std::vector<std::pair<int, int>> corners;  // (global face, corner 0..2)
+  };
+  std::vector<AngleRow> angle_rows;
+
+  struct AnchorInfo {
+    int piece = -1, index = -1, node = -1;
+    AnchorTarget target = AnchorTarget::pressure;
+    double value = 0.0;
+    bool has_row = true;  // false where eq. 5 is undefined (kappa_H ~ 0)
+    std::vector<std::pair<int, double>> pressure_coeffs;  // p = sum coeff * eps (model's pressure)
+  };
+  std::vector<AnchorInfo> anchors;
+  double anchor_weight = 1.0;        // N_v(M) / N_v(Gamma)
+  double developability_weight = 5.0;
+  double triangle_margin = 1e-3;
+  std::vector<std::string> warnings;
+};
+
+// Builds the rows' geometry. Pieces must have topology, edge kinds and snapped anchors.
+// Throws Error(bad_mesh) for a piece with no faces, Error(internal) for inconsistent sizes.
+RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& options);
+
+struct RowEvaluation {
+  Eigen::VectorXd residual;  // unweighted
+  Eigen::VectorXd weight;    // row weights (the paper multiplies both sides by them)
+  std::vector<RowKind> kinds;
+  std::vector<int> where;    // linear row index, angle row index or face, or bar
+  Eigen::SparseMatrix<double> jacobian;  // d residual / d value, #rows by #bars
+};
+
+// Relaxed lengths for values in the given variables.
+std::vector<double> relaxed_lengths(const RelaxModel& model, const Eigen::VectorXd& values, RelaxVariables vars);
+
+// Angle sum of the relaxed lengths at every angle row.
+std::vector<double> relaxed_angle_sums(const RelaxModel& model, const std::vector<double>& rest);
+
+// Evaluates the rows at `values`: every linear row, the developability rows of interior
+// vertices, the boundary-angle rows whose eq. 8 is violated, the triangle rows whose eq. 9 is
+// violated (or nearly, within the margin) and, in root variables, one sewn or damping row per
+// bar. `all_angle_rows` keeps every boundary row (residual as is), for tests.
+RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& values, RelaxVariables vars,
+                            bool all_angle_rows = false);
+
+// Sum over angle rows r of multipliers[r] * (Hessian of row r's angle sum by eps), #bars by
+// #bars, in strain variables: the constraint-curvature term of the Lagrangian's Hessian that
+// Gauss-Newton leaves out. `multipliers` has one entry per model.angle_rows (0 for rows that are
+// not constraints).
+Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eigen::VectorXd& eps,
+                                              const std::vector<double>& multipliers);
+
+}  // namespace pattern

@@ -1,0 +1,53 @@
+// One small class for the sparse symmetric positive definite solves of the solver: CHOLMOD
+// (supernodal, AMD ordering) when it is available and works, Eigen's SimplicialLDLT otherwise.
+// The symbolic analysis is done once per sparsity pattern and reused by every factorisation
+// with the same pattern. It says which backend ran.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
+#include <string>
+
+namespace pattern {
+
+enum class CholeskyBackend {
+  automatic,  // CHOLMOD, falling back to Eigen's SimplicialLDLT if CHOLMOD fails
+  cholmod,    // CHOLMOD only
+  eigen,      // Eigen's SimplicialLDLT only
+};
+
+class SparseCholesky {
+ public:
+  explicit SparseCholesky(CholeskyBackend preferred = CholeskyBackend::automatic);
+  ~SparseCholesky();
+  SparseCholesky(const SparseCholesky&) = delete;
+  SparseCholesky& operator=(const SparseCholesky&) = delete;
+
+  // Factorises the symmetric matrix `a` (#n by #n, both triangles or the lower one stored).
+  // Reuses the symbolic analysis when `a` has the pattern of the previous call.
+  // Throws Error(solver_failed) when the matrix is not positive definite for every backend
+  // tried; `what` names the system in that message.
+  void factorize(const Eigen::SparseMatrix<double>& a, const std::string& what = "normal equations");
+
+  // Like factorize, but returns false instead of throwing when the matrix is not positive
+  // definite (used to adapt a damping term).
+  bool try_factorize(const Eigen::SparseMatrix<double>& a);
+
+  // #n solution of a x = b for the last factorised matrix.
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+
+  // "CHOLMOD supernodal (AMD)" or "Eigen SimplicialLDLT", for the backend that factorised last.
+  std::string backend_name() const;
+  int analyses() const { return analyses_; }
+  int factorizations() const { return factorizations_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  CholeskyBackend preferred_;
+  int analyses_ = 0;
+  int factorizations_ = 0;
+};
+
+}  // namespace pattern

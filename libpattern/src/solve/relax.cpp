@@ -1,0 +1,678 @@
+#include "pattern/solve/relax.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include "pattern/error.h"
+#include "pattern/solve/cetm.h"
+
+namespace pattern {
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+using Vec = Eigen::VectorXd;
+constexpr double two_pi = 2.0 * std::numbers::pi;
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(4);
+  s << v;
+  return s.str();
+}
+
+SpMat weighted_normal_matrix(const SpMat& j, const Vec& w) {
+  const SpMat wj = w.asDiagonal() * j;
+  SpMat n = SpMat(wj.transpose()) * wj;
+  n.makeCompressed();
+  return n;
+}
+
+// Paper mode: x <- x + delta with delta from the normal equations of eq. 19 (eq. 20).
+void solve_paper(const RelaxModel& model, const RelaxOptions& options, RelaxResult& result, Vec& eps) {
+  const int nb = model.bar_count;
+  double eps0 = 0.05;
+  if (options.initial_strain) {
+    eps0 = *options.initial_strain;
+  } else {
+    double sum = 0;
+    int count = 0;
+    for (const auto& a : model.anchors) {
+      if (a.target == AnchorTarget::strain) {
+        sum += a.value;
+        ++count;
+      } else if (a.has_row) {
+        double c = 0;
+        for (const auto& [b, v] : a.pressure_coeffs) c += model.sewn[b] ? 0.0 : v;
+        if (c > 0 && a.value > 0) {
+          sum += a.value / c;
+          ++count;
+        }
+      }
+    }
+    if (count > 0 && sum > 0) eps0 = sum / count;
+  }
+  if (!(eps0 > 0) || !std::isfinite(eps0)) eps0 = 0.05;
+  result.initial_strain = eps0;
+  Vec x(nb);
+  for (int b = 0; b < nb; ++b) x[b] = model.sewn[b] ? 0.0 : std::sqrt(eps0);
+
+  SparseCholesky cholesky(options.backend);
+  result.tolerance = options.tolerance.value_or(1e-5);
+  for (int it = 0; it < options.max_iterations; ++it) {
+    const RowEvaluation ev = evaluate_rows(model, x, RelaxVariables::root);
+    const Vec wr = ev.weight.cwiseProduct(ev.residual);
+    const SpMat n = weighted_normal_matrix(ev.jacobian, ev.weight);
+    const Vec rhs = -(SpMat(ev.jacobian.transpose()) * ev.weight.cwiseProduct(wr));
+    cholesky.factorize(n, "paper-mode normal equations (eq. 20)");
+    const Vec delta = cholesky.solve(rhs);
+    RelaxIteration rec;
+    rec.residual_norm2 = wr.squaredNorm();
+    rec.delta_norm2 = delta.squaredNorm();
+    for (size_t i = 0; i < ev.kinds.size(); ++i)
+      if (ev.kinds[i] == RowKind::developability)
+        rec.max_angle_defect = std::max(rec.max_angle_defect, std::abs(ev.residual[i]));
+    if (!delta.allFinite())
+      throw Error(ErrorCode::solver_failed, "paper-mode step is not finite at iteration " + std::to_string(it + 1),
+                  "the mesh may have degenerate triangles; validate it first");
+    x += delta;
+    result.history.push_back(rec);
+    result.iterations = it + 1;
+    result.backend = cholesky.backend_name();
+    if (rec.delta_norm2 < result.tolerance) {
+      result.converged = true;
+      break;
+    }
+  }
+  const RowEvaluation ev = evaluate_rows(model, x, RelaxVariables::root);
+  result.final_residual_norm2 = ev.weight.cwiseProduct(ev.residual).squaredNorm();
+  result.final_delta_norm2 = result.history.empty() ? 0.0 : result.history.back().delta_norm2;
+  eps = x.cwiseProduct(x);
+}
+
+struct ConstraintKey {
+  RowKind kind;
+  int where;
+  friend auto operator<=>(const ConstraintKey&, const ConstraintKey&) = default;
+};
+
+// Default mode: minimise the weighted equilibrium and pressure rows (linear in eps) subject to
+// exact flatness (developability, active eq. 8 and eq. 9 rows as equalities), sewn bars and
+// strain anchors fixed, and eps >= 0 by an active set. Each step is the equality-constrained
+// Gauss-Newton (KKT) step, computed with one positive definite factorisation of
+// H + rho G^T G and Uzawa updates of the multipliers; a backtracking line search on an exact
+// penalty merit function globalises it.
+void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxResult& result, Vec& eps) {
+  const int nb = model.bar_count;
+  result.tolerance = options.tolerance.value_or(1e-12);
+  // Fixed bars and their values.
+  std::vector<std::uint8_t> fixed(nb, 0);
+  eps = Vec::Zero(nb);
+  for (const auto& row : model.linear_rows)
+    if (row.kind == RowKind::strain_anchor) {
+      const int b = row.coeffs[0].first;
+      fixed[b] = 1;
+      eps[b] = std::max(0.0, row.target);
+    }
+  for (int b = 0; b < nb; ++b)
+    if (model.sewn[b]) {
+      if (fixed[b] && eps[b] != 0)
+        result.warnings.push_back("a strain anchor asks strain " + fmt(eps[b]) +
+                                  " of a sewn bar; sewn bars stay unstretched (Assumption 5)");
+      fixed[b] = 1;
+      eps[b] = 0;
+    }
+  // Start: the uniform strain that meets the pressure anchors on average (0 without anchors).
+  {
+    double sum = 0;
+    int count = 0;
+    for (const auto& an : model.anchors)
+      if (an.target == AnchorTarget::pressure && an.has_row) {
+        double c = 0;
+        for (const auto& [b, v] : an.pressure_coeffs) c += model.sewn[b] ? 0.0 : v;
+        // Only where a few bars under tension can give the pressure (not at a flat or concave
+        // point, where the estimate would be huge).
+        if (c > 0 && an.value > 0 && an.value / c < 2.0) {
+          sum += an.value / c;
+          ++count;
+        }
+      }
+    const double start_strain = count > 0 ? sum / count : 0.0;
+    for (int b = 0; b < nb; ++b)
+      if (!fixed[b]) eps[b] = start_strain;
+    result.initial_strain = start_strain;
+  }
+  // Objective rows: equilibrium and pressure.
+  std::vector<Eigen::Triplet<double>> at;
+  std::vector<double> target, weight;
+  for (const auto& row : model.linear_rows) {
+    if (row.kind == RowKind::strain_anchor) continue;
+    const int r = static_cast<int>(target.size());
+    for (const auto& [b, c] : row.coeffs) at.emplace_back(r, b, c);
+    target.push_back(row.target);
+    weight.push_back(row.weight);
+  }
+  SpMat a(static_cast<int>(target.size()), nb);
+  a.setFromTriplets(at.begin(), at.end());
+  const Vec t = Eigen::Map<Vec>(target.data(), static_cast<int>(target.size()));
+  const Vec w2 = Eigen::Map<Vec>(weight.data(), static_cast<int>(weight.size())).cwiseAbs2();
+  SpMat h = SpMat(a.transpose()) * w2.asDiagonal() * a;
+  double scale = 0;
+  for (int b = 0; b < nb; ++b) scale += h.coeff(b, b);
+  scale = scale > 0 ? scale / nb : 1.0;
+  // No bias towards any particular strain: a vanishing ridge only keeps H positive definite;
+  // directions that no row determines are held by the Levenberg-Marquardt damping, whose floor
+  // is options.regularization, so the iteration stops moving in them (as the paper's damping
+  // rows do) instead of drifting.
+  const double mu = 1e-14 * scale;
+  SpMat identity(nb, nb);
+  identity.setIdentity();
+  // Among equally good solutions, the one nearest the uniform start (the role the paper's
+  // damping rows play): + mu/2 ||eps - eps_start||^2.
+  h += mu * identity;
+  Vec start_eps = eps;
+  h.makeCompressed();
+  const Vec at_t = SpMat(a.transpose()) * w2.asDiagonal() * t + mu * start_eps;
+  auto objective = [&](const Vec& e) {
+    const Vec r = a * e - t;
+    return 0.5 * r.dot(w2.asDiagonal() * r) + 0.5 * mu * (e - start_eps).squaredNorm();
+  };
+
+  std::vector<std::uint8_t> at_bound(nb, 0);
+  std::map<ConstraintKey, double> multipliers;
+  std::map<ConstraintKey, int> sticky;  // inequality rows kept active while their multiplier is >= 0
+  SparseCholesky cholesky(options.backend);
+
+  struct Constraints {
+    Vec c;
+    SpMat g;
+    std::vector<ConstraintKey> keys;
+    double max_defect = 0;
+  };
+  auto constraints_at = [&](const Vec& e) {
+    const RowEvaluation ev = evaluate_rows(model, e, RelaxVariables::strain, true);
+    std::vector<int> rows;
+    Constraints out;
+    for (size_t i = 0; i < ev.kinds.size(); ++i) {
+      const RowKind k = ev.kinds[i];
+      const ConstraintKey key{k, ev.where[i]};
+      bool use = false;
+      if (k == RowKind::developability) {
+        use = true;
+        out.max_defect = std::max(out.max_defect, std::abs(ev.residual[i]));
+      } else if (k == RowKind::boundary_angle || k == RowKind::triangle) {
+        use = ev.residual[i] * (k == RowKind::boundary_angle ? 1.0 : -1.0) > 0 || sticky.count(key);
+      }
+      if (!use) continue;
+      rows.push_back(static_cast<int>(i));
+      out.keys.push_back(key);
+    }
+    out.c.resize(static_cast<int>(rows.size()));
+    std::vector<Eigen::Triplet<double>> gt;
+    SpMat jt = ev.jacobian.transpose();  // column i = row i's gradient
+    for (size_t r = 0; r < rows.size(); ++r) {
+      out.c[static_cast<int>(r)] = ev.residual[rows[r]];
+      for (SpMat::InnerIterator it(jt, rows[r]); it; ++it) gt.emplace_back(static_cast<int>(r), it.row(), it.value());
+    }
+    out.g.resize(static_cast<int>(rows.size()), nb);
+    out.g.setFromTriplets(gt.begin(), gt.end());
+    return out;
+  };
+
+  auto held = [&](int b) { return fixed[b] || at_bound[b]; };
+  double nu = 0;          // penalty of the merit function, only increased
+  double damping = 1e-2;  // Levenberg-Marquardt factor on diag(H) + mean diag(H)
+  const Vec hdiag = h.diagonal();
+  const SpMat a_t = a.transpose();
+  Constraints con = constraints_at(eps);
+  // Projection onto flat lengths (discrete conformal equivalence, boundary kept); bars it
+  // would compress, and held bars, are reset. Returns whether it reduced the defect.
+  auto project_flat = [&](Vec& e, Constraints& c) {
+    std::vector<double> rest(nb);
+    for (int b = 0; b < nb; ++b) rest[b] = model.lengths[b] / (1.0 + e[b]);
+    const CetmResult flat = conformal_flatten(model, rest);
+    if (!(flat.max_defect < c.max_defect)) return false;
+    Vec projected(nb);
+    for (int b = 0; b < nb; ++b) {
+      const double v = model.lengths[b] / flat.lengths[b] - 1.0;
+      // A nearly closed piece (a sock's toe) needs extreme conformal factors: no projection.
+      if (!std::isfinite(v) || v > 3.0) return false;
+      projected[b] = fixed[b] ? e[b] : std::max(0.0, v);
+    }
+    Constraints pc = constraints_at(projected);
+    if (!(pc.max_defect < c.max_defect)) return false;
+    e = projected;
+    c = pc;
+    return true;
+  };
+  // Without pressure anchors (a free or sewn-rim piece that only has to be flattened), start
+  // from the conformal projection. With anchors the penalty phase's path was measured to be
+  // better (the projection's start put hundreds of bars on the bound on the FEA cylinders).
+  bool has_pressure_rows = false;
+  for (const auto& row : model.linear_rows) has_pressure_rows |= row.kind == RowKind::pressure;
+  if (!has_pressure_rows && con.max_defect > 1e-4 && project_flat(eps, con)) start_eps = eps;
+  // Far from flat, the KKT step's linearisation is poor and may be inconsistent with the bounds;
+  // a penalty phase (flatness as heavily weighted least squares, rho_p raised until the defect
+  // falls) brings the iterate near, then the KKT phase makes it exact.
+  bool penalty_phase = con.max_defect > 1e-4;
+  double rho_p = -1;
+  int rejections_in_a_row = 0;
+  int non_finite_steps = 0;
+  for (int it = 0; it < options.max_iterations; ++it) {
+    const bool pen = penalty_phase;
+    // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
+    const Vec grad = a_t * (w2.asDiagonal() * (a * eps - t)) + mu * (eps - start_eps);
+    Vec lambda = Vec::Zero(con.c.size());
+    for (int i = 0; i < con.c.size(); ++i) {
+      auto f = multipliers.find(con.keys[i]);
+      if (f != multipliers.end()) lambda[i] = f->second;
+    }
+    // The constraints' curvature (the multipliers times the angle sums' Hessians): without it
+    // the steps along the flat manifold converge only linearly.
+    std::vector<double> row_multiplier(model.angle_rows.size(), 0.0);
+    for (int i = 0; i < con.c.size(); ++i)
+      if (con.keys[i].kind != RowKind::triangle) row_multiplier[con.keys[i].where] = lambda[i];
+    SpMat hl = pen ? SpMat(h) : SpMat(h + angle_sum_hessian(model, eps, row_multiplier));
+    for (int b = 0; b < nb; ++b) hl.coeffRef(b, b) += damping * (hdiag[b] + scale);
+    hl.makeCompressed();
+    const SpMat gtg = SpMat(con.g.transpose()) * con.g;
+    double gscale = 0;
+    for (int b = 0; b < nb; ++b) gscale += gtg.coeff(b, b);
+    gscale = gscale > 0 ? gscale / nb : 1.0;
+    if (rho_p < 0) rho_p = 1e2 * scale / gscale;
+    const double rho = pen ? rho_p : 1e6 * scale / gscale;
+    SpMat m0 = hl + rho * gtg;
+    m0.makeCompressed();
+    const SpMat gt = con.g.transpose();
+
+    // The step solves the QP  min 1/2 d' H_L d + grad' d  s.t.  G d = -c,  eps + d >= 0,
+    // by an active set on the bounds: bars that would go negative are put on the bound, bars
+    // on it whose multiplier is negative are freed, until neither happens.
+    Vec delta = Vec::Zero(nb);
+    bool factorised = true;
+    int bound_changes = 0;
+    for (int inner = 0; inner < 20; ++inner) {
+      SpMat m = m0;
+      for (int col = 0; col < m.outerSize(); ++col)
+        for (SpMat::InnerIterator v(m, col); v; ++v)
+          if (held(static_cast<int>(v.row())) || held(col)) v.valueRef() = v.row() == col ? 1.0 : 0.0;
+      if (!cholesky.try_factorize(m)) {
+        factorised = false;
+        break;
+      }
+      result.backend = cholesky.backend_name();
+      // Held bars move to their bound (or stay); the free ones see that move in grad and c.
+      Vec fixed_step = Vec::Zero(nb);
+      for (int b = 0; b < nb; ++b)
+        if (at_bound[b]) fixed_step[b] = -eps[b];
+      const Vec grad_f = grad + hl * fixed_step;
+      const Vec c_f = con.c + con.g * fixed_step;
+      auto solve_free = [&](Vec v) {
+        for (int b = 0; b < nb; ++b)
+          if (held(b)) v[b] = 0;
+        Vec x = cholesky.solve(v);
+        for (int b = 0; b < nb; ++b)
+          if (held(b)) x[b] = 0;
+        return x;
+      };
+      // delta_f = -M^-1 (grad + rho G' c + G' lambda), lambda from the Schur complement
+      // (G M^-1 G') lambda = c - G M^-1 (grad + rho G' c) by conjugate gradients.
+      const Vec m_base = solve_free(grad_f + rho * (gt * c_f));
+      if (pen) lambda.setZero();
+      if (c_f.size() > 0 && !pen) {
+        const Vec rhs_s = c_f - con.g * m_base;
+        Vec res = rhs_s - con.g * solve_free(gt * lambda);
+        Vec dir = res;
+        double rr = res.squaredNorm();
+        const double stop = std::max(1e-30, 1e-26 * rhs_s.squaredNorm());
+        for (int k = 0; k < 200 && rr > stop; ++k) {
+          const Vec sd = con.g * solve_free(gt * dir);
+          const double denom = dir.dot(sd);
+          if (!(denom > 0)) break;
+          const double step = rr / denom;
+          if (!std::isfinite(step)) break;
+          lambda += step * dir;
+          res -= step * sd;
+          const double rr_new = res.squaredNorm();
+          dir = res + (rr_new / rr) * dir;
+          rr = rr_new;
+        }
+      }
+      delta = fixed_step - (m_base + solve_free(gt * lambda));
+      int added = 0;
+      for (int b = 0; b < nb; ++b)
+        if (!held(b) && eps[b] + delta[b] < 0) {
+          at_bound[b] = 1;
+          ++added;
+        }
+      int freed = 0;
+      if (added == 0) {
+        const Vec stationarity =
+            pen ? Vec(hl * delta + grad + rho * (gt * (con.c + con.g * delta))) : Vec(hl * delta + grad + gt * lambda);
+        const double tol = 1e-12 * (grad.lpNorm<Eigen::Infinity>() + scale * 1e-12);
+        for (int b = 0; b < nb; ++b)
+          if (at_bound[b] && stationarity[b] < -tol) {
+            at_bound[b] = 0;
+            ++freed;
+          }
+      }
+      bound_changes += added + freed;
+      if (added == 0 && freed == 0) break;
+    }
+    RelaxIteration rec;
+    const Vec r0 = a * eps - t;
+    rec.residual_norm2 = r0.dot(w2.asDiagonal() * r0);
+    rec.max_angle_defect = con.max_defect;
+    rec.step = damping;
+    if (!factorised) {
+      if (damping >= 1e8) {
+        result.warnings.push_back("default mode: the system could not be factorised even with the largest damping; "
+                                  "stopped at iteration " + std::to_string(it + 1));
+        break;
+      }
+      damping = std::min(std::max(damping * 10.0, 1e-10), 1e8);
+      rec.delta_norm2 = 0;
+      result.history.push_back(rec);
+      result.iterations = it + 1;
+      continue;
+    }
+    if (!delta.allFinite() || !lambda.allFinite()) {
+      // A breakdown of the multiplier solve (an inconsistent linearisation): damp harder and
+      // fall back to the penalty phase rather than take the step.
+      if (++non_finite_steps > 20)
+        throw Error(ErrorCode::solver_failed, "default-mode step is not finite at iteration " + std::to_string(it + 1),
+                    "the mesh may have degenerate triangles; validate it first");
+      for (int b = 0; b < nb; ++b)
+        if (at_bound[b] && eps[b] > 0) at_bound[b] = 0;
+      multipliers.clear();
+      sticky.clear();
+      penalty_phase = true;
+      damping = std::min(std::max(damping * 10.0, 1e-4), 1e8);
+      rec.delta_norm2 = 0;
+      result.history.push_back(rec);
+      result.iterations = it + 1;
+      continue;
+    }
+    if (pen) lambda = rho * (con.c + con.g * delta);
+    nu = std::max(nu, 1.1 * (lambda.size() ? lambda.lpNorm<Eigen::Infinity>() : 0.0));
+    auto merit = [&](double f, const Vec& c) { return pen ? f + 0.5 * rho * c.squaredNorm() : f + nu * c.lpNorm<1>(); };
+    // Backtracking line search along delta on the merit f + nu |c|_1. A step is accepted on a
+    // decrease of the merit or, against the Maratos effect (which rejects good full steps near
+    // the solution because the violation grows by O(|delta|^2)), when the objective decreases
+    // and the violation stays small.
+    const double f0 = objective(eps);
+    const double c0 = con.c.size() ? con.c.lpNorm<Eigen::Infinity>() : 0.0;
+    const double phi0 = merit(f0, con.c);
+    bool accept = false;
+    double alpha = 1.0;
+    Vec trial;
+    Constraints ct;
+    for (int ls = 0; ls < 16 && !accept; ++ls, alpha *= 0.5) {
+      trial = eps + alpha * delta;
+      for (int b = 0; b < nb; ++b)
+        if (trial[b] < 0 || (alpha == 1.0 && at_bound[b])) trial[b] = 0;  // exactly on the bound
+      ct = constraints_at(trial);
+      const double f1 = objective(trial);
+      const double c1 = ct.c.size() ? ct.c.lpNorm<Eigen::Infinity>() : 0.0;
+      const double phi = merit(f1, ct.c);
+      // (The absolute slack lets a step that changes nothing be accepted at phi0 = 0.)
+      accept = phi <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
+               (!pen && alpha == 1.0 && f1 <= f0 + 1e-12 * std::abs(f0) && c1 <= std::max(10.0 * c0, 1e-7));
+    }
+    alpha *= 2.0;
+    if (accept && alpha < 1.0)
+      for (int b = 0; b < nb; ++b)
+        if (at_bound[b] && trial[b] > 0) at_bound[b] = 0;
+    if (accept) {
+      multipliers.clear();
+      sticky.clear();
+      for (int i = 0; i < con.c.size(); ++i) {
+        multipliers[con.keys[i]] = lambda[i];
+        // Boundary angle rows are g <= 0, binding with lambda >= 0; triangle rows are r >= 0,
+        // binding with lambda <= 0.
+        const double sign = con.keys[i].kind == RowKind::boundary_angle ? 1.0 : -1.0;
+        if (con.keys[i].kind != RowKind::developability && sign * lambda[i] > 0) sticky[con.keys[i]] = 1;
+      }
+      // Without pressure anchors, a KKT step that left the flat manifold noticeably is
+      // projected back (with anchors this was measured to slow the FEA cylinders down).
+      if (!pen && !has_pressure_rows && ct.max_defect > 1e-5) project_flat(trial, ct);
+      rec.delta_norm2 = (trial - eps).squaredNorm();
+      eps = trial;
+      if (pen) {
+        if (ct.max_defect > 0.9 * con.max_defect) rho_p = std::min(rho_p * 10.0, 1e6 * scale / gscale);
+        if (ct.max_defect < 3e-2) {
+          penalty_phase = false;
+          damping = std::max(damping, 1e-4);
+        }
+      }
+      con = ct;
+      rejections_in_a_row = 0;
+      damping = alpha == 1.0 ? std::max(damping / 4.0, options.regularization) : std::min(damping * 4.0, 1e8);
+    } else {
+      rec.delta_norm2 = 0;
+      // The bound set was chosen for a step that is not taken: keep only bars that are at zero.
+      for (int b = 0; b < nb; ++b)
+        if (at_bound[b] && eps[b] > 0) at_bound[b] = 0;
+      damping = std::min(damping * 30.0, 1e8);
+      if (!pen && ++rejections_in_a_row >= 4 && con.max_defect > 1e-9) {
+        // The KKT phase is stuck away from flatness: back to the penalty phase, stiffer.
+        penalty_phase = true;
+        rho_p = std::min(rho_p * 10.0, 1e6 * scale / gscale);
+        damping = 1e-2;
+        rejections_in_a_row = 0;
+      }
+    }
+    rec.bars_at_zero = static_cast<int>(std::count(at_bound.begin(), at_bound.end(), 1));
+    result.history.push_back(rec);
+    result.iterations = it + 1;
+    // Converged: a small step that is not small only because of heavy damping, and flat (the
+    // developability rows, and the inequality rows only where violated).
+    if (accept && !pen && rec.delta_norm2 <= result.tolerance && damping < 1.0) {
+      double worst = 0;
+      for (int i = 0; i < con.c.size(); ++i) {
+        const RowKind k = con.keys[i].kind;
+        const double v = k == RowKind::developability  ? std::abs(con.c[i])
+                         : k == RowKind::boundary_angle ? std::max(0.0, con.c[i])
+                                                         : std::max(0.0, -con.c[i]);
+        worst = std::max(worst, v);
+      }
+      if (worst <= options.flatness_tolerance) {
+        result.converged = true;
+        break;
+      }
+    }
+  }
+  const Vec r = a * eps - t;
+  result.final_residual_norm2 = r.dot(w2.asDiagonal() * r);
+  result.final_delta_norm2 = result.history.empty() ? 0.0 : result.history.back().delta_norm2;
+}
+
+double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
+
+}  // namespace
+
+RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (options.max_iterations < 1)
+    throw Error(ErrorCode::bad_usage, "solver: max_iterations must be at least 1", "give a positive number, e.g. 500");
+  RelaxModelOptions mo;
+  mo.mode = options.mode;
+  mo.developability_weight = options.developability_weight;
+  const RelaxModel model = build_relax_model(garment, mo);
+  RelaxResult result;
+  result.mode = options.mode;
+  result.pressure_model = model.pressure_model;
+  result.warnings = model.warnings;
+  Vec eps;
+  if (model.bar_count == 0) {
+    eps = Vec();
+  } else if (options.mode == RelaxMode::paper) {
+    solve_paper(model, options, result, eps);
+  } else {
+    solve_default(model, options, result, eps);
+  }
+  if (!eps.allFinite())
+    throw Error(ErrorCode::solver_failed, "the solver produced non-finite strains",
+                "this is a bug or a degenerate mesh; validate the mesh and report it");
+
+  // Results per piece.
+  const std::vector<double> rest = relaxed_lengths(model, eps, RelaxVariables::strain);
+  const std::vector<double> sums = relaxed_angle_sums(model, rest);
+  const int np = static_cast<int>(garment.pieces.size());
+  result.pieces.resize(np);
+  for (int p = 0; p < np; ++p) {
+    PieceRelaxResult& pr = result.pieces[p];
+    pr.name = garment.pieces[p].name;
+    const int n = model.bar_offset[p + 1] - model.bar_offset[p];
+    pr.rest_lengths.assign(rest.begin() + model.bar_offset[p], rest.begin() + model.bar_offset[p + 1]);
+    pr.strains.resize(n);
+    RelaxMetrics& mt = pr.metrics;
+    mt.bars = n;
+    mt.strain_min = n ? 1e300 : 0;
+    mt.strain_max = n ? -1e300 : 0;
+    for (int e = 0; e < n; ++e) {
+      const double s = eps[model.bar_offset[p] + e];
+      pr.strains[e] = s;
+      mt.strain_min = std::min(mt.strain_min, s);
+      mt.strain_max = std::max(mt.strain_max, s);
+      mt.strain_mean += s / n;
+      if (options.mode == RelaxMode::paper ? s < 1e-12 : s == 0.0) ++mt.bars_at_zero;
+    }
+  }
+  for (size_t r = 0; r < model.angle_rows.size(); ++r) {
+    const auto& row = model.angle_rows[r];
+    if (!row.interior) continue;
+    RelaxMetrics& mt = result.pieces[row.piece].metrics;
+    const double d = std::abs(two_pi - sums[r]);
+    mt.E_theta_mean += d;
+    mt.E_theta_max = std::max(mt.E_theta_max, d);
+    ++mt.interior_vertices;
+  }
+  std::vector<double> eq_sum(np, 0.0);
+  std::vector<int> eq_rows(np, 0);
+  for (size_t i = 0; i < model.nodes.size(); ++i) {
+    double sq = 0;
+    for (int c = 0; c < 2; ++c) {
+      double s = 0;
+      for (const auto& [b, v] : model.paper_equilibrium[i][c]) s += v * eps[b];
+      sq += s * s;
+    }
+    double msq = 0;
+    for (int c = 0; c < 2; ++c) {
+      double s = 0;
+      for (const auto& [b, v] : model.linear_rows[2 * i + c].coeffs) s += v * eps[b];
+      msq += s * s;
+    }
+    std::vector<int> seen;
+    for (const VertexRef& ref : model.nodes[i]) {
+      if (std::find(seen.begin(), seen.end(), ref.piece) != seen.end()) continue;
+      seen.push_back(ref.piece);
+      result.pieces[ref.piece].metrics.E_F += sq;
+      eq_sum[ref.piece] += msq;
+      eq_rows[ref.piece] += 2;
+    }
+  }
+  for (int p = 0; p < np; ++p) {
+    RelaxMetrics& mt = result.pieces[p].metrics;
+    if (mt.interior_vertices) mt.E_theta_mean /= mt.interior_vertices;
+    mt.equilibrium_rms = eq_rows[p] ? std::sqrt(eq_sum[p] / eq_rows[p]) : 0.0;
+  }
+  // Anchors.
+  std::vector<double> ep_sum(np, 0.0), p0_sum(np, 0.0);
+  std::vector<int> ep_count(np, 0);
+  for (const auto& a : model.anchors) {
+    const Piece& piece = garment.pieces[a.piece];
+    const Anchor& anchor = piece.anchors[a.index];
+    AnchorResult ar;
+    ar.index = a.index;
+    ar.vertex = anchor.vertex;
+    ar.target = a.target;
+    ar.value = a.value;
+    const std::string where = "piece '" + piece.name + "', anchor " + std::to_string(a.index) + " (vertex " +
+                              std::to_string(anchor.vertex) + ")";
+    if (a.target == AnchorTarget::pressure) {
+      if (a.has_row) {
+        double p = 0, reachable = 0;
+        for (const auto& [b, c] : a.pressure_coeffs) {
+          p += c * eps[b];
+          if (!model.sewn[b]) reachable = std::max(reachable, c);
+        }
+        ar.achieved = p;
+        ep_sum[a.piece] += std::abs(p - a.value);
+        p0_sum[a.piece] += std::abs(a.value);
+        ++ep_count[a.piece];
+        const double tol = 1e-3 * std::max(std::abs(a.value), 1e-9);
+        if (std::abs(p - a.value) > tol) {
+          if (a.value > 0 && reachable <= 0)
+            result.diagnoses.push_back({"concave_anchor", a.piece, anchor.vertex, a.index,
+                                        where + ": asks " + fmt(a.value) + " Pa where no bar under tension pushes "
+                                        "on the body (the surface is concave or flat there); got " + fmt(p) + " Pa"});
+          else if (options.mode == RelaxMode::standard)
+            result.diagnoses.push_back({"pressure_not_reached", a.piece, anchor.vertex, a.index,
+                                        where + ": asks " + fmt(a.value) + " Pa, the best tensile compromise gives " +
+                                            fmt(p) + " Pa"});
+        }
+      } else {
+        result.diagnoses.push_back({"undefined_pressure", a.piece, anchor.vertex, a.index,
+                                    where + ": eq. 5 is undefined at zero mean curvature; the anchor was ignored"});
+      }
+    } else {
+      double s = 0;
+      int count = 0;
+      for (const auto& row : model.linear_rows)
+        if (row.kind == RowKind::strain_anchor && row.anchor_piece == a.piece && row.anchor_index == a.index) {
+          s += eps[row.coeffs[0].first];
+          ++count;
+        }
+      if (count) ar.achieved = s / count;
+    }
+    result.pieces[a.piece].anchors.push_back(ar);
+  }
+  for (int p = 0; p < np; ++p)
+    if (ep_count[p]) {
+      RelaxMetrics& mt = result.pieces[p].metrics;
+      mt.E_P = ep_sum[p] / ep_count[p];
+      const double mean_p0 = p0_sum[p] / ep_count[p];
+      if (mean_p0 > 0) mt.E_P_relative = *mt.E_P / mean_p0;
+    }
+  // Where tension alone cannot balance: the nodes with the largest equilibrium residual.
+  if (options.mode == RelaxMode::standard) {
+    double pscale = 0;
+    for (const auto& a : model.anchors)
+      if (a.target == AnchorTarget::pressure) pscale = std::max(pscale, std::abs(a.value));
+    std::vector<std::pair<double, int>> worst;
+    for (size_t i = 0; i < model.nodes.size(); ++i) {
+      double sq = 0;
+      for (int c = 0; c < 2; ++c) {
+        double s = 0;
+        for (const auto& [b, v] : model.linear_rows[2 * i + c].coeffs) s += v * eps[b];
+        sq += s * s;
+      }
+      const double mag = std::sqrt(sq);
+      if (mag > 1e-3 * std::max(pscale, 1.0)) worst.emplace_back(-mag, static_cast<int>(i));
+    }
+    std::sort(worst.begin(), worst.end());
+    for (size_t k = 0; k < std::min<size_t>(5, worst.size()); ++k) {
+      const VertexRef& ref = model.nodes[worst[k].second][0];
+      result.diagnoses.push_back(
+          {"needs_compression", ref.piece, ref.vertex, -1,
+           "piece '" + garment.pieces[ref.piece].name + "', vertex " + std::to_string(ref.vertex) +
+               ": the bars cannot balance in the tangent plane with tension alone (residual " + fmt(-worst[k].first) +
+               " Pa" + (worst.size() > 5 ? ", one of " + std::to_string(worst.size()) + " such vertices" : "") +
+               "); flatness under the sewn boundary would need compression here"});
+    }
+  }
+  for (auto& pr : result.pieces) {
+    auto& mt = pr.metrics;
+    mt.E_F = finite_or_zero(mt.E_F);
+    mt.E_theta_mean = finite_or_zero(mt.E_theta_mean);
+    mt.E_theta_max = finite_or_zero(mt.E_theta_max);
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace pattern

@@ -1,0 +1,468 @@
+#include "pattern/solve/relax_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "pattern/error.h"
+#include "pattern/mesh/geometry.h"
+#include "pattern/solve/pressure.h"
+
+namespace pattern {
+namespace {
+
+constexpr double two_pi = 2.0 * std::numbers::pi;
+
+// Sorts by bar and merges repeated bars.
+std::vector<std::pair<int, double>> merged(std::vector<std::pair<int, double>> c) {
+  std::sort(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::pair<int, double>> out;
+  for (const auto& [bar, value] : c) {
+    if (!out.empty() && out.back().first == bar)
+      out.back().second += value;
+    else
+      out.emplace_back(bar, value);
+  }
+  return out;
+}
+
+// Angle at the corner opposite side a, and its derivatives by a, b, c.
+struct AngleWithGradient {
+  double angle, da, db, dc;
+};
+AngleWithGradient corner_angle(double a, double b, double c) {
+  const double cosine = (b * b + c * c - a * a) / (2.0 * b * c);
+  const double clamped = std::clamp(cosine, -1.0, 1.0);
+  const double angle = std::acos(clamped);
+  // Past a violated triangle inequality the (clamped) angle is constant: derivative 0, and the
+  // triangle rows repair the triangle. A nearly degenerate corner's derivative is capped.
+  if (cosine != clamped) return {angle, 0.0, 0.0, 0.0};
+  const double sine = std::max(std::sqrt(std::max(0.0, 1.0 - clamped * clamped)), 1e-6);
+  const double dcos_da = -a / (b * c);
+  const double dcos_db = (b * b - c * c + a * a) / (2.0 * b * b * c);
+  const double dcos_dc = (c * c - b * b + a * a) / (2.0 * c * c * b);
+  return {angle, -dcos_da / sine, -dcos_db / sine, -dcos_dc / sine};
+}
+
+}  // namespace
+
+std::string_view to_string(RelaxMode mode) {
+  switch (mode) {
+    case RelaxMode::standard: return "default";
+    case RelaxMode::paper: return "paper";
+  }
+  return "?";
+}
+
+std::string_view to_string(RowKind kind) {
+  switch (kind) {
+    case RowKind::equilibrium: return "equilibrium";
+    case RowKind::pressure: return "pressure";
+    case RowKind::strain_anchor: return "strain_anchor";
+    case RowKind::developability: return "developability";
+    case RowKind::boundary_angle: return "boundary_angle";
+    case RowKind::triangle: return "triangle";
+    case RowKind::sewn: return "sewn";
+    case RowKind::damping: return "damping";
+  }
+  return "?";
+}
+
+RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& options) {
+  RelaxModel m;
+  m.garment = &garment;
+  m.mode = options.mode;
+  m.pressure_model = options.mode == RelaxMode::paper ? PressureModel::paper : garment.material.pressure_model;
+  m.developability_weight = options.developability_weight;
+  m.triangle_margin = options.triangle_margin;
+  const int np = static_cast<int>(garment.pieces.size());
+  m.bar_offset.assign(np + 1, 0);
+  m.face_offset.assign(np + 1, 0);
+  for (int p = 0; p < np; ++p) {
+    const Piece& piece = garment.pieces[p];
+    if (piece.mesh.face_count() == 0)
+      throw Error(ErrorCode::bad_mesh, "piece '" + piece.name + "' has no faces", "give every piece a triangle mesh");
+    if (static_cast<int>(piece.topology.face_edges.size()) != piece.mesh.face_count() ||
+        static_cast<int>(piece.edge_kind.size()) != piece.topology.edge_count())
+      throw Error(ErrorCode::internal, "piece '" + piece.name + "': topology or edge kinds out of date with its mesh",
+                  "rebuild the topology and edge kinds after changing the mesh");
+    m.bar_offset[p + 1] = m.bar_offset[p] + piece.topology.edge_count();
+    m.face_offset[p + 1] = m.face_offset[p] + piece.mesh.face_count();
+  }
+  m.bar_count = m.bar_offset[np];
+  m.lengths.resize(m.bar_count);
+  m.sewn.assign(m.bar_count, 0);
+  m.face_bars.resize(m.face_offset[np]);
+
+  std::vector<PressureGeometry> geometry;
+  geometry.reserve(np);
+  double mean_edge = 0;
+  for (int p = 0; p < np; ++p) {
+    const Piece& piece = garment.pieces[p];
+    const auto l = edge_lengths(piece.mesh, piece.topology);
+    for (int e = 0; e < piece.topology.edge_count(); ++e) {
+      m.lengths[m.bar_offset[p] + e] = l[e];
+      mean_edge += l[e];
+      if (piece.edge_kind[e] == EdgeKind::sewn) m.sewn[m.bar_offset[p] + e] = 1;
+    }
+    for (int f = 0; f < piece.mesh.face_count(); ++f)
+      for (int k = 0; k < 3; ++k) m.face_bars[m.face_offset[p] + f][k] = m.bar_offset[p] + piece.topology.face_edges[f][k];
+    geometry.push_back(pressure_geometry(piece.mesh, piece.topology));
+    if (geometry.back().clamped_widths > 0)
+      m.warnings.push_back("piece '" + piece.name + "': " + std::to_string(geometry.back().clamped_widths) +
+                           " non-Delaunay edges (opposite angles summing to more than pi) got membrane width 0");
+  }
+  mean_edge /= std::max(1, m.bar_count);
+
+  // Nodes: singletons, merged by the sewn groups.
+  m.node_of.resize(np);
+  for (int p = 0; p < np; ++p) m.node_of[p].assign(garment.pieces[p].mesh.vertex_count(), -1);
+  for (const auto& group : garment.sewn_nodes) {
+    const int id = static_cast<int>(m.nodes.size());
+    std::vector<VertexRef> members;
+    for (const VertexRef& r : group) {
+      if (r.piece < 0 || r.piece >= np || r.vertex < 0 || r.vertex >= garment.pieces[r.piece].mesh.vertex_count())
+        throw Error(ErrorCode::internal, "a sewn node refers to a vertex that does not exist",
+                    "rebuild the seams after changing the pieces");
+      if (m.node_of[r.piece][r.vertex] >= 0) continue;
+      m.node_of[r.piece][r.vertex] = id;
+      members.push_back(r);
+    }
+    if (!members.empty()) m.nodes.push_back(std::move(members));
+  }
+  for (int p = 0; p < np; ++p)
+    for (int v = 0; v < garment.pieces[p].mesh.vertex_count(); ++v)
+      if (m.node_of[p][v] < 0 && garment.pieces[p].topology.vertex_edges.size(v) > 0) {
+        m.node_of[p][v] = static_cast<int>(m.nodes.size());
+        m.nodes.push_back({VertexRef{p, v}});
+      }
+  const int nn = static_cast<int>(m.nodes.size());
+  m.node_normal.resize(nn);
+  m.node_tangents.resize(nn);
+  m.node_area.assign(nn, 0.0);
+  std::vector<Vec3> node_curvature(nn, Vec3::Zero());
+  for (int i = 0; i < nn; ++i) {
+    Vec3 n = Vec3::Zero();
+    for (const VertexRef& r : m.nodes[i]) {
+      n += geometry[r.piece].normals[r.vertex];
+      m.node_area[i] += geometry[r.piece].vertex_areas[r.vertex];
+      node_curvature[i] += geometry[r.piece].curvature_vectors[r.vertex];
+    }
+    if (n.norm() < 1e-12) n = geometry[m.nodes[i][0].piece].normals[m.nodes[i][0].vertex];
+    if (n.norm() < 1e-12) n = Vec3::UnitZ();
+    n.normalize();
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (std::abs(n[k]) < std::abs(n[axis])) axis = k;
+    const Vec3 tx = n.cross(Vec3::Unit(axis)).normalized();
+    m.node_normal[i] = n;
+    m.node_tangents[i] = {tx, n.cross(tx)};
+  }
+
+  // Per node: the bars at its members, with unit directions away from the node.
+  struct BarAt {
+    int bar;
+    Vec3 t;
+    double width;
+    double theta;
+  };
+  auto bars_at = [&](int node) {
+    std::vector<BarAt> out;
+    for (const VertexRef& r : m.nodes[node]) {
+      const Piece& piece = garment.pieces[r.piece];
+      const Topology& topo = piece.topology;
+      for (const int* it = topo.vertex_edges.begin(r.vertex); it != topo.vertex_edges.end(r.vertex); ++it) {
+        const int e = *it;
+        const Vec3 d = piece.mesh.positions[topo.other_vertex(e, r.vertex)] - piece.mesh.positions[r.vertex];
+        const double len = d.norm();
+        if (len == 0) continue;
+        out.push_back({m.bar_offset[r.piece] + e, d / len, geometry[r.piece].widths[e],
+                       paper_theta(piece.mesh, topo, e, r.vertex)});
+      }
+    }
+    return out;
+  };
+
+  const bool membrane = m.pressure_model == PressureModel::membrane;
+  const double k = garment.material.stiffness;
+  m.paper_equilibrium.resize(nn);
+  for (int i = 0; i < nn; ++i) {
+    const auto bars = bars_at(i);
+    for (int c = 0; c < 2; ++c) {
+      RelaxModel::LinearRow row;
+      row.kind = RowKind::equilibrium;
+      row.node = i;
+      std::vector<std::pair<int, double>> unit;
+      for (const BarAt& b : bars) {
+        const double proj = m.node_tangents[i][c].dot(b.t);
+        unit.emplace_back(b.bar, proj);
+        if (membrane) {
+          // Tangential force per vertex area, Pa: N/m * mm / mm^2 = 1000 Pa.
+          if (m.node_area[i] > 0) row.coeffs.emplace_back(b.bar, 1000.0 * k * b.width * proj / m.node_area[i]);
+        } else {
+          row.coeffs.emplace_back(b.bar, proj);
+        }
+      }
+      m.paper_equilibrium[i][c] = merged(unit);
+      row.coeffs = merged(row.coeffs);
+      m.linear_rows.push_back(std::move(row));
+    }
+  }
+
+  // Anchors.
+  int total_vertices = 0, anchor_count = 0;
+  for (const Piece& piece : garment.pieces) {
+    total_vertices += piece.mesh.vertex_count();
+    anchor_count += static_cast<int>(piece.anchors.size());
+  }
+  m.anchor_weight = anchor_count > 0 ? static_cast<double>(total_vertices) / anchor_count : 1.0;
+  for (int p = 0; p < np; ++p) {
+    const Piece& piece = garment.pieces[p];
+    for (int a = 0; a < static_cast<int>(piece.anchors.size()); ++a) {
+      const Anchor& anchor = piece.anchors[a];
+      if (anchor.vertex < 0 || anchor.vertex >= piece.mesh.vertex_count() || m.node_of[p][anchor.vertex] < 0)
+        throw Error(ErrorCode::internal,
+                    "piece '" + piece.name + "': anchor " + std::to_string(a) + " is not snapped to a vertex of a face",
+                    "place anchors before solving");
+      RelaxModel::AnchorInfo info;
+      info.piece = p;
+      info.index = a;
+      info.node = m.node_of[p][anchor.vertex];
+      info.target = anchor.target;
+      info.value = anchor.value;
+      const auto bars = bars_at(info.node);
+      const std::string where = "piece '" + piece.name + "', anchor " + std::to_string(a) + " (vertex " +
+                                std::to_string(anchor.vertex) + ")";
+      if (membrane) {
+        if (m.node_area[info.node] > 0)
+          for (const BarAt& b : bars)
+            info.pressure_coeffs.emplace_back(b.bar, -1000.0 * k * b.width * b.t.dot(m.node_normal[info.node]) /
+                                                         m.node_area[info.node]);
+      } else {
+        const double area = m.node_area[info.node];
+        const double kappa = area > 0 ? node_curvature[info.node].dot(m.node_normal[info.node]) / (2.0 * area) : 0.0;
+        if (std::abs(kappa) * mean_edge >= paper_flat_curvature_threshold) {
+          for (const BarAt& b : bars)
+            info.pressure_coeffs.emplace_back(
+                b.bar, garment.material.s * (-b.t.dot(m.node_normal[info.node])) * b.theta / (two_pi * kappa));
+        } else if (anchor.target == AnchorTarget::pressure) {
+          info.has_row = false;
+          m.warnings.push_back(where + ": the mean curvature is " + std::to_string(kappa) +
+                               " 1/mm, so the paper's eq. 5 (which divides by it) is undefined there; the anchor "
+                               "is ignored. Move it to a curved place, or use pressure_model 'membrane'");
+        }
+      }
+      info.pressure_coeffs = merged(info.pressure_coeffs);
+      if (anchor.target == AnchorTarget::pressure) {
+        if (info.has_row) {
+          RelaxModel::LinearRow row;
+          row.kind = RowKind::pressure;
+          row.coeffs = info.pressure_coeffs;
+          row.target = anchor.value;
+          row.weight = m.anchor_weight;
+          row.node = info.node;
+          row.anchor_piece = p;
+          row.anchor_index = a;
+          m.linear_rows.push_back(std::move(row));
+        }
+      } else {
+        // A strain anchor fixes the strain of every bar at its vertex (all members of its node).
+        std::vector<int> seen;
+        for (const BarAt& b : bars) {
+          if (std::find(seen.begin(), seen.end(), b.bar) != seen.end()) continue;
+          seen.push_back(b.bar);
+          RelaxModel::LinearRow row;
+          row.kind = RowKind::strain_anchor;
+          row.coeffs = {{b.bar, 1.0}};
+          row.target = anchor.value;
+          row.weight = m.anchor_weight;
+          row.node = info.node;
+          row.anchor_piece = p;
+          row.anchor_index = a;
+          m.linear_rows.push_back(std::move(row));
+        }
+      }
+      m.anchors.push_back(std::move(info));
+    }
+  }
+
+  // Angle rows, one per vertex with faces.
+  for (int p = 0; p < np; ++p) {
+    const Piece& piece = garment.pieces[p];
+    const Topology& topo = piece.topology;
+    for (int v = 0; v < piece.mesh.vertex_count(); ++v) {
+      if (topo.vertex_faces.size(v) == 0) continue;
+      RelaxModel::AngleRow row;
+      row.piece = p;
+      row.vertex = v;
+      row.interior = !topo.is_boundary_vertex[v];
+      for (const int* it = topo.vertex_faces.begin(v); it != topo.vertex_faces.end(v); ++it)
+        for (int c = 0; c < 3; ++c)
+          if (piece.mesh.triangles[*it][c] == v) row.corners.emplace_back(m.face_offset[p] + *it, c);
+      m.angle_rows.push_back(std::move(row));
+    }
+  }
+  return m;
+}
+
+std::vector<double> relaxed_lengths(const RelaxModel& model, const Eigen::VectorXd& values, RelaxVariables vars) {
+  std::vector<double> rest(model.bar_count);
+  for (int b = 0; b < model.bar_count; ++b) {
+    const double eps = vars == RelaxVariables::root ? values[b] * values[b] : values[b];
+    rest[b] = model.lengths[b] / (1.0 + eps);
+  }
+  return rest;
+}
+
+std::vector<double> relaxed_angle_sums(const RelaxModel& model, const std::vector<double>& rest) {
+  std::vector<double> sums(model.angle_rows.size(), 0.0);
+  for (size_t r = 0; r < model.angle_rows.size(); ++r)
+    for (const auto& [f, c] : model.angle_rows[r].corners) {
+      const auto& fb = model.face_bars[f];
+      sums[r] += angle_from_lengths(rest[fb[c]], rest[fb[(c + 1) % 3]], rest[fb[(c + 2) % 3]]);
+    }
+  return sums;
+}
+
+RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& values, RelaxVariables vars,
+                            bool all_angle_rows) {
+  const int nb = model.bar_count;
+  const bool root = vars == RelaxVariables::root;
+  // d eps / d value and d l0 / d value per bar.
+  std::vector<double> eps(nb), deps(nb), rest(nb), drest(nb);
+  for (int b = 0; b < nb; ++b) {
+    const double v = values[b];
+    eps[b] = root ? v * v : v;
+    deps[b] = root ? 2.0 * v : 1.0;
+    rest[b] = model.lengths[b] / (1.0 + eps[b]);
+    drest[b] = -model.lengths[b] / ((1.0 + eps[b]) * (1.0 + eps[b])) * deps[b];
+  }
+  std::vector<double> residual, weight;
+  std::vector<RowKind> kinds;
+  std::vector<int> where;
+  std::vector<Eigen::Triplet<double>> triplets;
+  auto add_row = [&](RowKind kind, double r, double w, int at) {
+    residual.push_back(r);
+    weight.push_back(w);
+    kinds.push_back(kind);
+    where.push_back(at);
+    return static_cast<int>(residual.size()) - 1;
+  };
+  for (size_t i = 0; i < model.linear_rows.size(); ++i) {
+    const auto& row = model.linear_rows[i];
+    double r = -row.target;
+    for (const auto& [b, c] : row.coeffs) r += c * eps[b];
+    const int id = add_row(row.kind, r, row.weight, static_cast<int>(i));
+    for (const auto& [b, c] : row.coeffs) triplets.emplace_back(id, b, c * deps[b]);
+  }
+  for (size_t i = 0; i < model.angle_rows.size(); ++i) {
+    const auto& row = model.angle_rows[i];
+    double sum = 0;
+    std::vector<std::pair<int, double>> grad;
+    for (const auto& [f, c] : row.corners) {
+      const auto& fb = model.face_bars[f];
+      const int a = fb[c], b = fb[(c + 1) % 3], d = fb[(c + 2) % 3];
+      const AngleWithGradient g = corner_angle(rest[a], rest[b], rest[d]);
+      sum += g.angle;
+      grad.emplace_back(a, g.da * drest[a]);
+      grad.emplace_back(b, g.db * drest[b]);
+      grad.emplace_back(d, g.dc * drest[d]);
+    }
+    const double r = sum - two_pi;
+    if (!row.interior && !(r > 0) && !all_angle_rows) continue;
+    const int id = add_row(row.interior ? RowKind::developability : RowKind::boundary_angle, r,
+                           model.developability_weight, static_cast<int>(i));
+    for (const auto& [b, g] : merged(grad)) triplets.emplace_back(id, b, g);
+  }
+  for (size_t f = 0; f < model.face_bars.size(); ++f) {
+    const auto& fb = model.face_bars[f];
+    int longest = 0;
+    for (int k = 1; k < 3; ++k)
+      if (rest[fb[k]] > rest[fb[longest]]) longest = k;
+    const int kb = fb[longest], ib = fb[(longest + 1) % 3], jb = fb[(longest + 2) % 3];
+    const double r = rest[ib] + rest[jb] - (1.0 + model.triangle_margin) * rest[kb];
+    if (!(r < 0)) continue;
+    const int id = add_row(RowKind::triangle, r, 1.0, static_cast<int>(f));
+    triplets.emplace_back(id, ib, drest[ib]);
+    triplets.emplace_back(id, jb, drest[jb]);
+    triplets.emplace_back(id, kb, -(1.0 + model.triangle_margin) * drest[kb]);
+  }
+  if (root)
+    for (int b = 0; b < nb; ++b) {
+      if (model.sewn[b]) {
+        const int id = add_row(RowKind::sewn, values[b], 1.0, b);
+        triplets.emplace_back(id, b, 1.0);
+      } else {
+        const int id = add_row(RowKind::damping, 0.0, 1.0, b);
+        triplets.emplace_back(id, b, 1.0);
+      }
+    }
+  RowEvaluation out;
+  const int rows = static_cast<int>(residual.size());
+  out.residual = Eigen::Map<Eigen::VectorXd>(residual.data(), rows);
+  out.weight = Eigen::Map<Eigen::VectorXd>(weight.data(), rows);
+  out.kinds = std::move(kinds);
+  out.where = std::move(where);
+  out.jacobian.resize(rows, nb);
+  out.jacobian.setFromTriplets(triplets.begin(), triplets.end());
+  return out;
+}
+
+Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eigen::VectorXd& eps,
+                                              const std::vector<double>& multipliers) {
+  // Per face: the weight of each corner's angle (the multiplier of its vertex's row).
+  std::vector<std::array<double, 3>> corner_weight(model.face_bars.size(), {0.0, 0.0, 0.0});
+  for (size_t r = 0; r < model.angle_rows.size(); ++r)
+    if (multipliers[r] != 0)
+      for (const auto& [f, c] : model.angle_rows[r].corners) corner_weight[f][c] += multipliers[r];
+  std::vector<Eigen::Triplet<double>> t;
+  for (size_t f = 0; f < model.face_bars.size(); ++f) {
+    const auto& cw = corner_weight[f];
+    if (cw[0] == 0 && cw[1] == 0 && cw[2] == 0) continue;
+    const auto& fb = model.face_bars[f];
+    double l[3], dl[3], d2l[3];
+    for (int k = 0; k < 3; ++k) {
+      const double e = eps[fb[k]], L = model.lengths[fb[k]];
+      l[k] = L / (1.0 + e);
+      dl[k] = -L / ((1.0 + e) * (1.0 + e));
+      d2l[k] = 2.0 * L / ((1.0 + e) * (1.0 + e) * (1.0 + e));
+    }
+    // phi(l) = sum_c cw[c] * angle_c(l); gradient in l analytically, Hessian in l by central
+    // differences of the analytic gradient.
+    auto gradient = [&](const double* lv, double* g) {
+      g[0] = g[1] = g[2] = 0;
+      for (int c = 0; c < 3; ++c) {
+        if (cw[c] == 0) continue;
+        const int a = c, b = (c + 1) % 3, d = (c + 2) % 3;
+        const AngleWithGradient ag = corner_angle(lv[a], lv[b], lv[d]);
+        g[a] += cw[c] * ag.da;
+        g[b] += cw[c] * ag.db;
+        g[d] += cw[c] * ag.dc;
+      }
+    };
+    double g0[3], hl[3][3];
+    gradient(l, g0);
+    for (int j = 0; j < 3; ++j) {
+      double lp[3] = {l[0], l[1], l[2]}, lm[3] = {l[0], l[1], l[2]};
+      const double h = 1e-6 * l[j];
+      lp[j] += h;
+      lm[j] -= h;
+      double gp[3], gm[3];
+      gradient(lp, gp);
+      gradient(lm, gm);
+      for (int i = 0; i < 3; ++i) hl[i][j] = (gp[i] - gm[i]) / (2 * h);
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        double v = 0.5 * (hl[i][j] + hl[j][i]) * dl[i] * dl[j];
+        if (i == j) v += g0[i] * d2l[i];
+        t.emplace_back(fb[i], fb[j], v);
+      }
+  }
+  Eigen::SparseMatrix<double> out(model.bar_count, model.bar_count);
+  out.setFromTriplets(t.begin(), t.end());
+  return out;
+}
+
+}  // namespace pattern

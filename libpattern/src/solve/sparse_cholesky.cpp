@@ -1,0 +1,122 @@
+#include "pattern/solve/sparse_cholesky.h"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCholesky>
+#include <vector>
+
+#include "pattern/error.h"
+
+namespace pattern {
+
+struct SparseCholesky::Impl {
+  using Matrix = Eigen::SparseMatrix<double>;
+  Eigen::CholmodSupernodalLLT<Matrix, Eigen::Lower> cholmod;
+  Eigen::SimplicialLDLT<Matrix, Eigen::Lower> ldlt;
+  bool cholmod_analysed = false, ldlt_analysed = false;
+  bool using_cholmod = false;
+  std::vector<int> outer, inner;  // the pattern of the last analysis
+  int rows = -1;
+
+  Impl() {
+    // AMD only: CHOLMOD's default also tries METIS, which costs ten times more in the analysis
+    // (toolchain notes).
+    auto& common = cholmod.cholmod();
+    common.nmethods = 1;
+    common.method[0].ordering = CHOLMOD_AMD;
+    common.postorder = 1;
+    // The library never prints: CHOLMOD's own messages (e.g. "not positive definite") are
+    // turned into our errors instead.
+    common.print = 0;
+    common.error_handler = nullptr;
+  }
+
+  bool same_pattern(const Matrix& a) const {
+    if (a.rows() != rows) return false;
+    if (static_cast<size_t>(a.nonZeros()) != inner.size()) return false;
+    for (Eigen::Index j = 0; j <= a.cols(); ++j)
+      if (a.outerIndexPtr()[j] != outer[j]) return false;
+    for (size_t k = 0; k < inner.size(); ++k)
+      if (a.innerIndexPtr()[k] != inner[k]) return false;
+    return true;
+  }
+  void remember_pattern(const Matrix& a) {
+    rows = static_cast<int>(a.rows());
+    outer.assign(a.outerIndexPtr(), a.outerIndexPtr() + a.cols() + 1);
+    inner.assign(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros());
+  }
+};
+
+SparseCholesky::SparseCholesky(CholeskyBackend preferred) : impl_(std::make_unique<Impl>()), preferred_(preferred) {}
+SparseCholesky::~SparseCholesky() = default;
+
+void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& a_in, const std::string& what) {
+  Impl& m = *impl_;
+  Eigen::SparseMatrix<double> a = a_in;
+  a.makeCompressed();
+  const bool same = m.same_pattern(a);
+  if (!same) {
+    m.cholmod_analysed = m.ldlt_analysed = false;
+    m.remember_pattern(a);
+  }
+  ++factorizations_;
+  std::string cholmod_failure;
+  if (preferred_ != CholeskyBackend::eigen) {
+    if (!m.cholmod_analysed) {
+      m.cholmod.analyzePattern(a);
+      m.cholmod_analysed = true;
+      ++analyses_;
+    }
+    m.cholmod.factorize(a);
+    if (m.cholmod.info() == Eigen::Success) {
+      m.using_cholmod = true;
+      return;
+    }
+    cholmod_failure = "CHOLMOD reports the matrix is not positive definite";
+    if (preferred_ == CholeskyBackend::cholmod)
+      throw Error(ErrorCode::solver_failed, what + ": " + cholmod_failure + " (" + std::to_string(a.rows()) + " unknowns)",
+                  "the rows do not determine every unknown: add anchors or damping, or try solver mode 'default'");
+  }
+  if (!m.ldlt_analysed) {
+    m.ldlt.analyzePattern(a);
+    m.ldlt_analysed = true;
+    ++analyses_;
+  }
+  m.ldlt.factorize(a);
+  bool ok = m.ldlt.info() == Eigen::Success;
+  if (ok) {
+    // LDLT succeeds on indefinite matrices too; positive definiteness needs D > 0.
+    const Eigen::VectorXd d = m.ldlt.vectorD();
+    for (Eigen::Index i = 0; i < d.size(); ++i)
+      if (!(d[i] > 0)) {
+        ok = false;
+        break;
+      }
+  }
+  if (!ok)
+    throw Error(ErrorCode::solver_failed,
+                what + ": the matrix is not positive definite (" + std::to_string(a.rows()) + " unknowns" +
+                    (cholmod_failure.empty() ? std::string() : "; " + cholmod_failure) + ")",
+                "the rows do not determine every unknown: add anchors or damping, or try solver mode 'default'");
+  m.using_cholmod = false;
+}
+
+bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& a) {
+  try {
+    factorize(a);
+    return true;
+  } catch (const Error& e) {
+    if (e.code() != ErrorCode::solver_failed) throw;
+    return false;
+  }
+}
+
+Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
+  if (impl_->using_cholmod) return impl_->cholmod.solve(b);
+  return impl_->ldlt.solve(b);
+}
+
+std::string SparseCholesky::backend_name() const {
+  return impl_->using_cholmod ? "CHOLMOD supernodal (AMD)" : "Eigen SimplicialLDLT";
+}
+
+}  // namespace pattern

@@ -1,0 +1,137 @@
+// Stage solve.relax: the relaxed-length solver (issue 6), a thin adapter over relax_lengths().
+#include "pattern/error.h"
+#include "pattern/solve/relax.h"
+#include "stages/stages.h"
+
+namespace pattern::stages {
+namespace {
+
+nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+
+class SolveRelaxStage final : public Stage {
+ public:
+  SolveRelaxStage() {
+    info_.name = "solve.relax";
+    info_.summary = "compute relaxed bar lengths giving the prescribed pressures and strains (truss-bar model)";
+    info_.section = "solver";
+    info_.needs = {std::string(facts::valid_mesh), std::string(facts::edge_kinds), std::string(facts::anchors)};
+    info_.provides = {std::string(facts::rest_lengths)};
+    info_.options = {
+        {"mode", OptionType::choice, "default", std::nullopt, std::nullopt, {"default", "paper"}, "",
+         "'paper': the paper as written (eq. 5 pressure, weighted least squares, x <- x + delta); 'default': "
+         "membrane pressure (Laplace's law), exactly flat relaxed lengths, Levenberg-Marquardt convergence"},
+        {"max_iterations", OptionType::integer, 500, 1.0, 1e6, {}, "", "iterations before giving up"},
+        {"tolerance", OptionType::number, nullptr, 0.0, 1.0, {}, "",
+         "stop when ||delta||^2 is below this; unset: 1e-5 in paper mode (the paper's), 1e-12 in default mode"},
+        {"developability_weight", OptionType::number, 5.0, 0.0, 1e6, {}, "",
+         "paper mode: weight of the developability rows (eq. 15); the paper uses 5"},
+        {"initial_strain", OptionType::number, nullptr, 1e-12, 10.0, {}, "",
+         "paper mode: start every non-sewn bar at this strain; unset: the uniform strain that meets the anchors, "
+         "or 0.05 without anchors"},
+        {"backend", OptionType::choice, "auto", std::nullopt, std::nullopt, {"auto", "cholmod", "eigen"}, "",
+         "sparse Cholesky: CHOLMOD with Eigen's SimplicialLDLT as fallback, or one of them only"},
+        {"damping_floor", OptionType::number, 1e-7, 1e-14, 1.0, {}, "",
+         "default mode: smallest Levenberg-Marquardt damping, relative to the mean diagonal of the normal "
+         "matrix; it holds the directions no row determines"},
+        {"flatness_tolerance", OptionType::number, 1e-11, 1e-15, 1.0, {}, "rad",
+         "default mode: largest angle defect at which the relaxed lengths count as flat"},
+    };
+  }
+  const StageInfo& info() const override { return info_; }
+
+  void run(StageContext& ctx) const override {
+    const Options& o = ctx.options;
+    RelaxOptions ro;
+    ro.mode = o.string("mode") == "paper" ? RelaxMode::paper : RelaxMode::standard;
+    ro.max_iterations = o.integer("max_iterations");
+    if (o.has("tolerance")) ro.tolerance = o.number("tolerance");
+    ro.developability_weight = o.number("developability_weight");
+    if (o.has("initial_strain")) ro.initial_strain = o.number("initial_strain");
+    const std::string& backend = o.string("backend");
+    ro.backend = backend == "cholmod" ? CholeskyBackend::cholmod
+                 : backend == "eigen" ? CholeskyBackend::eigen
+                                      : CholeskyBackend::automatic;
+    ro.regularization = o.number("damping_floor");
+    ro.flatness_tolerance = o.number("flatness_tolerance");
+    if (ctx.progress) ctx.progress(info_.name, 0.0, "solving " + std::string(to_string(ro.mode)) + " mode");
+    const RelaxResult r = relax_lengths(ctx.garment, ro);
+
+    for (size_t p = 0; p < r.pieces.size(); ++p) {
+      Piece& piece = ctx.garment.pieces[p];
+      const PieceRelaxResult& pr = r.pieces[p];
+      piece.rest_lengths = pr.rest_lengths;
+      piece.strains = pr.strains;
+      const RelaxMetrics& m = pr.metrics;
+      nlohmann::json anchors = nlohmann::json::array();
+      for (const AnchorResult& a : pr.anchors)
+        anchors.push_back({{"index", a.index},
+                           {"vertex", a.vertex},
+                           {"target", a.target == AnchorTarget::pressure ? "pressure" : "strain"},
+                           {"asked", a.value},
+                           {"achieved", optional_number(a.achieved)}});
+      ctx.piece_report(piece.name)["solve"] = {
+          {"mode", std::string(to_string(r.mode))},
+          {"pressure_model", std::string(to_string(r.pressure_model))},
+          {"E_P", optional_number(m.E_P)},
+          {"E_P_relative", optional_number(m.E_P_relative)},
+          {"E_F", m.E_F},
+          {"equilibrium_rms", m.equilibrium_rms},
+          {"E_theta_mean", m.E_theta_mean},
+          {"E_theta_max", m.E_theta_max},
+          {"strain_min", m.strain_min},
+          {"strain_mean", m.strain_mean},
+          {"strain_max", m.strain_max},
+          {"bars", m.bars},
+          {"bars_at_zero", m.bars_at_zero},
+          {"interior_vertices", m.interior_vertices},
+          {"iterations", r.iterations},
+          {"converged", r.converged},
+          {"final_delta_norm2", r.final_delta_norm2},
+          {"final_residual_norm2", r.final_residual_norm2},
+          {"seconds", r.seconds},
+          {"anchors", anchors},
+      };
+    }
+    ctx.report.solver_backend = r.backend;
+    nlohmann::json delta = nlohmann::json::array(), residual = nlohmann::json::array();
+    for (const RelaxIteration& it : r.history) {
+      delta.push_back(it.delta_norm2);
+      residual.push_back(it.residual_norm2);
+    }
+    nlohmann::json diagnoses = nlohmann::json::array();
+    for (const RelaxDiagnosis& d : r.diagnoses) {
+      std::string piece = d.piece >= 0 ? ctx.garment.pieces[d.piece].name : std::string();
+      diagnoses.push_back({{"kind", d.kind}, {"piece", piece}, {"vertex", d.vertex}, {"anchor", d.anchor}, {"message", d.message}});
+      ctx.warn(d.message);
+    }
+    ctx.record.figures = {
+        {"mode", std::string(to_string(r.mode))},
+        {"pressure_model", std::string(to_string(r.pressure_model))},
+        {"backend", r.backend},
+        {"iterations", r.iterations},
+        {"converged", r.converged},
+        {"tolerance", r.tolerance},
+        {"initial_strain", r.initial_strain},
+        {"final_delta_norm2", r.final_delta_norm2},
+        {"final_residual_norm2", r.final_residual_norm2},
+        {"seconds", r.seconds},
+        {"history", {{"delta_norm2", delta}, {"residual_norm2", residual}}},
+        {"diagnoses", diagnoses},
+    };
+    for (const std::string& w : r.warnings) ctx.warn(w);
+    if (!r.converged)
+      ctx.warn("solve.relax did not converge in " + std::to_string(r.iterations) + " iterations (||delta||^2 = " +
+               std::to_string(r.final_delta_norm2) + ", tolerance " + std::to_string(r.tolerance) +
+               "); the result is the last iterate");
+    if (ctx.progress) ctx.progress(info_.name, 1.0, "done");
+  }
+
+ private:
+  StageInfo info_;
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> make_solve_relax_stage() { return std::make_unique<SolveRelaxStage>(); }
+
+}  // namespace pattern::stages

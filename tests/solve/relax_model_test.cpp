@@ -1,0 +1,164 @@
+// The Jacobian of every row type of the relaxed-length problem against central finite
+// differences, in both the paper's x variables and in strain variables.
+#include "pattern/solve/relax_model.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+#include "solve/solve_fixtures.h"
+
+namespace pattern {
+namespace {
+
+// Two half-shells of a small cylinder, sewn on two seams: every row type occurs (a pressure
+// anchor, a strain anchor, sewn nodes, sewn bars).
+Garment small_garment(PressureModel model) {
+  CylinderSpec spec;
+  spec.radius = 20;
+  spec.height = 24;
+  spec.edge_length = 6;
+  const auto shells = make_cylinder_half_shells(spec);
+  Garment g = pattern::testing::make_garment({shells[0], shells[1]});
+  g.material.pressure_model = model;
+  pattern::testing::add_anchor(g, 0, Vec3(0, 20, 12), 50.0);
+  pattern::testing::add_anchor(g, 1, Vec3(0, -20, 12), 0.2, AnchorTarget::strain);
+  return g;
+}
+
+Eigen::VectorXd random_values(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.2, 0.6);
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) v[i] = u(rng);
+  return v;
+}
+
+// Max |J - J_fd| over the rows of `kind`, relative to max |J|; and how many rows were checked.
+std::pair<double, int> jacobian_error(const RelaxModel& model, const Eigen::VectorXd& x, RelaxVariables vars, RowKind kind) {
+  const RowEvaluation base = evaluate_rows(model, x, vars, true);
+  const Eigen::MatrixXd j = Eigen::MatrixXd(base.jacobian);
+  double worst = 0, scale = 0;
+  int rows = 0;
+  for (int c = 0; c < model.bar_count; ++c) {
+    const double h = 1e-6;
+    Eigen::VectorXd xp = x, xm = x;
+    xp[c] += h;
+    xm[c] -= h;
+    const RowEvaluation ep = evaluate_rows(model, xp, vars, true);
+    const RowEvaluation em = evaluate_rows(model, xm, vars, true);
+    // Rows are matched by (kind, where): the active set must not change under the perturbation.
+    std::map<std::pair<int, int>, int> index_p, index_m;
+    for (size_t i = 0; i < ep.kinds.size(); ++i) index_p[{static_cast<int>(ep.kinds[i]), ep.where[i]}] = static_cast<int>(i);
+    for (size_t i = 0; i < em.kinds.size(); ++i) index_m[{static_cast<int>(em.kinds[i]), em.where[i]}] = static_cast<int>(i);
+    for (size_t i = 0; i < base.kinds.size(); ++i) {
+      if (base.kinds[i] != kind) continue;
+      const auto key = std::make_pair(static_cast<int>(kind), base.where[i]);
+      if (!index_p.count(key) || !index_m.count(key)) continue;
+      const double fd = (ep.residual[index_p[key]] - em.residual[index_m[key]]) / (2 * h);
+      worst = std::max(worst, std::abs(fd - j(static_cast<int>(i), c)));
+      scale = std::max(scale, std::abs(j(static_cast<int>(i), c)));
+      if (c == 0) ++rows;
+    }
+  }
+  return {scale > 0 ? worst / scale : worst, rows};
+}
+
+class RowJacobian : public ::testing::TestWithParam<std::tuple<RowKind, RelaxMode, RelaxVariables>> {};
+
+TEST_P(RowJacobian, jacobian_matches_central_differences) {
+  const auto [kind, mode, vars] = GetParam();
+  const Garment g = small_garment(PressureModel::membrane);
+  RelaxModelOptions o;
+  o.mode = mode;
+  const RelaxModel model = build_relax_model(g, o);
+  Eigen::VectorXd x = random_values(model.bar_count, 7);
+  if (kind == RowKind::triangle) {
+    // Make face 3 violate the triangle inequality: one bar unstretched, two stretched 4x.
+    const auto& fb = model.face_bars[3];
+    const double big = vars == RelaxVariables::root ? 2.0 : 4.0;
+    x[fb[0]] = vars == RelaxVariables::root ? 0.1 : 0.01;
+    x[fb[1]] = big;
+    x[fb[2]] = big;
+  }
+  const RowEvaluation ev = evaluate_rows(model, x, vars, true);
+  int present = 0;
+  for (RowKind k : ev.kinds) present += k == kind;
+  ASSERT_GT(present, 0) << "no row of kind " << to_string(kind) << " at this point";
+  if (kind == RowKind::damping) {
+    // Eq. 18 is a row on the update itself, delta_b = 0: residual 0 and Jacobian the identity.
+    const Eigen::MatrixXd j = Eigen::MatrixXd(ev.jacobian);
+    for (size_t i = 0; i < ev.kinds.size(); ++i)
+      if (ev.kinds[i] == RowKind::damping) {
+        EXPECT_EQ(ev.residual[static_cast<int>(i)], 0.0);
+        EXPECT_EQ(j.row(static_cast<int>(i)).sum(), 1.0);
+        EXPECT_EQ(j(static_cast<int>(i), ev.where[i]), 1.0);
+      }
+    return;
+  }
+  const auto [error, rows] = jacobian_error(model, x, vars, kind);
+  EXPECT_LT(error, 1e-6) << to_string(kind) << " in " << to_string(mode) << " mode";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    every_row_type, RowJacobian,
+    ::testing::Values(std::make_tuple(RowKind::equilibrium, RelaxMode::paper, RelaxVariables::root),
+                      std::make_tuple(RowKind::pressure, RelaxMode::paper, RelaxVariables::root),
+                      std::make_tuple(RowKind::strain_anchor, RelaxMode::paper, RelaxVariables::root),
+                      std::make_tuple(RowKind::developability, RelaxMode::paper, RelaxVariables::root),
+                      std::make_tuple(RowKind::boundary_angle, RelaxMode::paper, RelaxVariables::root),
+                      std::make_tuple(RowKind::triangle, RelaxMode::paper, RelaxVariables::root),
+                      std::make_tuple(RowKind::sewn, RelaxMode::paper, RelaxVariables::root),
+                      std::make_tuple(RowKind::damping, RelaxMode::paper, RelaxVariables::root),
+                      std::make_tuple(RowKind::equilibrium, RelaxMode::standard, RelaxVariables::strain),
+                      std::make_tuple(RowKind::pressure, RelaxMode::standard, RelaxVariables::strain),
+                      std::make_tuple(RowKind::developability, RelaxMode::standard, RelaxVariables::strain),
+                      std::make_tuple(RowKind::triangle, RelaxMode::standard, RelaxVariables::strain)),
+    [](const auto& info) {
+      return std::string(to_string(std::get<0>(info.param))) + "_" + std::string(to_string(std::get<1>(info.param)));
+    });
+
+TEST(relax_model, angle_sum_hessian_matches_differences_of_the_jacobian) {
+  const Garment g = small_garment(PressureModel::membrane);
+  const RelaxModel model = build_relax_model(g, {});
+  const Eigen::VectorXd eps = random_values(model.bar_count, 11);
+  std::vector<double> mult(model.angle_rows.size());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (auto& m : mult) m = u(rng);
+  const Eigen::MatrixXd h = Eigen::MatrixXd(angle_sum_hessian(model, eps, mult));
+  // Gradient of sum_r mult_r * anglesum_r, from the developability and boundary rows.
+  auto gradient = [&](const Eigen::VectorXd& e) {
+    const RowEvaluation ev = evaluate_rows(model, e, RelaxVariables::strain, true);
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(ev.residual.size());
+    for (size_t i = 0; i < ev.kinds.size(); ++i)
+      if (ev.kinds[i] == RowKind::developability || ev.kinds[i] == RowKind::boundary_angle) w[i] = mult[ev.where[i]];
+    return Eigen::VectorXd(ev.jacobian.transpose() * w);
+  };
+  double worst = 0, scale = 0;
+  for (int c = 0; c < model.bar_count; ++c) {
+    Eigen::VectorXd p = eps, m = eps;
+    p[c] += 1e-6;
+    m[c] -= 1e-6;
+    const Eigen::VectorXd fd = (gradient(p) - gradient(m)) / 2e-6;
+    worst = std::max(worst, (fd - h.col(c)).cwiseAbs().maxCoeff());
+    scale = std::max(scale, h.col(c).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst / scale, 1e-5);
+}
+
+TEST(relax_model, sewn_nodes_merge_the_seam_vertices_of_both_pieces) {
+  const Garment g = small_garment(PressureModel::membrane);
+  const RelaxModel model = build_relax_model(g, {});
+  int total = 0;
+  for (const auto& p : g.pieces) total += p.mesh.vertex_count();
+  int merged = 0;
+  for (const auto& n : model.nodes) merged += static_cast<int>(n.size()) - 1;
+  EXPECT_GT(g.sewn_nodes.size(), 0u);
+  EXPECT_EQ(static_cast<int>(model.nodes.size()), total - merged);
+  EXPECT_EQ(merged, static_cast<int>(g.sewn_nodes.size()));
+}
+
+}  // namespace
+}  // namespace pattern

@@ -1,0 +1,311 @@
+// The relaxed-length solver on problems with known answers: the paper's FEA table (Table 2),
+// analytic cases, flatness, tension, infeasibility, determinism.
+#include "pattern/solve/relax.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <numbers>
+
+#include "pattern/mesh/geometry.h"
+#include "pattern/solve/calibrate.h"
+#include "solve/solve_fixtures.h"
+
+namespace pattern {
+namespace {
+
+using pattern::testing::add_anchor;
+using pattern::testing::half_shell_cylinder;
+using pattern::testing::make_garment;
+
+constexpr double pi = std::numbers::pi;
+
+// The pattern's circumference at the anchor's height: the relaxed lengths of the hoop bars of
+// that ring, over both half-shells.
+double anchor_ring_circumference(const Garment& g, const RelaxResult& r) {
+  const Piece& ap = g.pieces[0];
+  const double z = ap.mesh.positions[ap.anchors[0].vertex].z();
+  double c = 0;
+  for (size_t p = 0; p < g.pieces.size(); ++p) {
+    const Piece& piece = g.pieces[p];
+    for (int e = 0; e < piece.topology.edge_count(); ++e) {
+      const Vec3& a = piece.mesh.positions[piece.topology.edges[e][0]];
+      const Vec3& b = piece.mesh.positions[piece.topology.edges[e][1]];
+      if (std::abs(a.z() - z) < 1e-9 && std::abs(b.z() - z) < 1e-9) c += r.pieces[p].rest_lengths[e];
+    }
+  }
+  return c;
+}
+
+void expect_all_finite(const RelaxResult& r) {
+  for (const auto& p : r.pieces) {
+    for (double v : p.strains) ASSERT_TRUE(std::isfinite(v));
+    for (double v : p.rest_lengths) ASSERT_TRUE(std::isfinite(v) && v > 0);
+    ASSERT_TRUE(std::isfinite(p.metrics.E_F) && std::isfinite(p.metrics.E_theta_max));
+  }
+}
+
+void check_fea_table(const std::vector<double>& edges) {
+  // Calibrate from one row (R = 64.75, 50 Pa), then predict all six.
+  const CalibrationRow row = paper_fea_table()[2];
+  const double k = calibrate_membrane_stiffness({row}).value;
+  EXPECT_NEAR(k, 10.04, 0.01);
+  for (double edge : edges)
+    for (const CalibrationRow& fea : paper_fea_table()) {
+      Garment g = half_shell_cylinder(fea.radius, edge, fea.pressure);
+      g.material.stiffness = k;
+      const RelaxResult r = relax_lengths(g, {});
+      ASSERT_TRUE(r.converged) << "R " << fea.radius << ", " << fea.pressure << " Pa, " << edge << " mm";
+      const double c0 = anchor_ring_circumference(g, r);
+      const double strain = 2 * pi * fea.radius / c0 - 1;
+      std::cout << "R " << fea.radius << " p " << fea.pressure << " edge " << edge << ": " << r.iterations
+                << " iterations, " << r.seconds << " s, strain " << strain << " (FEA " << fea.strain << ")" << std::endl;
+      EXPECT_NEAR(strain / fea.strain, 1.0, 0.005)
+          << "R " << fea.radius << ", " << fea.pressure << " Pa, " << edge << " mm: strain " << strain;
+    }
+}
+
+TEST(relax_fea, pattern_circumference_strain_matches_all_six_fea_rows_at_8_mm) { check_fea_table({8.0}); }
+
+TEST(relax_fea, pattern_circumference_strain_matches_all_six_fea_rows_at_4_and_2_mm) {
+  // Measured: passes at 4 mm (worst row 0.18 %), but one row (R = 64.75, 150 Pa) takes 460
+  // iterations there; the whole test takes several minutes.
+  if (!std::getenv("PATTERN_SLOW_TESTS"))
+    GTEST_SKIP() << "slow (several minutes on 2 cores); set PATTERN_SLOW_TESTS=1 to run it";
+  check_fea_table({4.0, 2.0});
+}
+
+TEST(relax_default, half_shell_cylinder_is_exactly_flat_tensile_and_converges_in_tens_of_iterations) {
+  const Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
+  const RelaxResult r = relax_lengths(g, {});
+  expect_all_finite(r);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.iterations, 60);
+  EXPECT_LE(r.final_delta_norm2, 1e-12);
+  for (const auto& p : r.pieces) {
+    EXPECT_LE(p.metrics.E_theta_max, 1e-9) << p.name;
+    EXPECT_GE(p.metrics.strain_min, 0.0) << p.name;
+  }
+  ASSERT_TRUE(r.pieces[0].metrics.E_P.has_value());
+  EXPECT_LT(*r.pieces[0].metrics.E_P_relative, 1e-6);
+  // The sewn bars stay unstretched (Assumption 5).
+  for (size_t p = 0; p < g.pieces.size(); ++p)
+    for (int e = 0; e < g.pieces[p].topology.edge_count(); ++e)
+      if (g.pieces[p].edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[p].strains[e], 0.0);
+}
+
+TEST(relax_default, anchor_ring_hoop_strain_follows_laplace) {
+  Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
+  const RelaxResult r = relax_lengths(g, {});
+  const Piece& piece = g.pieces[0];
+  const int v = piece.anchors[0].vertex;
+  const double expected = 50.0 * 54.75 / 1000.0 / g.material.stiffness;
+  int hoop = 0;
+  for (const int* it = piece.topology.vertex_edges.begin(v); it != piece.topology.vertex_edges.end(v); ++it) {
+    const Vec3 d = piece.mesh.positions[piece.topology.other_vertex(*it, v)] - piece.mesh.positions[v];
+    if (std::abs(d.z()) < 1e-9) {
+      EXPECT_NEAR(r.pieces[0].strains[*it], expected, 1e-9);
+      ++hoop;
+    }
+  }
+  EXPECT_EQ(hoop, 2);
+}
+
+TEST(relax_default, zero_pressure_gives_zero_strain) {
+  const Garment g = half_shell_cylinder(54.75, 8.0, 0.0);
+  const RelaxResult r = relax_lengths(g, {});
+  EXPECT_TRUE(r.converged);
+  for (const auto& p : r.pieces) EXPECT_LE(p.metrics.strain_max, 1e-12) << p.name;
+}
+
+TEST(relax_default, flat_disk_without_anchors_gets_zero_strain) {
+  CapSpec spec;
+  spec.radius = 40;
+  spec.edge_length = 6;
+  const Garment g = make_garment({make_flat_disk(spec)}, false);
+  const RelaxResult r = relax_lengths(g, {});
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.pieces[0].metrics.strain_max, 1e-12);
+  EXPECT_EQ(r.pieces[0].metrics.strain_min, 0.0);
+}
+
+TEST(relax_paper, flat_disk_without_anchors_strain_decays_towards_zero_only_slowly) {
+  // Near x = 0 the Jacobian 2 x of every row vanishes and the damping rows dominate, so the
+  // paper's iteration drains the start strain only slowly: measured, 0.05 -> 0.0075 in 500
+  // iterations. Default mode gets exactly zero (relax_default test above).
+  CapSpec spec;
+  spec.radius = 40;
+  spec.edge_length = 6;
+  const Garment g = make_garment({make_flat_disk(spec)}, false);
+  RelaxOptions o;
+  o.mode = RelaxMode::paper;
+  o.tolerance = 1e-14;
+  o.max_iterations = 200;
+  const RelaxResult r = relax_lengths(g, o);
+  expect_all_finite(r);
+  EXPECT_LT(r.pieces[0].metrics.strain_max, 0.5 * r.initial_strain);
+  EXPECT_GE(r.pieces[0].metrics.strain_min, 0.0);
+  EXPECT_LT(r.history.back().residual_norm2, r.history.front().residual_norm2);
+}
+
+// A cap (the hemisphere, squashed by `flatten` along z) with its rim sewn.
+Garment sewn_cap(double flatten) {
+  CapSpec spec;
+  spec.radius = 40;
+  spec.edge_length = 8;
+  TriangleMesh cap = make_hemisphere_cap(spec);
+  for (auto& p : cap.positions) p.z() *= flatten;
+  Garment g = make_garment({cap}, false);
+  Piece& piece = g.pieces[0];
+  for (int e = 0; e < piece.topology.edge_count(); ++e)
+    if (piece.topology.is_boundary_edge(e)) piece.edge_kind[e] = EdgeKind::sewn;
+  return g;
+}
+
+double mean_interior_strain(const Garment& g, const RelaxResult& r) {
+  const Piece& piece = g.pieces[0];
+  double interior = 0;
+  int n = 0;
+  for (int e = 0; e < piece.topology.edge_count(); ++e)
+    if (!piece.topology.is_boundary_edge(e)) {
+      interior += r.pieces[0].strains[e];
+      ++n;
+    }
+  return interior / n;
+}
+
+TEST(relax_paper, hemisphere_cap_with_sewn_rim_gets_positive_interior_strain) {
+  const Garment g = sewn_cap(1.0);
+  RelaxOptions o;
+  o.mode = RelaxMode::paper;
+  const RelaxResult r = relax_lengths(g, o);
+  expect_all_finite(r);
+  // A hemisphere flattened with its rim held must shrink inside.
+  EXPECT_GT(mean_interior_strain(g, r), 0.05);
+  EXPECT_GE(r.pieces[0].metrics.strain_min, 0.0);
+}
+
+TEST(relax_default, shallow_cap_with_sewn_rim_gets_positive_interior_strain_exactly_flat) {
+  // The full hemisphere does not converge in default mode yet (docs/solver.md); a cap of
+  // 0.3 times its height does.
+  const Garment g = sewn_cap(0.3);
+  const RelaxResult r = relax_lengths(g, {});
+  expect_all_finite(r);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LE(r.pieces[0].metrics.E_theta_max, 1e-9);
+  EXPECT_GE(r.pieces[0].metrics.strain_min, 0.0);
+  EXPECT_GT(mean_interior_strain(g, r), 0.01);
+}
+
+Garment scaled_cylinder(double k, double pressure) {
+  CylinderSpec spec;
+  spec.radius = 54.75 * k;
+  spec.height = 100.0 * k;
+  spec.edge_length = 8.0 * k;
+  spec.segments = 44;
+  const auto shells = make_cylinder_half_shells(spec);
+  Garment g = make_garment({shells[0], shells[1]});
+  add_anchor(g, 0, Vec3(0, spec.radius, spec.height / 2), pressure);
+  return g;
+}
+
+TEST(relax_default, scaling_mesh_by_k_and_pressure_by_one_over_k_keeps_the_strain) {
+  const double k = 2.0;
+  Garment a = scaled_cylinder(1.0, 50.0);
+  Garment b = scaled_cylinder(k, 50.0 / k);
+  const RelaxResult ra = relax_lengths(a, {});
+  const RelaxResult rb = relax_lengths(b, {});
+  ASSERT_EQ(ra.pieces[0].strains.size(), rb.pieces[0].strains.size());
+  const double ca = anchor_ring_circumference(a, ra), cb = anchor_ring_circumference(b, rb);
+  EXPECT_NEAR(cb / (k * ca), 1.0, 1e-9);
+}
+
+TEST(relax_default, results_are_bit_identical_run_to_run) {
+  const Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
+  const RelaxResult r1 = relax_lengths(g, {});
+  const RelaxResult r2 = relax_lengths(g, {});
+  for (size_t p = 0; p < r1.pieces.size(); ++p) EXPECT_EQ(r1.pieces[p].strains, r2.pieces[p].strains);
+}
+
+TEST(relax_default, cholmod_and_eigen_backends_agree) {
+  const Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
+  RelaxOptions o;
+  o.backend = CholeskyBackend::cholmod;
+  const RelaxResult rc = relax_lengths(g, o);
+  o.backend = CholeskyBackend::eigen;
+  const RelaxResult re = relax_lengths(g, o);
+  EXPECT_EQ(rc.backend, "CHOLMOD supernodal (AMD)");
+  EXPECT_EQ(re.backend, "Eigen SimplicialLDLT");
+  EXPECT_NEAR(anchor_ring_circumference(g, rc), anchor_ring_circumference(g, re), 1e-8);
+}
+
+TEST(relax_default, pressure_asked_on_a_saddle_is_diagnosed_not_nan) {
+  SaddleSpec spec;
+  spec.size = 80;
+  spec.curvature = 0.02;
+  spec.edge_length = 8;
+  Garment g = make_garment({make_saddle(spec)}, false);
+  add_anchor(g, 0, Vec3(0, 0, 0), 50.0);
+  const RelaxResult r = relax_lengths(g, {});
+  expect_all_finite(r);
+  ASSERT_FALSE(r.diagnoses.empty());
+  bool names_anchor = false;
+  for (const auto& d : r.diagnoses) names_anchor |= d.anchor == 0 && d.vertex == g.pieces[0].anchors[0].vertex;
+  EXPECT_TRUE(names_anchor);
+  EXPECT_GE(r.pieces[0].metrics.strain_min, 0.0);
+  // Measured 4.6e-7 rad: with an unreachable anchor the iteration does not reach the 1e-9 of
+  // a feasible problem within max_iterations (docs/solver.md, known limits).
+  EXPECT_LE(r.pieces[0].metrics.E_theta_max, 1e-6);
+}
+
+TEST(relax_paper, converges_to_the_paper_tolerance_and_records_both_norms) {
+  const Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
+  RelaxOptions o;
+  o.mode = RelaxMode::paper;
+  const RelaxResult r = relax_lengths(g, o);
+  expect_all_finite(r);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(static_cast<int>(r.history.size()), r.iterations);
+  EXPECT_LT(r.history.back().delta_norm2, 1e-5);
+  EXPECT_LT(r.history.back().residual_norm2, r.history.front().residual_norm2);
+  EXPECT_EQ(r.pressure_model, PressureModel::paper);
+  // The anchor gets its pressure by eq. 5 (weighted N_v / N_Gamma).
+  ASSERT_TRUE(r.pieces[0].metrics.E_P.has_value());
+  EXPECT_LT(*r.pieces[0].metrics.E_P, 1.6e-4 * 50);
+}
+
+TEST(relax_paper, anchor_at_zero_mean_curvature_is_reported_not_divided_by) {
+  CapSpec spec;
+  spec.radius = 40;
+  spec.edge_length = 8;
+  Garment g = make_garment({make_flat_disk(spec)}, false);
+  add_anchor(g, 0, Vec3(0, 0, 0), 50.0);
+  RelaxOptions o;
+  o.mode = RelaxMode::paper;
+  o.max_iterations = 50;
+  const RelaxResult r = relax_lengths(g, o);
+  expect_all_finite(r);
+  ASSERT_EQ(r.diagnoses.size(), 1u);
+  EXPECT_EQ(r.diagnoses[0].kind, "undefined_pressure");
+  EXPECT_FALSE(r.warnings.empty());
+}
+
+TEST(relax_paper, strain_anchor_fixes_the_strain_of_its_bars) {
+  Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
+  g.pieces[0].anchors[0].target = AnchorTarget::strain;
+  g.pieces[0].anchors[0].value = 0.2;
+  for (RelaxMode mode : {RelaxMode::paper, RelaxMode::standard}) {
+    RelaxOptions o;
+    o.mode = mode;
+    o.max_iterations = 100;
+    const RelaxResult r = relax_lengths(g, o);
+    ASSERT_EQ(r.pieces[0].anchors.size(), 1u);
+    ASSERT_TRUE(r.pieces[0].anchors[0].achieved.has_value());
+    EXPECT_NEAR(*r.pieces[0].anchors[0].achieved, 0.2, mode == RelaxMode::paper ? 1e-3 : 1e-12) << to_string(mode);
+  }
+}
+
+}  // namespace
+}  // namespace pattern

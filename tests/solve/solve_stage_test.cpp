@@ -1,0 +1,68 @@
+// Stage solve.relax through `pattern run`, as a user runs it: generated half-shells sewn
+// automatically, one pressure anchor; the report carries the solver's figures.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/run_tool.h"
+
+namespace pattern {
+namespace {
+
+using pattern::testing::run_tool;
+using pattern::testing::TempDir;
+
+nlohmann::json run_cylinder_scene(const TempDir& dir, const std::string& mode) {
+  const auto gen = run_tool({"generate", "cylinder-halves", "-o", (dir / "cyl.obj").string(), "--radius", "54.75",
+                             "--height", "100", "--edge-length", "8"});
+  EXPECT_EQ(gen.exit_code, 0) << gen.err;
+  nlohmann::json scene = {
+      {"units", "mm"},
+      {"pieces", {{{"name", "front"}, {"mesh", "cyl_front.obj"}}, {{"name", "back"}, {"mesh", "cyl_back.obj"}}}},
+      {"seams", "auto"},
+      {"anchors", {{{"point", {0, 54.75, 50}}, {"pressure", 50}, {"unit", "Pa"}}}},
+      {"material", {{"pressure_model", "membrane"}, {"stiffness", 10.04}, {"s", 242.56}}},
+      {"solver", {{"mode", mode}}},
+      {"flatten", false},
+      {"export", false},
+      {"output", "out"}};
+  std::ofstream(dir / "scene.json") << scene.dump(1);
+  const auto run = run_tool({"run", (dir / "scene.json").string(), "--json", "--quiet"}, std::chrono::seconds(240));
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  return run.exit_code == 0 ? nlohmann::json::parse(run.out) : nlohmann::json();
+}
+
+TEST(solve_stage, default_mode_run_reports_flat_tensile_strains_and_the_anchor_pressure) {
+  const TempDir dir;
+  const nlohmann::json report = run_cylinder_scene(dir, "default");
+  ASSERT_TRUE(report.is_object());
+  EXPECT_EQ(report["solver_backend"], "CHOLMOD supernodal (AMD)");
+  const auto& front = report["pieces"]["front"]["solve"];
+  EXPECT_EQ(front["mode"], "default");
+  EXPECT_EQ(front["converged"], true);
+  EXPECT_LE(front["E_theta_max"].get<double>(), 1e-9);
+  EXPECT_GE(front["strain_min"].get<double>(), 0.0);
+  ASSERT_EQ(front["anchors"].size(), 1u);
+  EXPECT_NEAR(front["anchors"][0]["achieved"].get<double>(), 50.0, 1e-6);
+  EXPECT_LE(report["pieces"]["back"]["solve"]["E_theta_max"].get<double>(), 1e-9);
+}
+
+TEST(solve_stage, paper_mode_run_records_the_convergence_history) {
+  const TempDir dir;
+  const nlohmann::json report = run_cylinder_scene(dir, "paper");
+  ASSERT_TRUE(report.is_object());
+  nlohmann::json figures;
+  for (const auto& s : report["stages"])
+    if (s["name"] == "solve.relax") figures = s["figures"];
+  ASSERT_TRUE(figures.is_object());
+  EXPECT_EQ(figures["mode"], "paper");
+  EXPECT_EQ(figures["pressure_model"], "paper");
+  const auto& delta = figures["history"]["delta_norm2"];
+  ASSERT_EQ(delta.size(), figures["iterations"].get<size_t>());
+  EXPECT_EQ(figures["history"]["residual_norm2"].size(), delta.size());
+  EXPECT_LT(delta.back().get<double>(), 1e-5);
+}
+
+}  // namespace
+}  // namespace pattern
