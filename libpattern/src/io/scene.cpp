@@ -258,10 +258,12 @@ Scene load_scene(const fs::path& file) {
       }
     }
     std::string what = e.what();
-    const auto colon = what.rfind(": ");
-    throw Error(ErrorCode::bad_scene,
-                file.string() + ":" + std::to_string(line) + ":" + std::to_string(column) + ": invalid JSON" +
-                    (colon != std::string::npos ? what.substr(colon) : ""),
+    const auto bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);  // drop "[json.exception...]"
+    const auto colon = what.find(": ");  // after nlohmann's own "at line L, column C"
+    if (parse_error && colon != std::string::npos) what = what.substr(colon + 2);
+    const std::string where = parse_error ? ":" + std::to_string(line) + ":" + std::to_string(column) : "";
+    throw Error(ErrorCode::bad_scene, file.string() + where + ": invalid JSON: " + what,
                 "fix the JSON syntax (comments with // are allowed)");
   }
   const fs::path absolute = fs::absolute(file).lexically_normal();
