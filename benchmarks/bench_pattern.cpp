@@ -1,0 +1,583 @@
+// Run time against error, for both solver modes and a range of tolerances, on three kinds of
+// mesh (an analytic cylinder, the OpenLimb leg, a MakeHuman lower leg) remeshed to several
+// sizes; and, on the same meshes, CGAL's LSCM for comparison.
+//
+// Every measured run (one solve + flattening, or one LSCM) happens in a forked child process,
+// so that its peak memory (the child's maxrss) is its own and a run that hangs or crashes costs
+// only its own row. The parent only prepares meshes (import, cut, remesh) and writes the JSON.
+//
+// Usage: bench_pattern [--sizes 1000,10000,100000] [--meshes cylinder,leg,body]
+//                      [--tolerances 1e-3,1e-6,1e-9,1e-12] [--modes default,paper]
+//                      [--full-tolerance-max-faces 2000] [--max-iterations 40]
+//                      [--time-limit 60] [--out results.json]
+// Prints a short table last (CPU seconds: on a shared machine wall times include waiting; the
+// JSON has both). docs/performance.md explains the fields.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pattern/error.h"
+#include "pattern/flatten/from_lengths.h"
+#include "pattern/flatten/lscm.h"
+#include "pattern/flatten/pattern_metrics.h"
+#include "pattern/garment.h"
+#include "pattern/io/import_mesh.h"
+#include "pattern/mesh/cut.h"
+#include "pattern/mesh/generate.h"
+#include "pattern/mesh/geometry.h"
+#include "pattern/mesh/remesh.h"
+#include "pattern/mesh/sew.h"
+#include "pattern/report.h"
+#include "pattern/solve/relax.h"
+#include "pattern/solve/relax_model.h"
+#include "pattern/solve/sparse_cholesky.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace pattern;
+
+namespace {
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// CPU seconds of this process so far (user + system), for the parts of a run.
+double cpu_now() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+struct Args {
+  std::vector<int> sizes{1000, 10000, 100000};
+  std::vector<std::string> meshes{"cylinder", "leg", "body"};
+  std::vector<double> tolerances{1e-3, 1e-6, 1e-9, 1e-12};
+  std::vector<std::string> modes{"default", "paper"};
+  int full_tolerance_max_faces = 2000;
+  int max_iterations = 40;  // per solve, both modes (the solver's own default is 500)
+  int time_limit = 60;  // seconds per child run (a solve + flattening, or one LSCM)
+  fs::path out = "bench_results.json";
+  fs::path shared = PATTERN_SHARED_MESHES;
+};
+
+// A prepared benchmark mesh: one piece, plus what is known about its answer.
+struct Case {
+  std::string mesh;  // "cylinder", "leg", "body"
+  int target_faces = 0;
+  TriangleMesh triangles;
+  std::optional<double> analytic_strain;  // the cylinder's exact strain under its anchor
+  Vec3 anchor_point = Vec3::Zero();
+  double anchor_pressure = 50.0;  // Pa
+  double prepare_seconds = 0;
+  std::string source;
+};
+
+constexpr double cylinder_radius = 54.75, cylinder_height = 200.0, stiffness = 10.04;
+
+Garment make_garment(const Case& c, RelaxMode mode) {
+  Garment g;
+  Piece p;
+  p.name = c.mesh;
+  p.mesh = c.triangles;
+  p.topology = build_topology(p.mesh, p.name);
+  p.reset_edge_kinds();
+  g.pieces.push_back(std::move(p));
+  g.material.stiffness = stiffness;
+  g.material.pressure_model = mode == RelaxMode::paper ? PressureModel::paper : PressureModel::membrane;
+  sew_coincident_boundaries(g, SewOptions{});  // the cylinder's cut sews to itself; the others have no seam
+  Piece& piece = g.pieces[0];
+  int best = 0;
+  for (int v = 1; v < piece.mesh.vertex_count(); ++v)
+    if ((piece.mesh.positions[v] - c.anchor_point).squaredNorm() < (piece.mesh.positions[best] - c.anchor_point).squaredNorm())
+      best = v;
+  Anchor a;
+  a.target = AnchorTarget::pressure;
+  a.value = c.anchor_pressure;
+  a.point = c.anchor_point;
+  a.vertex = best;
+  a.snap_distance = (piece.mesh.positions[best] - c.anchor_point).norm();
+  piece.anchors.push_back(a);
+  return g;
+}
+
+// A mid-height point on the surface at the largest x: a shin, a calf, a cylinder's side.
+Vec3 side_point(const TriangleMesh& mesh, int axis) {
+  double lo = 1e300, hi = -1e300;
+  for (const auto& p : mesh.positions) lo = std::min(lo, p[axis]), hi = std::max(hi, p[axis]);
+  const double mid = 0.5 * (lo + hi), band = 0.05 * (hi - lo);
+  Vec3 best = mesh.positions[0];
+  double best_x = -1e300;
+  for (const auto& p : mesh.positions)
+    if (std::abs(p[axis] - mid) < band && p.x() > best_x) best_x = p.x(), best = p;
+  return best;
+}
+
+TriangleMesh remesh_to(const TriangleMesh& mesh, int faces, const std::string& name) {
+  RemeshOptions options;
+  options.target_faces = faces;
+  options.skip_if_good = false;
+  options.iterations = 3;
+  return remesh_assembly({mesh}, options, {name}).meshes.at(0);
+}
+
+// The largest connected part of `mesh`, on the side of the plane its normal points to.
+TriangleMesh clipped_part(const TriangleMesh& mesh, const CutPlane& plane, const Vec3& near) {
+  const TriangleMesh clipped = clip_by_plane(mesh, plane, 1e-6);
+  const Topology topo = build_topology(clipped, "clipped");
+  // The component nearest to `near`.
+  int best_face = 0;
+  double best = 1e300;
+  for (int f = 0; f < clipped.face_count(); ++f) {
+    const auto& t = clipped.triangles[f];
+    const Vec3 c = (clipped.positions[t[0]] + clipped.positions[t[1]] + clipped.positions[t[2]]) / 3.0;
+    if ((c - near).squaredNorm() < best) best = (c - near).squaredNorm(), best_face = f;
+  }
+  std::vector<int> faces;
+  for (int f = 0; f < clipped.face_count(); ++f)
+    if (topo.face_component[f] == topo.face_component[best_face]) faces.push_back(f);
+  return extract_faces(clipped, faces).mesh;
+}
+
+Case prepare(const std::string& kind, int faces, const Args& args) {
+  const double start = now_seconds();
+  Case c;
+  c.mesh = kind;
+  c.target_faces = faces;
+  if (kind == "cylinder") {
+    CylinderSpec spec;
+    spec.radius = cylinder_radius;
+    spec.height = cylinder_height;
+    spec.edge_length = std::sqrt(4.0 * M_PI * cylinder_radius * cylinder_height / faces);
+    c.triangles = make_cylinder_cut_open(spec);
+    // Laplace: p = k eps / R for a uniformly stretched membrane (p in Pa, R in m, k in N/m).
+    c.analytic_strain = c.anchor_pressure * (cylinder_radius / 1000.0) / stiffness;
+    c.anchor_point = Vec3(cylinder_radius, 0.0, cylinder_height / 2);
+    c.source = "make_cylinder_cut_open(r = 54.75 mm, h = 200 mm)";
+  } else if (kind == "leg") {
+    // OpenLimbTT's mean residual limb, normalised to the tibia length: taken as 360 mm.
+    ImportOptions options;
+    options.scale = 360.0;
+    const auto imported = import_mesh(args.shared / "openlimb" / "Mean_Skin_Shape.stl", options);
+    c.triangles = remesh_to(imported.mesh, faces, "leg");
+    c.anchor_point = side_point(c.triangles, 2);
+    c.source = "openlimb/Mean_Skin_Shape.stl x 360 mm";
+  } else if (kind == "body") {
+    // MakeHuman's female body (dm), cut below the knee: the left lower leg and foot, a disk.
+    ImportOptions options;
+    options.scale = 100.0;
+    const auto imported = import_mesh(args.shared / "makehuman-assets" / "female_generic.obj", options);
+    double lo = 1e300, hi = -1e300;
+    for (const auto& p : imported.mesh.positions) lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
+    CutPlane plane;
+    plane.point = Vec3(0, lo + 0.28 * (hi - lo), 0);
+    plane.normal = -Vec3::UnitY();
+    const TriangleMesh leg = clipped_part(imported.mesh, plane, Vec3(1000, lo, 0));
+    c.triangles = remesh_to(leg, faces, "body");
+    c.anchor_point = side_point(c.triangles, 1);
+    c.source = "makehuman-assets/female_generic.obj (dm), below y = 28% of the height, x > 0 leg";
+  } else {
+    throw Error(ErrorCode::bad_usage, "unknown benchmark mesh " + kind, "use cylinder, leg or body");
+  }
+  c.prepare_seconds = now_seconds() - start;
+  return c;
+}
+
+// Runs `body` in a child process; returns its JSON, with peak memory and wall time added.
+json in_child(const std::function<json()>& body, int time_limit) {
+  int pipe_fd[2];
+  if (pipe(pipe_fd) != 0) return {{"error", "pipe failed"}};
+  std::cout.flush();
+  std::fflush(nullptr);
+  const double start = now_seconds();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(pipe_fd[0]);
+    // The limit is on CPU time (SIGXCPU), so that a loaded machine does not turn slow runs into
+    // timeouts; a wall-clock alarm at 10x is the backstop for a run that blocks.
+    rlimit cpu{static_cast<rlim_t>(time_limit), static_cast<rlim_t>(time_limit) + 5};
+    setrlimit(RLIMIT_CPU, &cpu);
+    alarm(static_cast<unsigned>(10 * time_limit));
+    json result;
+    try {
+      result = body();
+    } catch (const Error& e) {
+      result = {{"error", std::string(to_string(e.code())) + ": " + e.message()}};
+    } catch (const std::exception& e) {
+      result = {{"error", std::string("exception: ") + e.what()}};
+    }
+    const std::string text = result.dump();
+    size_t written = 0;
+    while (written < text.size()) {
+      const ssize_t n = write(pipe_fd[1], text.data() + written, text.size() - written);
+      if (n <= 0) break;
+      written += static_cast<size_t>(n);
+    }
+    close(pipe_fd[1]);
+    _exit(0);
+  }
+  close(pipe_fd[1]);
+  std::string text;
+  char buffer[65536];
+  for (ssize_t n; (n = read(pipe_fd[0], buffer, sizeof buffer)) > 0;) text.append(buffer, static_cast<size_t>(n));
+  close(pipe_fd[0]);
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  json result = json::parse(text, nullptr, false);
+  if (result.is_discarded() || !result.is_object()) result = json::object();
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    result["error"] = sig == SIGXCPU  ? "over the limit of " + std::to_string(time_limit) + " s of CPU time"
+                      : sig == SIGALRM ? "blocked: over " + std::to_string(10 * time_limit) + " s of wall time"
+                                       : "killed by signal " + std::to_string(sig);
+  }
+  result["wall_seconds"] = now_seconds() - start;
+  result["peak_rss_mb"] = usage.ru_maxrss / 1024.0;  // kB on Linux
+  // CPU time of the child: on a shared machine, the figure to compare (wall times include waiting).
+  result["cpu_seconds"] = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                          1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  return result;
+}
+
+// Finite numbers only: NaN or infinity become null, and are counted as a finding.
+json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+json lscm_run(const Case& c) {
+  return in_child(
+      [&] {
+        const Topology topo = build_topology(c.triangles, c.mesh);
+        const double start = now_seconds(), cpu_start = cpu_now();
+        const BaselineResult r = lscm_layout(c.triangles, topo, LscmOptions{}, c.mesh);
+        const double seconds = now_seconds() - start, cpu_seconds = cpu_now() - cpu_start;
+        // How far LSCM is from isometric, for the record: E_L against the 3D lengths.
+        const auto lengths = edge_lengths(c.triangles, topo);
+        return json{{"seconds", seconds}, {"cpu_seconds_lscm", cpu_seconds}, {"cgal_seconds", r.seconds}, {"E_L_vs_3d", number(length_error(topo, r.positions, lengths))}};
+      },
+      600);
+}
+
+// One analyse + factorise of the normal matrix J^T W J of the first iteration: the cost the
+// solver pays (at least) once per iteration.
+double factorization_seconds(const Garment& g, RelaxMode mode) {
+  RelaxModelOptions mo;
+  mo.mode = mode;
+  const RelaxModel model = build_relax_model(g, mo);
+  const RelaxVariables vars = mode == RelaxMode::paper ? RelaxVariables::root : RelaxVariables::strain;
+  const Eigen::VectorXd x = Eigen::VectorXd::Constant(model.bar_count, mode == RelaxMode::paper ? 0.3 : 0.05);
+  const RowEvaluation rows = evaluate_rows(model, x, vars);
+  Eigen::SparseMatrix<double> jw = rows.weight.asDiagonal() * rows.jacobian;
+  Eigen::SparseMatrix<double> normal = (jw.transpose() * jw).pruned();
+  Eigen::SparseMatrix<double> shift(normal.rows(), normal.cols());
+  shift.setIdentity();
+  const double mean_diag = normal.diagonal().mean();
+  normal += shift * (1e-9 * (mean_diag > 0 ? mean_diag : 1.0));
+  SparseCholesky cholesky;
+  const double start = now_seconds();
+  cholesky.factorize(normal, "benchmark normal matrix");
+  return now_seconds() - start;
+}
+
+json solve_run(const Case& c, const std::string& mode_name, double tolerance, const Args& args, std::optional<double> lscm_seconds,
+              std::optional<double> lscm_cpu) {
+  json row = in_child(
+      [&] {
+        const RelaxMode mode = mode_name == "paper" ? RelaxMode::paper : RelaxMode::standard;
+        const Garment g = make_garment(c, mode);
+        json row = {{"mode", mode_name}, {"tolerance", tolerance}};
+        row["factorization_seconds"] = factorization_seconds(g, mode);
+        RelaxOptions options;
+        options.mode = mode;
+        options.tolerance = tolerance;
+        options.max_iterations = args.max_iterations;
+        double start = now_seconds();
+        double cpu_start = cpu_now();
+        const RelaxResult r = relax_lengths(g, options);
+        const double solve_seconds = now_seconds() - start;
+        row["solve_seconds"] = solve_seconds;
+        row["solve_cpu_seconds"] = cpu_now() - cpu_start;
+        row["iterations"] = r.iterations;
+        row["converged"] = r.converged;
+        row["final_delta_norm2"] = number(r.final_delta_norm2);
+        row["backend"] = r.backend;
+        const RelaxMetrics& m = r.pieces.at(0).metrics;
+        row["E_theta_max"] = number(m.E_theta_max);
+        row["E_theta_mean"] = number(m.E_theta_mean);
+        row["E_F"] = number(m.E_F);
+        if (m.E_P) row["E_P"] = number(*m.E_P);
+        if (m.E_P_relative) row["E_P_relative"] = number(*m.E_P_relative);
+        row["strain_min"] = number(m.strain_min);
+        row["strain_mean"] = number(m.strain_mean);
+        row["strain_max"] = number(m.strain_max);
+        row["diagnoses"] = r.diagnoses.size();
+        if (c.analytic_strain) {
+          double worst = 0;
+          for (double e : r.pieces[0].strains) worst = std::max(worst, std::abs(e - *c.analytic_strain));
+          row["analytic_strain"] = *c.analytic_strain;
+          row["strain_error_max"] = number(worst);
+          row["strain_error_relative"] = number(worst / *c.analytic_strain);
+          // Hoop bars (within 30 degrees of the circumference) and axial bars, separately: Laplace
+          // fixes only the hoop tension, so the uniform strain is one answer among several.
+          const Piece& piece = g.pieces[0];
+          double hoop = 0, axial = 0;
+          int n_hoop = 0, n_axial = 0;
+          for (int e = 0; e < piece.topology.edge_count(); ++e) {
+            const Vec3 d = piece.mesh.positions[piece.topology.edges[e][1]] - piece.mesh.positions[piece.topology.edges[e][0]];
+            const double axial_share = std::abs(d.z()) / d.norm();
+            if (axial_share < 0.5) hoop += r.pieces[0].strains[e], ++n_hoop;
+            else if (axial_share > 0.866) axial += r.pieces[0].strains[e], ++n_axial;
+          }
+          if (n_hoop) row["hoop_strain_mean"] = number(hoop / n_hoop);
+          if (n_axial) row["axial_strain_mean"] = number(axial / n_axial);
+        }
+        json history = json::array();
+        for (const auto& it : r.history) history.push_back({number(it.delta_norm2), number(it.residual_norm2), number(it.max_angle_defect)});
+        row["history"] = history;  // [delta_norm2, residual_norm2, max_angle_defect] per iteration
+        start = now_seconds();
+        cpu_start = cpu_now();
+        const Piece& piece = g.pieces[0];
+        const FlattenResult flat = flatten_from_lengths(piece.mesh, piece.topology, r.pieces[0].rest_lengths);
+        const double flatten_seconds = now_seconds() - start;
+        row["flatten_seconds"] = flatten_seconds;
+        row["flatten_cpu_seconds"] = cpu_now() - cpu_start;
+        row["solve_plus_flatten_cpu_seconds"] = row["solve_cpu_seconds"].get<double>() + row["flatten_cpu_seconds"].get<double>();
+        row["E_L"] = number(flat.length_error);
+        row["flipped_triangles"] = flat.layout.flipped_triangles;
+        row["solve_plus_flatten_seconds"] = solve_seconds + flatten_seconds;
+        if (lscm_seconds && *lscm_seconds > 0) row["ratio_to_lscm"] = (solve_seconds + flatten_seconds) / *lscm_seconds;
+        if (lscm_cpu && *lscm_cpu > 0) row["cpu_ratio_to_lscm"] = row["solve_plus_flatten_cpu_seconds"].get<double>() / *lscm_cpu;
+        return row;
+      },
+      args.time_limit);
+  row["mode"] = mode_name;  // also on rows whose child timed out or crashed
+  row["tolerance"] = tolerance;
+  return row;
+}
+
+// For tolerances that were not run on their own: the iteration at which the tightest run's
+// ||delta||^2 first dropped below them, and its time pro rata.
+json from_history(const json& tight, const std::string& mode, double tolerance) {
+  json row = {{"mode", mode}, {"tolerance", tolerance}, {"from_history", true}};
+  if (!tight.is_object() || !tight.contains("history")) return row;
+  const auto& h = tight["history"];
+  int k = -1;
+  for (size_t i = 0; i < h.size(); ++i)
+    if (h[i][0].is_number() && h[i][0].get<double>() < tolerance) {
+      k = static_cast<int>(i) + 1;
+      break;
+    }
+  row["converged"] = k > 0;
+  if (k > 0 && tight.value("iterations", 0) > 0) {
+    row["iterations"] = k;
+    row["solve_seconds"] = tight["solve_seconds"].get<double>() * k / tight["iterations"].get<double>();
+  }
+  return row;
+}
+
+// Least-squares slope of log(time) against log(faces).
+std::optional<double> fit_exponent(const std::vector<std::pair<double, double>>& points) {
+  if (points.size() < 2) return std::nullopt;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const auto& [f, t] : points) {
+    const double x = std::log(f), y = std::log(t);
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  const double n = static_cast<double>(points.size());
+  const double d = n * sxx - sx * sx;
+  if (std::abs(d) < 1e-12) return std::nullopt;
+  return (n * sxy - sx * sy) / d;
+}
+
+std::string fmt(const json& v, const char* spec = "%.3g") {
+  if (!v.is_number()) return "-";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, spec, v.get<double>());
+  return buffer;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::cerr << "bench_pattern: " << a << " needs a value\n";
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--sizes") {
+      args.sizes.clear();
+      for (const auto& s : split(value())) args.sizes.push_back(std::stoi(s));
+    } else if (a == "--meshes") {
+      args.meshes = split(value());
+    } else if (a == "--modes") {
+      args.modes = split(value());
+    } else if (a == "--tolerances") {
+      args.tolerances.clear();
+      for (const auto& s : split(value())) args.tolerances.push_back(std::stod(s));
+    } else if (a == "--full-tolerance-max-faces") {
+      args.full_tolerance_max_faces = std::stoi(value());
+    } else if (a == "--max-iterations") {
+      args.max_iterations = std::stoi(value());
+    } else if (a == "--time-limit") {
+      args.time_limit = std::stoi(value());
+    } else if (a == "--out") {
+      args.out = value();
+    } else if (a == "--shared") {
+      args.shared = value();
+    } else {
+      std::cerr << "bench_pattern: unknown argument " << a << "\n";
+      return 2;
+    }
+  }
+  std::sort(args.tolerances.begin(), args.tolerances.end(), std::greater<>());
+  const double tightest = args.tolerances.back();
+
+  json results = {{"benchmark", "run time against error"}, {"versions", library_versions()}};
+  {
+    char host[256] = {0};
+    gethostname(host, sizeof host - 1);
+    const std::time_t t = std::time(nullptr);
+    char date[64];
+    std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    const char* blas_threads = std::getenv("OPENBLAS_NUM_THREADS");
+    double load[3] = {0, 0, 0};
+    getloadavg(load, 3);
+    results["machine"] = {{"host", host}, {"cores", sysconf(_SC_NPROCESSORS_ONLN)}, {"date", date},
+                          {"load_average_1min_at_start", load[0]},
+                          {"OPENBLAS_NUM_THREADS", blas_threads ? blas_threads : "unset"}};
+  }
+  results["settings"] = {{"sizes", args.sizes}, {"meshes", args.meshes}, {"modes", args.modes}, {"tolerances", args.tolerances},
+                         {"full_tolerance_max_faces", args.full_tolerance_max_faces},
+                         {"max_iterations", args.max_iterations}, {"time_limit_seconds", args.time_limit}};
+  json cases = json::array();
+  for (const auto& kind : args.meshes) {
+    for (int size : args.sizes) {
+      json entry = {{"mesh", kind}, {"target_faces", size}};
+      Case c;
+      try {
+        c = prepare(kind, size, args);
+      } catch (const Error& e) {
+        entry["error"] = e.message();
+        cases.push_back(entry);
+        std::cerr << kind << " " << size << ": " << e.message() << "\n";
+        continue;
+      }
+      entry["source"] = c.source;
+      entry["faces"] = c.triangles.face_count();
+      entry["vertices"] = c.triangles.vertex_count();
+      entry["prepare_seconds"] = c.prepare_seconds;
+      std::cerr << kind << " " << c.triangles.face_count() << " faces: LSCM" << std::flush;
+      entry["lscm"] = lscm_run(c);
+      std::optional<double> lscm_seconds;
+      std::optional<double> lscm_cpu;
+      if (entry["lscm"].contains("seconds")) lscm_seconds = entry["lscm"]["seconds"].get<double>();
+      if (entry["lscm"].contains("cpu_seconds_lscm")) lscm_cpu = entry["lscm"]["cpu_seconds_lscm"].get<double>();
+      json runs = json::array();
+      for (const auto& mode : args.modes) {
+        const bool every = c.triangles.face_count() <= args.full_tolerance_max_faces;
+        json tight;
+        for (double tol : args.tolerances) {
+          if (!every && tol != tightest) continue;
+          std::cerr << ", " << mode << " " << tol << std::flush;
+          json row = solve_run(c, mode, tol, args, lscm_seconds, lscm_cpu);
+          if (tol == tightest) tight = row;
+          runs.push_back(row);
+        }
+        if (!every)
+          for (double tol : args.tolerances)
+            if (tol != tightest) runs.push_back(from_history(tight, mode, tol));
+      }
+      std::cerr << "\n";
+      entry["runs"] = runs;
+      cases.push_back(entry);
+      json partial = results;  // written after every case, so partial results survive a kill
+      partial["cases"] = cases;
+      std::ofstream(args.out) << partial.dump(1) << "\n";
+    }
+  }
+  results["cases"] = cases;
+
+  // Cost growth: exponent of (solve + flatten) time against faces, per mesh and mode, at the
+  // tightest tolerance; and of LSCM.
+  json fits = json::object();
+  for (const auto& kind : args.meshes) {
+    for (const auto& mode : args.modes) {
+      std::vector<std::pair<double, double>> solve, total, cpu;
+      for (const auto& e : cases) {
+        if (e["mesh"] != kind || !e.contains("runs")) continue;
+        for (const auto& r : e["runs"])
+          if (r["mode"] == mode && r["tolerance"] == tightest && !r.contains("from_history") && r.contains("solve_seconds")) {
+            solve.emplace_back(e["faces"].get<double>(), r["solve_seconds"].get<double>());
+            total.emplace_back(e["faces"].get<double>(), r["solve_plus_flatten_seconds"].get<double>());
+            cpu.emplace_back(e["faces"].get<double>(), r["solve_plus_flatten_cpu_seconds"].get<double>());
+          }
+      }
+      if (auto k = fit_exponent(solve)) fits[kind][mode]["solve"] = *k;
+      if (auto k = fit_exponent(total)) fits[kind][mode]["solve_plus_flatten"] = *k;
+      if (auto k = fit_exponent(cpu)) fits[kind][mode]["solve_plus_flatten_cpu"] = *k;
+    }
+    std::vector<std::pair<double, double>> lscm;
+    for (const auto& e : cases)
+      if (e["mesh"] == kind && e.contains("lscm") && e["lscm"].contains("seconds"))
+        lscm.emplace_back(e["faces"].get<double>(), e["lscm"]["seconds"].get<double>());
+    if (auto k = fit_exponent(lscm)) fits[kind]["lscm"] = *k;
+  }
+  results["time_exponents"] = fits;
+  std::ofstream(args.out) << results.dump(1) << "\n";
+
+  // The short table, last.
+  std::printf("\n%-8s %7s %-7s %6s %4s %5s %8s %8s %8s %8s %6s %9s %9s %9s %9s %7s\n", "mesh", "faces", "mode", "tol", "it",
+              "conv", "fact_s", "solve_s", "flat_s", "lscm_s", "cpu_rt", "E_theta", "E_L", "E_P", "eps_err", "rss_MB");
+  for (const auto& e : cases) {
+    if (!e.contains("runs")) {
+      std::printf("%-8s %7d  %s\n", e["mesh"].get<std::string>().c_str(), e["target_faces"].get<int>(),
+                  e.value("error", std::string("?")).c_str());
+      continue;
+    }
+    for (const auto& r : e["runs"]) {
+      if (r.contains("from_history")) continue;
+      std::printf("%-8s %7d %-7s %6.0e %4s %5s %8s %8s %8s %8s %6s %9s %9s %9s %9s %7s%s\n", e["mesh"].get<std::string>().c_str(),
+                  e["faces"].get<int>(), r["mode"].get<std::string>().c_str(), r["tolerance"].get<double>(),
+                  r.contains("iterations") ? std::to_string(r["iterations"].get<int>()).c_str() : "-",
+                  r.contains("converged") ? (r["converged"].get<bool>() ? "yes" : "NO") : "-", fmt(r.value("factorization_seconds", json())).c_str(),
+                  fmt(r.value("solve_cpu_seconds", json())).c_str(), fmt(r.value("flatten_cpu_seconds", json())).c_str(),
+                  fmt(e["lscm"].value("cpu_seconds_lscm", json())).c_str(), fmt(r.value("cpu_ratio_to_lscm", json()), "%.2f").c_str(),
+                  fmt(r.value("E_theta_max", json())).c_str(), fmt(r.value("E_L", json())).c_str(), fmt(r.value("E_P", json())).c_str(),
+                  fmt(r.value("strain_error_max", json())).c_str(), fmt(r.value("peak_rss_mb", json()), "%.0f").c_str(),
+                  r.contains("error") ? ("  " + r["error"].get<std::string>()).c_str() : "");
+    }
+  }
+  std::printf("time exponents (faces^k, tightest tolerance): %s\n", fits.dump().c_str());
+  std::printf("results: %s\n", fs::absolute(args.out).string().c_str());
+  return 0;
+}

@@ -1,0 +1,43 @@
+// libFuzzer target: mesh import from memory, then validation and topology. The first byte picks
+// the format (and the reader), the rest is the file. Any input must import or end in a
+// pattern::Error; every imported coordinate must be finite.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string_view>
+
+#include "pattern/error.h"
+#include "pattern/io/import_mesh.h"
+#include "pattern/mesh/validate.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size < 1) return 0;
+  constexpr pattern::MeshFormat formats[] = {pattern::MeshFormat::obj,  pattern::MeshFormat::off, pattern::MeshFormat::ply,
+                                             pattern::MeshFormat::stl,  pattern::MeshFormat::gltf, pattern::MeshFormat::glb,
+                                             pattern::MeshFormat::fbx,  pattern::MeshFormat::dae, pattern::MeshFormat::three_ds};
+  // PATTERN_FUZZ_OWN_READERS=1 (the CI pass): only OBJ, OFF and PLY, which our own parsers read.
+  // assimp 5.2.4 trusts the counts in COLLADA and 3DS files and asks for tens of GB on mutated
+  // ones, which ASan cannot turn into std::bad_alloc (docs/robustness.md).
+  static const bool own_readers = std::getenv("PATTERN_FUZZ_OWN_READERS") != nullptr;
+  const pattern::MeshFormat format = own_readers ? formats[data[0] % 3] : formats[data[0] % 9];
+  pattern::ImportOptions options;
+  // The assimp reader for OBJ/OFF/PLY (what `pattern info --reader assimp` does) crashes inside
+  // assimp 5.2.4 on corrupted PLY headers (docs/robustness.md); it is fuzzed only on request, so
+  // that the CI pass keeps exploring the readers `pattern run` uses.
+  static const bool assimp_for_all = std::getenv("PATTERN_FUZZ_ASSIMP_READER") != nullptr;
+  options.reader = assimp_for_all && (data[0] / 9) % 2 ? pattern::ImportReader::assimp : pattern::ImportReader::automatic;
+  const std::string_view bytes(reinterpret_cast<const char*>(data + 1), size - 1);
+  try {
+    const pattern::ImportResult result = pattern::import_mesh_from_memory(bytes, format, options, "fuzz");
+    for (const auto& p : result.mesh.positions)
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) __builtin_trap();
+    pattern::ValidateOptions validate;
+    validate.repairs = {pattern::MeshRepair::drop_degenerate, pattern::MeshRepair::drop_unreferenced};
+    validate.expect_single_component = false;
+    pattern::validate_mesh(result.mesh, validate, "fuzz");
+  } catch (const pattern::Error& e) {
+    if (e.message().empty()) __builtin_trap();
+  }
+  return 0;
+}
