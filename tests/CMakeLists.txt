@@ -27,8 +27,6 @@ foreach(area_dir ${PATTERN_TEST_AREAS})
   add_dependencies(${area}_tests pattern_tool)
   gtest_discover_tests(${area}_tests
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-    # One BLAS thread per test: ctest runs tests side by side on two cores, and spinning
-    # OpenBLAS threads made solves up to 8 times slower there (docs/performance.md).
-    PROPERTIES LABELS "${area}" TIMEOUT 300 ENVIRONMENT "OPENBLAS_NUM_THREADS=1"
+    PROPERTIES LABELS "${area}" TIMEOUT 300
     DISCOVERY_TIMEOUT 60)
 endforeach()
