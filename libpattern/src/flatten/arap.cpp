@@ -26,25 +26,10 @@ BaselineResult arap_layout(const TriangleMesh& mesh, const Topology& topo, const
   Parameterizer parameterizer(Parameterizer::Border_parameterizer(), Parameterizer::Solver_traits(), options.lambda,
                               static_cast<unsigned int>(options.max_iterations), options.tolerance);
   const SMP::Error_code status = SMP::parameterize(sm, parameterizer, border, uv);
-  if (status != SMP::OK)
-    throw Error(ErrorCode::solver_failed,
-                what + ": CGAL's ARAP failed: " + std::string(SMP::get_error_message(status)),
-                "check the mesh for degenerate triangles (mesh.validate), or remesh it");
-
-  BaselineResult result;
-  result.method = "arap";
-  result.positions.assign(mesh.positions.size(), Vec2::Zero());
-  for (auto v : sm.vertices()) {
-    const auto& q = uv[v];
-    result.positions[v.idx()] = Vec2(q.x(), q.y());
-  }
   // ARAP keeps the mesh's scale, except where CGAL's post-processing re-embeds a folded result
   // with a fixed convex border of arbitrary size; matching the area is then needed, and is a
   // no-op (scale 1) otherwise.
-  if (options.match_area) result.scale = match_area(mesh, result.positions);
-  move_to_origin(mesh, result.positions);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  return flatten_detail::finish_cgal_layout(mesh, sm, uv, status, what, "arap", "ARAP", options.match_area, start);
 }
 
 }  // namespace pattern

@@ -21,6 +21,17 @@ int divisions(double length, double edge_length, int minimum) {
   return std::max(minimum, static_cast<int>(std::lround(length / edge_length)));
 }
 
+// Splits the quad a b c d (counter-clockwise seen from outside) along a-c, or along b-d.
+void add_quad(TriangleMesh& mesh, int a, int b, int c, int d, bool diagonal_ac) {
+  if (diagonal_ac) {
+    mesh.triangles.push_back({a, b, c});
+    mesh.triangles.push_back({a, c, d});
+  } else {
+    mesh.triangles.push_back({a, b, d});
+    mesh.triangles.push_back({b, c, d});
+  }
+}
+
 int even_segments(const CylinderSpec& spec) {
   int n = spec.segments > 0 ? spec.segments : divisions(2 * pi * spec.radius, spec.edge_length, 6);
   return n + (n % 2);
@@ -48,15 +59,9 @@ TriangleMesh cylinder_grid(const CylinderSpec& spec, int first, int columns, boo
   auto id = [&](int i, int j) { return (i % cols_v) * (rows + 1) + j; };
   for (int i = 0; i < columns; ++i)
     for (int j = 0; j < rows; ++j) {
-      const int a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
       // Counter-clockwise seen from outside: +angle then +z.
-      if (!spec.alternate_diagonals || (first + i + j) % 2 == 0) {
-        mesh.triangles.push_back({a, b, c});
-        mesh.triangles.push_back({a, c, d});
-      } else {
-        mesh.triangles.push_back({a, b, d});
-        mesh.triangles.push_back({b, c, d});
-      }
+      add_quad(mesh, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1),
+               !spec.alternate_diagonals || (first + i + j) % 2 == 0);
     }
   return mesh;
 }
@@ -199,16 +204,7 @@ TriangleMesh make_saddle(const SaddleSpec& spec) {
     }
   auto id = [n](int i, int j) { return i * (n + 1) + j; };
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const int a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), d = id(i, j + 1);
-      if ((i + j) % 2 == 0) {
-        mesh.triangles.push_back({a, b, c});
-        mesh.triangles.push_back({a, c, d});
-      } else {
-        mesh.triangles.push_back({a, b, d});
-        mesh.triangles.push_back({b, c, d});
-      }
-    }
+    for (int j = 0; j < n; ++j) add_quad(mesh, id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1), (i + j) % 2 == 0);
   return mesh;
 }
 
