@@ -195,6 +195,7 @@ TEST(scenes, pattern_validate_accepts_the_cut_scenes) {
 }
 
 TEST(scenes, the_docs_cut_example_is_the_knee_sleeve_scenes_cut) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");  // the scene reads it
   const std::string doc = testing::read_file(testing::source_dir() / "docs" / "remesh_and_cut.md");
   const auto begin = doc.find("```json\n");
   ASSERT_NE(begin, std::string::npos);
