@@ -221,6 +221,18 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
     out.g.setFromTriplets(gt.begin(), gt.end());
     return out;
   };
+  // Flat: the developability rows hold, and the inequality rows hold where they are violated.
+  auto flat_enough = [&](const Constraints& con) {
+    double worst = 0;
+    for (int i = 0; i < con.c.size(); ++i) {
+      const RowKind k = con.keys[i].kind;
+      const double v = k == RowKind::developability  ? std::abs(con.c[i])
+                       : k == RowKind::boundary_angle ? std::max(0.0, con.c[i])
+                                                       : std::max(0.0, -con.c[i]);
+      worst = std::max(worst, v);
+    }
+    return worst <= options.flatness_tolerance;
+  };
 
   auto held = [&](int b) { return fixed[b] || at_bound[b]; };
   double nu = 0;          // penalty of the merit function, only increased
@@ -367,6 +379,16 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
     rec.residual_norm2 = r0.dot(w2.asDiagonal() * r0);
     rec.max_angle_defect = con.max_defect;
     rec.step = damping;
+    // The objective is a sum of squares: a feasible point where it is zero is optimal, whatever
+    // the factorisation says (at eps = 0 the system can be only semi-definite, and whether
+    // CHOLMOD accepts it then depended on the BLAS thread count).
+    if (!pen && rec.residual_norm2 <= 1e-30 && flat_enough(con)) {
+      rec.delta_norm2 = 0;
+      result.history.push_back(rec);
+      result.iterations = it + 1;
+      result.converged = true;
+      break;
+    }
     if (!factorised) {
       if (damping >= 1e8) {
         result.warnings.push_back("default mode: the system could not be factorised even with the largest damping; "
@@ -468,21 +490,10 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
     rec.bars_at_zero = static_cast<int>(std::count(at_bound.begin(), at_bound.end(), 1));
     result.history.push_back(rec);
     result.iterations = it + 1;
-    // Converged: a small step that is not small only because of heavy damping, and flat (the
-    // developability rows, and the inequality rows only where violated).
-    if (accept && !pen && rec.delta_norm2 <= result.tolerance && damping < 1.0) {
-      double worst = 0;
-      for (int i = 0; i < con.c.size(); ++i) {
-        const RowKind k = con.keys[i].kind;
-        const double v = k == RowKind::developability  ? std::abs(con.c[i])
-                         : k == RowKind::boundary_angle ? std::max(0.0, con.c[i])
-                                                         : std::max(0.0, -con.c[i]);
-        worst = std::max(worst, v);
-      }
-      if (worst <= options.flatness_tolerance) {
-        result.converged = true;
-        break;
-      }
+    // Converged: a small step that is not small only because of heavy damping, and flat.
+    if (accept && !pen && rec.delta_norm2 <= result.tolerance && damping < 1.0 && flat_enough(con)) {
+      result.converged = true;
+      break;
     }
   }
   const Vec r = a * eps - t;
