@@ -80,7 +80,9 @@ void print_summary(const RunResult& result) {
       const auto& s = piece["solve"];
       if (s.contains("converged")) std::cout << "; solve " << (s["converged"].get<bool>() ? "converged" : "did NOT converge");
       if (s.contains("iterations")) std::cout << " in " << s["iterations"] << " iterations";
-      if (s.contains("strain")) std::cout << "; strain " << s["strain"].dump();
+      if (s.contains("strain_min"))
+        std::cout << "; strain min " << s["strain_min"].get<double>() << " mean " << s["strain_mean"].get<double>()
+                  << " max " << s["strain_max"].get<double>();
     }
     std::cout << "\n";
   }

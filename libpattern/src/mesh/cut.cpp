@@ -8,22 +8,11 @@
 #include <set>
 
 #include "pattern/error.h"
+#include "pattern/format.h"
 #include "pattern/mesh/geometry.h"
 
 namespace pattern {
 namespace {
-
-std::string mm(double value) {
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.2f mm", value);
-  return buffer;
-}
-
-std::string format_point(const Vec3& p) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "(%.2f, %.2f, %.2f) mm", p.x(), p.y(), p.z());
-  return buffer;
-}
 
 double mean_edge_length(const TriangleMesh& mesh, const Topology& topo) {
   const auto lengths = edge_lengths(mesh, topo);
@@ -133,8 +122,8 @@ CutResult cut_into_pieces(const TriangleMesh& mesh, const CutOptions& options, s
       const Nearest near = nearest_on_surface(region, p);
       if (near.distance > max_snap)
         throw Error(ErrorCode::bad_scene,
-                    point_label(curve, i) + " is off the surface: " + mm(near.distance) + " from the region of " +
-                        what + " (more than max_snap_distance " + mm(max_snap) + "); nearest surface point " +
+                    point_label(curve, i) + " is off the surface: " + format_mm(near.distance) + " from the region of " +
+                        what + " (more than max_snap_distance " + format_mm(max_snap) + "); nearest surface point " +
                         format_point(near.point),
                     "put the curve's points on the body (in the scene's units), check that the region keeps that "
                     "part, or raise cut.max_snap_distance");
@@ -188,8 +177,8 @@ CutResult cut_into_pieces(const TriangleMesh& mesh, const CutOptions& options, s
         throw Error(ErrorCode::bad_scene,
                     "curve '" + curve.name + "' does not reach a boundary: its " + (end == 0 ? "first" : "last") +
                         " point " + format_point(curve.points[i]) + " is " +
-                        (best < 0 ? std::string("far") : mm(best_d)) +
-                        " from the nearest boundary or other seam (more than reach_distance " + mm(reach) + ")",
+                        (best < 0 ? std::string("far") : format_mm(best_d)) +
+                        " from the nearest boundary or other seam (more than reach_distance " + format_mm(reach) + ")",
                     "an open seam must run from an opening (or another seam) to an opening: move its ends onto the "
                     "region's boundary, make it a closed loop (\"closed\": true), or raise cut.reach_distance");
       v = best;
@@ -238,7 +227,7 @@ CutResult cut_into_pieces(const TriangleMesh& mesh, const CutOptions& options, s
                   "add or extend seam curves so that they cut the region apart between the two points, or drop one "
                   "of the names");
     if (near.distance > std::max(max_snap, 10 * region_mean))
-      result.warnings.push_back("piece name '" + seed.name + "': its point is " + mm(near.distance) +
+      result.warnings.push_back("piece name '" + seed.name + "': its point is " + format_mm(near.distance) +
                                 " from the surface");
     names[comp] = seed.name;
   }

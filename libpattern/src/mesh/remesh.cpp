@@ -12,6 +12,7 @@
 #include <numeric>
 
 #include "pattern/error.h"
+#include "pattern/format.h"
 #include "pattern/mesh/cut.h"
 #include "pattern/mesh/geometry.h"
 
@@ -29,12 +30,6 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 int root(std::vector<int>& parent, int i) {
   while (parent[i] != i) i = parent[i] = parent[parent[i]];
   return i;
-}
-
-std::string format_point(const Vec3& p) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "(%.3f, %.3f, %.3f) mm", p.x(), p.y(), p.z());
-  return buffer;
 }
 
 // The pieces glued into one mesh along coincident boundary vertices.

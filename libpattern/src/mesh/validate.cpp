@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "pattern/error.h"
+#include "pattern/format.h"
 
 namespace pattern {
 
@@ -72,12 +73,6 @@ bool is_zero_area(const TriangleMesh& mesh, int face, double ratio) {
 }
 
 namespace {
-
-std::string point_text(const Vec3& p) {
-  char buffer[96];
-  std::snprintf(buffer, sizeof buffer, "(%.6g, %.6g, %.6g)", p.x(), p.y(), p.z());
-  return buffer;
-}
 
 std::string face_text(const TriangleMesh& mesh, int f) {
   const auto& t = mesh.triangles[f];
@@ -199,11 +194,11 @@ MeshInspection inspect_mesh(const TriangleMesh& mesh, bool expect_single_compone
     }
     if (degenerate)
       add(MeshProblem::degenerate_face, degenerate, first_degenerate, centroid(mesh, first_degenerate),
-          face_text(mesh, first_degenerate) + " at " + point_text(centroid(mesh, first_degenerate)) +
+          face_text(mesh, first_degenerate) + " at " + format_point(centroid(mesh, first_degenerate)) +
               " repeats a vertex (degenerate face)");
     if (zero)
       add(MeshProblem::zero_area_face, zero, first_zero, centroid(mesh, first_zero),
-          face_text(mesh, first_zero) + " at " + point_text(centroid(mesh, first_zero)) +
+          face_text(mesh, first_zero) + " at " + format_point(centroid(mesh, first_zero)) +
               " has zero area (its corners are on one line)");
   }
   std::vector<std::uint8_t> referenced(nv, 0);
@@ -218,7 +213,7 @@ MeshInspection inspect_mesh(const TriangleMesh& mesh, bool expect_single_compone
       }
     if (count)
       add(MeshProblem::unreferenced_vertex, count, first, mesh.positions[first],
-          "vertex " + std::to_string(first) + " at " + point_text(mesh.positions[first]) + " belongs to no face");
+          "vertex " + std::to_string(first) + " at " + format_point(mesh.positions[first]) + " belongs to no face");
   }
 
   const std::vector<Half> halves = sorted_halfedges(mesh);
@@ -235,7 +230,7 @@ MeshInspection inspect_mesh(const TriangleMesh& mesh, bool expect_single_compone
       const Half& h = halves[i];
       auto edge = [&] {
         return "edge (" + std::to_string(h.lo) + ", " + std::to_string(h.hi) + ") at " +
-               point_text((mesh.positions[h.lo] + mesh.positions[h.hi]) / 2.0);
+               format_point((mesh.positions[h.lo] + mesh.positions[h.hi]) / 2.0);
       };
       if (j - i > 2) {
         if (nm_first < 0) {
@@ -315,7 +310,7 @@ MeshInspection inspect_mesh(const TriangleMesh& mesh, bool expect_single_compone
     }
     if (count)
       add(MeshProblem::non_manifold_vertex, count, first, mesh.positions[first],
-          "vertex " + std::to_string(first) + " at " + point_text(mesh.positions[first]) + " is non-manifold: its " +
+          "vertex " + std::to_string(first) + " at " + format_point(mesh.positions[first]) + " is non-manifold: its " +
               std::to_string(first_degree) + " faces form " + std::to_string(first_fans) +
               " separate fans (pinched vertex)");
   }
@@ -351,7 +346,7 @@ MeshInspection inspect_mesh(const TriangleMesh& mesh, bool expect_single_compone
         if (component[f] == 1) second = f;
       add(MeshProblem::several_components, out.component_count, second, centroid(mesh, second),
           "has " + std::to_string(out.component_count) + " separate parts where one piece is expected; the second starts at " +
-              face_text(mesh, second) + " at " + point_text(centroid(mesh, second)) + " (" + std::to_string(size[1]) +
+              face_text(mesh, second) + " at " + format_point(centroid(mesh, second)) + " (" + std::to_string(size[1]) +
               " faces, against " + std::to_string(size[0]) + " in the first)");
     }
   }
@@ -524,7 +519,7 @@ ValidateResult validate_mesh(const TriangleMesh& input, const ValidateOptions& o
       while (!reversed[f]) ++f;
       throw Error(ErrorCode::bad_mesh,
                   what + ": after splitting non-manifold vertices, " + std::to_string(final_flips) + " faces (the first " +
-                      face_text(mesh, f) + " at " + point_text(centroid(mesh, f)) +
+                      face_text(mesh, f) + " at " + format_point(centroid(mesh, f)) +
                       ") disagree in orientation with their neighbours",
                   hint_for(MeshProblem::inconsistent_orientation));
     }

@@ -254,33 +254,26 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
         }
       }
       info.pressure_coeffs = merged(info.pressure_coeffs);
+      auto add_anchor_row = [&](RowKind kind, decltype(info.pressure_coeffs) coeffs) {
+        RelaxModel::LinearRow row;
+        row.kind = kind;
+        row.coeffs = std::move(coeffs);
+        row.target = anchor.value;
+        row.weight = m.anchor_weight;
+        row.node = info.node;
+        row.anchor_piece = p;
+        row.anchor_index = a;
+        m.linear_rows.push_back(std::move(row));
+      };
       if (anchor.target == AnchorTarget::pressure) {
-        if (info.has_row) {
-          RelaxModel::LinearRow row;
-          row.kind = RowKind::pressure;
-          row.coeffs = info.pressure_coeffs;
-          row.target = anchor.value;
-          row.weight = m.anchor_weight;
-          row.node = info.node;
-          row.anchor_piece = p;
-          row.anchor_index = a;
-          m.linear_rows.push_back(std::move(row));
-        }
+        if (info.has_row) add_anchor_row(RowKind::pressure, info.pressure_coeffs);
       } else {
         // A strain anchor fixes the strain of every bar at its vertex (all members of its node).
         std::vector<int> seen;
         for (const BarAt& b : bars) {
           if (std::find(seen.begin(), seen.end(), b.bar) != seen.end()) continue;
           seen.push_back(b.bar);
-          RelaxModel::LinearRow row;
-          row.kind = RowKind::strain_anchor;
-          row.coeffs = {{b.bar, 1.0}};
-          row.target = anchor.value;
-          row.weight = m.anchor_weight;
-          row.node = info.node;
-          row.anchor_piece = p;
-          row.anchor_index = a;
-          m.linear_rows.push_back(std::move(row));
+          add_anchor_row(RowKind::strain_anchor, {{b.bar, 1.0}});
         }
       }
       m.anchors.push_back(std::move(info));

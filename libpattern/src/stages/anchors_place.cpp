@@ -2,17 +2,12 @@
 #include <sstream>
 
 #include "pattern/error.h"
+#include "pattern/format.h"
 #include "pattern/mesh/geometry.h"
 #include "stages/stages.h"
 
 namespace pattern::stages {
 namespace {
-
-std::string point_text(const Vec3& p) {
-  std::ostringstream out;
-  out << "(" << p.x() << ", " << p.y() << ", " << p.z() << ") mm";
-  return out.str();
-}
 
 class AnchorsPlaceStage final : public Stage {
  public:
@@ -72,9 +67,9 @@ class AnchorsPlaceStage final : public Stage {
       Piece& piece = garment.pieces[best_piece];
       if (distance > limit)
         throw Error(ErrorCode::bad_scene,
-                    where + ": point " + point_text(spec.point) + " is " + std::to_string(distance) +
-                        " mm from the nearest vertex (vertex " + std::to_string(best_vertex) + " of piece " + piece.name +
-                        " at " + point_text(piece.mesh.positions[best_vertex]) + "), more than " + std::to_string(limit) + " mm",
+                    where + ": point " + format_point(spec.point) + " is " + format_mm(distance) +
+                        " from the nearest vertex (vertex " + std::to_string(best_vertex) + " of piece " + piece.name +
+                        " at " + format_point(piece.mesh.positions[best_vertex]) + "), more than " + format_mm(limit),
                     "the anchor is off the surface: check its coordinates and the scene's \"units\", or raise anchoring.max_distance");
       for (const auto& other : piece.anchors)
         if (other.vertex == best_vertex)

@@ -117,16 +117,8 @@ class MeshRemeshStage final : public Stage {
     ctx.record.figures["fixed_vertices"] = result.fixed_vertices;
     for (size_t p = 0; p < garment.pieces.size(); ++p) {
       Piece& piece = garment.pieces[p];
+      // No anchors to re-snap: anchors.place runs after this stage.
       piece.set_mesh(result.meshes[p], piece.name + " (remeshed)");
-      for (auto& anchor : piece.anchors) {  // vertex ids changed: snap again
-        int best = 0;
-        for (int v = 1; v < piece.mesh.vertex_count(); ++v)
-          if ((piece.mesh.positions[v] - anchor.point).squaredNorm() <
-              (piece.mesh.positions[best] - anchor.point).squaredNorm())
-            best = v;
-        anchor.vertex = best;
-        anchor.snap_distance = (piece.mesh.positions[best] - anchor.point).norm();
-      }
       if (!result.after[p].meets_target)
         ctx.warn("piece '" + piece.name + "' misses the quality target after remeshing: min angle " +
                  std::to_string(result.after[p].min_angle_deg) + " deg, " +
