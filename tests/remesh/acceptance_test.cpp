@@ -1,17 +1,17 @@
 // Issue 4's acceptance examples on ../shared/meshes, driven through the library functions
-// (import, cut, remesh, sew) so that they test the algorithms themselves; the scenes in
-// meshes/scenes/ run the same chains through the pipeline (scenes_test.cpp).
+// (import, cut, remesh, sew) so that they test the algorithms themselves; the cuts are the
+// scenes' own (meshes/scenes/, read by scene_cut.h), which scenes_test.cpp runs through the
+// pipeline.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "pattern/garment.h"
-#include "pattern/io/import_mesh.h"
 #include "pattern/mesh/cut.h"
 #include "pattern/mesh/remesh.h"
 #include "pattern/mesh/sew.h"
-#include "pattern/units.h"
+#include "remesh/scene_cut.h"
 #include "support/shared_meshes.h"
 
 namespace pattern {
@@ -30,22 +30,16 @@ void expect_quality(const RemeshResult& result) {
   }
 }
 
-// The knee sleeve: OpenLimb's mean skin (dimensionless, read as dm, Z up), cut by two planes
-// around the knee and one seam down the back (+y). Points in mm (the file's units x 100).
-CutOptions knee_cut() {
-  CutOptions options;
-  options.planes = {{Vec3(0, 0, -12), Vec3(0, 0, 1)}, {Vec3(0, 0, 20), Vec3(0, 0, -1)}};
-  options.curves = {{"back",
-                     {Vec3(2.11, 14.62, -12), Vec3(2.02, 14.68, -6), Vec3(2.48, 14.68, 0), Vec3(1.55, 14.72, 6),
-                      Vec3(2.42, 14.97, 12), Vec3(2.23, 15.54, 18), Vec3(2.47, 15.83, 20)}}};
-  options.names = {{"knee_sleeve", Vec3(0, -15, 4)}};
-  return options;
-}
+using testing::load_scene_cut;
 
+// The knee sleeve: OpenLimb's mean skin (dimensionless, read as dm, Z up), cut by two planes
+// around the knee (z = -12 and 20 mm) and one seam down the back (+y).
 TEST(acceptance, knee_sleeve_is_one_piece_with_one_self_seam_and_two_free_cuffs) {
   PATTERN_SHARED_MESH_OR_SKIP(file, "openlimb/Mean_Skin_Shape.stl");
-  const auto imported = import_mesh(file, {.scale = millimetres_per(LengthUnit::dm)});
-  const CutResult cut = cut_into_pieces(imported.mesh, knee_cut(), "Mean_Skin_Shape.stl");
+  const auto knee = load_scene_cut("knee_sleeve");
+  ASSERT_EQ(knee.options.planes.size(), 2u);
+  const double z_low = knee.options.planes[0].point.z(), z_high = knee.options.planes[1].point.z();
+  const CutResult cut = cut_into_pieces(knee.mesh, knee.options, knee.what);
   ASSERT_EQ(cut.pieces.size(), 1u);
   EXPECT_TRUE(cut.warnings.empty()) << cut.warnings.front();
   RemeshOptions remesh;  // target derived from the area
@@ -64,8 +58,8 @@ TEST(acceptance, knee_sleeve_is_one_piece_with_one_self_seam_and_two_free_cuffs)
   for (int e = 0; e < piece.topology.edge_count(); ++e)
     if (piece.edge_kind[e] == EdgeKind::free) {
       const double z = piece.mesh.positions[piece.topology.edges[e][0]].z();
-      (std::abs(z - Vec3(0, 0, -12).z()) < 1e-6 ? free_low : free_high) += 1;
-      EXPECT_TRUE(std::abs(z - Vec3(0, 0, -12).z()) < 1e-6 || std::abs(z - Vec3(0, 0, 20).z()) < 1e-6) << z;
+      (std::abs(z - z_low) < 1e-6 ? free_low : free_high) += 1;
+      EXPECT_TRUE(std::abs(z - z_low) < 1e-6 || std::abs(z - z_high) < 1e-6) << z;
     }
   EXPECT_GT(free_low, 20);
   EXPECT_GT(free_high, 20);
@@ -75,28 +69,12 @@ TEST(acceptance, knee_sleeve_is_one_piece_with_one_self_seam_and_two_free_cuffs)
 
 // The two-piece forearm sleeve: MakeHuman's base mesh (body group, dm, Y up), left forearm
 // between planes across the elbow and the wrist, seams down both sides.
-CutOptions forearm_cut() {
-  const Vec3 axis = Vec3(0.5213, -0.4804, 0.7053);
-  CutOptions options;
-  options.planes = {{Vec3(335.20, 326.60, 49.80), axis}, {Vec3(416.80, 251.40, 160.20), -axis}};
-  options.seed = Vec3(375.58, 286.05, 103.30);
-  options.curves = {
-      {"radial",
-       {Vec3(306.08, 327.44, 71.90), Vec3(328.39, 307.56, 97.35), Vec3(352.17, 289.36, 122.85),
-        Vec3(376.47, 270.54, 147.57), Vec3(401.46, 252.53, 172.30)}},
-      {"ulnar",
-       {Vec3(360.54, 326.10, 30.73), Vec3(380.61, 304.84, 56.90), Vec3(400.06, 286.94, 85.81),
-        Vec3(416.97, 267.16, 115.32), Vec3(435.12, 251.77, 146.91)}}};
-  options.names = {{"front", Vec3(369.83, 264.33, 92.76)}, {"back", Vec3(383.61, 314.40, 116.68)}};
-  return options;
-}
-
 TEST(acceptance, forearm_front_and_back_keep_seam_vertices_coincident_to_zero_after_remeshing) {
   PATTERN_SHARED_MESH_OR_SKIP(file, "mpfb2/makehuman_base_hm08.obj");
-  const auto imported = import_mesh(file, {.scale = millimetres_per(LengthUnit::dm), .group = "body"});
-  const CutResult cut = cut_into_pieces(imported.mesh, forearm_cut(), "makehuman_base_hm08.obj#body");
+  const auto forearm = load_scene_cut("forearm_two_piece");
+  const CutResult cut = cut_into_pieces(forearm.mesh, forearm.options, forearm.what);
   ASSERT_EQ(cut.pieces.size(), 2u);
-  EXPECT_EQ(cut.dropped_components, cut.dropped_components);
+  EXPECT_GT(cut.dropped_components, 0);  // the seed leaves the other arm and the torso out
   for (const auto& w : cut.warnings) ADD_FAILURE() << w;
   std::vector<TriangleMesh> meshes;
   std::vector<std::string> names;
@@ -131,49 +109,14 @@ TEST(acceptance, forearm_front_and_back_keep_seam_vertices_coincident_to_zero_af
   }
 }
 
-// The tights: MakeHuman's tightshelper (dm, Y up, +z forward), cut at the waist, down the
-// centre from the front waist through the crotch to the back waist, and front from back along
-// the sides (waist, armpit, underarm, wrist) and the shoulders (neck, shoulder, top of the arm,
-// wrist): four pieces, front, back and two legs. Points in mm.
-CutOptions tights_cut() {
-  CutOptions options;
-  options.curves = {
-      {"waist",
-       {Vec3(0, 80, 143.21), Vec3(106.69, 80, 118.56), Vec3(170.4, 80, 9.74), Vec3(113.97, 80, -89.31),
-        Vec3(0, 80, -81.69), Vec3(-113.97, 80, -89.31), Vec3(-170.4, 80, 9.74), Vec3(-106.69, 80, 118.56)},
-       true},
-      {"centre",
-       {Vec3(0, 80, 143.21), Vec3(0, 40, 134.9), Vec3(0, 0, 121.02), Vec3(0, -20, 111.28), Vec3(0, -46, 8.3),
-        Vec3(0, -20, -50.82), Vec3(0, 0, -67.49), Vec3(0, 40, -85.72), Vec3(0, 80, -81.69)}}};
-  for (double side : {1.0, -1.0}) {
-    auto mirrored = [side](std::vector<Vec3> points) {
-      for (auto& p : points) p.x() *= side;
-      return points;
-    };
-    const std::string name = side > 0 ? "left" : "right";
-    options.curves.push_back(
-        {name + "_side",
-         mirrored({Vec3(170.4, 80, 9.74), Vec3(158.27, 160, 17.83), Vec3(123.56, 240, 24.33), Vec3(113.13, 280, 20.42),
-                   Vec3(249.07, 357.40, 2.89), Vec3(312.49, 299.03, 40.83), Vec3(366.33, 269.21, 76.22),
-                   Vec3(396.24, 243.23, 123.82), Vec3(432.39, 212.38, 166.75)})});
-    options.curves.push_back(
-        {name + "_shoulder",
-         mirrored({Vec3(51.44, 615.37, 12.90), Vec3(100, 575.92, -4.77), Vec3(150, 577.6, 12.75),
-                   Vec3(200, 560.55, 12.63), Vec3(272.16, 454.27, 22.58), Vec3(350.93, 363.98, 67.19),
-                   Vec3(381.38, 325.75, 105.79), Vec3(409.53, 291.89, 149.04), Vec3(433.29, 255.81, 191.22)})});
-  }
-  options.names = {{"front", Vec3(0, 300, 200)},
-                   {"back", Vec3(0, 300, -150)},
-                   {"left_leg", Vec3(150, -400, 30)},
-                   {"right_leg", Vec3(-150, -400, 30)}};
-  return options;
-}
-
-TEST(acceptance, tights_cut_into_four_pieces_remesh_to_quality_and_sew_back_exactly) {
-  PATTERN_SHARED_MESH_OR_SKIP(file, "makehuman-assets/tightshelper.obj");
-  const auto imported = import_mesh(file, {.scale = millimetres_per(LengthUnit::dm)});
-  const CutResult cut = cut_into_pieces(imported.mesh, tights_cut(), "tightshelper.obj");
-  ASSERT_EQ(cut.pieces.size(), 4u);
+// The tights: MakeHuman's helper-tights (dm, Y up, +z forward), a full-body suit open at the
+// neck and wrists, cut into 14 pieces: torso, sleeves and legs front and back, feet outer and
+// inner (meshes/scenes/tights.json says where each seam runs).
+TEST(acceptance, tights_cut_into_fourteen_disks_remesh_to_quality_and_sew_back_exactly) {
+  PATTERN_SHARED_MESH_OR_SKIP(file, "mpfb2/makehuman_base_hm08.obj");
+  const auto tights = load_scene_cut("tights");
+  const CutResult cut = cut_into_pieces(tights.mesh, tights.options, tights.what);
+  ASSERT_EQ(cut.pieces.size(), 14u);
   for (const auto& w : cut.warnings) ADD_FAILURE() << w;
   std::vector<TriangleMesh> meshes;
   std::vector<std::string> names;
@@ -188,19 +131,35 @@ TEST(acceptance, tights_cut_into_four_pieces_remesh_to_quality_and_sew_back_exac
   expect_quality(remeshed);
   Garment garment;
   for (size_t p = 0; p < meshes.size(); ++p) garment.pieces.push_back(make_piece(names[p], remeshed.meshes[p]));
-  const SewResult sew = sew_coincident_boundaries(garment, {});
-  // front+back (sides and shoulders: 4), front and back with each leg (waist halves: 4),
-  // the legs with each other (the centre seam, one run from front waist to back waist).
-  EXPECT_EQ(sew.seams, 9);
+  const SewResult sew = sew_coincident_boundaries(garment, {});  // tolerance 0: bit-identical
+  // Per side: leg front+back (outseam, inseam), the ankle loop in four (legs front and back with
+  // feet outer and inner), the foot seam, sleeve front+back (underarm, top), the waist and the
+  // armhole (front with front, back with back): 13. Torso front+back: 4 (sides, shoulders).
+  // Across the centre seam: the leg fronts, the leg backs: 2. 2 x 13 + 4 + 2 = 32.
+  EXPECT_EQ(sew.seams, 32);
+  for (const auto& seam : garment.seams) EXPECT_NE(seam.side_a.piece, seam.side_b.piece) << seam.name;
+  double free_length = 0.0;
   for (const auto& piece : garment.pieces) {
     SCOPED_TRACE(piece.name);
     EXPECT_EQ(piece.topology.boundary_loops.size(), 1u);  // every piece a disk
     EXPECT_GT(count_kind(piece, EdgeKind::sewn), 0);
+    // Free edges are only the suit's own openings: the neck (torso) and the wrists (sleeves).
+    const bool has_opening = piece.name == "front" || piece.name == "back" || piece.name.find("sleeve") != std::string::npos;
+    EXPECT_EQ(count_kind(piece, EdgeKind::free) > 0, has_opening);
+    for (int e = 0; e < piece.topology.edge_count(); ++e)
+      if (piece.edge_kind[e] == EdgeKind::free)
+        free_length += (piece.mesh.positions[piece.topology.edges[e][0]] - piece.mesh.positions[piece.topology.edges[e][1]]).norm();
   }
-  // Free edges are only the neck and the wrists (the tights' own openings).
-  int free_edges = 0;
-  for (const auto& piece : garment.pieces) free_edges += count_kind(piece, EdgeKind::free);
-  EXPECT_GT(free_edges, 0);
+  // ... all of them: the free edges add up to the suit's openings (remeshing may shorten a
+  // boundary polyline a little by collapsing, never lengthen it).
+  const Topology region = build_topology(cut.region);
+  double openings = 0.0;
+  for (int e = 0; e < region.edge_count(); ++e)
+    if (region.is_boundary_edge(e))
+      openings += (cut.region.positions[region.edges[e][0]] - cut.region.positions[region.edges[e][1]]).norm();
+  EXPECT_EQ(region.boundary_loops.size(), 3u);  // neck, two wrists
+  EXPECT_LE(free_length, openings * (1 + 1e-12));
+  EXPECT_GE(free_length, 0.97 * openings);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "pattern/io/scene.h"
 #include "pattern/pipeline/registry.h"
 #include "pattern/stage.h"
+#include "remesh/scene_cut.h"
 #include "support/run_tool.h"
 #include "support/shared_meshes.h"
 
@@ -26,7 +27,7 @@ struct Chain {
   RunReport report;
 };
 
-// Runs `stages` in order on the scene, as the pipeline would. The cut section's nested keys
+// Runs `stages` in order on the scene, as the pipeline would.
 Chain run_chain(const fs::path& scene_file, const std::vector<std::string>& stages, const fs::path& output,
                 std::function<void(Scene&)> edit = {}) {
   Scene scene = load_scene(scene_file);
@@ -56,7 +57,7 @@ Chain run_chain(const fs::path& scene_file, const std::vector<std::string>& stag
   return chain;
 }
 
-fs::path scene_path(const std::string& name) { return testing::source_dir() / "meshes" / "scenes" / (name + ".json"); }
+fs::path scene_path(const std::string& name) { return testing::cut_scene_path(name); }
 
 const std::vector<std::string> to_tags = {"io.import", "mesh.validate", "seams.cut", "mesh.remesh", "seams.tag"};
 
@@ -128,32 +129,40 @@ TEST(scenes, forearm_scene_gives_front_and_back_sewn_on_two_seams) {
   expect_remesh_quality(chain);
 }
 
-TEST(scenes, tights_scene_cuts_four_disks_sewn_on_nine_seams_with_quality) {
-  PATTERN_SHARED_MESH_OR_SKIP(mesh, "makehuman-assets/tightshelper.obj");
+TEST(scenes, tights_scene_cuts_fourteen_disks_sewn_on_thirty_two_seams_with_quality) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
   testing::TempDir dir;
-  const Chain chain = run_chain(scene_path("tights"), to_tags, dir / "out");
-  ASSERT_EQ(chain.garment.pieces.size(), 4u);
-  for (const char* name : {"front", "back", "left_leg", "right_leg"}) {
+  std::vector<std::string> stages = to_tags;
+  stages.push_back("anchors.place");
+  const Chain chain = run_chain(scene_path("tights"), stages, dir / "out");
+  ASSERT_EQ(chain.garment.pieces.size(), 14u);
+  std::vector<std::string> names{"front", "back"};
+  for (const char* side : {"left", "right"})
+    for (const char* part : {"sleeve_front", "sleeve_back", "leg_front", "leg_back", "foot_outer", "foot_inner"})
+      names.push_back(std::string(side) + "_" + part);
+  for (const auto& name : names) {
     const int p = chain.garment.piece_index(name);
     ASSERT_GE(p, 0) << name;
     EXPECT_EQ(chain.garment.pieces[p].topology.boundary_loops.size(), 1u) << name;
+    EXPECT_EQ(chain.garment.pieces[p].anchors.size(), 1u) << name;  // no piece left undetermined
   }
-  // front+back on 4 (sides, shoulders), each of front and back with each leg (waist halves),
-  // and the legs with each other along the centre seam, one run from front to back waist.
-  EXPECT_EQ(chain.garment.seams.size(), 9u);
+  // acceptance_test.cpp counts them: 13 per side, 4 between the torso halves, 2 across the centre.
+  EXPECT_EQ(chain.garment.seams.size(), 32u);
   expect_remesh_quality(chain);
+  // The cut reads the group that io.import selected, not the file again.
+  EXPECT_EQ(record_of(chain, "seams.cut").figures["region_faces"], 5300);
 }
 
 // The whole chain on the tights takes minutes on two cores (the solve), so it runs only when
 // PATTERN_SLOW_TESTS is set.
 TEST(scenes, tights_scene_runs_cut_remesh_tag_solve_flatten_with_equal_sewn_lengths) {
-  PATTERN_SHARED_MESH_OR_SKIP(mesh, "makehuman-assets/tightshelper.obj");
-  if (!std::getenv("PATTERN_SLOW_TESTS")) GTEST_SKIP() << "slow (solves ~30k faces): set PATTERN_SLOW_TESTS=1";
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
+  if (!std::getenv("PATTERN_SLOW_TESTS")) GTEST_SKIP() << "slow (solves ~27k faces): set PATTERN_SLOW_TESTS=1";
   testing::TempDir dir;
   const Chain chain = run_chain(scene_path("tights"), to_flat, dir / "out");
-  ASSERT_EQ(chain.garment.pieces.size(), 4u);
+  ASSERT_EQ(chain.garment.pieces.size(), 14u);
   expect_remesh_quality(chain);
-  ASSERT_EQ(chain.garment.seams.size(), 9u);
+  ASSERT_EQ(chain.garment.seams.size(), 32u);
   EXPECT_LT(worst_sewn_length_difference(chain.garment), 1e-6);
 }
 
@@ -192,6 +201,163 @@ TEST(scenes, pattern_validate_accepts_the_cut_scenes) {
     const auto run = testing::run_tool({"validate", scene_path(name).string()});
     EXPECT_EQ(run.exit_code, 0) << name << ": " << run.err;
   }
+}
+
+// A band on the knee sleeve's top cuff: that cuff's edges become sewn to no piece (unstretched
+// bars for the solver), the bottom cuff stays free, and report and preview say so.
+TEST(scenes, a_band_named_by_a_point_in_the_top_cuff_sews_that_cuff_only) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");
+  testing::TempDir dir;
+  const Chain chain = run_chain(scene_path("knee_sleeve"), to_tags, dir / "out", [](Scene& scene) {
+    scene.bands.push_back({"top_band", Vec3(0, 0, 20)});  // the middle of the cuff at z = 0.2 dm
+  });
+  ASSERT_EQ(chain.garment.pieces.size(), 1u);
+  const Piece& piece = chain.garment.pieces[0];
+  int band = 0, free_top = 0, free_bottom = 0;
+  for (int e = 0; e < piece.topology.edge_count(); ++e) {
+    const double z = piece.mesh.positions[piece.topology.edges[e][0]].z();
+    if (piece.edge_kind[e] == EdgeKind::sewn && piece.edge_seam[e] < 0) {
+      ++band;
+      EXPECT_NEAR(z, 20.0, 1e-6);
+    }
+    if (piece.edge_kind[e] == EdgeKind::free) (z > 0 ? free_top : free_bottom) += 1;
+  }
+  EXPECT_GT(band, 20);
+  EXPECT_EQ(free_top, 0);
+  EXPECT_GT(free_bottom, 20);
+  const auto& figures = record_of(chain, "seams.tag").figures;
+  ASSERT_EQ(figures["bands"].size(), 1u);
+  EXPECT_EQ(figures["bands"][0]["name"], "top_band");
+  EXPECT_EQ(figures["bands"][0]["edges"], band);
+  EXPECT_EQ(chain.report.pieces["knee_sleeve"]["seams"]["band_edges"], band);
+}
+
+// With "seams": "none", a band still applies; and since an opening is a maximal run of free
+// edges, the cut's unsewn sides belong to it: the band takes the knee sleeve's whole outline.
+TEST(scenes, a_band_applies_without_seams_to_the_whole_free_run) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");
+  testing::TempDir dir;
+  const Chain chain = run_chain(scene_path("knee_sleeve"), to_tags, dir / "out", [](Scene& scene) {
+    scene.seam_mode = SeamMode::none;
+    scene.bands.push_back({"top_band", Vec3(0, 0, 20)});
+  });
+  EXPECT_TRUE(chain.garment.seams.empty());
+  EXPECT_TRUE(chain.garment.sewn_nodes.empty());
+  EXPECT_EQ(record_of(chain, "seams.tag").status, StageStatus::ran);
+  const Piece& piece = chain.garment.pieces.at(0);
+  ASSERT_EQ(piece.topology.boundary_loops.size(), 1u);
+  EXPECT_EQ(count_kind(piece, EdgeKind::free), 0);
+  EXPECT_EQ(count_kind(piece, EdgeKind::sewn), static_cast<int>(piece.topology.boundary_loops[0].size()));
+}
+
+// The same band from a scene file, through the tool: seams_preview.ply draws it magenta.
+TEST(scenes, the_seams_preview_draws_a_band_in_its_own_colour) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");
+  testing::TempDir dir;
+  nlohmann::json j = nlohmann::json::parse(testing::read_file(scene_path("knee_sleeve")), nullptr, true, true);
+  j["pieces"][0]["mesh"] = mesh.string();
+  j["bands"] = nlohmann::json::parse(R"([{"name": "top_band", "point": [0, 0, 0.2]}])");
+  const fs::path file = dir / "knee.json";
+  write_text_file(file, j.dump());
+  const auto run = testing::run_tool({"run", file.string(), "--only", "seams.tag", "--output", (dir / "out").string(), "-q"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto report = nlohmann::json::parse(testing::read_file(dir / "out" / "report.json"));
+  const int band = report["pieces"]["knee_sleeve"]["seams"]["band_edges"].get<int>();
+  EXPECT_GT(band, 20);
+  const std::string preview = testing::read_file(dir / "out" / "seams_preview.ply");
+  EXPECT_NE(preview.find("bands magenta"), std::string::npos);
+  int magenta = 0;
+  for (size_t at = preview.find(" 255 0 255\n"); at != std::string::npos; at = preview.find(" 255 0 255\n", at + 1)) ++magenta;
+  EXPECT_EQ(magenta, band);
+}
+
+// Bands at both cuffs of the forearm, solved: the band bars are sewn bars, so the solver keeps
+// them unstretched (eps = 0), as the paper's Assumption 5 keeps every sewn bar.
+TEST(scenes, band_bars_stay_unstretched_through_the_solve) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
+  testing::TempDir dir;
+  const Chain chain = run_chain(scene_path("forearm_two_piece"), to_flat, dir / "out", [](Scene& scene) {
+    scene.sections["remesh"]["target_edge_length"] = 10.0;
+    // The points of the cut planes: the middle of the elbow and wrist cuffs (dm -> mm).
+    scene.bands.push_back({"elbow", Vec3(335.2, 326.6, 49.8)});
+    scene.bands.push_back({"wrist", Vec3(416.8, 251.4, 160.2)});
+  });
+  const auto& bands = record_of(chain, "seams.tag").figures["bands"];
+  ASSERT_EQ(bands.size(), 2u);
+  int band_edges = 0;
+  for (const auto& piece : chain.garment.pieces) {
+    SCOPED_TRACE(piece.name);
+    ASSERT_EQ(piece.strains.size(), piece.edge_kind.size());
+    EXPECT_EQ(std::count(piece.edge_kind.begin(), piece.edge_kind.end(), EdgeKind::free), 0);  // both cuffs banded
+    for (size_t e = 0; e < piece.edge_kind.size(); ++e)
+      if (piece.edge_kind[e] == EdgeKind::sewn && piece.edge_seam[e] < 0) {
+        ++band_edges;
+        EXPECT_NEAR(piece.strains[e], 0.0, 1e-9) << "edge " << e;
+      }
+  }
+  EXPECT_EQ(band_edges, bands[0]["edges"].get<int>() + bands[1]["edges"].get<int>());
+
+  // Without the bands the same cuffs stretch: the zero above is the band's doing.
+  const Chain free_cuffs = run_chain(scene_path("forearm_two_piece"), to_flat, dir / "free", [](Scene& scene) {
+    scene.sections["remesh"]["target_edge_length"] = 10.0;
+  });
+  double largest = 0.0;
+  for (const auto& piece : free_cuffs.garment.pieces)
+    for (size_t e = 0; e < piece.edge_kind.size(); ++e)
+      if (piece.edge_kind[e] == EdgeKind::free) largest = std::max(largest, std::abs(piece.strains.at(e)));
+  EXPECT_GT(largest, 1e-3);
+}
+
+TEST(scenes, a_band_with_an_unknown_key_or_a_repeated_name_is_a_scene_error) {
+  const fs::path mesh = testing::source_dir() / "meshes" / "generated" / "cylinder_r54.75_front.obj";
+  auto parse = [&](const char* bands) {
+    nlohmann::json j = {{"units", "mm"}, {"pieces", {{{"name", "a"}, {"mesh", mesh.string()}}}}};
+    j["bands"] = nlohmann::json::parse(bands);
+    return parse_scene(j, mesh.parent_path());
+  };
+  EXPECT_EQ(parse(R"([{"name": "cuff", "point": [0, 0, 1]}])").bands.at(0).point, Vec3(0, 0, 1));
+  try {
+    parse(R"([{"name": "cuff", "point": [0, 0, 0], "radius": 3}])");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::bad_scene);
+    EXPECT_NE(e.message().find("bands[0].radius"), std::string::npos) << e.message();
+  }
+  try {
+    parse(R"([{"name": "cuff", "point": [0, 0, 0]}, {"name": "cuff", "point": [0, 0, 9]}])");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(e.message().find("bands[1].name"), std::string::npos) << e.message();
+  }
+}
+
+TEST(scenes, a_cut_with_region_groups_is_refused_pointing_to_the_pieces_group) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");
+  nlohmann::json j = nlohmann::json::parse(R"({"units": "dm", "pieces": [{"name": "leg", "mesh": "x"}],
+                                              "cut": {"region": {"groups": ["body"]}}})");
+  j["pieces"][0]["mesh"] = mesh.string();
+  try {
+    parse_scene(j, mesh.parent_path());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::bad_scene);
+    EXPECT_NE(e.message().find("cut.region.groups"), std::string::npos) << e.message();
+    EXPECT_NE(e.hint().find("\"group\""), std::string::npos) << e.hint();
+  }
+}
+
+// `pattern validate` checks the cut's nested keys without running anything.
+TEST(scenes, pattern_validate_refuses_an_unknown_key_inside_the_cut) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");
+  testing::TempDir dir;
+  nlohmann::json j = nlohmann::json::parse(testing::read_file(scene_path("knee_sleeve")), nullptr, true, true);
+  j["pieces"][0]["mesh"] = mesh.string();
+  j["cut"]["curves"][0]["pts"] = nlohmann::json::array();
+  const fs::path file = dir / "knee.json";
+  write_text_file(file, j.dump());
+  const auto run = testing::run_tool({"validate", file.string()});
+  EXPECT_EQ(run.exit_code, 2) << run.err;
+  EXPECT_NE(run.err.find("cut.curves[0]: unknown key \"pts\""), std::string::npos) << run.err;
 }
 
 TEST(scenes, the_docs_cut_example_is_the_knee_sleeve_scenes_cut) {

@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const std::vector<std::string>& scene_structural_keys() {
-  static const std::vector<std::string> keys{"version", "units", "pieces", "seams", "anchors",
+  static const std::vector<std::string> keys{"version", "units", "pieces", "seams", "bands", "anchors",
                                              "material", "baselines", "output"};
   return keys;
 }
@@ -65,6 +65,128 @@ Vec3 get_point(const json& value, const std::string& key, double scale) {
   }
   return p;
 }
+
+// ---- The cut section ----------------------------------------------------------------------
+
+[[noreturn]] void fail_cut(const std::string& key, const std::string& what, const std::string& hint) {
+  throw Error(ErrorCode::bad_scene, (key.empty() ? std::string("cut") : "cut." + key) + ": " + what, hint);
+}
+
+void refuse_unknown_cut(const json& object, const std::string& key, const std::vector<std::string>& allowed) {
+  if (!object.is_object())
+    fail_cut(key, "is " + std::string(object.type_name()) + ", not an object", "see docs/remesh_and_cut.md");
+  for (const auto& [name, value] : object.items())
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail_cut(key, "unknown key \"" + name + "\"", "allowed keys: " + list);
+    }
+}
+
+Vec3 cut_point(const json& value, const std::string& key, double scale) {
+  if (!value.is_array() || value.size() != 3)
+    fail_cut(key, "is " + value.dump() + ", not a point [x, y, z]", "give three numbers in the scene's units");
+  Vec3 p;
+  for (int i = 0; i < 3; ++i) {
+    if (!value[i].is_number()) fail_cut(key, "holds " + value[i].dump() + ", not a number", "give three numbers");
+    p[i] = value[i].get<double>() * scale;
+  }
+  if (!p.allFinite()) fail_cut(key, "is not finite", "give finite numbers");
+  return p;
+}
+
+std::string cut_text(const json& value, const std::string& key) {
+  if (!value.is_string() || value.get<std::string>().empty()) fail_cut(key, "must be a non-empty string", "a name");
+  return value.get<std::string>();
+}
+
+double cut_number(const json& section, const std::string& key) {
+  const json& value = section[key];
+  if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0)
+    fail_cut(key, "is " + value.dump() + ", not a number >= 0", "see `pattern stages` for its range and unit");
+  return value.get<double>();
+}
+
+}  // namespace
+
+CutOptions parse_cut_section(const json& section, LengthUnit units) {
+  const double scale = millimetres_per(units);
+  CutOptions out;
+  if (section.is_null()) return out;
+  refuse_unknown_cut(section, "", {"region", "curves", "pieces", "max_snap_distance", "reach_distance",
+                                   "plane_snap_fraction", "default_name"});
+  if (section.contains("region")) {
+    const json& region = section["region"];
+    // Groups used to be selected here, by re-reading the mesh files behind io.import's back
+    // (and mesh.validate's): say where they went rather than only "unknown key".
+    if (region.is_object() && region.contains("groups"))
+      fail_cut("region.groups", "is no longer read: the cut works on the pieces as imported and validated",
+               "select the group on the piece instead: \"pieces\": [{\"name\": ..., \"mesh\": ..., \"group\": "
+               "\"helper-tights\"}]; for several groups of one file, give one piece per group");
+    refuse_unknown_cut(region, "region", {"planes", "seed"});
+    if (region.contains("planes")) {
+      const json& planes = region["planes"];
+      if (!planes.is_array()) fail_cut("region.planes", "must be a list of {point, normal}", "see docs/remesh_and_cut.md");
+      for (size_t i = 0; i < planes.size(); ++i) {
+        const std::string key = "region.planes[" + std::to_string(i) + "]";
+        refuse_unknown_cut(planes[i], key, {"point", "normal"});
+        if (!planes[i].contains("point") || !planes[i].contains("normal"))
+          fail_cut(key, "needs a point and a normal", "the normal points into the part to keep");
+        CutPlane plane;
+        plane.point = cut_point(planes[i]["point"], key + ".point", scale);
+        plane.normal = cut_point(planes[i]["normal"], key + ".normal", 1.0);
+        if (plane.normal.norm() == 0) fail_cut(key + ".normal", "is zero", "the normal points into the part to keep");
+        out.planes.push_back(plane);
+      }
+    }
+    if (region.contains("seed")) out.seed = cut_point(region["seed"], "region.seed", scale);
+  }
+  if (section.contains("curves")) {
+    const json& curves = section["curves"];
+    if (!curves.is_array()) fail_cut("curves", "must be a list of {name, points}", "see docs/remesh_and_cut.md");
+    for (size_t i = 0; i < curves.size(); ++i) {
+      const std::string key = "curves[" + std::to_string(i) + "]";
+      refuse_unknown_cut(curves[i], key, {"name", "points", "closed"});
+      SeamCurve curve;
+      curve.name = curves[i].contains("name") ? cut_text(curves[i]["name"], key + ".name") : "curve " + std::to_string(i + 1);
+      if (!curves[i].contains("points") || !curves[i]["points"].is_array())
+        fail_cut(key + ".points", "must be a list of points [[x, y, z], ...]", "in the scene's units, on the surface");
+      const json& points = curves[i]["points"];
+      for (size_t k = 0; k < points.size(); ++k)
+        curve.points.push_back(cut_point(points[k], key + ".points[" + std::to_string(k) + "]", scale));
+      if (curves[i].contains("closed")) {
+        if (!curves[i]["closed"].is_boolean()) fail_cut(key + ".closed", "must be true or false", "true for a loop");
+        curve.closed = curves[i]["closed"].get<bool>();
+      }
+      for (const auto& other : out.curves)
+        if (other.name == curve.name) fail_cut(key + ".name", "\"" + curve.name + "\" is used twice", "name each curve once");
+      out.curves.push_back(std::move(curve));
+    }
+  }
+  if (section.contains("pieces")) {
+    const json& pieces = section["pieces"];
+    if (!pieces.is_array()) fail_cut("pieces", "must be a list of {name, point}", "see docs/remesh_and_cut.md");
+    for (size_t i = 0; i < pieces.size(); ++i) {
+      const std::string key = "pieces[" + std::to_string(i) + "]";
+      refuse_unknown_cut(pieces[i], key, {"name", "point"});
+      if (!pieces[i].contains("name") || !pieces[i].contains("point"))
+        fail_cut(key, "needs a name and a point", "the piece nearest the point gets the name");
+      PieceSeed seed{cut_text(pieces[i]["name"], key + ".name"), cut_point(pieces[i]["point"], key + ".point", scale)};
+      for (const auto& other : out.names)
+        if (other.name == seed.name) fail_cut(key + ".name", "\"" + seed.name + "\" is used twice", "name each piece once");
+      out.names.push_back(std::move(seed));
+    }
+  }
+  // The simple options are also declared as OptionSpecs, so the pipeline has checked their
+  // ranges before seams.cut runs; here only their type matters.
+  if (section.contains("max_snap_distance")) out.max_snap_distance = cut_number(section, "max_snap_distance");
+  if (section.contains("reach_distance")) out.reach_distance = cut_number(section, "reach_distance");
+  if (section.contains("plane_snap_fraction")) out.plane_snap_fraction = cut_number(section, "plane_snap_fraction");
+  if (section.contains("default_name")) out.default_name = cut_text(section["default_name"], "default_name");
+  return out;
+}
+
+namespace {
 
 const std::vector<std::string> known_repairs{"drop_degenerate", "drop_unreferenced", "orient", "split_nonmanifold",
                                              "largest_component"};
@@ -158,6 +280,26 @@ Scene parse_scene(const json& j, const fs::path& base_dir, const fs::path& file)
     }
   }
 
+  if (j.contains("bands")) {
+    const auto& bands = j["bands"];
+    if (!bands.is_array())
+      fail("bands", "must be a list", "give [{\"name\": \"waistband\", \"point\": [x, y, z]}], a point near each opening");
+    for (size_t i = 0; i < bands.size(); ++i) {
+      const std::string where = "bands[" + std::to_string(i) + "]";
+      const auto& b = bands[i];
+      if (!b.is_object()) fail(where, "is " + type_of(b) + ", not an object", "give {\"name\": ..., \"point\": [x, y, z]}");
+      refuse_unknown(b, where, {"name", "point"});
+      BandSpec spec;
+      spec.name = get_string(require(b, "name", where, "name the band; the report lists it by name"), where + ".name");
+      if (spec.name.empty()) fail(where + ".name", "is empty", "name the band, e.g. \"waistband\"");
+      for (const auto& other : scene.bands)
+        if (other.name == spec.name) fail(where + ".name", "\"" + spec.name + "\" is used by two bands", "give each band its own name");
+      spec.point = get_point(require(b, "point", where, "give a point [x, y, z] on or near the opening, in the scene's units"),
+                             where + ".point", scale);
+      scene.bands.push_back(std::move(spec));
+    }
+  }
+
   if (j.contains("anchors")) {
     const auto& anchors = j["anchors"];
     if (!anchors.is_array()) fail("anchors", "must be a list", "give [{\"point\": [x, y, z], \"pressure\": 50, \"unit\": \"Pa\"}]");
@@ -230,6 +372,9 @@ Scene parse_scene(const json& j, const fs::path& base_dir, const fs::path& file)
   const auto& structural = scene_structural_keys();
   for (const auto& [key, value] : j.items())
     if (std::find(structural.begin(), structural.end(), key) == structural.end()) scene.sections[key] = value;
+  // seams.cut's nested keys have no OptionSpec types; checking them here lets `pattern
+  // validate` reject a bad cut without running anything.
+  if (scene.sections.contains("cut") && !scene.sections["cut"].is_boolean()) parse_cut_section(scene.sections["cut"], scene.units);
   return scene;
 }
 

@@ -3,6 +3,8 @@
 
 #include "pattern/error.h"
 #include "pattern/io/output_dir.h"
+#include "pattern/io/scene.h"
+#include "pattern/mesh/cut.h"
 #include "pattern/mesh/geometry.h"
 #include "pattern/mesh/sew.h"
 #include "stages/stages.h"
@@ -11,8 +13,8 @@ namespace pattern::stages {
 namespace {
 
 // A PLY of every piece on the body, faces coloured by piece, and the boundary edges as PLY
-// edge elements: sewn edges coloured by seam, free edges black. A designer checks the cut in
-// any mesh viewer (MeshLab shows edges) before solving.
+// edge elements: sewn edges coloured by seam, edges sewn to a band magenta, free edges black.
+// A designer checks the cut in any mesh viewer (MeshLab shows edges) before solving.
 std::string seams_preview_ply(const Garment& garment) {
   static const std::array<std::array<int, 3>, 8> palette{{{230, 159, 0}, {86, 180, 233}, {0, 158, 115}, {240, 228, 66},
                                                            {0, 114, 178}, {213, 94, 0}, {204, 121, 167}, {150, 150, 150}}};
@@ -22,7 +24,7 @@ std::string seams_preview_ply(const Garment& garment) {
     faces += piece.mesh.triangles.size();
     for (auto kind : piece.edge_kind) edges += kind != EdgeKind::interior;
   }
-  std::string out = "ply\nformat ascii 1.0\ncomment libpattern seams.tag preview: faces by piece, sewn edges by seam, free edges black\n";
+  std::string out = "ply\nformat ascii 1.0\ncomment libpattern seams.tag preview: faces by piece, sewn edges by seam, bands magenta, free edges black\n";
   out += "element vertex " + std::to_string(vertices) + "\nproperty double x\nproperty double y\nproperty double z\n";
   out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   out += "element face " + std::to_string(faces) + "\nproperty list uchar int vertex_indices\n";
@@ -44,7 +46,10 @@ std::string seams_preview_ply(const Garment& garment) {
   for (const auto& piece : garment.pieces) {
     for (int e = 0; e < piece.topology.edge_count(); ++e) {
       if (piece.edge_kind[e] == EdgeKind::interior) continue;
-      const auto colour = piece.edge_kind[e] == EdgeKind::sewn ? palette[(piece.edge_seam[e] + 5) % 8] : std::array<int, 3>{0, 0, 0};
+      // The palette has no magenta, so a band never looks like a seam.
+      const std::array<int, 3> colour = piece.edge_kind[e] == EdgeKind::free ? std::array<int, 3>{0, 0, 0}
+                                        : piece.edge_seam[e] < 0             ? std::array<int, 3>{255, 0, 255}
+                                                                             : palette[(piece.edge_seam[e] + 5) % 8];
       out += std::to_string(base + piece.topology.edges[e][0]) + " " + std::to_string(base + piece.topology.edges[e][1]) + " " +
              rgb(colour) + "\n";
     }
@@ -57,7 +62,7 @@ class SeamsTagStage final : public Stage {
  public:
   SeamsTagStage() {
     info_.name = "seams.tag";
-    info_.summary = "classify boundary edges as sewn or free: coincident boundaries of pieces are sewn";
+    info_.summary = "classify boundary edges as sewn or free: coincident boundaries are sewn, and openings with a band";
     info_.section = "sewing";
     info_.options = {
         {.name = "tolerance",
@@ -65,6 +70,7 @@ class SeamsTagStage final : public Stage {
          .default_value = 1e-3,
          .min = 0.0,
          .max = 10.0,
+         .choices = {},
          .unit = "mm",
          .help = "boundary vertices closer than this coincide and are sewn together"},
     };
@@ -75,11 +81,14 @@ class SeamsTagStage final : public Stage {
 
   void run(StageContext& ctx) const override {
     Garment& garment = ctx.garment;
-    if (ctx.scene.seam_mode == SeamMode::none) {
-      // Still "provides" edge kinds: mesh.validate already classified every boundary edge free.
+    auto unsew = [&] {
       for (auto& piece : garment.pieces) piece.reset_edge_kinds();
       garment.seams.clear();
       garment.sewn_nodes.clear();
+    };
+    if (ctx.scene.seam_mode == SeamMode::none && ctx.scene.bands.empty()) {
+      // Still "provides" edge kinds: mesh.validate already classified every boundary edge free.
+      unsew();
       ctx.skip("the scene has no seams: every boundary edge stays free, no sewing terms");
       return;
     }
@@ -93,7 +102,9 @@ class SeamsTagStage final : public Stage {
                       "after seams.cut, the pieces are named by the cut");
         options.pairs.push_back({a, b, spec.name});
       }
-    const SewResult result = sew_coincident_boundaries(garment, options);
+    SewResult result;
+    if (ctx.scene.seam_mode == SeamMode::none) unsew();  // bands only
+    else result = sew_coincident_boundaries(garment, options);
     for (const auto& w : result.warnings) ctx.warn(w);
     if (ctx.scene.seam_mode == SeamMode::listed)
       for (const auto& spec : ctx.scene.seams) {
@@ -123,16 +134,34 @@ class SeamsTagStage final : public Stage {
                        {"length_mm", side_length(seam.side_a)}});
     }
     ctx.record.figures["seams"] = seams;
+
+    // Bands after the seams: an opening is taken whole across the seams' ends.
+    std::vector<BandRequest> requests;
+    for (const auto& band : ctx.scene.bands) requests.push_back({band.name, band.point});
+    const std::vector<BandRun> bands = sew_openings_to_bands(garment, requests);
+    nlohmann::json band_figures = nlohmann::json::array();
+    for (const auto& band : bands) {
+      nlohmann::json pieces = nlohmann::json::array();
+      for (int p : band.pieces) pieces.push_back(garment.pieces[p].name);
+      band_figures.push_back({{"name", band.name},
+                              {"pieces", pieces},
+                              {"edges", band.edges.size()},
+                              {"length_mm", band.length},
+                              {"point_distance_mm", band.distance}});
+    }
+    ctx.record.figures["bands"] = band_figures;
     write_text_file(ctx.output.file("seams_preview.ply"), seams_preview_ply(garment));
     ctx.record.figures["preview"] = "seams_preview.ply";
     ctx.record.figures["sewn_nodes"] = result.sewn_nodes;
     for (const auto& piece : garment.pieces) {
-      int sewn = 0, free = 0;
-      for (auto kind : piece.edge_kind) {
-        sewn += kind == EdgeKind::sewn;
-        free += kind == EdgeKind::free;
+      int sewn = 0, free = 0, band = 0;
+      for (size_t e = 0; e < piece.edge_kind.size(); ++e) {
+        sewn += piece.edge_kind[e] == EdgeKind::sewn;
+        free += piece.edge_kind[e] == EdgeKind::free;
+        band += piece.edge_kind[e] == EdgeKind::sewn && piece.edge_seam[e] < 0;
       }
-      ctx.piece_report(piece.name)["seams"] = {{"sewn_edges", sewn}, {"free_edges", free}};
+      // sewn_edges counts the band edges too: both are unstretched bars for the solver.
+      ctx.piece_report(piece.name)["seams"] = {{"sewn_edges", sewn}, {"band_edges", band}, {"free_edges", free}};
     }
   }
 

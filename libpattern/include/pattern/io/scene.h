@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pattern/garment.h"
+#include "pattern/mesh/cut.h"
 #include "pattern/units.h"
 
 namespace pattern {
@@ -34,6 +35,13 @@ struct SeamSpec {
   std::string piece_a, piece_b;  // equal for a self-seam
 };
 
+// A free opening declared sewn to an elastic band: the opening whose boundary passes nearest
+// `point` (a cuff, a waist) is sewn, so its bars stay unstretched like any sewn edge.
+struct BandSpec {
+  std::string name;
+  Vec3 point = Vec3::Zero();  // mm; on, near or in the middle of the opening
+};
+
 struct Scene {
   int version = 1;
   std::filesystem::path file;  // the scene file itself; empty for an in-memory scene
@@ -42,6 +50,7 @@ struct Scene {
   std::vector<PieceSpec> pieces;
   SeamMode seam_mode = SeamMode::none;
   std::vector<SeamSpec> seams;  // when seam_mode == listed
+  std::vector<BandSpec> bands;  // free openings sewn to elastic bands, by seams.tag
   std::vector<AnchorSpec> anchors;
   Material material;
   std::vector<std::string> baselines;  // "lscm", "arap", "shrink"
@@ -59,6 +68,12 @@ const std::vector<std::string>& scene_structural_keys();
 // `base_dir` resolves relative paths. Stage sections are kept raw; see validate_scene().
 Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& base_dir,
                   const std::filesystem::path& file = {});
+
+// Parses the `cut` section (seams.cut's options, docs/remesh_and_cut.md): region planes and seed,
+// seam curves, piece names, and the simple options when given. Points are in `units`, converted
+// to mm. Unknown keys anywhere are Error(bad_scene) naming "cut.<key>" and listing the allowed
+// keys. parse_scene() calls it, so `pattern validate` checks the nested keys too.
+CutOptions parse_cut_section(const nlohmann::json& section, LengthUnit units);
 
 // Reads and parses a scene file. Throws Error(bad_scene) with the file, line and column on
 // malformed JSON, Error(io_failed) when the file cannot be read.

@@ -2,6 +2,7 @@
 // (polylines of 3D points snapped to mesh edges by shortest paths), cut the mesh open along
 // them, and name the connected parts. CGAL-free; the cut is a real split of vertices, so the
 // two sides of every cut coincide vertex for vertex and sew_coincident_boundaries() sews them.
+// Last, free openings the designer sews to elastic bands (a waistband, a cuff) are tagged sewn.
 #pragma once
 
 #include <array>
@@ -10,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pattern/garment.h"
 #include "pattern/mesh/triangle_mesh.h"
 
 namespace pattern {
@@ -115,5 +117,30 @@ struct CutResult {
 // points are not connected on the surface, when the region is empty, when two names fall in one
 // piece; Error(bad_mesh) when the input is not a manifold. `what` names the input in messages.
 CutResult cut_into_pieces(const TriangleMesh& mesh, const CutOptions& options, std::string_view what = "mesh");
+
+// ---- Bands --------------------------------------------------------------------------------
+
+// A free opening sewn to an elastic band, named by a point on, near or in the middle of it.
+struct BandRequest {
+  std::string name;
+  Vec3 point = Vec3::Zero();  // mm
+};
+
+struct BandRun {
+  std::string name;
+  std::vector<VertexRef> edges;  // (piece, edge of that piece), by piece then edge
+  std::vector<int> pieces;       // the pieces the opening runs through, ascending
+  double length = 0.0;           // mm, in 3D
+  double distance = 0.0;         // mm, from the request's point to the nearest edge of the opening
+};
+
+// Tags every edge of the opening nearest each request's point EdgeKind::sewn, with edge_seam -1
+// (sewn to no other piece): the solver then keeps those bars unstretched, as it does every sewn
+// bar. An opening is a maximal set of free edges joined at vertices, where vertices in one of
+// garment.sewn_nodes count as one; so run sew_coincident_boundaries() first, and an opening
+// split by seams into several pieces (the neck of a front and a back) is taken whole.
+// Throws Error(bad_scene) naming the band when no free edge is left or two bands name one
+// opening. Requests are handled in order; the result is in that order.
+std::vector<BandRun> sew_openings_to_bands(Garment& garment, const std::vector<BandRequest>& requests);
 
 }  // namespace pattern
