@@ -12,27 +12,20 @@
 #include "pattern/flatten/shrink.h"
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/geometry.h"
+#include "flatten/flatten_fixtures.h"
 
 namespace pattern {
 namespace {
 
-struct Piece {
-  TriangleMesh mesh;
-  Topology topo;
-};
-Piece cylinder() {
-  Piece p{make_cylinder_cut_open({}), {}};
-  p.topo = build_topology(p.mesh);
-  return p;
-}
-Piece cap() {
-  Piece p{make_hemisphere_cap({}), {}};
-  p.topo = build_topology(p.mesh);
-  return p;
-}
+using testing::cgal_baselines;
+using testing::MeshWithTopology;
+using testing::with_topology;
+
+MeshWithTopology cylinder() { return with_topology(make_cylinder_cut_open({})); }
+MeshWithTopology cap() { return with_topology(make_hemisphere_cap({})); }
 
 TEST(Baselines, lscm_of_a_developable_piece_is_an_isometry_after_area_matching) {
-  const Piece p = cylinder();
+  const MeshWithTopology p = cylinder();
   const BaselineResult r = lscm_layout(p.mesh, p.topo);
   EXPECT_EQ(r.method, "lscm");
   EXPECT_TRUE(check_pattern(p.mesh, p.topo, r.positions).valid());
@@ -40,25 +33,23 @@ TEST(Baselines, lscm_of_a_developable_piece_is_an_isometry_after_area_matching) 
 }
 
 TEST(Baselines, arap_of_a_developable_piece_is_an_isometry) {
-  const Piece p = cylinder();
+  const MeshWithTopology p = cylinder();
   const BaselineResult r = arap_layout(p.mesh, p.topo);
   EXPECT_TRUE(check_pattern(p.mesh, p.topo, r.positions).valid());
   EXPECT_LE(length_error(p.topo, r.positions, edge_lengths(p.mesh, p.topo)), 1e-4);
 }
 
 TEST(Baselines, lscm_and_arap_flatten_a_hemisphere_without_flips_or_overlap) {
-  const Piece p = cap();
-  for (const BaselineResult& r : {lscm_layout(p.mesh, p.topo), arap_layout(p.mesh, p.topo)}) {
-    const PatternValidity v = check_pattern(p.mesh, p.topo, r.positions);
-    EXPECT_EQ(v.flipped_triangles, 0) << r.method;
-    EXPECT_EQ(v.boundary_crossings, 0) << r.method;
+  const MeshWithTopology p = cap();
+  for (const BaselineResult& r : cgal_baselines(p)) {
+    testing::expect_valid_pattern(p, r.positions, r.method);
     // A sphere cannot flatten isometrically: both methods must distort lengths somewhat.
     EXPECT_GT(length_error(p.topo, r.positions, edge_lengths(p.mesh, p.topo)), 1e-3) << r.method;
   }
 }
 
 TEST(Baselines, lscm_area_matches_the_3d_area) {
-  const Piece p = cap();
+  const MeshWithTopology p = cap();
   const BaselineResult r = lscm_layout(p.mesh, p.topo);
   double a3 = 0, a2 = 0;
   for (double a : face_areas(p.mesh)) a3 += a;
@@ -70,7 +61,7 @@ TEST(Baselines, lscm_area_matches_the_3d_area) {
 }
 
 TEST(Baselines, shrink_compresses_every_bar_by_the_reduction_on_a_developable_piece) {
-  const Piece p = cylinder();
+  const MeshWithTopology p = cylinder();
   ShrinkOptions options;
   options.reduction = 0.1;
   const BaselineResult r = shrink_layout(p.mesh, p.topo, options);

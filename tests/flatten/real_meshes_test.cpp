@@ -3,103 +3,146 @@
 // self-overlapping boundary, whatever the shape (a face mask, a mushroom cap, a sock, a leg).
 #include <gtest/gtest.h>
 
-#include "pattern/flatten/arap.h"
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <utility>
+
+#include "flatten/flatten_fixtures.h"
 #include "pattern/flatten/from_lengths.h"
-#include "pattern/flatten/lscm.h"
-#include "pattern/flatten/pattern_metrics.h"
 #include "pattern/flatten/shrink.h"
 #include "pattern/io/import_mesh.h"
+#include "pattern/mesh/cut.h"
 #include "pattern/mesh/geometry.h"
+#include "pattern/mesh/remesh.h"
+#include "remesh/scene_cut.h"
+#include "support/run_tool.h"
 #include "support/shared_meshes.h"
 
 namespace pattern {
 namespace {
 
-struct Disk {
-  TriangleMesh mesh;
-  Topology topo;
-};
+using testing::cgal_baselines;
+using testing::expect_valid_pattern;
+using testing::MeshWithTopology;
 
-// The first component of a mesh, as a mesh of its own.
-Disk first_component(const TriangleMesh& whole) {
-  const Topology topo = build_topology(whole);
-  Disk d;
-  std::vector<int> map(whole.positions.size(), -1);
-  for (int f = 0; f < whole.face_count(); ++f) {
-    if (topo.face_component[f] != 0) continue;
-    std::array<int, 3> t;
-    for (int k = 0; k < 3; ++k) {
-      const int v = whole.triangles[f][k];
-      if (map[v] < 0) {
-        map[v] = d.mesh.vertex_count();
-        d.mesh.positions.push_back(whole.positions[v]);
-      }
-      t[k] = map[v];
-    }
-    d.mesh.triangles.push_back(t);
-  }
-  d.topo = build_topology(d.mesh);
+MeshWithTopology first_component(const std::filesystem::path& path, double mm_per_unit) {
+  ImportOptions io;
+  io.scale = mm_per_unit;
+  MeshWithTopology d = testing::component(import_mesh(path, io).mesh, 0);
+  EXPECT_EQ(d.topo.boundary_loops.size(), 1u) << path;
   return d;
 }
 
-void expect_valid(const Disk& d, const std::vector<Vec2>& layout, const std::string& what) {
-  const PatternValidity v = check_pattern(d.mesh, d.topo, layout);
-  EXPECT_EQ(v.flipped_triangles, 0) << what;
-  EXPECT_EQ(v.boundary_crossings, 0) << what;
-  EXPECT_EQ(v.non_finite_positions, 0) << what;
+void expect_ours_valid(const MeshWithTopology& d, const std::string& what) {
+  const FlattenResult ours = flatten_from_lengths(d.mesh, d.topo, edge_lengths(d.mesh, d.topo));
+  expect_valid_pattern(d, ours.positions, what + " ours");
+  EXPECT_TRUE(ours.validity.valid()) << what;
+  EXPECT_LE(ours.refine.energy_after, ours.refine.energy_before) << what;
 }
 
-struct Case {
-  const char* file;
-  double mm_per_unit;
-  bool cgal_folds;  // CGAL's LSCM and ARAP fold this one (measured; kept out of the assertion, see docs)
-};
-
-void check_mesh(const std::filesystem::path& path, const Case& c, bool run_shrink = true) {
-  ImportOptions io;
-  io.scale = c.mm_per_unit;
-  const Disk d = first_component(import_mesh(path, io).mesh);
-  ASSERT_EQ(d.topo.boundary_loops.size(), 1u) << c.file;
-  const auto rest = edge_lengths(d.mesh, d.topo);
-  const FlattenResult ours = flatten_from_lengths(d.mesh, d.topo, rest);
-  expect_valid(d, ours.positions, std::string(c.file) + " ours");
-  EXPECT_TRUE(ours.validity.valid()) << c.file;
-  EXPECT_LE(ours.refine.energy_after, ours.refine.energy_before) << c.file;
-  if (!c.cgal_folds) {
-    expect_valid(d, lscm_layout(d.mesh, d.topo).positions, std::string(c.file) + " lscm");
-    expect_valid(d, arap_layout(d.mesh, d.topo).positions, std::string(c.file) + " arap");
-  } else {
-    // They must still not crash or leave non-finite positions.
-    EXPECT_EQ(check_pattern(d.mesh, d.topo, lscm_layout(d.mesh, d.topo).positions).non_finite_positions, 0);
-    EXPECT_EQ(check_pattern(d.mesh, d.topo, arap_layout(d.mesh, d.topo).positions).non_finite_positions, 0);
-  }
-  if (run_shrink) expect_valid(d, shrink_layout(d.mesh, d.topo).positions, std::string(c.file) + " shrink");
+// Ours, CGAL's LSCM and ARAP, and (unless `run_shrink` is false) the shrink baseline.
+void expect_every_method_valid(const MeshWithTopology& d, const std::string& what, bool run_shrink = true) {
+  expect_ours_valid(d, what);
+  for (const BaselineResult& r : cgal_baselines(d, what)) expect_valid_pattern(d, r.positions, what + " " + r.method);
+  if (run_shrink) expect_valid_pattern(d, shrink_layout(d.mesh, d.topo).positions, what + " shrink");
 }
 
 TEST(RealMeshes, nefertiti_flattens_validly_by_every_method) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "cgal/nefertiti.off");
-  check_mesh(path, {"cgal/nefertiti.off", 100.0, false});
+  expect_every_method_valid(first_component(path, 100.0), "cgal/nefertiti.off");
 }
 
 TEST(RealMeshes, mushroom_flattens_validly_by_every_method) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "cgal/mushroom.off");
-  check_mesh(path, {"cgal/mushroom.off", 100.0, false});
+  expect_every_method_valid(first_component(path, 100.0), "cgal/mushroom.off");
 }
 
 TEST(RealMeshes, pmp_hemisphere_flattens_validly_by_every_method) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "pmp/hemisphere.off");
-  check_mesh(path, {"pmp/hemisphere.off", 100.0, false});
-}
-
-TEST(RealMeshes, makehuman_sock_flattens_validly_by_ours_and_shrink) {
-  PATTERN_SHARED_MESH_OR_SKIP(path, "mpfb2/better_socks_low.obj");
-  check_mesh(path, {"mpfb2/better_socks_low.obj", 100.0, true});
+  expect_every_method_valid(first_component(path, 100.0), "pmp/hemisphere.off");
 }
 
 TEST(RealMeshes, openlimb_leg_flattens_validly_by_every_method) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "openlimb/Mean_Skin_Shape.stl");
   // The shrink baseline is our flattening scaled: skipped here to keep the test short.
-  check_mesh(path, {"openlimb/Mean_Skin_Shape.stl", 1000.0, false}, false);
+  expect_every_method_valid(first_component(path, 1000.0), "openlimb/Mean_Skin_Shape.stl", false);
+}
+
+// The uncut sock is a deep closed-toe sack. CGAL's LSCM pins the two vertices at the ends of
+// the box's longest axis, heel and toe, both inside the piece, and folds the foot over; ARAP
+// starts from a valid map but its iterations fold the toe, and CGAL's MVC post-processor does
+// not unfold it. That is what a designer using them would get, and docs/flattening.md reports
+// it: if CGAL stops folding here, those figures are stale.
+TEST(RealMeshes, makehuman_sock_uncut_is_folded_by_cgal_but_not_by_ours_or_shrink) {
+  PATTERN_SHARED_MESH_OR_SKIP(path, "mpfb2/better_socks_low.obj");
+  const MeshWithTopology sock = first_component(path, 100.0);
+  expect_ours_valid(sock, "uncut sock");
+  expect_valid_pattern(sock, shrink_layout(sock.mesh, sock.topo).positions, "uncut sock shrink");
+  for (const BaselineResult& r : cgal_baselines(sock, "uncut sock")) {
+    const PatternValidity v = check_pattern(sock.mesh, sock.topo, r.positions);
+    EXPECT_EQ(v.non_finite_positions, 0) << r.method;
+    EXPECT_GT(v.flipped_triangles, 0) << r.method << " no longer folds the uncut sock: update docs/flattening.md";
+  }
+}
+
+// meshes/scenes/socks.json cuts each sock into a medial and a lateral half along a sagittal
+// seam (back of the heel, sole, round the toe, instep). Every method must then give a valid
+// pattern of every half, on the file's mesh as cut and as the scene remeshes it.
+TEST(RealMeshes, makehuman_socks_cut_by_the_socks_scene_flatten_validly_by_every_method) {
+  PATTERN_SHARED_MESH_OR_SKIP(path, "mpfb2/better_socks_low.obj");
+  const testing::SceneCut scene = testing::load_scene_cut("socks");
+  const CutResult cut = cut_into_pieces(scene.mesh, scene.options, scene.what);
+  ASSERT_EQ(cut.pieces.size(), 4u);
+  std::vector<TriangleMesh> meshes;
+  std::vector<std::string> names;
+  for (const CutPiece& piece : cut.pieces) names.push_back(piece.name);
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"left_lateral", "left_medial", "right_lateral", "right_medial"}));
+  names.clear();
+  for (const CutPiece& piece : cut.pieces) {
+    const MeshWithTopology half = testing::with_topology(piece.mesh);
+    ASSERT_EQ(half.topo.component_count, 1) << piece.name;
+    ASSERT_EQ(half.topo.boundary_loops.size(), 1u) << piece.name << " is not a disk";
+    EXPECT_GT(piece.cut_boundary_edges, 0) << piece.name;
+    expect_every_method_valid(half, "cut " + piece.name);
+    meshes.push_back(piece.mesh);
+    names.push_back(piece.name);
+  }
+  RemeshOptions remesh;
+  remesh.target_faces = scene.scene.sections.at("remesh").at("target_faces").get<int>();
+  const RemeshResult remeshed = remesh_assembly(meshes, remesh, names);
+  ASSERT_FALSE(remeshed.skipped) << remeshed.skip_reason;
+  for (size_t i = 0; i < remeshed.meshes.size(); ++i) {
+    const MeshWithTopology half = testing::with_topology(remeshed.meshes[i]);
+    ASSERT_EQ(half.topo.boundary_loops.size(), 1u) << names[i];
+    // More triangles than the file's, or the remeshing this checks did not happen.
+    EXPECT_GT(half.mesh.face_count(), meshes[i].face_count()) << names[i];
+    expect_every_method_valid(half, "remeshed " + names[i]);
+  }
+}
+
+// The scene as a user runs it (`pattern run`, every stage it plans): the report must say that
+// our pattern and every baseline of every half is valid.
+TEST(RealMeshes, socks_scene_run_reports_valid_patterns_for_every_method) {
+  PATTERN_SHARED_MESH_OR_SKIP(path, "mpfb2/better_socks_low.obj");
+  const testing::TempDir dir;
+  const std::string scene = testing::cut_scene_path("socks").string();
+  const testing::ToolRun run = testing::run_tool({"run", scene, "--output", (dir / "out").string(), "--quiet"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(testing::read_file(dir / "out" / "report.json"));
+  for (const char* piece : {"left_lateral", "left_medial", "right_lateral", "right_medial"}) {
+    ASSERT_TRUE(report["pieces"].contains(piece)) << piece;
+    const nlohmann::json& entry = report["pieces"][piece];
+    std::vector<std::pair<std::string, nlohmann::json>> validities = {{"ours", entry["pattern"]["validity"]}};
+    for (const char* method : {"lscm", "arap", "shrink"})
+      validities.emplace_back(method, entry["baselines"][method]["validity"]);
+    for (const auto& [method, v] : validities) {
+      ASSERT_TRUE(v.is_object()) << piece << " " << method << " has no validity";
+      EXPECT_EQ(v["flipped_triangles"].get<int>(), 0) << piece << " " << method;
+      EXPECT_EQ(v["boundary_crossings"].get<int>(), 0) << piece << " " << method;
+      EXPECT_TRUE(v["valid"].get<bool>()) << piece << " " << method;
+    }
+  }
 }
 
 }  // namespace
