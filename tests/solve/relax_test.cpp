@@ -113,6 +113,27 @@ TEST(relax_default, anchor_ring_hoop_strain_follows_laplace) {
   EXPECT_EQ(hoop, 2);
 }
 
+// One anchor on a tube leaves a family of balanced, flat answers (any hoop strain linear along
+// the axis); the smoothing rows pick the even pressure, so every ring carries Laplace's strain,
+// not just the anchor's. Without them the rings away from the anchor drift.
+TEST(relax_default, every_ring_of_a_one_anchor_cylinder_carries_laplaces_hoop_strain) {
+  Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
+  const RelaxResult r = relax_lengths(g, {});
+  ASSERT_TRUE(r.converged);
+  const double expected = 50.0 * 54.75 / 1000.0 / g.material.stiffness;
+  int hoop = 0;
+  for (size_t p = 0; p < g.pieces.size(); ++p) {
+    const Piece& piece = g.pieces[p];
+    for (int e = 0; e < piece.topology.edge_count(); ++e) {
+      const auto [a, b] = piece.topology.edges[e];
+      if (std::abs(piece.mesh.positions[a].z() - piece.mesh.positions[b].z()) > 1e-9) continue;
+      EXPECT_NEAR(r.pieces[p].strains[e], expected, 1e-6 * expected) << "piece " << p << " bar " << e;
+      ++hoop;
+    }
+  }
+  EXPECT_GT(hoop, 400);
+}
+
 TEST(relax_default, zero_pressure_gives_zero_strain) {
   const Garment g = half_shell_cylinder(54.75, 8.0, 0.0);
   const RelaxResult r = relax_lengths(g, {});

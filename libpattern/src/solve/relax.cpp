@@ -182,6 +182,11 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
   };
 
   std::vector<std::uint8_t> at_bound(nb, 0);
+  // Anti-cycling: a bar freed from the bound this many times stays on it. Without this the
+  // active set can alternate between two sets whose steps undo each other, the line search
+  // rejects both in turn and the damping climbs while nothing moves.
+  std::vector<int> times_freed(nb, 0);
+  constexpr int max_times_freed = 3;
   std::map<ConstraintKey, double> multipliers;
   std::map<ConstraintKey, int> sticky;  // inequality rows kept active while their multiplier is >= 0
   SparseCholesky cholesky(options.backend);
@@ -192,6 +197,10 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
     std::vector<ConstraintKey> keys;
     double max_defect = 0;
   };
+  // Inequality rows within this of their bound count as active: an iterate that sits on a
+  // triangle or boundary-angle bound while the objective pushes across it must carry that row's
+  // multiplier, or every step crosses, is rejected, and the damping grows without end.
+  constexpr double active_slack = 1e-9;
   auto constraints_at = [&](const Vec& e) {
     const RowEvaluation ev = evaluate_rows(model, e, RelaxVariables::strain, true);
     std::vector<int> rows;
@@ -204,7 +213,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
         use = true;
         out.max_defect = std::max(out.max_defect, std::abs(ev.residual[i]));
       } else if (k == RowKind::boundary_angle || k == RowKind::triangle) {
-        use = ev.residual[i] * (k == RowKind::boundary_angle ? 1.0 : -1.0) > 0 || sticky.count(key);
+        use = ev.residual[i] * (k == RowKind::boundary_angle ? 1.0 : -1.0) > -active_slack || sticky.count(key);
       }
       if (!use) continue;
       rows.push_back(static_cast<int>(i));
@@ -273,6 +282,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
   double rho_p = -1;
   int rejections_in_a_row = 0;
   int non_finite_steps = 0;
+  double grad_scale = -1;  // |gradient|_inf at the first KKT iteration
   for (int it = 0; it < options.max_iterations; ++it) {
     const bool pen = penalty_phase;
     // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
@@ -303,6 +313,34 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
     // The step solves the QP  min 1/2 d' H_L d + grad' d  s.t.  G d = -c,  eps + d >= 0,
     // by an active set on the bounds: bars that would go negative are put on the bound, bars
     // on it whose multiplier is negative are freed, until neither happens.
+    // With the current factorisation of M (held bars eliminated).
+    auto solve_free = [&](Vec v) {
+      for (int b = 0; b < nb; ++b)
+        if (held(b)) v[b] = 0;
+      Vec x = cholesky.solve(v);
+      for (int b = 0; b < nb; ++b)
+        if (held(b)) x[b] = 0;
+      return x;
+    };
+    // (G M^-1 G') x = rhs by conjugate gradients, from x.
+    auto schur_solve = [&](const SpMat& g, const SpMat& g_t, const Vec& rhs, Vec& x) {
+      Vec res = rhs - g * solve_free(g_t * x);
+      Vec dir = res;
+      double rr = res.squaredNorm();
+      const double stop = std::max(1e-30, 1e-26 * rhs.squaredNorm());
+      for (int k = 0; k < 200 && rr > stop; ++k) {
+        const Vec sd = g * solve_free(g_t * dir);
+        const double denom = dir.dot(sd);
+        if (!(denom > 0)) break;
+        const double step = rr / denom;
+        if (!std::isfinite(step)) break;
+        x += step * dir;
+        res -= step * sd;
+        const double rr_new = res.squaredNorm();
+        dir = res + (rr_new / rr) * dir;
+        rr = rr_new;
+      }
+    };
     Vec delta = Vec::Zero(nb);
     bool factorised = true;
     int bound_changes = 0;
@@ -322,37 +360,11 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
         if (at_bound[b]) fixed_step[b] = -eps[b];
       const Vec grad_f = grad + hl * fixed_step;
       const Vec c_f = con.c + con.g * fixed_step;
-      auto solve_free = [&](Vec v) {
-        for (int b = 0; b < nb; ++b)
-          if (held(b)) v[b] = 0;
-        Vec x = cholesky.solve(v);
-        for (int b = 0; b < nb; ++b)
-          if (held(b)) x[b] = 0;
-        return x;
-      };
       // delta_f = -M^-1 (grad + rho G' c + G' lambda), lambda from the Schur complement
       // (G M^-1 G') lambda = c - G M^-1 (grad + rho G' c) by conjugate gradients.
       const Vec m_base = solve_free(grad_f + rho * (gt * c_f));
       if (pen) lambda.setZero();
-      if (c_f.size() > 0 && !pen) {
-        const Vec rhs_s = c_f - con.g * m_base;
-        Vec res = rhs_s - con.g * solve_free(gt * lambda);
-        Vec dir = res;
-        double rr = res.squaredNorm();
-        const double stop = std::max(1e-30, 1e-26 * rhs_s.squaredNorm());
-        for (int k = 0; k < 200 && rr > stop; ++k) {
-          const Vec sd = con.g * solve_free(gt * dir);
-          const double denom = dir.dot(sd);
-          if (!(denom > 0)) break;
-          const double step = rr / denom;
-          if (!std::isfinite(step)) break;
-          lambda += step * dir;
-          res -= step * sd;
-          const double rr_new = res.squaredNorm();
-          dir = res + (rr_new / rr) * dir;
-          rr = rr_new;
-        }
-      }
+      if (c_f.size() > 0 && !pen) schur_solve(con.g, gt, c_f - con.g * m_base, lambda);
       delta = fixed_step - (m_base + solve_free(gt * lambda));
       int added = 0;
       for (int b = 0; b < nb; ++b)
@@ -366,8 +378,9 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
             pen ? Vec(hl * delta + grad + rho * (gt * (con.c + con.g * delta))) : Vec(hl * delta + grad + gt * lambda);
         const double tol = 1e-12 * (grad.lpNorm<Eigen::Infinity>() + scale * 1e-12);
         for (int b = 0; b < nb; ++b)
-          if (at_bound[b] && stationarity[b] < -tol) {
+          if (at_bound[b] && stationarity[b] < -tol && times_freed[b] < max_times_freed) {
             at_bound[b] = 0;
+            ++times_freed[b];
             ++freed;
           }
       }
@@ -375,6 +388,20 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
       if (added == 0 && freed == 0) break;
     }
     RelaxIteration rec;
+    // First-order optimality of the current iterate, relative to the gradient at the start:
+    // the multipliers balance the gradient on the free bars, and no bar on the bound would
+    // rather move off it. Small steps alone do not show it: heavy damping makes them small too.
+    if (!pen && factorised && delta.allFinite() && lambda.allFinite()) {
+      const Vec stat = grad + gt * lambda;
+      double worst = 0;
+      for (int b = 0; b < nb; ++b) {
+        if (fixed[b]) continue;
+        worst = std::max(worst, at_bound[b] ? std::max(0.0, -stat[b]) : std::abs(stat[b]));
+      }
+      if (grad_scale < 0) grad_scale = std::max(grad.lpNorm<Eigen::Infinity>(), 1e-300);
+      rec.stationarity = worst / grad_scale;
+    }
+    if (grad_scale < 0 && !pen) grad_scale = std::max(grad.lpNorm<Eigen::Infinity>(), 1e-300);
     const Vec r0 = a * eps - t;
     rec.residual_norm2 = r0.dot(w2.asDiagonal() * r0);
     rec.max_angle_defect = con.max_defect;
@@ -443,6 +470,34 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
       // (The absolute slack lets a step that changes nothing be accepted at phi0 = 0.)
       accept = phi <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
                (!pen && alpha == 1.0 && f1 <= f0 + 1e-12 * std::abs(f0) && c1 <= std::max(10.0 * c0, 1e-7));
+      if (!accept && !pen && alpha == 1.0 && con.c.size() > 0) {
+        // Second-order correction (Nocedal and Wright, 18.3): the full step left the curved
+        // flat manifold by O(|delta|^2); pull it back with the least-change step that cancels
+        // the constraint values at the trial point, then judge the corrected point.
+        std::map<ConstraintKey, double> at_trial;
+        for (int i = 0; i < ct.c.size(); ++i) at_trial[ct.keys[i]] = ct.c[i];
+        Vec c_soc = Vec::Zero(con.c.size());
+        for (int i = 0; i < con.c.size(); ++i) {
+          auto f = at_trial.find(con.keys[i]);
+          if (f != at_trial.end()) c_soc[i] = f->second;
+        }
+        Vec mu_soc = Vec::Zero(con.c.size());
+        schur_solve(con.g, gt, c_soc, mu_soc);
+        Vec corrected = trial - solve_free(gt * mu_soc);
+        if (corrected.allFinite()) {
+          for (int b = 0; b < nb; ++b)
+            if (corrected[b] < 0 || at_bound[b]) corrected[b] = 0;
+          Constraints cc = constraints_at(corrected);
+          const double f2 = objective(corrected);
+          const double c2 = cc.c.size() ? cc.c.lpNorm<Eigen::Infinity>() : 0.0;
+          if (merit(f2, cc.c) <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
+              (f2 <= f0 + 1e-12 * std::abs(f0) && c2 <= std::max(10.0 * c0, 1e-7))) {
+            trial = corrected;
+            ct = cc;
+            accept = true;
+          }
+        }
+      }
     }
     alpha *= 2.0;
     if (accept && alpha < 1.0)
@@ -512,6 +567,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
   RelaxModelOptions mo;
   mo.mode = options.mode;
   mo.developability_weight = options.developability_weight;
+  mo.smoothing_weight = options.smoothing;
   const RelaxModel model = build_relax_model(garment, mo);
   RelaxResult result;
   result.mode = options.mode;

@@ -65,6 +65,7 @@ std::string_view to_string(RowKind kind) {
     case RowKind::triangle: return "triangle";
     case RowKind::sewn: return "sewn";
     case RowKind::damping: return "damping";
+    case RowKind::smoothing: return "smoothing";
   }
   return "?";
 }
@@ -187,8 +188,19 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
   const bool membrane = m.pressure_model == PressureModel::membrane;
   const double k = garment.material.stiffness;
   m.paper_equilibrium.resize(nn);
+  // Per node, the normal load: the normal component of the net bar force, in the units of the
+  // node's equilibrium rows (so that smoothing weights compare with theirs).
+  std::vector<std::vector<std::pair<int, double>>> normal_load(nn);
   for (int i = 0; i < nn; ++i) {
     const auto bars = bars_at(i);
+    for (const BarAt& b : bars) {
+      const double proj = -b.t.dot(m.node_normal[i]);
+      if (!membrane)
+        normal_load[i].emplace_back(b.bar, proj);
+      else if (m.node_area[i] > 0)
+        normal_load[i].emplace_back(b.bar, 1000.0 * k * b.width * proj / m.node_area[i]);
+    }
+    normal_load[i] = merged(normal_load[i]);
     for (int c = 0; c < 2; ++c) {
       RelaxModel::LinearRow row;
       row.kind = RowKind::equilibrium;
@@ -205,6 +217,34 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
         }
       }
       m.paper_equilibrium[i][c] = merged(unit);
+      row.coeffs = merged(row.coeffs);
+      m.linear_rows.push_back(std::move(row));
+    }
+  }
+
+  // Smoothing rows: one per pair of nodes joined by a bar, the difference of their normal loads.
+  // Tangent equilibrium and flatness leave whole families of strain fields open (on a tube with
+  // one anchor, any hoop strain linear along the axis balances and lays flat); of those, these
+  // rows pick the one whose pressure on the body varies least, which is what a designer who
+  // placed one anchor means. Sewn bars join the same nodes as their partners: one row per pair.
+  if (options.mode == RelaxMode::standard && options.smoothing_weight > 0) {
+    std::vector<std::pair<int, int>> pairs;
+    for (int p = 0; p < np; ++p) {
+      const Topology& topo = garment.pieces[p].topology;
+      for (int e = 0; e < topo.edge_count(); ++e) {
+        const int a = m.node_of[p][topo.edges[e][0]], b = m.node_of[p][topo.edges[e][1]];
+        if (a >= 0 && b >= 0 && a != b) pairs.emplace_back(std::min(a, b), std::max(a, b));
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    for (const auto& [a, b] : pairs) {
+      RelaxModel::LinearRow row;
+      row.kind = RowKind::smoothing;
+      row.node = a;
+      row.weight = options.smoothing_weight;
+      row.coeffs = normal_load[a];
+      for (const auto& [bar, v] : normal_load[b]) row.coeffs.emplace_back(bar, -v);
       row.coeffs = merged(row.coeffs);
       m.linear_rows.push_back(std::move(row));
     }

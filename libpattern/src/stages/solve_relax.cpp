@@ -33,6 +33,9 @@ class SolveRelaxStage final : public Stage {
         {"damping_floor", OptionType::number, 1e-7, 1e-14, 1.0, {}, "",
          "default mode: smallest Levenberg-Marquardt damping, relative to the mean diagonal of the normal "
          "matrix; it holds the directions no row determines"},
+        {"smoothing", OptionType::number, 0.1, 0.0, 1e3, {}, "",
+         "default mode: weight of the rows asking neighbouring vertices for the same pressure, relative to "
+         "equilibrium; it picks the most even pressure where balance and flatness leave the strain open (0: off)"},
         {"flatness_tolerance", OptionType::number, 1e-11, 1e-15, 1.0, {}, "rad",
          "default mode: largest angle defect at which the relaxed lengths count as flat"},
     };
@@ -53,6 +56,7 @@ class SolveRelaxStage final : public Stage {
                                       : CholeskyBackend::automatic;
     ro.regularization = o.number("damping_floor");
     ro.flatness_tolerance = o.number("flatness_tolerance");
+    ro.smoothing = o.number("smoothing");
     if (ctx.progress) ctx.progress(info_.name, 0.0, "solving " + std::string(to_string(ro.mode)) + " mode");
     const RelaxResult r = relax_lengths(ctx.garment, ro);
 
@@ -94,9 +98,11 @@ class SolveRelaxStage final : public Stage {
     }
     ctx.report.solver_backend = r.backend;
     nlohmann::json delta = nlohmann::json::array(), residual = nlohmann::json::array();
+    nlohmann::json stationarity = nlohmann::json::array();
     for (const RelaxIteration& it : r.history) {
       delta.push_back(it.delta_norm2);
       residual.push_back(it.residual_norm2);
+      stationarity.push_back(it.stationarity);  // -1 where not computed (paper mode, penalty phase)
     }
     nlohmann::json diagnoses = nlohmann::json::array();
     for (const RelaxDiagnosis& d : r.diagnoses) {
@@ -115,7 +121,7 @@ class SolveRelaxStage final : public Stage {
         {"final_delta_norm2", r.final_delta_norm2},
         {"final_residual_norm2", r.final_residual_norm2},
         {"seconds", r.seconds},
-        {"history", {{"delta_norm2", delta}, {"residual_norm2", residual}}},
+        {"history", {{"delta_norm2", delta}, {"residual_norm2", residual}, {"stationarity", stationarity}}},
         {"diagnoses", diagnoses},
     };
     for (const std::string& w : r.warnings) ctx.warn(w);

@@ -32,6 +32,11 @@ struct RelaxOptions {
   // of the least-squares normal matrix. It holds the directions no row determines (bars that
   // carry no force and no flatness condition) where the iteration put them.
   double regularization = 1e-7;
+  // Default mode: weight of the smoothing rows, which ask neighbouring vertices for the same
+  // normal load (relative to the equilibrium rows, whose weight is 1). Tangent equilibrium and
+  // flatness do not determine the strain everywhere (a tube with one anchor balances with any
+  // hoop strain linear along its axis); the smoothing picks the most even pressure. 0 turns it off.
+  double smoothing = 0.1;
   // Default mode: the largest angle defect (rad) at which the relaxed lengths count as flat.
   double flatness_tolerance = 1e-11;
 };
@@ -42,6 +47,10 @@ struct RelaxIteration {
   double max_angle_defect = 0;  // rad, over interior vertices, before the step
   double step = 1.0;            // line-search step length (1 in paper mode)
   int bars_at_zero = 0;         // default mode: bars held at eps = 0 by the bound
+  // Default mode, KKT phase: the largest violation of first-order optimality (gradient plus
+  // multipliers times the constraint gradients, on free bars; its negative part on bars at
+  // the bound), relative to the gradient at the first KKT iteration. -1 where not computed.
+  double stationarity = -1;
 };
 
 struct RelaxMetrics {

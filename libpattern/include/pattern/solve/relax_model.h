@@ -34,6 +34,7 @@ enum class RowKind {
   triangle,        // eq. 16: l0_i + l0_j - l0_k - margin * l0_k for the longest side k (active set)
   sewn,            // eq. 17: x_b of a sewn bar (root variables only)
   damping,         // eq. 18: delta_b = 0, residual 0 (root variables only)
+  smoothing,       // default mode: difference of the normal loads at the two ends of a bar
 };
 std::string_view to_string(RowKind kind);
 
@@ -43,6 +44,8 @@ struct RelaxModelOptions {
   RelaxMode mode = RelaxMode::standard;
   double developability_weight = 5.0;  // paper: 5.0 on eq. 15 rows (and on active eq. 8 rows)
   double triangle_margin = 1e-3;       // relative slack kept in the triangle inequality
+  // Default mode: weight of the smoothing rows (0: none). See RelaxOptions::smoothing.
+  double smoothing_weight = 0.0;
 };
 
 struct RelaxModel {
