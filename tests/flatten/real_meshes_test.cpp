@@ -142,6 +142,14 @@ TEST(RealMeshes, socks_scene_run_reports_valid_patterns_for_every_method) {
       EXPECT_EQ(v["boundary_crossings"].get<int>(), 0) << piece << " " << method;
       EXPECT_TRUE(v["valid"].get<bool>()) << piece << " " << method;
     }
+    // The solver's part (issue 6, acceptance 4): default mode converges on the cut socks to
+    // exactly flat relaxed lengths with every strain >= 0, and the anchor gets its pressure.
+    const nlohmann::json& solve = entry["solve"];
+    EXPECT_TRUE(solve["converged"].get<bool>()) << piece;
+    EXPECT_LE(solve["E_theta_max"].get<double>(), 1e-9) << piece;
+    EXPECT_GE(solve["strain_min"].get<double>(), 0.0) << piece;
+    EXPECT_LE(solve["E_P_relative"].get<double>(), 1e-3) << piece;
+    EXPECT_LE(entry["pattern"]["E_L"].get<double>(), 1e-9) << piece;
   }
 }
 
