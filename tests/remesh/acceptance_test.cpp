@@ -110,13 +110,14 @@ TEST(acceptance, forearm_front_and_back_keep_seam_vertices_coincident_to_zero_af
 }
 
 // The tights: MakeHuman's helper-tights (dm, Y up, +z forward), a full-body suit open at the
-// neck and wrists, cut into 14 pieces: torso, sleeves and legs front and back, feet outer and
-// inner (meshes/scenes/tights.json says where each seam runs).
-TEST(acceptance, tights_cut_into_fourteen_disks_remesh_to_quality_and_sew_back_exactly) {
+// neck and wrists, cut into 16 pieces: torso front and back in left and right halves, sleeves
+// and legs front and back, feet outer and inner (meshes/scenes/tights.json says where each seam
+// runs, and why the torso is halved).
+TEST(acceptance, tights_cut_into_sixteen_disks_remesh_to_quality_and_sew_back_exactly) {
   PATTERN_SHARED_MESH_OR_SKIP(file, "mpfb2/makehuman_base_hm08.obj");
   const auto tights = load_scene_cut("tights");
   const CutResult cut = cut_into_pieces(tights.mesh, tights.options, tights.what);
-  ASSERT_EQ(cut.pieces.size(), 14u);
+  ASSERT_EQ(cut.pieces.size(), 16u);
   for (const auto& w : cut.warnings) ADD_FAILURE() << w;
   std::vector<TriangleMesh> meshes;
   std::vector<std::string> names;
@@ -135,8 +136,9 @@ TEST(acceptance, tights_cut_into_fourteen_disks_remesh_to_quality_and_sew_back_e
   // Per side: leg front+back (outseam, inseam), the ankle loop in four (legs front and back with
   // feet outer and inner), the foot seam, sleeve front+back (underarm, top), the waist and the
   // armhole (front with front, back with back): 13. Torso front+back: 4 (sides, shoulders).
-  // Across the centre seam: the leg fronts, the leg backs: 2. 2 x 13 + 4 + 2 = 32.
-  EXPECT_EQ(sew.seams, 32);
+  // Across the centre: the leg fronts, the leg backs (the crotch seam), the torso fronts
+  // (centre front), the torso backs (centre back): 4. 2 x 13 + 4 + 4 = 34.
+  EXPECT_EQ(sew.seams, 34);
   for (const auto& seam : garment.seams) EXPECT_NE(seam.side_a.piece, seam.side_b.piece) << seam.name;
   double free_length = 0.0;
   for (const auto& piece : garment.pieces) {
@@ -144,7 +146,9 @@ TEST(acceptance, tights_cut_into_fourteen_disks_remesh_to_quality_and_sew_back_e
     EXPECT_EQ(piece.topology.boundary_loops.size(), 1u);  // every piece a disk
     EXPECT_GT(count_kind(piece, EdgeKind::sewn), 0);
     // Free edges are only the suit's own openings: the neck (torso) and the wrists (sleeves).
-    const bool has_opening = piece.name == "front" || piece.name == "back" || piece.name.find("sleeve") != std::string::npos;
+    const bool torso = piece.name == "left_front" || piece.name == "right_front" || piece.name == "left_back" ||
+                       piece.name == "right_back";
+    const bool has_opening = torso || piece.name.find("sleeve") != std::string::npos;
     EXPECT_EQ(count_kind(piece, EdgeKind::free) > 0, has_opening);
     for (int e = 0; e < piece.topology.edge_count(); ++e)
       if (piece.edge_kind[e] == EdgeKind::free)

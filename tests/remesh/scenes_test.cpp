@@ -129,16 +129,16 @@ TEST(scenes, forearm_scene_gives_front_and_back_sewn_on_two_seams) {
   expect_remesh_quality(chain);
 }
 
-TEST(scenes, tights_scene_cuts_fourteen_disks_sewn_on_thirty_two_seams_with_quality) {
+TEST(scenes, tights_scene_cuts_sixteen_disks_sewn_on_thirty_four_seams_with_quality) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
   testing::TempDir dir;
   std::vector<std::string> stages = to_tags;
   stages.push_back("anchors.place");
   const Chain chain = run_chain(scene_path("tights"), stages, dir / "out");
-  ASSERT_EQ(chain.garment.pieces.size(), 14u);
-  std::vector<std::string> names{"front", "back"};
+  ASSERT_EQ(chain.garment.pieces.size(), 16u);
+  std::vector<std::string> names;
   for (const char* side : {"left", "right"})
-    for (const char* part : {"sleeve_front", "sleeve_back", "leg_front", "leg_back", "foot_outer", "foot_inner"})
+    for (const char* part : {"front", "back", "sleeve_front", "sleeve_back", "leg_front", "leg_back", "foot_outer", "foot_inner"})
       names.push_back(std::string(side) + "_" + part);
   for (const auto& name : names) {
     const int p = chain.garment.piece_index(name);
@@ -146,24 +146,44 @@ TEST(scenes, tights_scene_cuts_fourteen_disks_sewn_on_thirty_two_seams_with_qual
     EXPECT_EQ(chain.garment.pieces[p].topology.boundary_loops.size(), 1u) << name;
     EXPECT_EQ(chain.garment.pieces[p].anchors.size(), 1u) << name;  // no piece left undetermined
   }
-  // acceptance_test.cpp counts them: 13 per side, 4 between the torso halves, 2 across the centre.
-  EXPECT_EQ(chain.garment.seams.size(), 32u);
+  // acceptance_test.cpp counts them: 13 per side, 4 between torso fronts and backs, 4 across the centre.
+  EXPECT_EQ(chain.garment.seams.size(), 34u);
   expect_remesh_quality(chain);
   // The cut reads the group that io.import selected, not the file again.
   EXPECT_EQ(record_of(chain, "seams.cut").figures["region_faces"], 5300);
 }
 
-// The whole chain on the tights takes minutes on two cores (the solve), so it runs only when
-// PATTERN_SLOW_TESTS is set.
-TEST(scenes, tights_scene_runs_cut_remesh_tag_solve_flatten_with_equal_sewn_lengths) {
+// The whole chain on the tights at 16 mm (15.3k faces): the solve takes about 6 minutes on two
+// cores, so it runs only when PATTERN_SLOW_TESTS is set. It asserts what the chain achieves
+// (docs/remesh_and_cut.md has the figures): the solve does not converge (its equilibrium residual
+// stops falling after about 25 iterations: flatness under the sewn boundaries would need
+// compression), but it ends on exactly flat lengths, so every piece lays flat without a flip or a
+// crossing and the two sides of every seam have one flat length. Whether it converged is recorded
+// as a test property, not asserted.
+TEST(scenes, tights_chain_gives_valid_flat_pieces_whose_sewn_sides_have_equal_lengths) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
-  if (!std::getenv("PATTERN_SLOW_TESTS")) GTEST_SKIP() << "slow (solves ~27k faces): set PATTERN_SLOW_TESTS=1";
+  if (!std::getenv("PATTERN_SLOW_TESTS")) GTEST_SKIP() << "slow (solves 15k faces for minutes): set PATTERN_SLOW_TESTS=1";
   testing::TempDir dir;
-  const Chain chain = run_chain(scene_path("tights"), to_flat, dir / "out");
-  ASSERT_EQ(chain.garment.pieces.size(), 14u);
+  const Chain chain = run_chain(scene_path("tights"), to_flat, dir / "out", [](Scene& scene) {
+    scene.sections["remesh"]["target_edge_length"] = 16.0;
+    scene.sections["solver"]["max_iterations"] = 150;
+    // So that an invalid pattern is reported below for every piece, not as the first one's error.
+    scene.sections["flatten"]["require_valid"] = false;
+  });
+  ASSERT_EQ(chain.garment.pieces.size(), 16u);
   expect_remesh_quality(chain);
-  ASSERT_EQ(chain.garment.seams.size(), 32u);
-  EXPECT_LT(worst_sewn_length_difference(chain.garment), 1e-6);
+  ASSERT_EQ(chain.garment.seams.size(), 34u);
+  RecordProperty("solve_converged", record_of(chain, "solve.relax").figures["converged"].get<bool>() ? "yes" : "no");
+  for (const auto& piece : chain.garment.pieces) {
+    SCOPED_TRACE(piece.name);
+    const auto& report = chain.report.pieces[piece.name];
+    EXPECT_LT(report["solve"]["E_theta_max"].get<double>(), 1e-9);  // measured: at most 3.1e-13
+    const auto& validity = report["flatten"]["validity"];
+    EXPECT_EQ(validity["flipped_triangles"].get<int>(), 0);
+    EXPECT_EQ(validity["boundary_crossings"].get<int>(), 0);
+    EXPECT_EQ(validity["non_finite_positions"].get<int>(), 0);
+  }
+  EXPECT_LT(worst_sewn_length_difference(chain.garment), 1e-6);  // measured: 1.7e-15
 }
 
 TEST(scenes, a_seam_point_off_the_body_fails_the_cut_stage_with_a_scene_error) {
