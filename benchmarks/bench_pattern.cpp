@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_clock.h"
 #include "pattern/error.h"
 #include "pattern/flatten/from_lengths.h"
 #include "pattern/flatten/lscm.h"
@@ -56,16 +57,8 @@ using namespace pattern;
 
 namespace {
 
-double now_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-// CPU seconds of this process so far (user + system), for the parts of a run.
-double cpu_now() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
+using bench::cpu_now;
+using bench::now_seconds;
 
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> out;

@@ -78,7 +78,11 @@ void print_summary(const RunResult& result) {
     }
     if (piece.contains("solve")) {
       const auto& s = piece["solve"];
-      if (s.contains("converged")) std::cout << "; solve " << (s["converged"].get<bool>() ? "converged" : "did NOT converge");
+      if (s.contains("converged"))
+        std::cout << "; solve "
+                  << (s["converged"].get<bool>()                        ? "converged"
+                      : s.contains("stalled") && s["stalled"].get<bool>() ? "stalled (flat, not optimal)"
+                                                                          : "did NOT converge");
       if (s.contains("iterations")) std::cout << " in " << s["iterations"] << " iterations";
       if (s.contains("strain_min"))
         std::cout << "; strain min " << s["strain_min"].get<double>() << " mean " << s["strain_mean"].get<double>()

@@ -127,14 +127,20 @@ void run_real_mesh(const std::string& name, const std::filesystem::path& file, d
   ImportOptions io;
   io.scale = scale;
   const ImportResult imported = import_mesh(file, io);
+  // PATTERN_MEASURE_MODE=paper|default runs one mode only; PATTERN_MEASURE_MAX_IT caps the
+  // iterations (the leg's 500 paper-mode iterations take 6 to 10 minutes per run).
+  const char* only_mode = std::getenv("PATTERN_MEASURE_MODE");
+  const char* max_it = std::getenv("PATTERN_MEASURE_MAX_IT");
   for (RelaxMode mode : {RelaxMode::paper, RelaxMode::standard})
     for (int anchors : {0, 1, 3, 4}) {
+      if (only_mode && to_string(mode) != std::string_view(only_mode)) continue;
       Garment g = make_garment({imported.mesh}, false);
       g.pieces[0].name = name;
       if (mode == RelaxMode::paper) g.material.s = 1.0;  // as in the paper's Table 1
       add_anchors(g, anchors, mode == RelaxMode::paper ? PressureModel::paper : PressureModel::membrane);
       RelaxOptions o;
       o.mode = mode;
+      if (max_it) o.max_iterations = std::max(1, std::atoi(max_it));
       RelaxResult r;
       std::string error;
       try {
@@ -163,11 +169,14 @@ TEST(solver_measurements, real_meshes_free_and_with_1_3_4_anchors_in_both_modes)
   PATTERN_SHARED_MESH_OR_SKIP(socks, "mpfb2/better_socks_low.obj");
   PATTERN_SHARED_MESH_OR_SKIP(leg, "openlimb/Mean_Skin_Shape.stl");
   nlohmann::json out = nlohmann::json::array();
-  run_real_mesh("socks", socks, 100.0, out);  // MakeHuman meshes are in dm
+  // PATTERN_MEASURE_MESHES=socks or =leg runs one mesh only.
+  const char* only_mesh = std::getenv("PATTERN_MEASURE_MESHES");
+  auto wanted = [&](const char* name) { return !only_mesh || std::string_view(only_mesh) == name; };
+  if (wanted("socks")) run_real_mesh("socks", socks, 100.0, out);  // MakeHuman meshes are in dm
   std::ofstream(dir + "/real_meshes.json") << out.dump(2) << "\n";
   const char* leg_scale = std::getenv("PATTERN_LEG_SCALE");
   // The OpenLimb shape is dimensionless, 0.67 units long: read as metres it is leg-sized.
-  run_real_mesh("leg", leg, leg_scale ? std::atof(leg_scale) : 1000.0, out);
+  if (wanted("leg")) run_real_mesh("leg", leg, leg_scale ? std::atof(leg_scale) : 1000.0, out);
   std::ofstream(dir + "/real_meshes.json") << out.dump(2) << "\n";
 }
 

@@ -283,6 +283,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
   int rejections_in_a_row = 0;
   int non_finite_steps = 0;
   double grad_scale = -1;  // |gradient|_inf at the first KKT iteration
+  constexpr int stall_window = 15;
   for (int it = 0; it < options.max_iterations; ++it) {
     const bool pen = penalty_phase;
     // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
@@ -549,6 +550,25 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
     if (accept && !pen && rec.delta_norm2 <= result.tolerance && damping < 1.0 && flat_enough(con)) {
       result.converged = true;
       break;
+    }
+    // Stalled: flat, in the KKT phase, and the objective has not moved by more than 1e-10 of
+    // itself over the last `stall_window` iterations while every step was below the tolerance.
+    // Measured on the cut tights and the socks: the iterate then stays where it is for the rest
+    // of max_iterations (stationarity stuck, steps 0 or 1e-15), so running on only costs time.
+    if (!pen && flat_enough(con) && it + 1 >= stall_window) {
+      const auto begin = result.history.end() - stall_window;
+      double lo = begin->residual_norm2, hi = lo, biggest_step = 0;
+      bool all_kkt = true;
+      for (auto h = begin; h != result.history.end(); ++h) {
+        lo = std::min(lo, h->residual_norm2);
+        hi = std::max(hi, h->residual_norm2);
+        biggest_step = std::max(biggest_step, h->delta_norm2);
+        all_kkt &= h->stationarity >= 0;
+      }
+      if (all_kkt && hi - lo <= 1e-10 * std::abs(hi) && biggest_step <= result.tolerance) {
+        result.stalled = true;
+        break;
+      }
     }
   }
   const Vec r = a * eps - t;

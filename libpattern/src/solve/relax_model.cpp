@@ -45,6 +45,65 @@ AngleWithGradient corner_angle(double a, double b, double c) {
   return {angle, -dcos_da / sine, -dcos_db / sine, -dcos_dc / sine};
 }
 
+// A Jacobian assembled row by row into compressed row-major arrays, then turned into the
+// column-major matrix in one counting pass: the matrix setFromTriplets gave (the same entries,
+// explicit zeros included; a bar repeated in a row is summed, as there), without sorting a
+// triplet per entry. Most rows come with their bars ascending and distinct and cost no sort.
+class RowMajorBuilder {
+ public:
+  void reserve(size_t rows, size_t entries) {
+    starts_.reserve(rows + 1);
+    bars_.reserve(entries);
+    values_.reserve(entries);
+  }
+  void add(int bar, double value) {
+    bars_.push_back(bar);
+    values_.push_back(value);
+  }
+  // Closes the row; sorts its entries by bar (summing repeats) unless they came in order.
+  void end_row() {
+    const int begin = starts_.back(), end = static_cast<int>(bars_.size());
+    bool sorted = true;
+    for (int k = begin + 1; k < end && sorted; ++k) sorted = bars_[k - 1] < bars_[k];
+    if (!sorted) {
+      scratch_.clear();
+      for (int k = begin; k < end; ++k) scratch_.emplace_back(bars_[k], values_[k]);
+      std::sort(scratch_.begin(), scratch_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      // Repeated bars are summed, as setFromTriplets summed them.
+      int out = begin;
+      for (const auto& [bar, value] : scratch_) {
+        if (out > begin && bars_[out - 1] == bar) {
+          values_[out - 1] += value;
+        } else {
+          bars_[out] = bar;
+          values_[out] = value;
+          ++out;
+        }
+      }
+      bars_.resize(out);
+      values_.resize(out);
+    }
+    starts_.push_back(static_cast<int>(bars_.size()));
+  }
+  // Drops the entries added since the last end_row.
+  void discard_row() {
+    bars_.resize(starts_.back());
+    values_.resize(starts_.back());
+  }
+  Eigen::SparseMatrix<double> to_matrix(int cols) const {
+    const int rows = static_cast<int>(starts_.size()) - 1;
+    const Eigen::Map<const Eigen::SparseMatrix<double, Eigen::RowMajor>> m(
+        rows, cols, static_cast<int>(bars_.size()), starts_.data(), bars_.data(), values_.data());
+    return Eigen::SparseMatrix<double>(m);
+  }
+
+ private:
+  std::vector<int> starts_{0};
+  std::vector<int> bars_;
+  std::vector<double> values_;
+  std::vector<std::pair<int, double>> scratch_;
+};
+
 }  // namespace
 
 std::string_view to_string(RelaxMode mode) {
@@ -371,42 +430,54 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
     rest[b] = model.lengths[b] / (1.0 + eps[b]);
     drest[b] = -model.lengths[b] / ((1.0 + eps[b]) * (1.0 + eps[b])) * deps[b];
   }
+  // This runs several times per solver iteration (every line-search trial): the row buffers are
+  // sized once, from the model, instead of growing row by row.
+  size_t max_rows = model.linear_rows.size() + model.angle_rows.size() + model.face_bars.size() + (root ? nb : 0);
+  size_t max_entries = 3 * model.face_bars.size() + (root ? nb : 0);
+  for (const auto& row : model.linear_rows) max_entries += row.coeffs.size();
+  for (const auto& row : model.angle_rows) max_entries += 3 * row.corners.size();
+  RowEvaluation out;
   std::vector<double> residual, weight;
-  std::vector<RowKind> kinds;
-  std::vector<int> where;
-  std::vector<Eigen::Triplet<double>> triplets;
+  residual.reserve(max_rows);
+  weight.reserve(max_rows);
+  out.kinds.reserve(max_rows);
+  out.where.reserve(max_rows);
+  RowMajorBuilder jacobian;
+  jacobian.reserve(max_rows, max_entries);
   auto add_row = [&](RowKind kind, double r, double w, int at) {
     residual.push_back(r);
     weight.push_back(w);
-    kinds.push_back(kind);
-    where.push_back(at);
-    return static_cast<int>(residual.size()) - 1;
+    out.kinds.push_back(kind);
+    out.where.push_back(at);
   };
   for (size_t i = 0; i < model.linear_rows.size(); ++i) {
     const auto& row = model.linear_rows[i];
     double r = -row.target;
     for (const auto& [b, c] : row.coeffs) r += c * eps[b];
-    const int id = add_row(row.kind, r, row.weight, static_cast<int>(i));
-    for (const auto& [b, c] : row.coeffs) triplets.emplace_back(id, b, c * deps[b]);
+    add_row(row.kind, r, row.weight, static_cast<int>(i));
+    for (const auto& [b, c] : row.coeffs) jacobian.add(b, c * deps[b]);
+    jacobian.end_row();
   }
   for (size_t i = 0; i < model.angle_rows.size(); ++i) {
     const auto& row = model.angle_rows[i];
     double sum = 0;
-    std::vector<std::pair<int, double>> grad;
     for (const auto& [f, c] : row.corners) {
       const auto& fb = model.face_bars[f];
       const int a = fb[c], b = fb[(c + 1) % 3], d = fb[(c + 2) % 3];
       const AngleWithGradient g = corner_angle(rest[a], rest[b], rest[d]);
       sum += g.angle;
-      grad.emplace_back(a, g.da * drest[a]);
-      grad.emplace_back(b, g.db * drest[b]);
-      grad.emplace_back(d, g.dc * drest[d]);
+      jacobian.add(a, g.da * drest[a]);
+      jacobian.add(b, g.db * drest[b]);
+      jacobian.add(d, g.dc * drest[d]);
     }
     const double r = sum - two_pi;
-    if (!row.interior && !(r > 0) && !all_angle_rows) continue;
-    const int id = add_row(row.interior ? RowKind::developability : RowKind::boundary_angle, r,
-                           model.developability_weight, static_cast<int>(i));
-    for (const auto& [b, g] : merged(grad)) triplets.emplace_back(id, b, g);
+    if (!row.interior && !(r > 0) && !all_angle_rows) {
+      jacobian.discard_row();
+      continue;
+    }
+    add_row(row.interior ? RowKind::developability : RowKind::boundary_angle, r, model.developability_weight,
+            static_cast<int>(i));
+    jacobian.end_row();
   }
   for (size_t f = 0; f < model.face_bars.size(); ++f) {
     const auto& fb = model.face_bars[f];
@@ -416,29 +487,25 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
     const int kb = fb[longest], ib = fb[(longest + 1) % 3], jb = fb[(longest + 2) % 3];
     const double r = rest[ib] + rest[jb] - (1.0 + model.triangle_margin) * rest[kb];
     if (!(r < 0)) continue;
-    const int id = add_row(RowKind::triangle, r, 1.0, static_cast<int>(f));
-    triplets.emplace_back(id, ib, drest[ib]);
-    triplets.emplace_back(id, jb, drest[jb]);
-    triplets.emplace_back(id, kb, -(1.0 + model.triangle_margin) * drest[kb]);
+    add_row(RowKind::triangle, r, 1.0, static_cast<int>(f));
+    jacobian.add(ib, drest[ib]);
+    jacobian.add(jb, drest[jb]);
+    jacobian.add(kb, -(1.0 + model.triangle_margin) * drest[kb]);
+    jacobian.end_row();
   }
   if (root)
     for (int b = 0; b < nb; ++b) {
-      if (model.sewn[b]) {
-        const int id = add_row(RowKind::sewn, values[b], 1.0, b);
-        triplets.emplace_back(id, b, 1.0);
-      } else {
-        const int id = add_row(RowKind::damping, 0.0, 1.0, b);
-        triplets.emplace_back(id, b, 1.0);
-      }
+      if (model.sewn[b])
+        add_row(RowKind::sewn, values[b], 1.0, b);
+      else
+        add_row(RowKind::damping, 0.0, 1.0, b);
+      jacobian.add(b, 1.0);
+      jacobian.end_row();
     }
-  RowEvaluation out;
   const int rows = static_cast<int>(residual.size());
   out.residual = Eigen::Map<Eigen::VectorXd>(residual.data(), rows);
   out.weight = Eigen::Map<Eigen::VectorXd>(weight.data(), rows);
-  out.kinds = std::move(kinds);
-  out.where = std::move(where);
-  out.jacobian.resize(rows, nb);
-  out.jacobian.setFromTriplets(triplets.begin(), triplets.end());
+  out.jacobian = jacobian.to_matrix(nb);
   return out;
 }
 
@@ -450,6 +517,7 @@ Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eig
     if (multipliers[r] != 0)
       for (const auto& [f, c] : model.angle_rows[r].corners) corner_weight[f][c] += multipliers[r];
   std::vector<Eigen::Triplet<double>> t;
+  t.reserve(9 * model.face_bars.size());
   for (size_t f = 0; f < model.face_bars.size(); ++f) {
     const auto& cw = corner_weight[f];
     if (cw[0] == 0 && cw[1] == 0 && cw[2] == 0) continue;

@@ -1,12 +1,76 @@
 #include "pattern/solve/sparse_cholesky.h"
 
+#include <dlfcn.h>
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
+#include <type_traits>
 #include <vector>
 
 #include "pattern/error.h"
 
 namespace pattern {
+namespace {
+
+// CHOLMOD's supernodal factorisation (SuiteSparse 5.12) asks OpenMP for 4 threads in its
+// scatter loops of every supernode larger than 128, and OpenBLAS starts one thread per core.
+// On the 2-core machine the threads mostly spin and wait: on the solver's 15k-unknown system a
+// factorisation cost 0.19 s of CPU with them and 0.11 s without (docs/performance.md). Both
+// libraries are reached through their C entry points, looked up at run time because they are
+// loaded as CHOLMOD's dependencies rather than linked by us; where one is missing, its
+// setting is left alone. It also makes results independent of the machine: the OpenMP loops
+// only scatter, but with 2 BLAS threads the 1k-face solve's strains differed from those with 1.
+struct ThreadControls {
+  int (*omp_get_max_active_levels)() = nullptr;
+  void (*omp_set_max_active_levels)(int) = nullptr;
+  int (*openblas_get_num_threads)() = nullptr;
+  void (*openblas_set_num_threads)(int) = nullptr;
+  ThreadControls() {
+    auto find = [](auto& fn, const char* name) {
+      fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(dlsym(RTLD_DEFAULT, name));
+    };
+    find(omp_get_max_active_levels, "omp_get_max_active_levels");
+    find(omp_set_max_active_levels, "omp_set_max_active_levels");
+    find(openblas_get_num_threads, "openblas_get_num_threads");
+    find(openblas_set_num_threads, "openblas_set_num_threads");
+    if (!omp_get_max_active_levels || !omp_set_max_active_levels) omp_get_max_active_levels = nullptr;
+    if (!openblas_get_num_threads || !openblas_set_num_threads) openblas_get_num_threads = nullptr;
+  }
+};
+const ThreadControls& thread_controls() {
+  static const ThreadControls controls;
+  return controls;
+}
+
+// While alive, CHOLMOD and the BLAS run on the calling thread only (max active levels 0 makes
+// every OpenMP region run with one thread); the previous settings come back afterwards.
+class SingleThreaded {
+ public:
+  explicit SingleThreaded(bool active) {
+    if (!active) return;
+    const ThreadControls& c = thread_controls();
+    if (c.omp_get_max_active_levels) {
+      levels_ = c.omp_get_max_active_levels();
+      if (levels_ != 0) c.omp_set_max_active_levels(0);
+    }
+    if (c.openblas_get_num_threads) {
+      blas_threads_ = c.openblas_get_num_threads();
+      if (blas_threads_ != 1) c.openblas_set_num_threads(1);
+    }
+  }
+  ~SingleThreaded() {
+    const ThreadControls& c = thread_controls();
+    if (levels_ > 0) c.omp_set_max_active_levels(levels_);
+    if (blas_threads_ > 1) c.openblas_set_num_threads(blas_threads_);
+  }
+  SingleThreaded(const SingleThreaded&) = delete;
+  SingleThreaded& operator=(const SingleThreaded&) = delete;
+
+ private:
+  int levels_ = -1, blas_threads_ = -1;
+};
+
+}  // namespace
 
 struct SparseCholesky::Impl {
   using Matrix = Eigen::SparseMatrix<double>;
@@ -18,17 +82,32 @@ struct SparseCholesky::Impl {
   int rows = -1;
 
   Impl() {
-    // AMD only: CHOLMOD's default also tries METIS, which costs ten times more in the analysis
-    // (toolchain notes).
     auto& common = cholmod.cholmod();
-    common.nmethods = 1;
     common.method[0].ordering = CHOLMOD_AMD;
+    common.method[1].ordering = CHOLMOD_METIS;
     common.postorder = 1;
     // The library never prints: CHOLMOD's own messages (e.g. "not positive definite") are
     // turned into our errors instead.
     common.print = 0;
     common.error_handler = nullptr;
   }
+
+  // From this many unknowns on, the analysis tries METIS besides AMD and keeps the ordering
+  // with the smaller factor. The toolchain notes chose AMD alone because METIS costs ten times
+  // more to analyse, which matters for one factorisation (LSCM); the solver factorises one
+  // pattern dozens of times, and on its systems (about 50 nonzeros per column) METIS's factor
+  // needs 38 to 46% fewer flops (15k and 61k unknowns; docs/performance.md). Below, the
+  // analysis would cost more than it saves. Both orderings and the choice are deterministic.
+  static constexpr Eigen::Index metis_min_unknowns = 4000;
+
+  void analyse(const Matrix& a) {
+    auto& common = cholmod.cholmod();
+    common.nmethods = a.rows() >= metis_min_unknowns ? 2 : 1;
+    cholmod.analyzePattern(a);
+    const int selected = common.selected >= 0 && common.selected < common.nmethods ? common.selected : 0;
+    ordering = common.method[selected].ordering == CHOLMOD_METIS ? "METIS" : "AMD";
+  }
+  std::string ordering = "AMD";  // of the last CHOLMOD analysis
 
   bool same_pattern(const Matrix& a) const {
     if (a.rows() != rows) return false;
@@ -46,23 +125,30 @@ struct SparseCholesky::Impl {
   }
 };
 
-SparseCholesky::SparseCholesky(CholeskyBackend preferred) : impl_(std::make_unique<Impl>()), preferred_(preferred) {}
+SparseCholesky::SparseCholesky(CholeskyBackend preferred, CholeskyThreads threads)
+    : impl_(std::make_unique<Impl>()), preferred_(preferred), threads_(threads) {}
 SparseCholesky::~SparseCholesky() = default;
 
 void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& a_in, const std::string& what) {
   Impl& m = *impl_;
-  Eigen::SparseMatrix<double> a = a_in;
-  a.makeCompressed();
+  // Callers pass compressed matrices: no copy then.
+  Eigen::SparseMatrix<double> copy;
+  if (!a_in.isCompressed()) {
+    copy = a_in;
+    copy.makeCompressed();
+  }
+  const Eigen::SparseMatrix<double>& a = a_in.isCompressed() ? a_in : copy;
   const bool same = m.same_pattern(a);
   if (!same) {
     m.cholmod_analysed = m.ldlt_analysed = false;
     m.remember_pattern(a);
   }
   ++factorizations_;
+  const SingleThreaded single(threads_ == CholeskyThreads::one);
   std::string cholmod_failure;
   if (preferred_ != CholeskyBackend::eigen) {
     if (!m.cholmod_analysed) {
-      m.cholmod.analyzePattern(a);
+      m.analyse(a);
       m.cholmod_analysed = true;
       ++analyses_;
     }
@@ -111,12 +197,15 @@ bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& a) {
 }
 
 Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
-  if (impl_->using_cholmod) return impl_->cholmod.solve(b);
+  if (impl_->using_cholmod) {
+    const SingleThreaded single(threads_ == CholeskyThreads::one);
+    return impl_->cholmod.solve(b);
+  }
   return impl_->ldlt.solve(b);
 }
 
 std::string SparseCholesky::backend_name() const {
-  return impl_->using_cholmod ? "CHOLMOD supernodal (AMD)" : "Eigen SimplicialLDLT";
+  return impl_->using_cholmod ? "CHOLMOD supernodal (" + impl_->ordering + ")" : "Eigen SimplicialLDLT";
 }
 
 }  // namespace pattern

@@ -1,4 +1,6 @@
 // Stage solve.relax: the relaxed-length solver (issue 6), a thin adapter over relax_lengths().
+#include <sstream>
+
 #include "pattern/error.h"
 #include "pattern/solve/relax.h"
 #include "stages/stages.h"
@@ -90,6 +92,7 @@ class SolveRelaxStage final : public Stage {
           {"interior_vertices", m.interior_vertices},
           {"iterations", r.iterations},
           {"converged", r.converged},
+          {"stalled", r.stalled},
           {"final_delta_norm2", r.final_delta_norm2},
           {"final_residual_norm2", r.final_residual_norm2},
           {"seconds", r.seconds},
@@ -116,6 +119,7 @@ class SolveRelaxStage final : public Stage {
         {"backend", r.backend},
         {"iterations", r.iterations},
         {"converged", r.converged},
+        {"stalled", r.stalled},
         {"tolerance", r.tolerance},
         {"initial_strain", r.initial_strain},
         {"final_delta_norm2", r.final_delta_norm2},
@@ -125,7 +129,17 @@ class SolveRelaxStage final : public Stage {
         {"diagnoses", diagnoses},
     };
     for (const std::string& w : r.warnings) ctx.warn(w);
-    if (!r.converged)
+    if (r.stalled)
+      ctx.warn("solve.relax stalled after " + std::to_string(r.iterations) +
+               " iterations: the relaxed lengths are flat but the iteration stopped moving before it reached "
+               "first-order optimality (stationarity " + [&] {
+                 std::ostringstream v;
+                 v.precision(3);
+                 v << r.history.back().stationarity;
+                 return v.str();
+               }() +
+               "); the result is the best tensile compromise it found");
+    else if (!r.converged)
       ctx.warn("solve.relax did not converge in " + std::to_string(r.iterations) + " iterations (||delta||^2 = " +
                std::to_string(r.final_delta_norm2) + ", tolerance " + std::to_string(r.tolerance) +
                "); the result is the last iterate");

@@ -1,5 +1,6 @@
 // One small class for the sparse symmetric positive definite solves of the solver: CHOLMOD
-// (supernodal, AMD ordering) when it is available and works, Eigen's SimplicialLDLT otherwise.
+// (supernodal; AMD ordering, or METIS where it gives a smaller factor on larger systems) when
+// it is available and works, Eigen's SimplicialLDLT otherwise.
 // The symbolic analysis is done once per sparsity pattern and reused by every factorisation
 // with the same pattern. It says which backend ran.
 #pragma once
@@ -17,9 +18,18 @@ enum class CholeskyBackend {
   eigen,      // Eigen's SimplicialLDLT only
 };
 
+enum class CholeskyThreads {
+  one,        // CHOLMOD's OpenMP regions and the BLAS run on the calling thread (restored after)
+  libraries,  // leave OpenMP's and OpenBLAS's own thread settings alone
+};
+
 class SparseCholesky {
  public:
-  explicit SparseCholesky(CholeskyBackend preferred = CholeskyBackend::automatic);
+  // `threads`: one by default, because on a shared 2-core machine the libraries' own threads
+  // made factorisations slower, not faster (docs/performance.md), and because results then do
+  // not depend on the machine's core count (the BLAS thread count changes the last bits).
+  explicit SparseCholesky(CholeskyBackend preferred = CholeskyBackend::automatic,
+                          CholeskyThreads threads = CholeskyThreads::one);
   ~SparseCholesky();
   SparseCholesky(const SparseCholesky&) = delete;
   SparseCholesky& operator=(const SparseCholesky&) = delete;
@@ -37,7 +47,8 @@ class SparseCholesky {
   // #n solution of a x = b for the last factorised matrix.
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
 
-  // "CHOLMOD supernodal (AMD)" or "Eigen SimplicialLDLT", for the backend that factorised last.
+  // "CHOLMOD supernodal (AMD)", "CHOLMOD supernodal (METIS)" (the ordering of the last
+  // analysis) or "Eigen SimplicialLDLT", for the backend that factorised last.
   std::string backend_name() const;
   int analyses() const { return analyses_; }
   int factorizations() const { return factorizations_; }
@@ -46,6 +57,7 @@ class SparseCholesky {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   CholeskyBackend preferred_;
+  CholeskyThreads threads_;
   int analyses_ = 0;
   int factorizations_ = 0;
 };

@@ -1,0 +1,148 @@
+// The default-mode solve on the solver tests' half-shell cylinder (two half-shells sewn along
+// their straight sides, one pressure anchor), with CGAL's LSCM on the same pieces in the same
+// process: the quick before/after instrument for solver speed (docs/performance.md).
+//
+// Usage: relax_timing [--faces 10000] [--max-iterations 40] [--smoothing 0.1] [--no-flatten] [--no-lscm]
+// Prints one JSON object: faces, bars, LSCM seconds (both pieces), solve and flatten seconds
+// (wall and CPU), iterations, convergence, and `strain_hash`, a hash of the solved strains' bit
+// patterns, so that two runs (or two builds) can be compared for bit-identical results.
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "bench_clock.h"
+#include "pattern/error.h"
+#include "pattern/flatten/from_lengths.h"
+#include "pattern/flatten/lscm.h"
+#include "pattern/garment.h"
+#include "pattern/mesh/generate.h"
+#include "pattern/mesh/sew.h"
+#include "pattern/solve/relax.h"
+
+using namespace pattern;
+using nlohmann::json;
+
+namespace {
+
+using bench::cpu_now;
+using bench::now_seconds;
+
+// As tests/solve/solve_fixtures.h half_shell_cylinder(50, edge, 50 Pa): radius 50 mm, height
+// 100 mm, the anchor at mid-height on the first half-shell, stiffness the material's default.
+Garment half_shell_cylinder(int faces) {
+  CylinderSpec spec;
+  spec.radius = 50.0;
+  spec.height = 100.0;
+  // A grid of h by h squares, each split in two, has 2 area / h^2 faces; the grid rounds to fit
+  // the circumference and height, so the JSON reports the real count.
+  spec.edge_length = std::sqrt(2.0 * 2.0 * M_PI * spec.radius * spec.height / faces);
+  const auto shells = make_cylinder_half_shells(spec);
+  Garment g;
+  for (int i = 0; i < 2; ++i) g.pieces.push_back(make_piece("piece" + std::to_string(i), shells[i]));
+  sew_coincident_boundaries(g, SewOptions{});
+  const Vec3 point(0, spec.radius, 50.0);
+  const TriangleMesh& mesh = g.pieces[0].mesh;
+  int best = 0;
+  for (int v = 1; v < mesh.vertex_count(); ++v)
+    if ((mesh.positions[v] - point).squaredNorm() < (mesh.positions[best] - point).squaredNorm()) best = v;
+  Anchor a;
+  a.target = AnchorTarget::pressure;
+  a.value = 50.0;
+  a.point = point;
+  a.vertex = best;
+  a.snap_distance = (mesh.positions[best] - point).norm();
+  g.pieces[0].anchors.push_back(a);
+  return g;
+}
+
+// FNV-1a over the bit patterns of every strain: equal hashes mean bit-identical strains.
+std::uint64_t strain_hash(const RelaxResult& r) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const auto& piece : r.pieces)
+    for (const double s : piece.strains) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &s, sizeof bits);
+      for (int k = 0; k < 8; ++k) {
+        h ^= (bits >> (8 * k)) & 0xff;
+        h *= 1099511628211ull;
+      }
+    }
+  return h;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int faces = 10000, max_iterations = 40;
+  bool flatten = true, lscm = true;
+  double smoothing = pattern::RelaxOptions{}.smoothing;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--faces" && i + 1 < argc) {
+      faces = std::stoi(argv[++i]);
+    } else if (a == "--max-iterations" && i + 1 < argc) {
+      max_iterations = std::stoi(argv[++i]);
+    } else if (a == "--smoothing" && i + 1 < argc) {
+      smoothing = std::stod(argv[++i]);
+    } else if (a == "--no-flatten") {
+      flatten = false;
+    } else if (a == "--no-lscm") {
+      lscm = false;
+    } else {
+      std::cerr << "relax_timing: unknown argument '" << a << "' (see the header of benchmarks/relax_timing.cpp)\n";
+      return 2;
+    }
+  }
+  try {
+    const Garment g = half_shell_cylinder(faces);
+    json out;
+    int total_faces = 0, bars = 0;
+    for (const Piece& p : g.pieces) {
+      total_faces += p.mesh.face_count();
+      bars += p.topology.edge_count();
+    }
+    out["faces"] = total_faces;
+    out["bars"] = bars;
+    if (lscm) {
+      const double start = now_seconds(), cpu_start = cpu_now();
+      for (const Piece& p : g.pieces) lscm_layout(p.mesh, p.topology, LscmOptions{}, p.name);
+      out["lscm_seconds"] = now_seconds() - start;
+      out["lscm_cpu_seconds"] = cpu_now() - cpu_start;
+    }
+    RelaxOptions options;
+    options.max_iterations = max_iterations;
+    options.smoothing = smoothing;
+    double start = now_seconds(), cpu_start = cpu_now();
+    const RelaxResult r = relax_lengths(g, options);
+    out["solve_seconds"] = now_seconds() - start;
+    out["solve_cpu_seconds"] = cpu_now() - cpu_start;
+    out["iterations"] = r.iterations;
+    out["converged"] = r.converged;
+    out["final_delta_norm2"] = r.final_delta_norm2;
+    out["E_theta_max"] = r.pieces.at(0).metrics.E_theta_max;
+    out["strain_hash"] = strain_hash(r);
+    out["backend"] = r.backend;
+    if (flatten) {
+      start = now_seconds();
+      cpu_start = cpu_now();
+      for (size_t p = 0; p < g.pieces.size(); ++p)
+        flatten_from_lengths(g.pieces[p].mesh, g.pieces[p].topology, r.pieces[p].rest_lengths);
+      out["flatten_seconds"] = now_seconds() - start;
+      out["flatten_cpu_seconds"] = cpu_now() - cpu_start;
+    }
+    if (lscm && out.contains("flatten_seconds"))
+      out["cpu_ratio_to_lscm"] = (out["solve_cpu_seconds"].get<double>() + out["flatten_cpu_seconds"].get<double>()) /
+                                 out["lscm_cpu_seconds"].get<double>();
+    std::cout << out.dump() << "\n";
+  } catch (const Error& e) {
+    std::cerr << "relax_timing: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
