@@ -551,7 +551,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
       result.converged = true;
       break;
     }
-    // Stalled: flat, in the KKT phase, and the objective has not moved by more than 1e-10 of
+    // Stalled: flat, in the KKT phase, and the objective has not moved by more than 1e-7 of
     // itself over the last `stall_window` iterations while every step was below the tolerance.
     // Measured on the cut tights and the socks: the iterate then stays where it is for the rest
     // of max_iterations (stationarity stuck, steps 0 or 1e-15), so running on only costs time.
@@ -565,7 +565,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
         biggest_step = std::max(biggest_step, h->delta_norm2);
         all_kkt &= h->stationarity >= 0;
       }
-      if (all_kkt && hi - lo <= 1e-10 * std::abs(hi) && biggest_step <= result.tolerance) {
+      if (all_kkt && hi - lo <= 1e-7 * std::abs(hi) && biggest_step <= result.tolerance) {
         result.stalled = true;
         break;
       }

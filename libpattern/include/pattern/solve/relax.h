@@ -96,7 +96,7 @@ struct RelaxResult {
   std::vector<RelaxIteration> history;
   int iterations = 0;
   bool converged = false;
-  // Default mode: not converged, but flat and no longer moving (the objective unchanged to 1e-10
+  // Default mode: not converged, but flat and no longer moving (the objective unchanged to 1e-7
   // over 15 iterations, every step below the tolerance): the best tensile compromise the
   // iteration finds. The history's last stationarity says how far from optimal it is.
   bool stalled = false;
