@@ -22,11 +22,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const bool own_readers = std::getenv("PATTERN_FUZZ_OWN_READERS") != nullptr;
   const pattern::MeshFormat format = own_readers ? formats[data[0] % 3] : formats[data[0] % 9];
   pattern::ImportOptions options;
-  // The assimp reader for OBJ/OFF/PLY (what `pattern info --reader assimp` does) crashes inside
-  // assimp 5.2.4 on corrupted PLY headers (docs/robustness.md); it is fuzzed only on request, so
-  // that the CI pass keeps exploring the readers `pattern run` uses.
-  static const bool assimp_for_all = std::getenv("PATTERN_FUZZ_ASSIMP_READER") != nullptr;
-  options.reader = assimp_for_all && (data[0] / 9) % 2 ? pattern::ImportReader::assimp : pattern::ImportReader::automatic;
+  // Odd values of data[0] / 9 ask for assimp as the reader (`pattern info --reader assimp`). For
+  // OBJ, OFF and PLY the importer lets assimp see a file only after our reader imported it,
+  // because assimp 5.2.4 crashes and hangs on malformed ones (docs/robustness.md); that guard is
+  // what this fuzzes in the CI pass.
+  options.reader = (data[0] / 9) % 2 == 1 ? pattern::ImportReader::assimp : pattern::ImportReader::automatic;
   const std::string_view bytes(reinterpret_cast<const char*>(data + 1), size - 1);
   try {
     const pattern::ImportResult result = pattern::import_mesh_from_memory(bytes, format, options, "fuzz");

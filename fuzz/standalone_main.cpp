@@ -3,11 +3,18 @@
 // -max_total_time=N, random mutations of them (byte flips, inserts, deletes, splices) for N
 // seconds with a fixed seed. It finds far less than libFuzzer (no coverage feedback) but runs
 // under the same sanitizer build as the tests, which is what CI has time for.
+// -timeout=N (seconds, default 20, as libFuzzer's 1200 is too long for CI) ends the process with
+// status 70 when one input runs longer, writing it as <prefix>timeout-<n>-bytes: a hang is a finding.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -44,11 +51,38 @@ void save_current_input() {
   }
 }
 
+// From a signal handler, so only async-signal-safe calls (open, write, _exit).
+void on_timeout(int) {
+  static const char note[] = "standalone fuzz driver: one input ran past -timeout; ";
+  (void)!write(2, note, sizeof note - 1);
+  if (current_input) {
+    char path[4096];
+    const std::string& prefix = crash_prefix;
+    size_t n = std::min(prefix.size(), sizeof path - 64);
+    std::memcpy(path, prefix.data(), n);
+    n += static_cast<size_t>(std::snprintf(path + n, 64, "timeout-%zu-bytes", current_input->size()));
+    path[n] = '\0';
+    const int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      (void)!write(fd, current_input->data(), current_input->size());
+      close(fd);
+      (void)!write(2, "input written to ", 17);
+      (void)!write(2, path, n);
+    }
+  }
+  (void)!write(2, "\n", 1);
+  _exit(70);
+}
+
+unsigned timeout_seconds = 20;
+
 void run_one(const std::string& bytes) {
   // A copy on the heap of exactly the input's size, so ASan sees reads past the end.
   std::vector<std::uint8_t> copy(bytes.begin(), bytes.end());
   current_input = &bytes;
+  alarm(timeout_seconds);
   LLVMFuzzerTestOneInput(copy.data(), copy.size());
+  alarm(0);
   current_input = nullptr;
 }
 
@@ -64,6 +98,7 @@ int main(int argc, char** argv) {
     if (arg.rfind("-max_total_time=", 0) == 0) max_total_time = std::atof(arg.c_str() + 16);
     else if (arg.rfind("-max_len=", 0) == 0) max_len = std::strtoul(arg.c_str() + 9, nullptr, 10);
     else if (arg.rfind("-artifact_prefix=", 0) == 0) crash_prefix = arg.substr(17);
+    else if (arg.rfind("-timeout=", 0) == 0) timeout_seconds = static_cast<unsigned>(std::strtoul(arg.c_str() + 9, nullptr, 10));
     else if (arg.rfind("-seed=", 0) == 0) seed = static_cast<unsigned>(std::strtoul(arg.c_str() + 6, nullptr, 10));
     else if (arg.rfind("-", 0) == 0) continue;  // other libFuzzer flags: ignored
     else if (fs::is_directory(arg)) {
@@ -77,6 +112,7 @@ int main(int argc, char** argv) {
     }
   }
   if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(save_current_input);
+  std::signal(SIGALRM, on_timeout);
   for (const auto& c : corpus) run_one(c);
   long long executions = static_cast<long long>(corpus.size());
   if (max_total_time > 0) {

@@ -172,6 +172,61 @@ TEST(edge_case_mesh, single_triangle_is_its_own_pattern) {
   EXPECT_TRUE(report["pieces"]["p"]["flatten"]["validity"]["valid"].get<bool>());
 }
 
+// A little-endian binary PLY of two triangles (a unit square), whole: the control case.
+std::string binary_ply_square() {
+  const float positions[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+  const std::int32_t faces[2][3] = {{0, 1, 2}, {1, 3, 2}};
+  std::string s =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 2\nproperty list uchar int vertex_indices\nend_header\n";
+  s.append(reinterpret_cast<const char*>(positions), sizeof positions);
+  for (const auto& f : faces) {
+    s.push_back(3);
+    s.append(reinterpret_cast<const char*>(f), sizeof f);
+  }
+  return s;
+}
+
+// assimp 5.2.4's PLY reader, which `pattern info --reader assimp` uses, died with SIGSEGV on a
+// binary PLY whose 'end_header' line was lost, also when a comment still mentions end_header (what
+// fuzz_import found), and looped for good on such a header with no body. Each must be refused with
+// a message, while a whole PLY still reads through assimp.
+TEST(bad_mesh_assimp_reader, a_ply_without_end_header_is_refused_not_a_crash_or_a_hang) {
+  pattern::testing::TempDir dir;
+  const std::string good = binary_ply_square();
+  std::string no_end_header = good;
+  no_end_header.erase(no_end_header.find("end_header\n"), 11);
+  const std::string header_only = no_end_header.substr(0, no_end_header.find("vertex_indices\n") + 15);
+  std::string mentioned_in_a_comment = no_end_header;
+  mentioned_in_a_comment.insert(mentioned_in_a_comment.find("element"), "comment no end_header below\n");
+  write_bytes(dir / "good.ply", good);
+
+  const auto whole = pattern::testing::run_tool({"info", (dir / "good.ply").string(), "--reader", "assimp", "--json"},
+                                                std::chrono::seconds(60), dir.path());
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const auto info = nlohmann::json::parse(whole.out);
+  EXPECT_EQ(info["faces"], 2) << whole.out;
+  EXPECT_NE(info["import"]["reader"].get<std::string>().find("assimp"), std::string::npos) << whole.out;
+
+  const std::array<std::array<std::string, 3>, 3> cases = {{
+      {"no_end_header.ply", no_end_header, "no 'end_header' line"},
+      {"header_only.ply", header_only, "no 'end_header' line"},
+      {"end_header_in_a_comment.ply", mentioned_in_a_comment, "holds no triangles"},
+  }};
+  for (const auto& [file, bytes, expected] : cases) {
+    SCOPED_TRACE(file);
+    write_bytes(dir / file, bytes);
+    const auto run = pattern::testing::run_tool({"info", (dir / file).string(), "--reader", "assimp"},
+                                                std::chrono::seconds(60), dir.path());
+    EXPECT_FALSE(run.timed_out) << "the tool hung (killed after 60 s)";
+    EXPECT_EQ(run.signal, 0) << "the tool crashed with signal " << run.signal << "\n" << run.err;
+    EXPECT_EQ(run.exit_code, 2) << run.err;
+    EXPECT_NE(run.err.find(file), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find(expected), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find("checked by our reader before assimp"), std::string::npos) << run.err;
+  }
+}
+
 TEST(bad_mesh_corpus, holds_at_least_forty_meshes_and_scenes_with_the_scene_corpus) {
   EXPECT_GE(generated_cases().size() + std::size(shared_cases), 40u);
 }

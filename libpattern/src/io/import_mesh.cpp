@@ -214,6 +214,49 @@ std::string read_whole_file(const std::filesystem::path& file) {
   return std::move(buffer).str();
 }
 
+// assimp 5.2.4's OBJ, OFF and PLY readers are not safe on malformed input (all found by
+// fuzz_import with the assimp reader): a binary PLY whose header lacks 'end_header' makes it read
+// past its buffer (SEGV), also when a comment mentions end_header; a PLY header with no body makes
+// it loop; a mutated OFF file makes it read out of bounds. So with ImportReader::assimp a file of
+// a format we read ourselves reaches assimp only after our own reader has imported it whole
+// (header, counts, every value and index, at least one triangle), and a PLY header must be
+// text and end where a line-by-line reader ends it. assimp stays the reader of what it is asked to read.
+void check_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what) {
+  if (!has_own_reader(format)) return;
+  const std::string note = " (" + std::string(to_string(format)) + " files are checked by our reader before assimp reads them)";
+  try {
+    (void)assemble(read_own(bytes, format, what), format, ImportOptions{}, what);
+  } catch (const Error& e) {
+    throw Error(e.code(), e.message() + note, e.hint());
+  }
+  if (format != MeshFormat::ply) return;
+  size_t line_start = 0;
+  while (line_start < bytes.size()) {
+    size_t line_end = bytes.find('\n', line_start);
+    if (line_end == std::string_view::npos) line_end = bytes.size();
+    std::string_view line = bytes.substr(line_start, line_end - line_start);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line == "end_header") break;
+    line_start = line_end + 1;
+  }
+  // A header is text; our reader and assimp split lines with other bytes in them into different
+  // words, and assimp then trusts counts ours never saw (fuzz_import: a 45 GB allocation).
+  for (size_t i = 0; i < std::min(line_start, bytes.size()); ++i) {
+    const unsigned char c = static_cast<unsigned char>(bytes[i]);
+    if ((c < 0x20 || c > 0x7e) && c != '\t' && c != '\r' && c != '\n')
+      throw Error(ErrorCode::bad_mesh,
+                  what + ": the PLY header holds the byte " + std::to_string(c) + " at byte " + std::to_string(i) +
+                      ", which is not text" + note,
+                  "the header is corrupt; export the file again");
+  }
+  const size_t first_mention = bytes.find("end_header");
+  if (first_mention != line_start)
+    throw Error(ErrorCode::bad_mesh,
+                what + ": the PLY header has 'end_header' at byte " + std::to_string(first_mention) +
+                    " inside another line, before its own 'end_header' line" + note,
+                "the header is corrupt; export the file again");
+}
+
 MeshFormat format_of(const std::filesystem::path& file) {
   const std::string ext = file.extension().string();
   const auto format = format_from_extension(ext);
@@ -231,6 +274,14 @@ ImportResult import_mesh(const std::filesystem::path& file, const ImportOptions&
   const std::string what = file.string();
   if (options.reader == ImportReader::automatic && has_own_reader(format))
     return assemble(read_own(read_whole_file(file), format, what), format, options, what);
+  if (format == MeshFormat::ply) {
+    // The bytes that were checked are the bytes assimp reads (PLY has no side files).
+    const std::string bytes = read_whole_file(file);
+    check_before_assimp(bytes, format, what);
+    return assemble(detail::read_with_assimp_memory(bytes, format, what), format, options, what);
+  }
+  // OBJ may name .mtl files beside it, so assimp reads it from the path, after the check.
+  if (has_own_reader(format)) check_before_assimp(read_whole_file(file), format, what);
   // assimp reads the file itself (glTF needs its side files); check emptiness first for a clear message.
   std::error_code ec;
   if (!std::filesystem::exists(file, ec))
@@ -254,6 +305,7 @@ ImportResult import_mesh_from_memory(std::string_view bytes, MeshFormat format, 
   if (options.reader == ImportReader::automatic && has_own_reader(format))
     return assemble(read_own(bytes, format, what), format, options, what);
   if (format == MeshFormat::stl && !bytes.empty()) check_stl(bytes.substr(0, 84), bytes.size(), what);
+  check_before_assimp(bytes, format, what);
   return assemble(detail::read_with_assimp_memory(bytes, format, what), format, options, what);
 }
 
