@@ -72,6 +72,7 @@ TEST_P(RowJacobian, jacobian_matches_central_differences) {
   const Garment g = small_garment(PressureModel::membrane);
   RelaxModelOptions o;
   o.mode = mode;
+  o.smoothing_weight = 0.1;  // default mode only: paper mode has no smoothing rows
   const RelaxModel model = build_relax_model(g, o);
   Eigen::VectorXd x = random_values(model.bar_count, 7);
   if (kind == RowKind::triangle) {
@@ -114,7 +115,8 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_tuple(RowKind::equilibrium, RelaxMode::standard, RelaxVariables::strain),
                       std::make_tuple(RowKind::pressure, RelaxMode::standard, RelaxVariables::strain),
                       std::make_tuple(RowKind::developability, RelaxMode::standard, RelaxVariables::strain),
-                      std::make_tuple(RowKind::triangle, RelaxMode::standard, RelaxVariables::strain)),
+                      std::make_tuple(RowKind::triangle, RelaxMode::standard, RelaxVariables::strain),
+                      std::make_tuple(RowKind::smoothing, RelaxMode::standard, RelaxVariables::strain)),
     [](const auto& info) {
       return std::string(to_string(std::get<0>(info.param))) + "_" + std::string(to_string(std::get<1>(info.param)));
     });
