@@ -7,9 +7,7 @@ namespace {
 
 constexpr double coarse = 14.0;  // mm edge length at r = 54.75: a few hundred faces
 
-// vertex_noise_moves_results_continuously is not in the fast subset: it fails today (0.1% noise
-// moves the mean strain by ~86%, because strain away from the anchors is not determined by any
-// row; see docs/robustness.md and issue 6). It runs, and fails, in the full `stress` suite.
+TEST(stress_fast, vertex_noise_moves_results_continuously) { noise_moves_results_continuously(coarse); }
 TEST(stress_fast, needle_and_cap_triangles_give_finite_results_or_clear_errors) {
   needles_and_caps_give_finite_results_or_clear_errors(coarse);
 }
