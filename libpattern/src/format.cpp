@@ -4,6 +4,12 @@
 
 namespace pattern {
 
+std::string format_number(double value) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
 std::string format_mm(double value) {
   char buffer[48];
   std::snprintf(buffer, sizeof buffer, "%.6g mm", value);

@@ -7,6 +7,8 @@
 
 namespace pattern {
 
+// "12.3457"
+std::string format_number(double value);
 // "12.3457 mm"
 std::string format_mm(double value);
 // "(1.5, 0, -2.25) mm"

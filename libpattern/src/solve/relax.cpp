@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "pattern/error.h"
+#include "pattern/format.h"
 #include "pattern/solve/cetm.h"
 
 namespace pattern {
@@ -16,13 +17,6 @@ namespace {
 using SpMat = Eigen::SparseMatrix<double>;
 using Vec = Eigen::VectorXd;
 constexpr double two_pi = 2.0 * std::numbers::pi;
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(4);
-  s << v;
-  return s.str();
-}
 
 SpMat weighted_normal_matrix(const SpMat& j, const Vec& w) {
   const SpMat wj = w.asDiagonal() * j;
@@ -120,7 +114,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
   for (int b = 0; b < nb; ++b)
     if (model.sewn[b]) {
       if (fixed[b] && eps[b] != 0)
-        result.warnings.push_back("a strain anchor asks strain " + fmt(eps[b]) +
+        result.warnings.push_back("a strain anchor asks strain " + format_number(eps[b]) +
                                   " of a sewn bar; sewn bars stay unstretched (Assumption 5)");
       fixed[b] = 1;
       eps[b] = 0;
@@ -197,10 +191,6 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
     std::vector<ConstraintKey> keys;
     double max_defect = 0;
   };
-  // Inequality rows within this of their bound count as active: an iterate that sits on a
-  // triangle or boundary-angle bound while the objective pushes across it must carry that row's
-  // multiplier, or every step crosses, is rejected, and the damping grows without end.
-  constexpr double active_slack = 1e-9;
   auto constraints_at = [&](const Vec& e) {
     const RowEvaluation ev = evaluate_rows(model, e, RelaxVariables::strain, true);
     std::vector<int> rows;
@@ -213,7 +203,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
         use = true;
         out.max_defect = std::max(out.max_defect, std::abs(ev.residual[i]));
       } else if (k == RowKind::boundary_angle || k == RowKind::triangle) {
-        use = ev.residual[i] * (k == RowKind::boundary_angle ? 1.0 : -1.0) > -active_slack || sticky.count(key);
+        use = ev.residual[i] * (k == RowKind::boundary_angle ? 1.0 : -1.0) > 0 || sticky.count(key);
       }
       if (!use) continue;
       rows.push_back(static_cast<int>(i));
@@ -324,13 +314,14 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
       return x;
     };
     // (G M^-1 G') x = rhs by conjugate gradients, from x.
-    auto schur_solve = [&](const SpMat& g, const SpMat& g_t, const Vec& rhs, Vec& x) {
-      Vec res = rhs - g * solve_free(g_t * x);
+    auto schur_solve = [&](const Vec& rhs, Vec& x) {
+      const SpMat& g = con.g;
+      Vec res = rhs - g * solve_free(gt * x);
       Vec dir = res;
       double rr = res.squaredNorm();
       const double stop = std::max(1e-30, 1e-26 * rhs.squaredNorm());
       for (int k = 0; k < 200 && rr > stop; ++k) {
-        const Vec sd = g * solve_free(g_t * dir);
+        const Vec sd = g * solve_free(gt * dir);
         const double denom = dir.dot(sd);
         if (!(denom > 0)) break;
         const double step = rr / denom;
@@ -365,7 +356,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
       // (G M^-1 G') lambda = c - G M^-1 (grad + rho G' c) by conjugate gradients.
       const Vec m_base = solve_free(grad_f + rho * (gt * c_f));
       if (pen) lambda.setZero();
-      if (c_f.size() > 0 && !pen) schur_solve(con.g, gt, c_f - con.g * m_base, lambda);
+      if (c_f.size() > 0 && !pen) schur_solve(c_f - con.g * m_base, lambda);
       delta = fixed_step - (m_base + solve_free(gt * lambda));
       int added = 0;
       for (int b = 0; b < nb; ++b)
@@ -392,6 +383,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
     // First-order optimality of the current iterate, relative to the gradient at the start:
     // the multipliers balance the gradient on the free bars, and no bar on the bound would
     // rather move off it. Small steps alone do not show it: heavy damping makes them small too.
+    if (grad_scale < 0 && !pen) grad_scale = std::max(grad.lpNorm<Eigen::Infinity>(), 1e-300);
     if (!pen && factorised && delta.allFinite() && lambda.allFinite()) {
       const Vec stat = grad + gt * lambda;
       double worst = 0;
@@ -399,10 +391,8 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
         if (fixed[b]) continue;
         worst = std::max(worst, at_bound[b] ? std::max(0.0, -stat[b]) : std::abs(stat[b]));
       }
-      if (grad_scale < 0) grad_scale = std::max(grad.lpNorm<Eigen::Infinity>(), 1e-300);
       rec.stationarity = worst / grad_scale;
     }
-    if (grad_scale < 0 && !pen) grad_scale = std::max(grad.lpNorm<Eigen::Infinity>(), 1e-300);
     const Vec r0 = a * eps - t;
     rec.residual_norm2 = r0.dot(w2.asDiagonal() * r0);
     rec.max_angle_defect = con.max_defect;
@@ -483,7 +473,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
           if (f != at_trial.end()) c_soc[i] = f->second;
         }
         Vec mu_soc = Vec::Zero(con.c.size());
-        schur_solve(con.g, gt, c_soc, mu_soc);
+        schur_solve(c_soc, mu_soc);
         Vec corrected = trial - solve_free(gt * mu_soc);
         if (corrected.allFinite()) {
           for (int b = 0; b < nb; ++b)
@@ -695,12 +685,12 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
         if (std::abs(p - a.value) > tol) {
           if (a.value > 0 && reachable <= 0)
             result.diagnoses.push_back({"concave_anchor", a.piece, anchor.vertex, a.index,
-                                        where + ": asks " + fmt(a.value) + " Pa where no bar under tension pushes "
-                                        "on the body (the surface is concave or flat there); got " + fmt(p) + " Pa"});
+                                        where + ": asks " + format_number(a.value) + " Pa where no bar under tension pushes "
+                                        "on the body (the surface is concave or flat there); got " + format_number(p) + " Pa"});
           else if (options.mode == RelaxMode::standard)
             result.diagnoses.push_back({"pressure_not_reached", a.piece, anchor.vertex, a.index,
-                                        where + ": asks " + fmt(a.value) + " Pa, the best tensile compromise gives " +
-                                            fmt(p) + " Pa"});
+                                        where + ": asks " + format_number(a.value) + " Pa, the best tensile compromise gives " +
+                                            format_number(p) + " Pa"});
         }
       } else {
         result.diagnoses.push_back({"undefined_pressure", a.piece, anchor.vertex, a.index,
@@ -747,7 +737,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       result.diagnoses.push_back(
           {"needs_compression", ref.piece, ref.vertex, -1,
            "piece '" + garment.pieces[ref.piece].name + "', vertex " + std::to_string(ref.vertex) +
-               ": the bars cannot balance in the tangent plane with tension alone (residual " + fmt(-worst[k].first) +
+               ": the bars cannot balance in the tangent plane with tension alone (residual " + format_number(-worst[k].first) +
                " Pa" + (worst.size() > 5 ? ", one of " + std::to_string(worst.size()) + " such vertices" : "") +
                "); flatness under the sewn boundary would need compression here"});
     }

@@ -248,18 +248,22 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
   const double k = garment.material.stiffness;
   m.paper_equilibrium.resize(nn);
   // Per node, the normal load: the normal component of the net bar force, in the units of the
-  // node's equilibrium rows (so that smoothing weights compare with theirs).
+  // node's equilibrium rows (so that smoothing weights compare with theirs). Under the membrane
+  // model it is the node's pressure, so pressure anchors take their row from it too.
+  const bool smoothing = options.mode == RelaxMode::standard && options.smoothing_weight > 0;
   std::vector<std::vector<std::pair<int, double>>> normal_load(nn);
   for (int i = 0; i < nn; ++i) {
     const auto bars = bars_at(i);
-    for (const BarAt& b : bars) {
-      const double proj = -b.t.dot(m.node_normal[i]);
-      if (!membrane)
-        normal_load[i].emplace_back(b.bar, proj);
-      else if (m.node_area[i] > 0)
-        normal_load[i].emplace_back(b.bar, 1000.0 * k * b.width * proj / m.node_area[i]);
+    if (membrane || smoothing) {
+      for (const BarAt& b : bars) {
+        const double proj = -b.t.dot(m.node_normal[i]);
+        if (!membrane)
+          normal_load[i].emplace_back(b.bar, proj);
+        else if (m.node_area[i] > 0)
+          normal_load[i].emplace_back(b.bar, 1000.0 * k * b.width * proj / m.node_area[i]);
+      }
+      normal_load[i] = merged(normal_load[i]);
     }
-    normal_load[i] = merged(normal_load[i]);
     for (int c = 0; c < 2; ++c) {
       RelaxModel::LinearRow row;
       row.kind = RowKind::equilibrium;
@@ -286,7 +290,7 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
   // one anchor, any hoop strain linear along the axis balances and lays flat); of those, these
   // rows pick the one whose pressure on the body varies least, which is what a designer who
   // placed one anchor means. Sewn bars join the same nodes as their partners: one row per pair.
-  if (options.mode == RelaxMode::standard && options.smoothing_weight > 0) {
+  if (smoothing) {
     std::vector<std::pair<int, int>> pairs;
     for (int p = 0; p < np; ++p) {
       const Topology& topo = garment.pieces[p].topology;
@@ -334,10 +338,7 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
       const std::string where = "piece '" + piece.name + "', anchor " + std::to_string(a) + " (vertex " +
                                 std::to_string(anchor.vertex) + ")";
       if (membrane) {
-        if (m.node_area[info.node] > 0)
-          for (const BarAt& b : bars)
-            info.pressure_coeffs.emplace_back(b.bar, -1000.0 * k * b.width * b.t.dot(m.node_normal[info.node]) /
-                                                         m.node_area[info.node]);
+        info.pressure_coeffs = normal_load[info.node];
       } else {
         const double area = m.node_area[info.node];
         const double kappa = area > 0 ? node_curvature[info.node].dot(m.node_normal[info.node]) / (2.0 * area) : 0.0;

@@ -1,7 +1,6 @@
 // Stage solve.relax: the relaxed-length solver (issue 6), a thin adapter over relax_lengths().
-#include <sstream>
-
 #include "pattern/error.h"
+#include "pattern/format.h"
 #include "pattern/solve/relax.h"
 #include "stages/stages.h"
 
@@ -132,12 +131,7 @@ class SolveRelaxStage final : public Stage {
     if (r.stalled)
       ctx.warn("solve.relax stalled after " + std::to_string(r.iterations) +
                " iterations: the relaxed lengths are flat but the iteration stopped moving before it reached "
-               "first-order optimality (stationarity " + [&] {
-                 std::ostringstream v;
-                 v.precision(3);
-                 v << r.history.back().stationarity;
-                 return v.str();
-               }() +
+               "first-order optimality (stationarity " + format_number(r.history.back().stationarity) +
                "); the result is the best tensile compromise it found");
     else if (!r.converged)
       ctx.warn("solve.relax did not converge in " + std::to_string(r.iterations) + " iterations (||delta||^2 = " +
