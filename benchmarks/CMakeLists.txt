@@ -5,8 +5,22 @@ target_link_libraries(bench_pattern PRIVATE pattern)
 target_compile_definitions(bench_pattern PRIVATE PATTERN_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 set_target_properties(bench_pattern PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 
+# The half-shell cylinder is the solver tests' fixture (tests/solve/solve_fixtures.h, which
+# needs only libpattern): the benchmarks include it rather than keep a copy that could drift.
+set(PATTERN_TEST_FIXTURES "${PROJECT_SOURCE_DIR}/tests")
+
 # The default-mode solve on the half-shell cylinder with LSCM alongside: the quick instrument for
 # solver speed work (prints one JSON line).
 add_executable(relax_timing relax_timing.cpp)
 target_link_libraries(relax_timing PRIVATE pattern)
+target_include_directories(relax_timing PRIVATE "${PATTERN_TEST_FIXTURES}")
 set_target_properties(relax_timing PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+# The solver's acceptance figures (issue 6, acceptance 2 and 4): the paper's cylinder result and
+# the real meshes in both modes (`benchmarks/run --acceptance`).
+add_executable(bench_acceptance bench_acceptance.cpp)
+target_link_libraries(bench_acceptance PRIVATE pattern)
+target_include_directories(bench_acceptance PRIVATE "${PATTERN_TEST_FIXTURES}")
+target_compile_definitions(bench_acceptance PRIVATE PATTERN_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
+                                                    PATTERN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_acceptance PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -34,7 +34,9 @@
 #include <string>
 #include <vector>
 
+#include "bench_child.h"
 #include "bench_clock.h"
+#include "bench_text.h"
 #include "pattern/error.h"
 #include "pattern/flatten/from_lengths.h"
 #include "pattern/flatten/lscm.h"
@@ -58,15 +60,12 @@ using namespace pattern;
 namespace {
 
 using bench::cpu_now;
+using bench::in_child;
 using bench::now_seconds;
-
-std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
+using bench::fmt;
+using bench::number;
+using bench::remesh_to;
+using bench::split;
 
 struct Args {
   std::vector<int> sizes{1000, 10000, 100000};
@@ -132,14 +131,6 @@ Vec3 side_point(const TriangleMesh& mesh, int axis) {
   return best;
 }
 
-TriangleMesh remesh_to(const TriangleMesh& mesh, int faces, const std::string& name) {
-  RemeshOptions options;
-  options.target_faces = faces;
-  options.skip_if_good = false;
-  options.iterations = 3;
-  return remesh_assembly({mesh}, options, {name}).meshes.at(0);
-}
-
 // The largest connected part of `mesh`, on the side of the plane its normal points to.
 TriangleMesh clipped_part(const TriangleMesh& mesh, const CutPlane& plane, const Vec3& near) {
   const TriangleMesh clipped = clip_by_plane(mesh, plane, 1e-6);
@@ -201,66 +192,6 @@ Case prepare(const std::string& kind, int faces, const Args& args) {
   c.prepare_seconds = now_seconds() - start;
   return c;
 }
-
-// Runs `body` in a child process; returns its JSON, with peak memory and wall time added.
-json in_child(const std::function<json()>& body, int time_limit) {
-  int pipe_fd[2];
-  if (pipe(pipe_fd) != 0) return {{"error", "pipe failed"}};
-  std::cout.flush();
-  std::fflush(nullptr);
-  const double start = now_seconds();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    close(pipe_fd[0]);
-    // The limit is on CPU time (SIGXCPU), so that a loaded machine does not turn slow runs into
-    // timeouts; a wall-clock alarm at 10x is the backstop for a run that blocks.
-    rlimit cpu{static_cast<rlim_t>(time_limit), static_cast<rlim_t>(time_limit) + 5};
-    setrlimit(RLIMIT_CPU, &cpu);
-    alarm(static_cast<unsigned>(10 * time_limit));
-    json result;
-    try {
-      result = body();
-    } catch (const Error& e) {
-      result = {{"error", std::string(to_string(e.code())) + ": " + e.message()}};
-    } catch (const std::exception& e) {
-      result = {{"error", std::string("exception: ") + e.what()}};
-    }
-    const std::string text = result.dump();
-    size_t written = 0;
-    while (written < text.size()) {
-      const ssize_t n = write(pipe_fd[1], text.data() + written, text.size() - written);
-      if (n <= 0) break;
-      written += static_cast<size_t>(n);
-    }
-    close(pipe_fd[1]);
-    _exit(0);
-  }
-  close(pipe_fd[1]);
-  std::string text;
-  char buffer[65536];
-  for (ssize_t n; (n = read(pipe_fd[0], buffer, sizeof buffer)) > 0;) text.append(buffer, static_cast<size_t>(n));
-  close(pipe_fd[0]);
-  int status = 0;
-  rusage usage{};
-  wait4(pid, &status, 0, &usage);
-  json result = json::parse(text, nullptr, false);
-  if (result.is_discarded() || !result.is_object()) result = json::object();
-  if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
-    result["error"] = sig == SIGXCPU  ? "over the limit of " + std::to_string(time_limit) + " s of CPU time"
-                      : sig == SIGALRM ? "blocked: over " + std::to_string(10 * time_limit) + " s of wall time"
-                                       : "killed by signal " + std::to_string(sig);
-  }
-  result["wall_seconds"] = now_seconds() - start;
-  result["peak_rss_mb"] = usage.ru_maxrss / 1024.0;  // kB on Linux
-  // CPU time of the child: on a shared machine, the figure to compare (wall times include waiting).
-  result["cpu_seconds"] = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-                          1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-  return result;
-}
-
-// Finite numbers only: NaN or infinity become null, and are counted as a finding.
-json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 json lscm_run(const Case& c) {
   return in_child(
@@ -405,13 +336,6 @@ std::optional<double> fit_exponent(const std::vector<std::pair<double, double>>&
   const double d = n * sxx - sx * sx;
   if (std::abs(d) < 1e-12) return std::nullopt;
   return (n * sxy - sx * sy) / d;
-}
-
-std::string fmt(const json& v, const char* spec = "%.3g") {
-  if (!v.is_number()) return "-";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, spec, v.get<double>());
-  return buffer;
 }
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/sew.h"
 #include "pattern/solve/relax.h"
+#include "solve/solve_fixtures.h"
 
 using namespace pattern;
 using nlohmann::json;
@@ -33,32 +34,12 @@ namespace {
 using bench::cpu_now;
 using bench::now_seconds;
 
-// As tests/solve/solve_fixtures.h half_shell_cylinder(50, edge, 50 Pa): radius 50 mm, height
-// 100 mm, the anchor at mid-height on the first half-shell, stiffness the material's default.
+// The solver tests' half_shell_cylinder(50 mm, edge, 50 Pa) at about `faces` faces: a grid of h
+// by h squares, each split in two, has 2 area / h^2 faces; the grid rounds to fit the
+// circumference and height, so the JSON reports the real count.
 Garment half_shell_cylinder(int faces) {
-  CylinderSpec spec;
-  spec.radius = 50.0;
-  spec.height = 100.0;
-  // A grid of h by h squares, each split in two, has 2 area / h^2 faces; the grid rounds to fit
-  // the circumference and height, so the JSON reports the real count.
-  spec.edge_length = std::sqrt(2.0 * 2.0 * M_PI * spec.radius * spec.height / faces);
-  const auto shells = make_cylinder_half_shells(spec);
-  Garment g;
-  for (int i = 0; i < 2; ++i) g.pieces.push_back(make_piece("piece" + std::to_string(i), shells[i]));
-  sew_coincident_boundaries(g, SewOptions{});
-  const Vec3 point(0, spec.radius, 50.0);
-  const TriangleMesh& mesh = g.pieces[0].mesh;
-  int best = 0;
-  for (int v = 1; v < mesh.vertex_count(); ++v)
-    if ((mesh.positions[v] - point).squaredNorm() < (mesh.positions[best] - point).squaredNorm()) best = v;
-  Anchor a;
-  a.target = AnchorTarget::pressure;
-  a.value = 50.0;
-  a.point = point;
-  a.vertex = best;
-  a.snap_distance = (mesh.positions[best] - point).norm();
-  g.pieces[0].anchors.push_back(a);
-  return g;
+  const double radius = 50.0, height = 100.0;
+  return testing::half_shell_cylinder(radius, std::sqrt(2.0 * 2.0 * M_PI * radius * height / faces), 50.0);
 }
 
 // FNV-1a over the bit patterns of every strain: equal hashes mean bit-identical strains.

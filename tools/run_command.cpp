@@ -74,7 +74,8 @@ void print_summary(const RunResult& result) {
     std::cout << "  " << name;
     if (piece.contains("import")) {
       const auto& im = piece["import"];
-      if (im.contains("vertices")) std::cout << ": " << im["vertices"] << " vertices, " << im["faces"] << " faces";
+      // The imported mesh; remeshing and cutting change it, so the solve says how many bars it had.
+      if (im.contains("vertices")) std::cout << ": imported " << im["vertices"] << " vertices, " << im["faces"] << " faces";
     }
     if (piece.contains("solve")) {
       const auto& s = piece["solve"];
@@ -84,6 +85,7 @@ void print_summary(const RunResult& result) {
                       : s.contains("stalled") && s["stalled"].get<bool>() ? "stalled (flat, not optimal)"
                                                                           : "did NOT converge");
       if (s.contains("iterations")) std::cout << " in " << s["iterations"] << " iterations";
+      if (s.contains("bars")) std::cout << " over " << s["bars"] << " bars";
       if (s.contains("strain_min"))
         std::cout << "; strain min " << s["strain_min"].get<double>() << " mean " << s["strain_mean"].get<double>()
                   << " max " << s["strain_max"].get<double>();

@@ -14,6 +14,7 @@
 #include "pattern/mesh/geometry.h"
 #include "pattern/mesh/sew.h"
 #include "pattern/pipeline/registry.h"
+#include "support/garment_fixtures.h"
 #include "support/run_tool.h"
 
 namespace pattern {
@@ -22,19 +23,7 @@ namespace {
 using testing::TempDir;
 
 Garment sewn_half_cylinders(bool with_rest_lengths) {
-  Garment g;
-  const auto shells = make_cylinder_half_shells({});
-  const char* names[] = {"front", "back"};
-  for (int i = 0; i < 2; ++i) {
-    Piece p;
-    p.name = names[i];
-    p.mesh = shells[i];
-    p.topology = build_topology(p.mesh, p.name);
-    p.reset_edge_kinds();
-    p.edge_seam.assign(p.topology.edges.size(), -1);
-    g.pieces.push_back(std::move(p));
-  }
-  sew_coincident_boundaries(g, {});
+  Garment g = testing::sewn_half_shells();
   if (with_rest_lengths)
     for (auto& p : g.pieces) {
       p.rest_lengths = edge_lengths(p.mesh, p.topology);

@@ -13,11 +13,7 @@ namespace pattern {
 namespace {
 
 Piece piece_of(const TriangleMesh& mesh, bool rest_lengths) {
-  Piece p;
-  p.name = "p";
-  p.mesh = mesh;
-  p.topology = build_topology(p.mesh, p.name);
-  p.reset_edge_kinds();
+  Piece p = make_piece("p", mesh);
   if (rest_lengths) p.rest_lengths = edge_lengths(p.mesh, p.topology);
   return p;
 }

@@ -8,6 +8,7 @@
 
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/sew.h"
+#include "support/garment_fixtures.h"
 
 namespace pattern {
 namespace {
@@ -65,18 +66,7 @@ TEST(PatternValidity, a_boundary_folded_over_itself_is_a_crossing) {
 }
 
 TEST(PatternValidity, seam_sides_of_different_flat_length_are_reported_unequal) {
-  Garment g;
-  const auto shells = make_cylinder_half_shells({});
-  for (int i = 0; i < 2; ++i) {
-    Piece p;
-    p.name = i == 0 ? "front" : "back";
-    p.mesh = shells[i];
-    p.topology = build_topology(p.mesh);
-    p.reset_edge_kinds();
-    p.edge_seam.assign(p.topology.edges.size(), -1);
-    g.pieces.push_back(std::move(p));
-  }
-  sew_coincident_boundaries(g, {});
+  Garment g = testing::sewn_half_shells();
   ASSERT_EQ(g.seams.size(), 2u);
   // Lay each piece flat by its (x, z): not a development, but both sides of each seam are the
   // same straight generator, so they match. Then stretch the back piece by 1% in z.

@@ -153,5 +153,32 @@ TEST(RealMeshes, socks_scene_run_reports_valid_patterns_for_every_method) {
   }
 }
 
+// The OpenLimb leg cut into a liner's front and back halves, one 50 Pa anchor on each: uncut it
+// needs 6.8 times its area (needs_cut); cut, default mode ends on exactly flat, tensile relaxed
+// lengths that give both anchors their pressure, and the pattern is valid. (It stalls short of
+// first-order optimality, after a restart from a start that keeps the triangles; measured: 353
+// iterations, E_theta_max 9e-15, E_P relative 6.5e-5. Before the restart it gave up after 26
+// iterations with E_theta_max 0.026.)
+TEST(RealMeshes, liner_scene_converges_exactly_flat_in_tension_and_meets_its_anchors) {
+  PATTERN_SHARED_MESH_OR_SKIP(path, "openlimb/Mean_Skin_Shape.stl");
+  const testing::TempDir dir;
+  const std::string scene = testing::cut_scene_path("liner").string();
+  const testing::ToolRun run = testing::run_tool({"run", scene, "--output", (dir / "out").string(), "--quiet"});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(testing::read_file(dir / "out" / "report.json"));
+  for (const char* piece : {"front", "back"}) {
+    ASSERT_TRUE(report["pieces"].contains(piece)) << piece;
+    const nlohmann::json& entry = report["pieces"][piece];
+    const nlohmann::json& solve = entry["solve"];
+    EXPECT_TRUE(solve["converged"].get<bool>() || solve["stalled"].get<bool>()) << piece;
+    EXPECT_LE(solve["E_theta_max"].get<double>(), 1e-9) << piece;
+    EXPECT_GE(solve["strain_min"].get<double>(), 0.0) << piece;
+    EXPECT_LE(solve["E_P_relative"].get<double>(), 1e-3) << piece;
+    EXPECT_LT(solve["area_stretch_bound"].get<double>(), 1.0) << piece;
+    EXPECT_LE(entry["pattern"]["E_L"].get<double>(), 1e-9) << piece;
+    EXPECT_TRUE(entry["pattern"]["validity"]["valid"].get<bool>()) << piece;
+  }
+}
+
 }  // namespace
 }  // namespace pattern

@@ -145,6 +145,86 @@ TEST(import_mesh, every_own_format_round_trips_the_octahedron_from_memory) {
   expect_octahedron(import_mesh_from_memory(ply_binary(m, true), MeshFormat::ply));
 }
 
+// `ply` with `lines` inserted right after its "format" line.
+std::string with_header_lines(std::string ply, const std::string& lines) {
+  ply.insert(ply.find('\n', ply.find("format")) + 1, lines);
+  return ply;
+}
+
+void expect_positions(const ImportResult& r, const TriangleMesh& m) {
+  ASSERT_EQ(r.mesh.vertex_count(), m.vertex_count());
+  for (int v = 0; v < m.vertex_count(); ++v) EXPECT_EQ(r.mesh.positions[v], m.positions[v]) << "vertex " << v;
+  EXPECT_EQ(r.mesh.triangles, m.triangles);
+}
+
+// The header ends at a line that is just `end_header`: a comment or obj_info line that mentions
+// it is free text (a substring search used to end the header there and lose the elements).
+TEST(import_mesh, ply_comment_mentioning_end_header_does_not_end_the_header) {
+  const TriangleMesh m = octahedron();
+  const std::string lines = "comment end_header is here\nobj_info end_header\n";
+  for (const std::string& ply : {ply_ascii(m), ply_binary(m, false), ply_binary(m, true)}) {
+    const std::string bytes = with_header_lines(ply, lines);
+    ASSERT_LT(bytes.find("end_header"), bytes.find("element"));
+    expect_positions(import_mesh_from_memory(bytes, MeshFormat::ply, {}, "commented.ply"), m);
+  }
+  ImportOptions assimp;
+  assimp.reader = ImportReader::assimp;
+  expect_octahedron(import_mesh_from_memory(with_header_lines(ply_binary(m, false), lines), MeshFormat::ply, assimp));
+}
+
+TEST(import_mesh, ply_end_header_line_may_have_trailing_spaces_and_crlf) {
+  const TriangleMesh m = octahedron();
+  std::string ply = ply_binary(m, false);
+  ply.replace(ply.find("end_header\n"), 11, "end_header \t\r\n");
+  for (size_t at = ply.find('\n'); at < ply.find("end_header"); at = ply.find('\n', at + 2)) ply.insert(at, "\r");
+  expect_positions(import_mesh_from_memory(ply, MeshFormat::ply, {}, "crlf.ply"), m);
+  std::string indented = ply_ascii(m);
+  indented.replace(indented.find("end_header\n"), 11, " end_header\n");
+  expect_error([&] { import_mesh_from_memory(indented, MeshFormat::ply, {}, "indented.ply"); }, ErrorCode::bad_mesh,
+               {"indented.ply, header line 10", "not a line of its own 'end_header'"});
+}
+
+// Each vertex carries a list of bytes spelling "\nend_header\n": data, never header. With the real
+// `end_header` line gone, the header would end at the first such bytes, after lines of binary data;
+// that is refused as a header that is not text, not read as a mesh.
+TEST(import_mesh, ply_payload_bytes_spelling_end_header_are_data_not_header) {
+  const TriangleMesh m = octahedron();
+  std::string ply = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(m.vertex_count()) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nproperty list uchar uchar note\nelement face " +
+                    std::to_string(m.face_count()) + "\nproperty list uchar uint vertex_indices\nend_header\n";
+  const std::string note = "\nend_header\n";
+  for (const auto& p : m.positions) {
+    for (int k = 0; k < 3; ++k) put(ply, static_cast<float>(p[k]), false);
+    put(ply, static_cast<std::uint8_t>(note.size()), false);
+    ply += note;
+  }
+  for (const auto& t : m.triangles) {
+    put(ply, static_cast<std::uint8_t>(3), false);
+    for (int v : t) put(ply, static_cast<std::uint32_t>(v), false);
+  }
+  expect_positions(import_mesh_from_memory(ply, MeshFormat::ply, {}, "noted.ply"), m);
+
+  std::string lost = ply;
+  lost.erase(lost.find("end_header\n"), 11);
+  expect_error([&] { import_mesh_from_memory(lost, MeshFormat::ply, {}, "lost.ply"); }, ErrorCode::bad_mesh,
+               {"lost.ply, header line 10", "which is not text"});
+}
+
+TEST(import_mesh, ply_header_without_end_header_in_its_first_64_kib_is_refused_naming_the_file) {
+  const TriangleMesh m = octahedron();
+  std::string comments;
+  while (comments.size() <= 64 * 1024) comments += "comment a long history of this file\n";
+  expect_error([&] { import_mesh_from_memory(with_header_lines(ply_ascii(m), comments), MeshFormat::ply, {}, "long.ply"); },
+               ErrorCode::bad_mesh, {"long.ply", "no 'end_header' line in its first 65536 bytes"});
+  // Just under the bound still reads.
+  comments.resize(comments.rfind('\n', 60 * 1024) + 1);
+  expect_positions(import_mesh_from_memory(with_header_lines(ply_ascii(m), comments), MeshFormat::ply), m);
+  std::string cut = ply_ascii(m);
+  cut.resize(cut.find("end_header"));
+  expect_error([&] { import_mesh_from_memory(cut, MeshFormat::ply, {}, "cut.ply"); }, ErrorCode::bad_mesh,
+               {"cut.ply", "no 'end_header' line"});
+}
+
 TEST(import_mesh, stl_soups_weld_by_exact_position_into_a_closed_mesh) {
   const TriangleMesh m = octahedron();
   for (const std::string& bytes : {stl_ascii(m), stl_binary(m)}) {

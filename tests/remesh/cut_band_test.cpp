@@ -10,6 +10,7 @@
 #include "pattern/mesh/cut.h"
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/sew.h"
+#include "support/garment_fixtures.h"
 
 namespace pattern {
 namespace {
@@ -19,13 +20,9 @@ const CylinderSpec spec{.radius = 40, .height = 200, .edge_length = 10};
 
 // The tube as two half-shells sewn on two seams: each cuff is an opening split between the
 // pieces, joined only through the seams' sewn end nodes.
-Garment sewn_half_shells() {
-  const auto shells = make_cylinder_half_shells(spec);
-  Garment garment;
-  garment.pieces.push_back(make_piece("front", shells[0]));
-  garment.pieces.push_back(make_piece("back", shells[1]));
-  const SewResult sew = sew_coincident_boundaries(garment, {});
-  EXPECT_EQ(sew.seams, 2);
+Garment tube_halves() {
+  Garment garment = testing::sewn_half_shells(spec);
+  EXPECT_EQ(garment.seams.size(), 2u);
   return garment;
 }
 
@@ -51,7 +48,7 @@ Counts count(const Garment& garment) {
 }
 
 TEST(cut_band, a_band_sews_the_whole_opening_across_both_pieces_and_nothing_else) {
-  Garment garment = sewn_half_shells();
+  Garment garment = tube_halves();
   const Counts before = count(garment);
   ASSERT_GT(before.free_high, 0);
   // The point is the middle of the top cuff, not on it: a designer's "this opening".
@@ -83,7 +80,7 @@ TEST(cut_band, an_opening_of_one_piece_is_found_without_seams) {
 }
 
 TEST(cut_band, two_bands_on_one_opening_are_a_scene_error_naming_both) {
-  Garment garment = sewn_half_shells();
+  Garment garment = tube_halves();
   try {
     sew_openings_to_bands(garment, {{"cuff", Vec3(0, 0, spec.height)}, {"again", Vec3(40, 0, spec.height)}});
     FAIL() << "no error";

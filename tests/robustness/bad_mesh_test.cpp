@@ -190,7 +190,7 @@ std::string binary_ply_square() {
 // assimp 5.2.4's PLY reader, which `pattern info --reader assimp` uses, died with SIGSEGV on a
 // binary PLY whose 'end_header' line was lost, also when a comment still mentions end_header (what
 // fuzz_import found), and looped for good on such a header with no body. Each must be refused with
-// a message, while a whole PLY still reads through assimp.
+// a message, while a whole PLY still reads through assimp, also when a comment mentions end_header.
 TEST(bad_mesh_assimp_reader, a_ply_without_end_header_is_refused_not_a_crash_or_a_hang) {
   pattern::testing::TempDir dir;
   const std::string good = binary_ply_square();
@@ -199,19 +199,25 @@ TEST(bad_mesh_assimp_reader, a_ply_without_end_header_is_refused_not_a_crash_or_
   const std::string header_only = no_end_header.substr(0, no_end_header.find("vertex_indices\n") + 15);
   std::string mentioned_in_a_comment = no_end_header;
   mentioned_in_a_comment.insert(mentioned_in_a_comment.find("element"), "comment no end_header below\n");
+  std::string good_with_comment = good;
+  good_with_comment.insert(good_with_comment.find("element"), "comment end_header is here\n");
   write_bytes(dir / "good.ply", good);
+  write_bytes(dir / "good_with_comment.ply", good_with_comment);
 
-  const auto whole = pattern::testing::run_tool({"info", (dir / "good.ply").string(), "--reader", "assimp", "--json"},
-                                                std::chrono::seconds(60), dir.path());
-  ASSERT_EQ(whole.exit_code, 0) << whole.err;
-  const auto info = nlohmann::json::parse(whole.out);
-  EXPECT_EQ(info["faces"], 2) << whole.out;
-  EXPECT_NE(info["import"]["reader"].get<std::string>().find("assimp"), std::string::npos) << whole.out;
+  for (const std::string file : {"good.ply", "good_with_comment.ply"}) {
+    SCOPED_TRACE(file);
+    const auto whole = pattern::testing::run_tool({"info", (dir / file).string(), "--reader", "assimp", "--json"},
+                                                  std::chrono::seconds(60), dir.path());
+    ASSERT_EQ(whole.exit_code, 0) << whole.err;
+    const auto info = nlohmann::json::parse(whole.out);
+    EXPECT_EQ(info["faces"], 2) << whole.out;
+    EXPECT_NE(info["import"]["reader"].get<std::string>().find("assimp"), std::string::npos) << whole.out;
+  }
 
   const std::array<std::array<std::string, 3>, 3> cases = {{
       {"no_end_header.ply", no_end_header, "no 'end_header' line"},
       {"header_only.ply", header_only, "no 'end_header' line"},
-      {"end_header_in_a_comment.ply", mentioned_in_a_comment, "holds no triangles"},
+      {"end_header_in_a_comment.ply", mentioned_in_a_comment, "no 'end_header' line"},
   }};
   for (const auto& [file, bytes, expected] : cases) {
     SCOPED_TRACE(file);

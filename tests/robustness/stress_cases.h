@@ -24,6 +24,7 @@
 #include "pattern/mesh/geometry.h"
 #include "pattern/mesh/sew.h"
 #include "pattern/solve/relax.h"
+#include "support/garment_fixtures.h"
 
 // OpenBLAS's threads spin while they wait; on a loaded 2-core machine that made every CHOLMOD
 // factorisation several times slower (docs/performance.md). One thread for these tests.
@@ -34,21 +35,7 @@ inline const bool blas_single_thread = [] {
   return true;
 }();
 
-inline Piece make_piece(const TriangleMesh& mesh, const std::string& name) {
-  Piece p;
-  p.name = name;
-  p.mesh = mesh;
-  p.topology = build_topology(p.mesh, name);
-  p.reset_edge_kinds();
-  return p;
-}
-
-inline Garment make_garment(const std::vector<TriangleMesh>& meshes, bool sew = true) {
-  Garment g;
-  for (size_t i = 0; i < meshes.size(); ++i) g.pieces.push_back(make_piece(meshes[i], "piece" + std::to_string(i)));
-  if (sew) sew_coincident_boundaries(g, SewOptions{});
-  return g;
-}
+using testing::make_garment;
 
 inline int nearest_vertex(const TriangleMesh& mesh, const Vec3& point) {
   int best = 0;

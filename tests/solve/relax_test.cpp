@@ -47,14 +47,16 @@ void expect_all_finite(const RelaxResult& r) {
   }
 }
 
-void check_fea_table(const std::vector<double>& edges) {
+void check_fea_table(const std::vector<double>& edges,
+                     Garment (*cylinder)(double, double, double) = pattern::testing::half_shell_cylinder) {
   // Calibrate from one row (R = 64.75, 50 Pa), then predict all six.
   const CalibrationRow row = paper_fea_table()[2];
   const double k = calibrate_membrane_stiffness({row}).value;
   EXPECT_NEAR(k, 10.04, 0.01);
   for (double edge : edges)
     for (const CalibrationRow& fea : paper_fea_table()) {
-      Garment g = half_shell_cylinder(fea.radius, edge, fea.pressure);
+      Garment g = cylinder(fea.radius, edge, fea.pressure);
+      ASSERT_FALSE(g.seams.empty()) << "the cylinder must be sewn";
       g.material.stiffness = k;
       const RelaxResult r = relax_lengths(g, {});
       ASSERT_TRUE(r.converged) << "R " << fea.radius << ", " << fea.pressure << " Pa, " << edge << " mm";
@@ -68,6 +70,10 @@ void check_fea_table(const std::vector<double>& edges) {
 }
 
 TEST(relax_fea, pattern_circumference_strain_matches_all_six_fea_rows_at_8_mm) { check_fea_table({8.0}); }
+
+TEST(relax_fea, one_tube_cut_along_one_seam_matches_all_six_fea_rows_at_8_mm) {
+  check_fea_table({8.0}, pattern::testing::cut_tube_cylinder);
+}
 
 TEST(relax_fea, pattern_circumference_strain_matches_all_six_fea_rows_at_4_and_2_mm) {
   // Measured: passes at 4 mm (worst row 0.18 %), but one row (R = 64.75, 150 Pa) takes 460

@@ -8,22 +8,9 @@
 #include "pattern/garment.h"
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/sew.h"
+#include "support/garment_fixtures.h"
 
 namespace pattern::testing {
-
-inline Garment make_garment(const std::vector<TriangleMesh>& meshes, bool sew = true) {
-  Garment g;
-  for (size_t i = 0; i < meshes.size(); ++i) {
-    Piece p;
-    p.name = "piece" + std::to_string(i);
-    p.mesh = meshes[i];
-    p.topology = build_topology(p.mesh, p.name);
-    p.reset_edge_kinds();
-    g.pieces.push_back(std::move(p));
-  }
-  if (sew) sew_coincident_boundaries(g, SewOptions{});
-  return g;
-}
 
 inline int nearest_vertex(const TriangleMesh& mesh, const Vec3& point) {
   int best = -1;
@@ -57,6 +44,18 @@ inline Garment half_shell_cylinder(double radius, double edge, double pressure) 
   const auto shells = make_cylinder_half_shells(spec);
   Garment g = make_garment({shells[0], shells[1]});
   // One anchor, mid-height on the first half-shell (angle pi/2).
+  add_anchor(g, 0, Vec3(0, radius, 50.0), pressure);
+  return g;
+}
+
+// The same cylinder as one tube cut open along the generator at angle 0 and sewn to itself
+// there (one self-seam), with the anchor at the same place.
+inline Garment cut_tube_cylinder(double radius, double edge, double pressure) {
+  CylinderSpec spec;
+  spec.radius = radius;
+  spec.height = 100.0;
+  spec.edge_length = edge;
+  Garment g = make_garment({make_cylinder_cut_open(spec)});
   add_anchor(g, 0, Vec3(0, radius, 50.0), pressure);
   return g;
 }

@@ -220,7 +220,8 @@ std::string read_whole_file(const std::filesystem::path& file) {
 // it loop; a mutated OFF file makes it read out of bounds. So with ImportReader::assimp a file of
 // a format we read ourselves reaches assimp only after our own reader has imported it whole
 // (header, counts, every value and index, at least one triangle), and a PLY header must be
-// text and end where a line-by-line reader ends it. assimp stays the reader of what it is asked to read.
+// text. Our reader ends a PLY header only at a line of its own `end_header`, as assimp does, so
+// the two agree on where the binary data starts. assimp stays the reader of what it is asked to read.
 void check_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what) {
   if (!has_own_reader(format)) return;
   const std::string note = " (" + std::string(to_string(format)) + " files are checked by our reader before assimp reads them)";
@@ -230,18 +231,12 @@ void check_before_assimp(std::string_view bytes, MeshFormat format, const std::s
     throw Error(e.code(), e.message() + note, e.hint());
   }
   if (format != MeshFormat::ply) return;
-  size_t line_start = 0;
-  while (line_start < bytes.size()) {
-    size_t line_end = bytes.find('\n', line_start);
-    if (line_end == std::string_view::npos) line_end = bytes.size();
-    std::string_view line = bytes.substr(line_start, line_end - line_start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (line == "end_header") break;
-    line_start = line_end + 1;
-  }
+  // Where our reader ended the header (it just read the file whole, so this cannot throw).
+  const size_t header_end = detail::split_ply_header(bytes, what).end_header_at;
   // A header is text; our reader and assimp split lines with other bytes in them into different
-  // words, and assimp then trusts counts ours never saw (fuzz_import: a 45 GB allocation).
-  for (size_t i = 0; i < std::min(line_start, bytes.size()); ++i) {
+  // words, and assimp then trusts counts ours never saw (fuzz_import: a 45 GB allocation). Our
+  // reader skips comment lines unread, so they are checked here.
+  for (size_t i = 0; i < header_end; ++i) {
     const unsigned char c = static_cast<unsigned char>(bytes[i]);
     if ((c < 0x20 || c > 0x7e) && c != '\t' && c != '\r' && c != '\n')
       throw Error(ErrorCode::bad_mesh,
@@ -249,12 +244,6 @@ void check_before_assimp(std::string_view bytes, MeshFormat format, const std::s
                       ", which is not text" + note,
                   "the header is corrupt; export the file again");
   }
-  const size_t first_mention = bytes.find("end_header");
-  if (first_mention != line_start)
-    throw Error(ErrorCode::bad_mesh,
-                what + ": the PLY header has 'end_header' at byte " + std::to_string(first_mention) +
-                    " inside another line, before its own 'end_header' line" + note,
-                "the header is corrupt; export the file again");
 }
 
 MeshFormat format_of(const std::filesystem::path& file) {

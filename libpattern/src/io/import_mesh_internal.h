@@ -31,6 +31,22 @@ RawMesh read_obj(std::string_view text, const std::string& what);
 RawMesh read_off(std::string_view text, const std::string& what);
 RawMesh read_ply(std::string_view bytes, const std::string& what);
 
+// A PLY header cut into lines. The header ends at the first line that is exactly `end_header`
+// (trailing spaces, tabs and \r allowed), so neither a comment that mentions the word nor the
+// same bytes inside the binary payload can end it early. read_ply and the check made before
+// assimp reads a PLY both cut the header here, so the two never disagree on where it ends.
+struct PlyHeader {
+  std::vector<std::string_view> lines;  // from "ply" up to, not including, `end_header`; no line ends
+  size_t end_header_at = 0;             // the byte where the `end_header` line starts
+  size_t data_start = 0;                // the first byte after that line
+};
+// A header longer than this is refused: real ones are a few hundred bytes, and without a bound
+// a file whose `end_header` line is lost would be scanned to its end for one.
+inline constexpr size_t ply_header_limit = 64 * 1024;
+// Throws Error(bad_mesh) naming `what` when no `end_header` line starts in the first
+// ply_header_limit bytes.
+PlyHeader split_ply_header(std::string_view bytes, const std::string& what);
+
 // Through assimp, from a file (so glTF can find its buffers) or from memory.
 RawMesh read_with_assimp_file(const std::string& path, MeshFormat format, const std::string& what);
 RawMesh read_with_assimp_memory(std::string_view bytes, MeshFormat format, const std::string& what);

@@ -1,6 +1,7 @@
 // Double-precision PLY reader: ASCII, binary little- and big-endian. Reads vertex x, y, z and the
 // face element's vertex_indices (or vertex_index) list; every other element and property is
 // skipped according to its declared type.
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -115,7 +116,43 @@ class Cursor {
   const std::string& what_;
 };
 
+bool is_end_header(std::string_view line) {
+  while (!line.empty() && (line.back() == ' ' || line.back() == '\t' || line.back() == '\r')) line.remove_suffix(1);
+  return line == "end_header";
+}
+
+bool is_text(unsigned char c) { return (c >= 0x20 && c <= 0x7e) || c == '\t' || c == '\r'; }
+
 }  // namespace
+
+PlyHeader split_ply_header(std::string_view bytes, const std::string& what) {
+  PlyHeader header;
+  size_t pos = 0;
+  while (pos < bytes.size() && pos < ply_header_limit) {
+    size_t end = bytes.find('\n', pos);
+    if (end == std::string_view::npos) end = bytes.size();
+    const std::string_view line = bytes.substr(pos, end - pos);
+    if (is_end_header(line)) {
+      header.end_header_at = pos;
+      header.data_start = std::min(end + 1, bytes.size());
+      return header;
+    }
+    const size_t first = line.find_first_not_of(" \t");
+    if (first != std::string_view::npos && line.substr(first, 10) == "end_header" &&
+        (line.size() == first + 10 || line[first + 10] == ' ' || line[first + 10] == '\t' || line[first + 10] == '\r'))
+      throw Error(ErrorCode::bad_mesh,
+                  what + ", header line " + std::to_string(header.lines.size() + 1) + ": '" +
+                      std::string(line.substr(0, std::min<size_t>(line.size(), 60))) +
+                      "' is not a line of its own 'end_header'",
+                  "the header must end with a line that is just 'end_header'; fix the line or export the file again");
+    header.lines.push_back(line.ends_with('\r') ? line.substr(0, line.size() - 1) : line);
+    pos = end + 1;
+  }
+  const std::string within =
+      bytes.size() > ply_header_limit ? " in its first " + std::to_string(ply_header_limit) + " bytes" : "";
+  throw Error(ErrorCode::bad_mesh, what + ": the PLY header has no 'end_header' line" + within,
+              "the file is truncated or corrupt (its header must end with a line that is just 'end_header'); export it again");
+}
 
 RawMesh read_ply(std::string_view bytes, const std::string& what) {
   if (bytes.empty())
@@ -123,25 +160,14 @@ RawMesh read_ply(std::string_view bytes, const std::string& what) {
   if (bytes.substr(0, 3) != "ply")
     throw Error(ErrorCode::bad_mesh, what + ": does not start with 'ply', so it is not a PLY file",
                 "check the file's extension: it must match its real format");
-  const size_t header_end_tag = bytes.find("end_header");
-  if (header_end_tag == std::string_view::npos)
-    throw Error(ErrorCode::bad_mesh, what + ": the PLY header has no 'end_header' line", "the file is truncated or corrupt");
-  size_t data_start = bytes.find('\n', header_end_tag);
-  data_start = data_start == std::string_view::npos ? bytes.size() : data_start + 1;
+  const PlyHeader header = split_ply_header(bytes, what);
 
   Encoding encoding = Encoding::ascii;
   bool have_format = false;
   std::vector<Element> elements;
-  std::string_view header = bytes.substr(0, header_end_tag);
-  int line_number = 0;
-  size_t pos = 0;
-  while (pos < header.size()) {
-    size_t end = header.find('\n', pos);
-    if (end == std::string_view::npos) end = header.size();
-    std::string line(header.substr(pos, end - pos));
-    pos = end + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  for (size_t index = 0; index < header.lines.size(); ++index) {
+    const std::string line(header.lines[index]);
+    const int line_number = static_cast<int>(index) + 1;
     std::vector<std::string> words;
     for (size_t i = 0; i < line.size();) {
       while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
@@ -150,8 +176,16 @@ RawMesh read_ply(std::string_view bytes, const std::string& what) {
       if (j > i) words.push_back(line.substr(i, j - i));
       i = j;
     }
-    if (words.empty() || words[0] == "ply" || words[0] == "comment" || words[0] == "obj_info") continue;
+    // Comments are free text (some writers put UTF-8 there); they are never parsed.
+    if (!words.empty() && (words[0] == "comment" || words[0] == "obj_info")) continue;
     const std::string where = what + ", header line " + std::to_string(line_number);
+    for (size_t i = 0; i < line.size(); ++i)
+      if (!is_text(static_cast<unsigned char>(line[i])))
+        throw Error(ErrorCode::bad_mesh,
+                    where + ": holds the byte " + std::to_string(static_cast<unsigned char>(line[i])) +
+                        ", which is not text (a PLY header is text; if its 'end_header' line was lost, the header runs into the binary data)",
+                    "the header is corrupt; export the file again");
+    if (words.empty() || (index == 0 && words.size() == 1 && words[0] == "ply")) continue;
     if (words[0] == "format") {
       if (words.size() < 2) throw Error(ErrorCode::bad_mesh, where + ": 'format' without an encoding", "the header is corrupt");
       if (words[1] == "ascii") encoding = Encoding::ascii;
@@ -195,7 +229,7 @@ RawMesh read_ply(std::string_view bytes, const std::string& what) {
   RawMesh raw;
   raw.reader = "ply (double)";
   raw.labels = {{}};
-  Cursor cursor(bytes, data_start, encoding, what);
+  Cursor cursor(bytes, header.data_start, encoding, what);
   std::vector<int> corners;
   bool have_vertices = false;
   for (const Element& element : elements) {

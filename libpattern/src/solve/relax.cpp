@@ -9,6 +9,7 @@
 
 #include "pattern/error.h"
 #include "pattern/format.h"
+#include "pattern/solve/area_stretch_bound.h"
 #include "pattern/solve/cetm.h"
 
 namespace pattern {
@@ -99,7 +100,12 @@ struct ConstraintKey {
 // Gauss-Newton (KKT) step, computed with one positive definite factorisation of
 // H + rho G^T G and Uzawa updates of the multipliers; a backtracking line search on an exact
 // penalty merit function globalises it.
-void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxResult& result, Vec& eps) {
+// With `cap_start`, the uniform start is capped so that no triangle mixing held and free bars
+// degenerates (see below); `gave_up` says whether the system could not be factorised even with
+// the largest damping.
+void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxResult& result, Vec& eps, bool cap_start,
+                   bool& gave_up) {
+  gave_up = false;
   const int nb = model.bar_count;
   result.tolerance = options.tolerance.value_or(1e-12);
   // Fixed bars and their values.
@@ -134,7 +140,32 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
           ++count;
         }
       }
-    const double start_strain = count > 0 ? sum / count : 0.0;
+    double start_strain = count > 0 ? sum / count : 0.0;
+    // Free bars shrink by 1 / (1 + strain) at the start while held bars (sewn, strain-anchored)
+    // keep their lengths, so too large a start breaks the triangles that mix both: above a
+    // strain of 1 every triangle on a seam with two free sides is degenerate. Measured on the
+    // cut leg (start 1.24): 177 degenerate corners, whose angle Hessians (1 / sin^2) made the
+    // Lagrangian's Hessian indefinite beyond any damping, and the solve gave up. The capped start
+    // keeps a + b >= 1.2 c in each such triangle. With s = 1 / (1 + strain) every side is linear
+    // in s: free ones s * l, held ones fixed. It is a second attempt only: as the first start it
+    // kept the tights' pieces (every boundary sewn, start capped from 0.32 to 0.17) away from
+    // flatness.
+    double s_min = 0;
+    for (const auto& fb : model.face_bars)
+      for (int k = 0; k < 3; ++k) {
+        double slope = 0, offset = 0;
+        for (int j = 0; j < 3; ++j) {
+          const int b = fb[j];
+          const double coeff = j == k ? -1.2 : 1.0;
+          if (fixed[b])
+            offset += coeff * model.lengths[b] / (1.0 + eps[b]);
+          else
+            slope += coeff * model.lengths[b];
+        }
+        // Only triangles valid at the 3D lengths (s = 1) that shrinking can break.
+        if (slope > 0 && offset < 0 && slope + offset >= 0) s_min = std::max(s_min, -offset / slope);
+      }
+    if (cap_start && s_min > 0) start_strain = std::min(start_strain, 1.0 / s_min - 1.0);
     for (int b = 0; b < nb; ++b)
       if (!fixed[b]) eps[b] = start_strain;
     result.initial_strain = start_strain;
@@ -411,6 +442,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
       if (damping >= 1e8) {
         result.warnings.push_back("default mode: the system could not be factorised even with the largest damping; "
                                   "stopped at iteration " + std::to_string(it + 1));
+        gave_up = true;
         break;
       }
       damping = std::min(std::max(damping * 10.0, 1e-10), 1e8);
@@ -589,7 +621,25 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
   } else if (options.mode == RelaxMode::paper) {
     solve_paper(model, options, result, eps);
   } else {
-    solve_default(model, options, result, eps);
+    bool gave_up = false;
+    const RelaxResult before = result;
+    solve_default(model, options, result, eps, false, gave_up);
+    if (gave_up) {
+      // Once more from a start that keeps every triangle (solve_default says why).
+      RelaxResult again = before;
+      Vec eps_again;
+      bool gave_up_again = false;
+      solve_default(model, options, again, eps_again, true, gave_up_again);
+      if (!gave_up_again && again.initial_strain != result.initial_strain) {
+        again.warnings.insert(again.warnings.begin(),
+                              "default mode: the start strain " + format_number(result.initial_strain) +
+                                  " degenerated triangles and the solve gave up after " + std::to_string(result.iterations) +
+                                  " iterations; solved again from " + format_number(again.initial_strain) +
+                                  ", the largest start that keeps them");
+        result = std::move(again);
+        eps = std::move(eps_again);
+      }
+    }
   }
   if (!eps.allFinite())
     throw Error(ErrorCode::solver_failed, "the solver produced non-finite strains",
@@ -618,6 +668,20 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       mt.strain_mean += s / n;
       if (options.mode == RelaxMode::paper ? s < 1e-12 : s == 0.0) ++mt.bars_at_zero;
     }
+  }
+  for (int p = 0; p < np; ++p) {
+    const std::optional<AreaStretchBound> bound = area_stretch_bound(garment.pieces[p]);
+    if (!bound) continue;
+    result.pieces[p].metrics.area_stretch_bound = bound->stretch;
+    if (bound->stretch > needs_cut_stretch)
+      result.diagnoses.push_back(
+          {"needs_cut", p, -1, -1,
+           "piece '" + garment.pieces[p].name + "': any flat pattern of it in tension must stretch its area " +
+               format_number(bound->stretch) + " times on average (its boundary of " + format_mm(bound->boundary_length) +
+               " can only shorten, so the pattern encloses at most " + format_number(bound->pattern_area_max) +
+               " mm^2 against the surface's " + format_number(bound->surface_area) +
+               " mm^2); it cannot be laid flat at garment strains: cut it, e.g. into two halves or with a seam "
+               "from its opening towards its closed end"});
   }
   for (size_t r = 0; r < model.angle_rows.size(); ++r) {
     const auto& row = model.angle_rows[r];

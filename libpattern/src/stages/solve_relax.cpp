@@ -89,6 +89,7 @@ class SolveRelaxStage final : public Stage {
           {"bars", m.bars},
           {"bars_at_zero", m.bars_at_zero},
           {"interior_vertices", m.interior_vertices},
+          {"area_stretch_bound", optional_number(m.area_stretch_bound)},
           {"iterations", r.iterations},
           {"converged", r.converged},
           {"stalled", r.stalled},
@@ -135,7 +136,7 @@ class SolveRelaxStage final : public Stage {
                "); the result is the best tensile compromise it found");
     else if (!r.converged)
       ctx.warn("solve.relax did not converge in " + std::to_string(r.iterations) + " iterations (||delta||^2 = " +
-               std::to_string(r.final_delta_norm2) + ", tolerance " + std::to_string(r.tolerance) +
+               format_number(r.final_delta_norm2) + ", tolerance " + format_number(r.tolerance) +
                "); the result is the last iterate");
     if (ctx.progress) ctx.progress(info_.name, 1.0, "done");
   }

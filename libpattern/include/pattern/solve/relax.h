@@ -64,6 +64,9 @@ struct RelaxMetrics {
   int bars = 0;
   int bars_at_zero = 0;  // eps == 0 exactly (default) or eps < 1e-12 (paper)
   int interior_vertices = 0;
+  // The least mean area stretch any flat tensile pattern of the piece needs (area_stretch_bound.h);
+  // absent for a piece without boundary.
+  std::optional<double> area_stretch_bound;
 };
 
 struct AnchorResult {
@@ -84,7 +87,8 @@ struct PieceRelaxResult {
 
 // Where no tensile solution exists, or an anchor cannot be honoured.
 struct RelaxDiagnosis {
-  std::string kind;  // "undefined_pressure", "pressure_not_reached", "concave_anchor", "needs_compression"
+  // "undefined_pressure", "pressure_not_reached", "concave_anchor", "needs_compression", "needs_cut"
+  std::string kind;
   int piece = -1, vertex = -1, anchor = -1;
   std::string message;
 };

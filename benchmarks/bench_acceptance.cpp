@@ -1,0 +1,637 @@
+// The solver's acceptance figures (issue 6, acceptance 2 and 4), in two sections:
+//
+//  paper_result  half-shell cylinders (the solver tests' half_shell_cylinder, height 100 mm, two
+//                seams, one 50 Pa anchor at mid-height) with R = 54.75 and 64.75 mm and edges of
+//                8, 4, 2 mm, in paper mode (s = 242.56) and in default mode: the pattern length
+//                C0 of the anchor ring against the paper's 269.32 and 305.33 mm.
+//  real_meshes   the OpenLimb leg as it is (one piece, free rim) and cut into a front and a back
+//                half (meshes/scenes/liner.json), MakeHuman's socks as
+//                meshes/scenes/socks.json cuts them, and two sleeves cut from bodies
+//                (forearm_two_piece.json, knee_sleeve.json), each free and with 1, 3 and 4
+//                anchors (like the paper's Fig. 6), in both modes: Table 1's errors in paper mode,
+//                E_theta_max <= 1e-9 with every eps >= 0 in default mode.
+//
+// Every solve runs in a forked child with a CPU-time limit and an iteration cap, so that one
+// slow case costs only its own row; the JSON is rewritten after every solve, so a killed run
+// keeps what it measured. Two short tables are printed last. docs/performance.md explains the
+// fields.
+//
+// Usage: bench_acceptance [--help] [--sections paper_result,real_meshes] [--radii 54.75,64.75]
+//                         [--edges 8,4,2] [--meshes leg,liner,socks,forearm_two_piece,knee_sleeve]
+//                         [--modes paper,default] [--anchors 0,1,3,4] [--max-iterations 500]
+//                         [--time-limit 30] [--paper-time-limit 70] [--leg-faces 4000]
+//                         [--leg-scale 1000] [--out acceptance.json] [--shared DIR]
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench_child.h"
+#include "bench_clock.h"
+#include "bench_text.h"
+#include "pattern/error.h"
+#include "pattern/garment.h"
+#include "pattern/io/import_mesh.h"
+#include "pattern/io/output_dir.h"
+#include "pattern/io/scene.h"
+#include "pattern/mesh/geometry.h"
+#include "pattern/mesh/remesh.h"
+#include "pattern/pipeline/pipeline.h"
+#include "pattern/pipeline/registry.h"
+#include "pattern/report.h"
+#include "pattern/solve/pressure.h"
+#include "pattern/solve/relax.h"
+#include "solve/solve_fixtures.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace pattern;
+
+namespace {
+
+using bench::cpu_now;
+using bench::in_child;
+using bench::now_seconds;
+using bench::fmt;
+using bench::number;
+using bench::remesh_to;
+using bench::split;
+
+struct Args {
+  std::vector<std::string> sections{"paper_result", "real_meshes"};
+  std::vector<double> radii{54.75, 64.75};
+  std::vector<double> edges{8.0, 4.0, 2.0};
+  std::vector<std::string> meshes{"leg", "liner", "socks", "forearm_two_piece", "knee_sleeve"};
+  std::vector<std::string> modes{"paper", "default"};
+  std::vector<int> anchors{0, 1, 3, 4};
+  // Per solve, both sections: the caps that keep the default run under about 15 minutes of CPU
+  // time. 500 iterations is the solver's own default; paper mode's iterations are cheap (500 in
+  // 11-13 s on the 4.5k-face real meshes), default mode's are not (the 4.8k-face leg did not
+  // finish in 60 s), so the CPU limit is what stops default mode. A capped row says so
+  // (`converged` false; `error` on a run stopped at the time limit).
+  int max_iterations = 500;
+  int time_limit = 30;        // CPU seconds per real-mesh solve
+  int paper_time_limit = 70;  // CPU seconds per cylinder solve (paper mode at 2 mm needs 57-63 s)
+  int leg_faces = 4000;       // the OpenLimb leg remeshed to about this many faces; 0 = as in the file
+  double leg_scale = 1000.0;  // mm per unit: the shape is dimensionless, 0.67 units long; as metres it is leg-sized
+  fs::path out = "acceptance.json";
+  fs::path shared = PATTERN_SHARED_MESHES;
+  fs::path scenes = PATTERN_SOURCE_DIR "/meshes/scenes";
+};
+
+bool wanted(const std::vector<std::string>& list, const std::string& item) {
+  return std::find(list.begin(), list.end(), item) != list.end();
+}
+
+RelaxMode mode_of(const std::string& name) {
+  if (name == "paper") return RelaxMode::paper;
+  if (name == "default") return RelaxMode::standard;
+  throw Error(ErrorCode::bad_usage, "--modes " + name + ": no such mode", "use paper, default or both");
+}
+
+// ---------------------------------------------------------------------------------------------
+// paper_result
+
+constexpr double paper_s = 242.56, paper_pressure = 50.0;
+
+double paper_length(double radius) { return radius < 60 ? 269.32 : 305.33; }
+
+// The pattern's circumference: the relaxed hoop lengths of one ring (bars at constant z) over
+// both half-shells. Returns {mean over the rings, the ring of the anchor}.
+std::pair<double, double> pattern_lengths(const Garment& g, const RelaxResult& r) {
+  std::map<long, double> rings;
+  for (size_t p = 0; p < g.pieces.size(); ++p) {
+    const Piece& piece = g.pieces[p];
+    for (int e = 0; e < piece.topology.edge_count(); ++e) {
+      const Vec3& a = piece.mesh.positions[piece.topology.edges[e][0]];
+      const Vec3& b = piece.mesh.positions[piece.topology.edges[e][1]];
+      if (std::abs(a.z() - b.z()) < 1e-9) rings[std::lround(a.z() * 1000)] += r.pieces[p].rest_lengths[e];
+    }
+  }
+  double mean = 0;
+  for (const auto& [z, c] : rings) mean += c / static_cast<double>(rings.size());
+  const double za = g.pieces[0].mesh.positions[g.pieces[0].anchors[0].vertex].z();
+  const auto at = rings.find(std::lround(za * 1000));
+  return {mean, at == rings.end() ? 0.0 : at->second};
+}
+
+json paper_case(double radius, double edge, const std::string& mode_name, const Args& args) {
+  json row = in_child(
+      [&] {
+        const RelaxMode mode = mode_of(mode_name);
+        Garment g = testing::half_shell_cylinder(radius, edge, paper_pressure);
+        g.material.s = paper_s;
+        int faces = 0, bars = 0;
+        for (const Piece& p : g.pieces) faces += p.mesh.face_count(), bars += p.topology.edge_count();
+        RelaxOptions o;
+        o.mode = mode;
+        o.max_iterations = args.max_iterations;
+        const double cpu_start = cpu_now();
+        const RelaxResult r = relax_lengths(g, o);
+        const auto [mean, anchor] = pattern_lengths(g, r);
+        json row = {{"faces", faces}, {"bars", bars}, {"iterations", r.iterations}, {"converged", r.converged},
+                    {"stalled", r.stalled}, {"final_delta_norm2", number(r.final_delta_norm2)},
+                    {"anchor_circumference", number(anchor)}, {"mean_circumference", number(mean)},
+                    {"strain", number(2 * std::numbers::pi * radius / anchor - 1)},
+                    {"difference_to_paper", number(anchor / paper_length(radius) - 1)},
+                    {"solve_seconds", r.seconds}, {"solve_cpu_seconds", cpu_now() - cpu_start},
+                    {"backend", r.backend}};
+        return row;
+      },
+      args.paper_time_limit);
+  // Also on rows whose child was stopped.
+  row["mode"] = mode_name;
+  row["radius"] = radius;
+  row["edge"] = edge;
+  row["s"] = paper_s;
+  row["pressure"] = paper_pressure;
+  row["paper_length"] = paper_length(radius);
+  return row;
+}
+
+// ---------------------------------------------------------------------------------------------
+// real_meshes
+
+// A garment ready for its anchors: pieces, seams and edge kinds.
+struct RealCase {
+  std::string name;
+  std::string source;
+  Garment garment;
+  std::string skipped;  // why the case cannot run (a missing mesh); empty when it can
+  double prepare_seconds = 0;
+};
+
+RealCase prepare_leg(const Args& args) {
+  RealCase c;
+  c.name = "leg";
+  const fs::path file = args.shared / "openlimb" / "Mean_Skin_Shape.stl";
+  if (!fs::exists(file)) {
+    c.skipped = file.string() + " is missing (the shared meshes, ../shared/meshes/SOURCES.md); the leg was not run";
+    return c;
+  }
+  const double start = now_seconds();
+  ImportOptions io;
+  io.scale = args.leg_scale;
+  TriangleMesh mesh = import_mesh(file, io).mesh;
+  std::ostringstream source;
+  source << "openlimb/Mean_Skin_Shape.stl x " << args.leg_scale << " mm, one piece, free rim, "
+         << (args.leg_faces > 0 ? "remeshed to about " + std::to_string(args.leg_faces) + " faces" : "as in the file");
+  if (args.leg_faces > 0) mesh = remesh_to(mesh, args.leg_faces, "leg");
+  c.garment.pieces.push_back(make_piece("leg", std::move(mesh), "openlimb/Mean_Skin_Shape.stl"));
+  c.source = source.str();
+  c.prepare_seconds = now_seconds() - start;
+  return c;
+}
+
+// The scene's pieces after the stages up to seams.tag (io.import, mesh.validate, seams.cut,
+// mesh.remesh, seams.tag), planned and run as `pattern run --only seams.tag` would: the
+// garment exactly as solve.relax would get it, without the scene's own anchors.
+RealCase prepare_scene(const std::string& name, const Args& args) {
+  RealCase c;
+  c.name = name;
+  const fs::path file = args.scenes / (name + ".json");
+  Scene scene = load_scene(file);
+  for (const PieceSpec& spec : scene.pieces)
+    if (!fs::exists(spec.mesh)) {
+      c.skipped = spec.mesh.string() + " is missing (the shared meshes, ../shared/meshes/SOURCES.md); " + name + " was not run";
+      return c;
+    }
+  const double start = now_seconds();
+  // Stages may stage files; the folder is never committed, so nothing is left behind.
+  scene.output = fs::absolute(args.out).parent_path() / ("acceptance_scene_" + name);
+  RunOptions run;
+  run.only = {"seams.tag"};
+  const Plan plan = plan_run(builtin_registry(), scene, run);
+  OutputDir output(scene.output);
+  Garment& g = c.garment;
+  g.material = scene.material;
+  RunReport report;
+  std::string ran;
+  for (const PlannedStage& planned : plan.stages) {
+    if (!planned.runs) continue;
+    StageRecord record;
+    record.name = planned.stage->info().name;
+    StageContext context{scene, planned.options, g, output, report, record, {}, std::nullopt};
+    try {
+      planned.stage->run(context);
+    } catch (const Error& e) {
+      throw e.with_context(name + ".json: " + record.name);
+    }
+    ran += (ran.empty() ? "" : ", ") + record.name;
+  }
+  for (Piece& piece : g.pieces) piece.anchors.clear();  // ours replace the scene's
+  c.source = "meshes/scenes/" + name + ".json through " + ran;
+  c.prepare_seconds = now_seconds() - start;
+  return c;
+}
+
+// `count` pressure anchors spread along the long axis (of the bounding box) of the garment's
+// largest piece, at fractions of its extent, on its +next-axis side; each target is the
+// pressure a uniform strain of 0.08-0.15 gives there under the mode's pressure model, so that
+// the targets are about feasible. Vertices where that pressure is not positive under both
+// models (concave, flat, or eq. 5 undefined) are passed over, so that both modes get the same
+// vertices. Returns what was placed.
+json add_anchors(Garment& g, int count, RelaxMode mode) {
+  json placed = json::array();
+  if (count == 0) return placed;
+  int pi = 0;
+  for (int p = 1; p < static_cast<int>(g.pieces.size()); ++p)
+    if (g.pieces[p].mesh.face_count() > g.pieces[pi].mesh.face_count()) pi = p;
+  Piece& piece = g.pieces[pi];
+  const Box3 box = bounding_box(piece.mesh);
+  const Vec3 ext = box.max - box.min;
+  int axis = 0;
+  for (int k = 1; k < 3; ++k)
+    if (ext[k] > ext[axis]) axis = k;
+  const int other = (axis + 1) % 3;
+  const std::vector<double> fractions = count == 1   ? std::vector<double>{0.5}
+                                        : count == 3 ? std::vector<double>{0.3, 0.5, 0.7}
+                                                     : std::vector<double>{0.25, 0.4, 0.55, 0.7};
+  const std::vector<double> strains = {0.10, 0.15, 0.08, 0.12};
+  const PressureModel model = mode == RelaxMode::paper ? PressureModel::paper : g.material.pressure_model;
+  std::vector<int> used;
+  for (int i = 0; i < count; ++i) {
+    const std::vector<double> uniform(piece.topology.edge_count(), strains[i]);
+    const std::vector<double> membrane = membrane_pressures(piece.mesh, piece.topology, uniform, g.material.stiffness);
+    const std::vector<std::optional<double>> paper = paper_pressures(piece.mesh, piece.topology, uniform, g.material.s);
+    const double level = box.min[axis] + fractions[i] * ext[axis];
+    int best = -1;
+    double best_d = 1e300;
+    for (int v = 0; v < piece.mesh.vertex_count(); ++v) {
+      if (piece.topology.is_boundary_vertex[v] || piece.topology.vertex_edges.size(v) == 0) continue;
+      if (!(membrane[v] > 0) || !paper[v] || !(*paper[v] > 0)) continue;
+      if (std::find(used.begin(), used.end(), v) != used.end()) continue;
+      const Vec3& p = piece.mesh.positions[v];
+      const double d = std::abs(p[axis] - level) * 10 - p[other];
+      if (d < best_d) best_d = d, best = v;
+    }
+    if (best < 0)
+      throw Error(ErrorCode::bad_mesh, "piece '" + piece.name + "': no interior vertex with a positive pressure for anchor " +
+                                           std::to_string(i), "the piece is flat or concave everywhere");
+    used.push_back(best);
+    Anchor a;
+    a.target = AnchorTarget::pressure;
+    a.vertex = best;
+    a.point = piece.mesh.positions[best];
+    a.value = model == PressureModel::membrane ? membrane[best] : *paper[best];
+    piece.anchors.push_back(a);
+    placed.push_back({{"piece", piece.name}, {"vertex", best}, {"point", {a.point.x(), a.point.y(), a.point.z()}},
+                      {"pressure", a.value}, {"uniform_strain", strains[i]}});
+  }
+  return placed;
+}
+
+// The garment's figures from the per-piece ones: E_theta_max, strain min and max over pieces;
+// E_theta_mean weighted by interior vertices, strain mean by bars; E_F and bars at zero summed
+// (both are sums over nodes or bars); E_P = mean |p - p0| over all pressure anchors (eq. 21),
+// E_P_relative = E_P / mean |p0|, as relax_lengths does per piece.
+json garment_metrics(const RelaxResult& r) {
+  double theta_max = 0, theta_sum = 0, strain_sum = 0, e_f = 0, ep_sum = 0, p0_sum = 0;
+  double strain_min = 1e300, strain_max = -1e300;
+  int interior = 0, bars = 0, at_zero = 0, ep_count = 0;
+  for (const PieceRelaxResult& p : r.pieces) {
+    const RelaxMetrics& m = p.metrics;
+    theta_max = std::max(theta_max, m.E_theta_max);
+    theta_sum += m.E_theta_mean * m.interior_vertices;
+    interior += m.interior_vertices;
+    strain_sum += m.strain_mean * m.bars;
+    bars += m.bars;
+    strain_min = std::min(strain_min, m.strain_min);
+    strain_max = std::max(strain_max, m.strain_max);
+    e_f += m.E_F;
+    at_zero += m.bars_at_zero;
+    for (const AnchorResult& a : p.anchors)
+      if (a.target == AnchorTarget::pressure && a.achieved) {
+        ep_sum += std::abs(*a.achieved - a.value);
+        p0_sum += std::abs(a.value);
+        ++ep_count;
+      }
+  }
+  json m = {{"E_theta_max", number(theta_max)}, {"E_theta_mean", number(interior ? theta_sum / interior : 0.0)},
+            {"E_F", number(e_f)}, {"strain_min", number(bars ? strain_min : 0.0)},
+            {"strain_mean", number(bars ? strain_sum / bars : 0.0)}, {"strain_max", number(bars ? strain_max : 0.0)},
+            {"bars_at_zero", at_zero}, {"bars", bars}, {"interior_vertices", interior}};
+  if (ep_count) {
+    m["E_P"] = number(ep_sum / ep_count);
+    if (p0_sum > 0) m["E_P_relative"] = number(ep_sum / p0_sum);
+  }
+  return m;
+}
+
+// Table 1 of the paper (paper mode) or the default mode's own criterion; `failed` lists what
+// missed, with the figure.
+json criterion(const std::string& mode, const json& m) {
+  json failed = json::array();
+  auto check = [&](const char* key, double limit, bool at_most) {
+    if (!m.contains(key)) return;
+    if (!m[key].is_number()) {
+      failed.push_back(std::string(key) + " is not finite");
+      return;
+    }
+    const double v = m[key].get<double>();
+    if (at_most ? v <= limit : v >= limit) return;
+    char text[96];
+    std::snprintf(text, sizeof text, "%s %.3g %s %.3g", key, v, at_most ? ">" : "<", limit);
+    failed.push_back(text);
+  };
+  if (mode == "paper") {
+    check("E_theta_max", 0.038, true);
+    check("E_theta_mean", 2.8e-3, true);
+    check("E_F", 3.2e-3, true);
+    check("E_P", 1.6e-4, true);  // only with pressure anchors
+    return {{"name", "Table 1: E_theta_max <= 0.038, E_theta_mean <= 2.8e-3, E_F <= 3.2e-3, E_P <= 1.6e-4"},
+            {"met", failed.empty()}, {"failed", failed}};
+  }
+  check("E_theta_max", 1e-9, true);
+  check("strain_min", 0.0, false);
+  return {{"name", "E_theta_max <= 1e-9, every eps >= 0"}, {"met", failed.empty()}, {"failed", failed}};
+}
+
+json real_case(const Garment& g, const std::string& mode_name, const Args& args) {
+  return in_child(
+      [&] {
+        RelaxOptions o;
+        o.mode = mode_of(mode_name);
+        o.max_iterations = args.max_iterations;
+        const double cpu_start = cpu_now();
+        const RelaxResult r = relax_lengths(g, o);
+        json row = {{"iterations", r.iterations}, {"converged", r.converged}, {"stalled", r.stalled},
+                    {"final_delta_norm2", number(r.final_delta_norm2)}, {"solve_seconds", r.seconds},
+                    {"solve_cpu_seconds", cpu_now() - cpu_start}, {"backend", r.backend}};
+        if (!r.history.empty() && r.history.back().stationarity >= 0)
+          row["final_stationarity"] = number(r.history.back().stationarity);
+        row["metrics"] = garment_metrics(r);
+        row["criterion"] = criterion(mode_name, row["metrics"]);
+        json pieces = json::object();
+        for (const PieceRelaxResult& p : r.pieces) {
+          const RelaxMetrics& m = p.metrics;
+          json pm = {{"E_theta_max", number(m.E_theta_max)}, {"E_theta_mean", number(m.E_theta_mean)}, {"E_F", number(m.E_F)},
+                     {"strain_min", number(m.strain_min)}, {"strain_mean", number(m.strain_mean)},
+                     {"strain_max", number(m.strain_max)}, {"bars_at_zero", m.bars_at_zero}, {"bars", m.bars}};
+          if (m.E_P) pm["E_P"] = number(*m.E_P);
+          if (m.E_P_relative) pm["E_P_relative"] = number(*m.E_P_relative);
+          pieces[p.name] = pm;
+        }
+        row["pieces"] = pieces;
+        std::map<std::string, int> kinds;
+        for (const RelaxDiagnosis& d : r.diagnoses) ++kinds[d.kind];
+        row["diagnoses"] = kinds;
+        return row;
+      },
+      args.time_limit);
+}
+
+json case_entry(const RealCase& c) {
+  json e = {{"mesh", c.name}};
+  if (!c.skipped.empty()) {
+    e["skipped"] = c.skipped;
+    return e;
+  }
+  int faces = 0, vertices = 0, bars = 0;
+  json pieces = json::array();
+  for (const Piece& p : c.garment.pieces) {
+    faces += p.mesh.face_count(), vertices += p.mesh.vertex_count(), bars += p.topology.edge_count();
+    pieces.push_back(p.name);
+  }
+  e["source"] = c.source;
+  e["pieces"] = pieces;
+  e["seams"] = c.garment.seams.size();
+  e["faces"] = faces;
+  e["vertices"] = vertices;
+  e["bars"] = bars;
+  e["prepare_seconds"] = c.prepare_seconds;
+  return e;
+}
+
+// ---------------------------------------------------------------------------------------------
+// output
+
+std::string yes_no(const json& row, const char* key) {
+  if (!row.contains(key) || !row[key].is_boolean()) return "-";
+  return row[key].get<bool>() ? "yes" : "no";
+}
+
+std::string caps(const Args& args) {
+  return "caps per solve: " + std::to_string(args.max_iterations) + " iterations, " + std::to_string(args.time_limit) +
+         " s CPU (real meshes), " + std::to_string(args.paper_time_limit) + " s CPU (cylinders)";
+}
+
+void print_tables(const json& results, const Args& args) {
+  std::printf("\n%s\n", caps(args).c_str());
+  if (results.contains("paper_result")) {
+    std::printf("\npaper_result: half-shell cylinder, s = %.2f, %.0f Pa, one anchor (paper: 269.32 mm at R = 54.75, "
+                "305.33 mm at R = 64.75)\n", paper_s, paper_pressure);
+    std::printf("%-8s %6s %5s %6s %4s %5s %10s %10s %8s %8s %7s\n", "mode", "R_mm", "edge", "faces", "it", "conv", "anchor_C0",
+                "mean_C0", "strain", "vs_paper", "cpu_s");
+    for (const json& r : results["paper_result"]) {
+      std::printf("%-8s %6.2f %5.1f %6s %4s %5s %10s %10s %8s %8s %7s%s\n", r["mode"].get<std::string>().c_str(),
+                  r["radius"].get<double>(), r["edge"].get<double>(), fmt(r.value("faces", json()), "%.0f").c_str(),
+                  fmt(r.value("iterations", json()), "%.0f").c_str(), yes_no(r, "converged").c_str(),
+                  fmt(r.value("anchor_circumference", json()), "%.2f").c_str(),
+                  fmt(r.value("mean_circumference", json()), "%.2f").c_str(), fmt(r.value("strain", json()), "%.4f").c_str(),
+                  fmt(r.value("difference_to_paper", json()), "%+.3f").c_str(), fmt(r.value("cpu_seconds", json()), "%.1f").c_str(),
+                  r.contains("error") ? ("  " + r["error"].get<std::string>()).c_str() : "");
+    }
+  }
+  if (results.contains("real_meshes")) {
+    std::printf("\nreal_meshes: paper mode against Table 1 (s = 1), default mode against E_theta_max <= 1e-9 and eps >= 0\n");
+    for (const json& e : results["real_meshes"]["meshes"])
+      std::printf("  %-18s %s\n", e["mesh"].get<std::string>().c_str(),
+                  e.contains("skipped") ? ("SKIPPED: " + e["skipped"].get<std::string>()).c_str()
+                                        : (e["source"].get<std::string>() + ", " + std::to_string(e["faces"].get<int>()) +
+                                           " faces, " + std::to_string(e["bars"].get<int>()) + " bars")
+                                              .c_str());
+    std::printf("%-18s %-7s %2s %4s %4s %5s %9s %9s %9s %9s %9s %9s %9s %9s %5s %6s %4s\n", "mesh", "mode", "an", "it", "conv",
+                "stall", "Eth_max", "Eth_mean", "E_F", "E_P", "E_P_rel", "eps_min", "eps_mean", "eps_max", "zero", "cpu_s",
+                "met");
+    for (const json& r : results["real_meshes"]["runs"]) {
+      const json m = r.value("metrics", json::object());
+      std::printf("%-18s %-7s %2d %4s %4s %5s %9s %9s %9s %9s %9s %9s %9s %9s %5s %6s %4s%s\n",
+                  r["mesh"].get<std::string>().c_str(), r["mode"].get<std::string>().c_str(), r["anchors"].get<int>(),
+                  fmt(r.value("iterations", json()), "%.0f").c_str(), yes_no(r, "converged").c_str(), yes_no(r, "stalled").c_str(),
+                  fmt(m.value("E_theta_max", json())).c_str(), fmt(m.value("E_theta_mean", json())).c_str(),
+                  fmt(m.value("E_F", json())).c_str(), fmt(m.value("E_P", json())).c_str(),
+                  fmt(m.value("E_P_relative", json())).c_str(), fmt(m.value("strain_min", json())).c_str(),
+                  fmt(m.value("strain_mean", json())).c_str(), fmt(m.value("strain_max", json())).c_str(),
+                  fmt(m.value("bars_at_zero", json()), "%.0f").c_str(), fmt(r.value("cpu_seconds", json()), "%.1f").c_str(),
+                  r.contains("criterion") ? (r["criterion"]["met"].get<bool>() ? "yes" : "no") : "-",
+                  r.contains("error") ? ("  " + r["error"].get<std::string>()).c_str() : "");
+    }
+  }
+  std::printf("results: %s\n", fs::absolute(args.out).string().c_str());
+}
+
+[[noreturn]] void usage_error(const std::string& text) {
+  std::cerr << "bench_acceptance: " << text << " (see the header of benchmarks/bench_acceptance.cpp)\n";
+  std::exit(2);
+}
+
+Args parse_args(int argc, char** argv) {
+  Args args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage_error(a + " needs a value");
+      return argv[++i];
+    };
+    auto integer = [&](const std::string& text) {
+      try {
+        size_t used = 0;
+        const int v = std::stoi(text, &used);
+        if (used == text.size() && v >= 0) return v;
+      } catch (const std::exception&) {
+      }
+      usage_error(a + " " + text + ": not a non-negative integer");
+    };
+    auto real = [&](const std::string& text) {
+      try {
+        size_t used = 0;
+        const double v = std::stod(text, &used);
+        if (used == text.size() && v > 0) return v;
+      } catch (const std::exception&) {
+      }
+      usage_error(a + " " + text + ": not a positive number");
+    };
+    auto names = [&](const std::vector<std::string>& allowed) {
+      std::vector<std::string> list = split(value());
+      for (const auto& n : list)
+        if (!wanted(allowed, n)) {
+          std::string known;
+          for (const auto& k : allowed) known += (known.empty() ? "" : ",") + k;
+          usage_error(a + " " + n + ": unknown; allowed: " + known);
+        }
+      return list;
+    };
+    if (a == "--help") {
+      std::cout << "bench_acceptance [--sections paper_result,real_meshes] [--radii 54.75,64.75] [--edges 8,4,2]\n"
+                   "                 [--meshes leg,liner,socks,forearm_two_piece,knee_sleeve] [--modes paper,default]\n"
+                   "                 [--anchors 0,1,3,4] [--max-iterations 500] [--time-limit 30] [--paper-time-limit 70]\n"
+                   "                 [--leg-faces 4000] [--leg-scale 1000] [--out acceptance.json] [--shared DIR]\n"
+                   "docs/performance.md explains the sections, the caps and the fields.\n";
+      std::exit(0);
+    } else if (a == "--sections") {
+      args.sections = names({"paper_result", "real_meshes"});
+    } else if (a == "--radii") {
+      args.radii.clear();
+      for (const auto& s : split(value())) args.radii.push_back(real(s));
+    } else if (a == "--edges") {
+      args.edges.clear();
+      for (const auto& s : split(value())) args.edges.push_back(real(s));
+    } else if (a == "--meshes") {
+      args.meshes = names({"leg", "liner", "socks", "forearm_two_piece", "knee_sleeve"});
+    } else if (a == "--modes") {
+      args.modes = names({"paper", "default"});
+    } else if (a == "--anchors") {
+      args.anchors.clear();
+      for (const auto& s : names({"0", "1", "3", "4"})) args.anchors.push_back(std::stoi(s));
+    } else if (a == "--max-iterations") {
+      args.max_iterations = std::max(1, integer(value()));
+    } else if (a == "--time-limit") {
+      args.time_limit = std::max(1, integer(value()));
+    } else if (a == "--paper-time-limit") {
+      args.paper_time_limit = std::max(1, integer(value()));
+    } else if (a == "--leg-faces") {
+      args.leg_faces = integer(value());
+    } else if (a == "--leg-scale") {
+      args.leg_scale = real(value());
+    } else if (a == "--out") {
+      args.out = value();
+    } else if (a == "--shared") {
+      args.shared = value();
+    } else {
+      usage_error("unknown argument " + a);
+    }
+  }
+  return args;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse_args(argc, argv);
+  json results = {{"benchmark", "solver acceptance (issue 6: acceptance 2 and 4)"}, {"versions", library_versions()}};
+  {
+    char host[256] = {0};
+    gethostname(host, sizeof host - 1);
+    const std::time_t t = std::time(nullptr);
+    char date[64];
+    std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    const char* blas_threads = std::getenv("OPENBLAS_NUM_THREADS");
+    double load[3] = {0, 0, 0};
+    getloadavg(load, 3);
+    results["machine"] = {{"host", host}, {"cores", sysconf(_SC_NPROCESSORS_ONLN)}, {"date", date},
+                          {"load_average_1min_at_start", load[0]},
+                          {"OPENBLAS_NUM_THREADS", blas_threads ? blas_threads : "unset"}};
+  }
+  results["settings"] = {{"sections", args.sections}, {"radii", args.radii}, {"edges", args.edges}, {"meshes", args.meshes},
+                         {"modes", args.modes}, {"anchors", args.anchors}, {"max_iterations", args.max_iterations},
+                         {"time_limit_seconds", args.time_limit}, {"paper_time_limit_seconds", args.paper_time_limit},
+                         {"leg_faces", args.leg_faces}, {"leg_scale_mm_per_unit", args.leg_scale},
+                         {"caps", caps(args)}};
+  auto save = [&] { std::ofstream(args.out) << results.dump(1) << "\n"; };
+  try {
+    if (wanted(args.sections, "paper_result")) {
+      results["paper_result"] = json::array();
+      for (double radius : args.radii)
+        for (double edge : args.edges)
+          for (const auto& mode : args.modes) {
+            std::cerr << "paper_result R " << radius << " edge " << edge << " " << mode << "\n";
+            results["paper_result"].push_back(paper_case(radius, edge, mode, args));
+            save();
+          }
+    }
+    if (wanted(args.sections, "real_meshes")) {
+      results["real_meshes"] = {{"meshes", json::array()}, {"runs", json::array()}};
+      for (const auto& name : args.meshes) {
+        std::cerr << name << ": preparing\n";
+        const RealCase c = name == "leg" ? prepare_leg(args) : prepare_scene(name, args);
+        results["real_meshes"]["meshes"].push_back(case_entry(c));
+        save();
+        if (!c.skipped.empty()) {
+          std::cerr << c.skipped << "\n";
+          continue;
+        }
+        for (const auto& mode : args.modes)
+          for (int count : args.anchors) {
+            std::cerr << name << " " << mode << " " << count << " anchors\n";
+            Garment g = c.garment;
+            if (mode == "paper") g.material.s = 1.0;  // as in the paper's Table 1 runs
+            json row;
+            try {
+              // Placed here, not in the child, so that a row stopped at the limit still says where.
+              json anchors = add_anchors(g, count, mode_of(mode));
+              row = real_case(g, mode, args);
+              row["anchor_list"] = anchors;
+            } catch (const Error& e) {
+              row = {{"error", std::string(to_string(e.code())) + ": " + e.message()}};
+            }
+            row["mesh"] = name;
+            row["mode"] = mode;
+            row["anchors"] = count;
+            results["real_meshes"]["runs"].push_back(row);
+            save();
+          }
+      }
+    }
+  } catch (const Error& e) {
+    save();
+    std::cerr << "bench_acceptance: " << to_string(e.code()) << ": " << e.message() << "\n  " << e.hint() << "\n";
+    return 1;
+  }
+  save();
+  print_tables(results, args);
+  return 0;
+}
