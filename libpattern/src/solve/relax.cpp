@@ -165,7 +165,14 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
         // Only triangles valid at the 3D lengths (s = 1) that shrinking can break.
         if (slope > 0 && offset < 0 && slope + offset >= 0) s_min = std::max(s_min, -offset / slope);
       }
-    if (cap_start && s_min > 0) start_strain = std::min(start_strain, 1.0 / s_min - 1.0);
+    if (cap_start) {
+      // Nothing to try again where the cap does not lower the start.
+      if (!(s_min > 0 && 1.0 / s_min - 1.0 < start_strain)) {
+        gave_up = true;
+        return;
+      }
+      start_strain = 1.0 / s_min - 1.0;
+    }
     for (int b = 0; b < nb; ++b)
       if (!fixed[b]) eps[b] = start_strain;
     result.initial_strain = start_strain;
@@ -630,7 +637,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       Vec eps_again;
       bool gave_up_again = false;
       solve_default(model, options, again, eps_again, true, gave_up_again);
-      if (!gave_up_again && again.initial_strain != result.initial_strain) {
+      if (!gave_up_again) {
         again.warnings.insert(again.warnings.begin(),
                               "default mode: the start strain " + format_number(result.initial_strain) +
                                   " degenerated triangles and the solve gave up after " + std::to_string(result.iterations) +
