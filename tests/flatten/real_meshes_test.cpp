@@ -121,15 +121,22 @@ TEST(RealMeshes, makehuman_socks_cut_by_the_socks_scene_flatten_validly_by_every
   }
 }
 
+// Runs `scene` (meshes/scenes/<scene>.json) as a user does (`pattern run`, every stage it
+// plans) into `dir` and returns its report.json.
+nlohmann::json run_scene_report(const std::string& scene, const testing::TempDir& dir) {
+  const testing::ToolRun run =
+      testing::run_tool({"run", testing::cut_scene_path(scene).string(), "--output", (dir / "out").string(), "--quiet"});
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  if (run.exit_code != 0) return nlohmann::json::object({{"pieces", nlohmann::json::object()}});
+  return nlohmann::json::parse(testing::read_file(dir / "out" / "report.json"));
+}
+
 // The scene as a user runs it (`pattern run`, every stage it plans): the report must say that
 // our pattern and every baseline of every half is valid.
 TEST(RealMeshes, socks_scene_run_reports_valid_patterns_for_every_method) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "mpfb2/better_socks_low.obj");
   const testing::TempDir dir;
-  const std::string scene = testing::cut_scene_path("socks").string();
-  const testing::ToolRun run = testing::run_tool({"run", scene, "--output", (dir / "out").string(), "--quiet"});
-  ASSERT_EQ(run.exit_code, 0) << run.err;
-  const nlohmann::json report = nlohmann::json::parse(testing::read_file(dir / "out" / "report.json"));
+  const nlohmann::json report = run_scene_report("socks", dir);
   for (const char* piece : {"left_lateral", "left_medial", "right_lateral", "right_medial"}) {
     ASSERT_TRUE(report["pieces"].contains(piece)) << piece;
     const nlohmann::json& entry = report["pieces"][piece];
@@ -156,16 +163,13 @@ TEST(RealMeshes, socks_scene_run_reports_valid_patterns_for_every_method) {
 // The OpenLimb leg cut into a liner's front and back halves, one 50 Pa anchor on each: uncut it
 // needs 6.8 times its area (needs_cut); cut, default mode ends on exactly flat, tensile relaxed
 // lengths that give both anchors their pressure, and the pattern is valid. (It stalls short of
-// first-order optimality, after a restart from a start that keeps the triangles; measured: 353
-// iterations, E_theta_max 9e-15, E_P relative 6.5e-5. Before the restart it gave up after 26
-// iterations with E_theta_max 0.026.)
+// first-order optimality, after a restart from a start that keeps the triangles; measured: 122
+// iterations, E_theta_max 1e-13, E_P relative 1e-4. Before the restart it gave up after 26
+// iterations with E_theta_max 0.024 and 0.029.)
 TEST(RealMeshes, liner_scene_converges_exactly_flat_in_tension_and_meets_its_anchors) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "openlimb/Mean_Skin_Shape.stl");
   const testing::TempDir dir;
-  const std::string scene = testing::cut_scene_path("liner").string();
-  const testing::ToolRun run = testing::run_tool({"run", scene, "--output", (dir / "out").string(), "--quiet"});
-  ASSERT_EQ(run.exit_code, 0) << run.err;
-  const nlohmann::json report = nlohmann::json::parse(testing::read_file(dir / "out" / "report.json"));
+  const nlohmann::json report = run_scene_report("liner", dir);
   for (const char* piece : {"front", "back"}) {
     ASSERT_TRUE(report["pieces"].contains(piece)) << piece;
     const nlohmann::json& entry = report["pieces"][piece];

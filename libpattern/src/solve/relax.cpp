@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -94,15 +95,43 @@ struct ConstraintKey {
   friend auto operator<=>(const ConstraintKey&, const ConstraintKey&) = default;
 };
 
+// The largest uniform start strain of the free bars at which every triangle that mixes held
+// bars (sewn, strain-anchored, at their values in `eps`) and free ones keeps a + b >= 1.2 c;
+// +infinity where no triangle limits it. Free bars shrink by 1 / (1 + strain) while held ones
+// keep their lengths, so too large a start breaks those triangles: above a strain of 1 every
+// seam triangle with two free sides is degenerate. Measured on the cut leg (start 1.24): 177
+// degenerate corners, whose angle Hessians (1 / sin^2) made the Lagrangian's Hessian indefinite
+// beyond any damping, and the solve gave up. With s = 1 / (1 + strain) every side is linear in
+// s: free ones s * l, held ones fixed. Used for a second attempt only: as the first start it
+// kept the tights' pieces (every boundary sewn, start capped from 0.32 to 0.03) from flatness.
+double largest_start_keeping_triangles(const RelaxModel& model, const std::vector<std::uint8_t>& fixed, const Vec& eps) {
+  double s_min = 0;
+  for (const auto& fb : model.face_bars)
+    for (int k = 0; k < 3; ++k) {
+      double slope = 0, offset = 0;
+      for (int j = 0; j < 3; ++j) {
+        const int b = fb[j];
+        const double coeff = j == k ? -1.2 : 1.0;
+        if (fixed[b])
+          offset += coeff * model.lengths[b] / (1.0 + eps[b]);
+        else
+          slope += coeff * model.lengths[b];
+      }
+      // Only triangles valid at the 3D lengths (s = 1) that shrinking can break.
+      if (slope > 0 && offset < 0 && slope + offset >= 0) s_min = std::max(s_min, -offset / slope);
+    }
+  return s_min > 0 ? 1.0 / s_min - 1.0 : std::numeric_limits<double>::infinity();
+}
+
 // Default mode: minimise the weighted equilibrium and pressure rows (linear in eps) subject to
 // exact flatness (developability, active eq. 8 and eq. 9 rows as equalities), sewn bars and
 // strain anchors fixed, and eps >= 0 by an active set. Each step is the equality-constrained
 // Gauss-Newton (KKT) step, computed with one positive definite factorisation of
 // H + rho G^T G and Uzawa updates of the multipliers; a backtracking line search on an exact
 // penalty merit function globalises it.
-// With `cap_start`, the uniform start is capped so that no triangle mixing held and free bars
-// degenerates (see below); `gave_up` says whether the system could not be factorised even with
-// the largest damping.
+// With `cap_start`, the uniform start is capped by largest_start_keeping_triangles (and the
+// call does nothing, reporting `gave_up`, where the cap would not lower it); `gave_up` says
+// whether the system could not be factorised even with the largest damping.
 void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxResult& result, Vec& eps, bool cap_start,
                    bool& gave_up) {
   gave_up = false;
@@ -141,37 +170,14 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
         }
       }
     double start_strain = count > 0 ? sum / count : 0.0;
-    // Free bars shrink by 1 / (1 + strain) at the start while held bars (sewn, strain-anchored)
-    // keep their lengths, so too large a start breaks the triangles that mix both: above a
-    // strain of 1 every triangle on a seam with two free sides is degenerate. Measured on the
-    // cut leg (start 1.24): 177 degenerate corners, whose angle Hessians (1 / sin^2) made the
-    // Lagrangian's Hessian indefinite beyond any damping, and the solve gave up. The capped start
-    // keeps a + b >= 1.2 c in each such triangle. With s = 1 / (1 + strain) every side is linear
-    // in s: free ones s * l, held ones fixed. It is a second attempt only: as the first start it
-    // kept the tights' pieces (every boundary sewn, start capped from 0.32 to 0.17) away from
-    // flatness.
-    double s_min = 0;
-    for (const auto& fb : model.face_bars)
-      for (int k = 0; k < 3; ++k) {
-        double slope = 0, offset = 0;
-        for (int j = 0; j < 3; ++j) {
-          const int b = fb[j];
-          const double coeff = j == k ? -1.2 : 1.0;
-          if (fixed[b])
-            offset += coeff * model.lengths[b] / (1.0 + eps[b]);
-          else
-            slope += coeff * model.lengths[b];
-        }
-        // Only triangles valid at the 3D lengths (s = 1) that shrinking can break.
-        if (slope > 0 && offset < 0 && slope + offset >= 0) s_min = std::max(s_min, -offset / slope);
-      }
     if (cap_start) {
+      const double cap = largest_start_keeping_triangles(model, fixed, eps);
       // Nothing to try again where the cap does not lower the start.
-      if (!(s_min > 0 && 1.0 / s_min - 1.0 < start_strain)) {
+      if (!(cap < start_strain)) {
         gave_up = true;
         return;
       }
-      start_strain = 1.0 / s_min - 1.0;
+      start_strain = cap;
     }
     for (int b = 0; b < nb; ++b)
       if (!fixed[b]) eps[b] = start_strain;
