@@ -83,7 +83,7 @@ struct Args {
   // finish in 60 s), so the CPU limit is what stops default mode. A capped row says so
   // (`converged` false; `error` on a run stopped at the time limit).
   int max_iterations = 500;
-  int time_limit = 30;        // CPU seconds per real-mesh solve
+  int time_limit = 30;        // seconds per real-mesh solve: default mode's max_seconds (wall), 3x + 60 of CPU for the child
   int paper_time_limit = 70;  // CPU seconds per cylinder solve (paper mode at 2 mm needs 57-63 s)
   int leg_faces = 4000;       // the OpenLimb leg remeshed to about this many faces; 0 = as in the file
   double leg_scale = 1000.0;  // mm per unit: the shape is dimensionless, 0.67 units long; as metres it is leg-sized
@@ -295,11 +295,12 @@ json add_anchors(Garment& g, int count, RelaxMode mode) {
 }
 
 // The garment's figures from the per-piece ones: E_theta_max, strain min and max over pieces;
-// E_theta_mean weighted by interior vertices, strain mean by bars; E_F and bars at zero summed
-// (both are sums over nodes or bars); E_P = mean |p - p0| over all pressure anchors (eq. 21),
-// E_P_relative = E_P / mean |p0|, as relax_lengths does per piece.
+// E_theta_mean weighted by interior vertices, strain mean by bars; bars at zero summed; E_F the
+// garment's own (each sewn node once; the pieces' sum counts it once per piece) and
+// E_F_relative the largest piece's (relax.h); E_P = mean |p - p0| over all pressure anchors
+// (eq. 21), E_P_relative = E_P / mean |p0|, as relax_lengths does per piece.
 json garment_metrics(const RelaxResult& r) {
-  double theta_max = 0, theta_sum = 0, strain_sum = 0, e_f = 0, ep_sum = 0, p0_sum = 0;
+  double theta_max = 0, theta_sum = 0, strain_sum = 0, e_f_relative = 0, ep_sum = 0, p0_sum = 0;
   double strain_min = 1e300, strain_max = -1e300;
   int interior = 0, bars = 0, at_zero = 0, ep_count = 0;
   for (const PieceRelaxResult& p : r.pieces) {
@@ -311,7 +312,7 @@ json garment_metrics(const RelaxResult& r) {
     bars += m.bars;
     strain_min = std::min(strain_min, m.strain_min);
     strain_max = std::max(strain_max, m.strain_max);
-    e_f += m.E_F;
+    e_f_relative = std::max(e_f_relative, m.E_F_relative);
     at_zero += m.bars_at_zero;
     for (const AnchorResult& a : p.anchors)
       if (a.target == AnchorTarget::pressure && a.achieved) {
@@ -321,7 +322,7 @@ json garment_metrics(const RelaxResult& r) {
       }
   }
   json m = {{"E_theta_max", number(theta_max)}, {"E_theta_mean", number(interior ? theta_sum / interior : 0.0)},
-            {"E_F", number(e_f)}, {"strain_min", number(bars ? strain_min : 0.0)},
+            {"E_F", number(r.E_F)}, {"E_F_relative", number(e_f_relative)}, {"strain_min", number(bars ? strain_min : 0.0)},
             {"strain_mean", number(bars ? strain_sum / bars : 0.0)}, {"strain_max", number(bars ? strain_max : 0.0)},
             {"bars_at_zero", at_zero}, {"bars", bars}, {"interior_vertices", interior}};
   if (ep_count) {
@@ -366,9 +367,14 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         RelaxOptions o;
         o.mode = mode_of(mode_name);
         o.max_iterations = args.max_iterations;
+        // Default mode: the solver's own time limit (wall time), so a slow solve still returns
+        // what it has; the child's CPU cap below is only the backstop. Paper mode keeps its 500
+        // iterations (they took 11 to 13 s here).
+        if (o.mode == RelaxMode::standard) o.max_seconds = args.time_limit;
         const double cpu_start = cpu_now();
         const RelaxResult r = relax_lengths(g, o);
         json row = {{"iterations", r.iterations}, {"converged", r.converged}, {"stalled", r.stalled},
+                    {"time_limited", r.time_limited}, {"projected_flat", r.projected_flat},
                     {"final_delta_norm2", number(r.final_delta_norm2)}, {"solve_seconds", r.seconds},
                     {"solve_cpu_seconds", cpu_now() - cpu_start}, {"backend", r.backend}};
         if (!r.history.empty() && r.history.back().stationarity >= 0)
@@ -379,6 +385,7 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         for (const PieceRelaxResult& p : r.pieces) {
           const RelaxMetrics& m = p.metrics;
           json pm = {{"E_theta_max", number(m.E_theta_max)}, {"E_theta_mean", number(m.E_theta_mean)}, {"E_F", number(m.E_F)},
+                     {"E_F_relative", number(m.E_F_relative)},
                      {"strain_min", number(m.strain_min)}, {"strain_mean", number(m.strain_mean)},
                      {"strain_max", number(m.strain_max)}, {"bars_at_zero", m.bars_at_zero}, {"bars", m.bars}};
           if (m.E_P) pm["E_P"] = number(*m.E_P);
@@ -391,7 +398,7 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         row["diagnoses"] = kinds;
         return row;
       },
-      args.time_limit);
+      3 * args.time_limit + 60);
 }
 
 json case_entry(const RealCase& c) {
@@ -426,7 +433,7 @@ std::string yes_no(const json& row, const char* key) {
 
 std::string caps(const Args& args) {
   return "caps per solve: " + std::to_string(args.max_iterations) + " iterations, " + std::to_string(args.time_limit) +
-         " s CPU (real meshes), " + std::to_string(args.paper_time_limit) + " s CPU (cylinders)";
+         " s (real meshes, default mode's max_seconds), " + std::to_string(args.paper_time_limit) + " s CPU (cylinders)";
 }
 
 void print_tables(const json& results, const Args& args) {
@@ -454,16 +461,17 @@ void print_tables(const json& results, const Args& args) {
                                         : (e["source"].get<std::string>() + ", " + std::to_string(e["faces"].get<int>()) +
                                            " faces, " + std::to_string(e["bars"].get<int>()) + " bars")
                                               .c_str());
-    std::printf("%-18s %-7s %2s %4s %4s %5s %9s %9s %9s %9s %9s %9s %9s %9s %5s %6s %4s\n", "mesh", "mode", "an", "it", "conv",
-                "stall", "Eth_max", "Eth_mean", "E_F", "E_P", "E_P_rel", "eps_min", "eps_mean", "eps_max", "zero", "cpu_s",
+    std::printf("%-18s %-7s %2s %4s %4s %5s %9s %9s %9s %7s %9s %9s %9s %9s %9s %5s %6s %4s\n", "mesh", "mode", "an", "it",
+                "conv", "stall", "Eth_max", "Eth_mean", "E_F", "E_F_rel", "E_P", "E_P_rel", "eps_min", "eps_mean", "eps_max", "zero", "cpu_s",
                 "met");
     for (const json& r : results["real_meshes"]["runs"]) {
       const json m = r.value("metrics", json::object());
-      std::printf("%-18s %-7s %2d %4s %4s %5s %9s %9s %9s %9s %9s %9s %9s %9s %5s %6s %4s%s\n",
+      std::printf("%-18s %-7s %2d %4s %4s %5s %9s %9s %9s %7s %9s %9s %9s %9s %9s %5s %6s %4s%s\n",
                   r["mesh"].get<std::string>().c_str(), r["mode"].get<std::string>().c_str(), r["anchors"].get<int>(),
                   fmt(r.value("iterations", json()), "%.0f").c_str(), yes_no(r, "converged").c_str(), yes_no(r, "stalled").c_str(),
                   fmt(m.value("E_theta_max", json())).c_str(), fmt(m.value("E_theta_mean", json())).c_str(),
-                  fmt(m.value("E_F", json())).c_str(), fmt(m.value("E_P", json())).c_str(),
+                  fmt(m.value("E_F", json())).c_str(), fmt(m.value("E_F_relative", json()), "%.3f").c_str(),
+                  fmt(m.value("E_P", json())).c_str(),
                   fmt(m.value("E_P_relative", json())).c_str(), fmt(m.value("strain_min", json())).c_str(),
                   fmt(m.value("strain_mean", json())).c_str(), fmt(m.value("strain_max", json())).c_str(),
                   fmt(m.value("bars_at_zero", json()), "%.0f").c_str(), fmt(r.value("cpu_seconds", json()), "%.1f").c_str(),

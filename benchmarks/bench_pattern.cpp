@@ -248,6 +248,7 @@ json solve_run(const Case& c, const std::string& mode_name, double tolerance, co
         row["solve_cpu_seconds"] = cpu_now() - cpu_start;
         row["iterations"] = r.iterations;
         row["converged"] = r.converged;
+        row["projected_flat"] = r.projected_flat;  // default mode: replaced by flat tensile lengths at the end
         row["final_delta_norm2"] = number(r.final_delta_norm2);
         row["backend"] = r.backend;
         const RelaxMetrics& m = r.pieces.at(0).metrics;
@@ -398,6 +399,10 @@ int main(int argc, char** argv) {
                          {"max_iterations", args.max_iterations}, {"time_limit_seconds", args.time_limit}};
   json cases = json::array();
   for (const auto& kind : args.meshes) {
+    // Per mode, the faces and child CPU seconds of its last tightest-tolerance run on this mesh
+    // kind: a run that linear growth alone (the least any solver needs) puts over the time
+    // limit is not started, and its row says so; it could only have been stopped there.
+    std::map<std::string, std::pair<double, double>> last_cost;
     for (int size : args.sizes) {
       json entry = {{"mesh", kind}, {"target_faces", size}};
       Case c;
@@ -423,11 +428,30 @@ int main(int argc, char** argv) {
       for (const auto& mode : args.modes) {
         const bool every = c.triangles.face_count() <= args.full_tolerance_max_faces;
         json tight;
+        const double faces = c.triangles.face_count();
+        if (auto f = last_cost.find(mode); f != last_cost.end()) {
+          const double predicted = f->second.second * faces / f->second.first;
+          if (predicted > args.time_limit) {
+            std::cerr << ", " << mode << " (skipped)" << std::flush;
+            for (double tol : args.tolerances)
+              if (every || tol == tightest)
+                runs.push_back({{"mode", mode}, {"tolerance", tol},
+                                {"error", "not run: at " + std::to_string(static_cast<int>(f->second.first)) +
+                                              " faces it took " + fmt(f->second.second, "%.1f") +
+                                              " s of CPU, so even linear growth puts it over the limit of " +
+                                              std::to_string(args.time_limit) + " s"},
+                                {"predicted_cpu_seconds", predicted}});
+            continue;
+          }
+        }
         for (double tol : args.tolerances) {
           if (!every && tol != tightest) continue;
           std::cerr << ", " << mode << " " << tol << std::flush;
           json row = solve_run(c, mode, tol, args, lscm_seconds, lscm_cpu);
-          if (tol == tightest) tight = row;
+          if (tol == tightest) {
+            tight = row;
+            if (row.contains("cpu_seconds")) last_cost[mode] = {faces, row["cpu_seconds"].get<double>()};
+          }
           runs.push_back(row);
         }
         if (!every)

@@ -16,9 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   constexpr pattern::MeshFormat formats[] = {pattern::MeshFormat::obj,  pattern::MeshFormat::off, pattern::MeshFormat::ply,
                                              pattern::MeshFormat::stl,  pattern::MeshFormat::gltf, pattern::MeshFormat::glb,
                                              pattern::MeshFormat::fbx,  pattern::MeshFormat::dae, pattern::MeshFormat::three_ds};
-  // PATTERN_FUZZ_OWN_READERS=1 (the CI pass): only OBJ, OFF and PLY, which our own parsers read.
-  // assimp 5.2.4 trusts the counts in COLLADA and 3DS files and asks for tens of GB on mutated
-  // ones, which ASan cannot turn into std::bad_alloc (docs/robustness.md).
+  // PATTERN_FUZZ_OWN_READERS=1: only OBJ, OFF and PLY, which our own parsers read. The CI pass
+  // fuzzes all nine since the size checks made before assimp reads COLLADA and 3DS
+  // (io/assimp_precheck.h) stopped its multi-GB allocations (docs/robustness.md).
   static const bool own_readers = std::getenv("PATTERN_FUZZ_OWN_READERS") != nullptr;
   const pattern::MeshFormat format = own_readers ? formats[data[0] % 3] : formats[data[0] % 9];
   pattern::ImportOptions options;

@@ -769,5 +769,199 @@ TEST(io_import_stage, makehuman_group_piece_in_decimetres) {
   EXPECT_EQ(t["unselected_vertices"], 19158 - 2674);
 }
 
+
+// ---- Size checks before assimp reads COLLADA and 3DS (assimp_precheck.h, issue #5) ----------
+
+// `text` with its first `from` replaced by `to` (the test fails if `from` is not there).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "'" << from << "' not in the generated file";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// One 3DS chunk: id, length (header included), body.
+std::string three_ds_chunk(std::uint16_t id, const std::string& body) {
+  std::string out;
+  put(out, id, false);
+  put(out, static_cast<std::uint32_t>(6 + body.size()), false);
+  return out + body;
+}
+
+TEST(import_mesh, collada_float_array_count_of_1e12_is_refused_before_assimp_reserves_it) {
+  const std::string dae = replaced(dae_octahedron(), "count=\"18\"", "count=\"1000000000000\"");
+  expect_error([&] { import_mesh_from_memory(dae, MeshFormat::dae, {}, "huge.dae"); }, ErrorCode::bad_mesh,
+               {"huge.dae: <float_array> at byte ", "count=1000000000000",
+                "more values than the file has bytes (" + std::to_string(dae.size()) + ")"});
+  // The same through a file (pattern info, pattern run), where assimp reads the path itself.
+  TempDir dir;
+  write_file(dir / "huge.dae", dae);
+  expect_error([&] { import_mesh(dir / "huge.dae"); }, ErrorCode::bad_mesh, {"huge.dae: <float_array>", "count=1000000000000"});
+  // pugixml reads counts in hex too, and a clamped or wrapped value must not slip under the bound.
+  expect_error([&] { import_mesh_from_memory(replaced(dae_octahedron(), "count=\"18\"", "count=\" 0x7fffffffffffffffff\""),
+                                             MeshFormat::dae, {}, "hex.dae"); },
+               ErrorCode::bad_mesh, {"hex.dae: <float_array>", "count=18446744073709551615"});
+}
+
+TEST(import_mesh, collada_primitive_count_times_index_stride_beyond_the_file_is_refused) {
+  // 8 triangles, but an input offset of 1e8 makes assimp reserve 8 x 3 x (1e8 + 1) indices.
+  const std::string dae = replaced(dae_octahedron(), "offset=\"0\"", "offset=\"100000000\"");
+  expect_error([&] { import_mesh_from_memory(dae, MeshFormat::dae, {}, "stride.dae"); }, ErrorCode::bad_mesh,
+               {"stride.dae: <triangles> at byte ", "count=8", "index stride of 100000001", "more indices than the file has bytes"});
+  const std::string many = replaced(dae_octahedron(), "<triangles count=\"8\"", "<triangles count=\"4000000000\"");
+  expect_error([&] { import_mesh_from_memory(many, MeshFormat::dae, {}, "many.dae"); }, ErrorCode::bad_mesh,
+               {"many.dae: <triangles>", "count=4000000000", "index stride of 1"});
+}
+
+TEST(import_mesh, collada_index_list_with_a_non_index_byte_is_refused_instead_of_looping) {
+  // assimp 5.2.4 never gets past a '$' in <p> and appends zeros until memory runs out (fuzz_import).
+  const std::string dae = replaced(dae_octahedron(), "<p>0 ", "<p>0$");
+  const size_t dollar = dae.find('$');
+  expect_error([&] { import_mesh_from_memory(dae, MeshFormat::dae, {}, "junk.dae"); }, ErrorCode::bad_mesh,
+               {"junk.dae: <p> at byte " + std::to_string(dae.find("<p>")), "'$' (byte 36) at byte " + std::to_string(dollar),
+                "not part of an index list"});
+  // A decimal point is as fatal to assimp's index reader, and a character reference is refused unread.
+  expect_error([&] { import_mesh_from_memory(replaced(dae_octahedron(), "<p>0 ", "<p>0.5 "), MeshFormat::dae, {}, "dot.dae"); },
+               ErrorCode::bad_mesh, {"dot.dae: <p>", "'.' (byte 46)"});
+  expect_error([&] { import_mesh_from_memory(replaced(dae_octahedron(), "<p>0 ", "<p>&#48; "), MeshFormat::dae, {}, "ref.dae"); },
+               ErrorCode::bad_mesh, {"ref.dae: <p>", "'&' (byte 38)"});
+}
+
+TEST(import_mesh, three_ds_vertex_count_beyond_its_chunk_is_refused) {
+  // The generated octahedron's vertex list (chunk 0x4110) starts at byte 39; its uint16 count at 45.
+  std::string bytes = three_ds_octahedron();
+  ASSERT_EQ(bytes.substr(39, 2), std::string("\x10\x41", 2));
+  ASSERT_EQ(static_cast<unsigned char>(bytes[45]), 6u);
+  bytes[45] = static_cast<char>(0xe8);  // 1000 vertices (0x03e8) of 12 bytes in a 74-byte body
+  bytes[46] = static_cast<char>(0x03);
+  expect_error([&] { import_mesh_from_memory(bytes, MeshFormat::three_ds, {}, "count.3ds"); }, ErrorCode::bad_mesh,
+               {"count.3ds: 3DS chunk 0x4110 (vertex list) at byte 39", "declares 1000 vertices of at least 12 bytes",
+                "holds only 72 bytes after its count"});
+  // A vertex list longer than the triangle mesh holding it.
+  std::string longer = three_ds_octahedron();
+  longer[41] = static_cast<char>(static_cast<unsigned char>(longer[41]) + 100);
+  expect_error([&] { import_mesh_from_memory(longer, MeshFormat::three_ds, {}, "long.3ds"); }, ErrorCode::bad_mesh,
+               {"long.3ds: 3DS chunk 0x4110 (vertex list) at byte 39 has length 180",
+                "but chunk 0x4100 (triangle mesh) at byte 33 has only"});
+}
+
+TEST(import_mesh, three_ds_keyframe_track_of_3e9_keys_is_refused_before_assimp_reserves_73_gb) {
+  // The fuzzed file's shape: a position track (0xb020) declaring 3048270272 keys but holding one.
+  std::string track(10, '\0');
+  put(track, static_cast<std::uint32_t>(3048270272u), false);
+  track += std::string(18, '\0');
+  std::string node_name = std::string("octa") + '\0' + std::string(4, '\0');
+  put(node_name, static_cast<std::uint16_t>(0xffff), false);
+  const std::string keyframer =
+      three_ds_chunk(0xb000, three_ds_chunk(0xb002, three_ds_chunk(0xb010, node_name) + three_ds_chunk(0xb020, track)));
+  std::string bytes = three_ds_octahedron() + keyframer;
+  const std::uint32_t main_length = static_cast<std::uint32_t>(bytes.size());
+  std::memcpy(&bytes[2], &main_length, 4);  // the main chunk now holds the keyframer too (little-endian host)
+  const size_t track_at = bytes.size() - (6 + track.size());
+  expect_error([&] { import_mesh_from_memory(bytes, MeshFormat::three_ds, {}, "keys.3ds"); }, ErrorCode::bad_mesh,
+               {"keys.3ds: 3DS chunk 0xb020 (position track) at byte " + std::to_string(track_at),
+                "declares 3048270272 keys of at least 18 bytes", "holds only 18 bytes after its count"});
+  // The same track with its one key declared reads (the check refuses only what cannot fit).
+  std::string one = bytes;
+  const std::uint32_t keys = 1;
+  std::memcpy(&one[track_at + 6 + 10], &keys, 4);
+  expect_octahedron(import_mesh_from_memory(one, MeshFormat::three_ds, {}, "one_key.3ds"));
+}
+
+TEST(import_mesh, shared_collada_and_3ds_samples_pass_the_size_checks_whole) {
+  struct Sample {
+    const char* path;
+    int vertices;
+    int faces;
+  };
+  for (const Sample s : {Sample{"assimp/sphere.dae", 382, 760}, Sample{"assimp/fels.3ds", 386, 768},
+                         Sample{"assimp/test1.3ds", 72, 108}}) {
+    PATTERN_SHARED_MESH_OR_SKIP(path, s.path);
+    const ImportResult r = import_mesh(path);
+    EXPECT_EQ(r.mesh.vertex_count(), s.vertices) << s.path;
+    EXPECT_EQ(r.mesh.face_count(), s.faces) << s.path;
+  }
+}
+
+TEST(import_mesh, collada_accessor_reading_past_its_array_is_refused_not_read_out_of_bounds) {
+  // assimp 5.2.4 reads accessor elements without comparing them with the array: an empty array
+  // was a SEGV in the tool, a 3-value one gave coordinates read from other memory.
+  const std::string empty = replaced(dae_octahedron(), "count=\"18\">", "count=\"0\"><!-- ");
+  expect_error([&] { import_mesh_from_memory(replaced(empty, "</float_array>", " --></float_array>"), MeshFormat::dae, {},
+                                             "empty.dae"); },
+               ErrorCode::bad_mesh,
+               {"empty.dae: <accessor> at byte ", "reads 6 elements of 3 values (stride 3, offset 0) from '#g-pos-array'",
+                "declares only 0 values"});
+  expect_error([&] { import_mesh_from_memory(replaced(dae_octahedron(), "count=\"6\" stride=\"3\"", "count=\"6\" stride=\"3\" offset=\"1\""),
+                                             MeshFormat::dae, {}, "offset.dae"); },
+               ErrorCode::bad_mesh, {"offset.dae: <accessor>", "offset 1", "declares only 18 values"});
+  expect_error([&] { import_mesh_from_memory(replaced(dae_octahedron(), "count=\"6\" stride", "count=\"-6\" stride"),
+                                             MeshFormat::dae, {}, "negative.dae"); },
+               ErrorCode::bad_mesh, {"negative.dae: <accessor>", "negative count ('-6')"});
+}
+
+TEST(import_mesh, assimp_reads_a_file_as_the_format_its_extension_names_or_not_at_all) {
+  // A whole binary PLY handed over as glTF: assimp used to fall back to guessing from the content
+  // and read it with its PLY reader, which crashed on a mutated one (fuzz_import).
+  const std::string ply = ply_binary(octahedron(), false);
+  expect_octahedron(import_mesh_from_memory(ply, MeshFormat::ply, {}, "octa.ply"));
+  for (MeshFormat f : {MeshFormat::gltf, MeshFormat::glb, MeshFormat::fbx, MeshFormat::dae})
+    expect_error([&] { import_mesh_from_memory(ply, f, {}, "ply." + std::string(to_string(f))); }, ErrorCode::bad_mesh,
+                 {"ply." + std::string(to_string(f)) + ": assimp cannot read it"});
+  // OBJ text named .gltf, through a file as `pattern info` reads it.
+  TempDir dir;
+  write_file(dir / "obj.gltf", obj_text(octahedron()));
+  expect_error([&] { import_mesh(dir / "obj.gltf"); }, ErrorCode::bad_mesh, {"obj.gltf: assimp cannot read it"});
+}
+
+TEST(import_mesh, three_ds_chunks_nested_200000_deep_end_in_an_error_not_a_stack_overflow) {
+  // Main chunks inside main chunks: assimp reads none of them as meshes, and the size check must
+  // not descend where assimp does not (a recursion 200000 deep would overflow the stack).
+  constexpr size_t depth = 200000;
+  std::string bytes(6 * depth, '\0');
+  for (size_t k = 0; k < depth; ++k) {
+    const std::uint16_t id = 0x4d4d;
+    const auto length = static_cast<std::uint32_t>(6 * (depth - k));
+    std::memcpy(&bytes[6 * k], &id, 2);  // little-endian host, as three_ds_chunk assumes too
+    std::memcpy(&bytes[6 * k + 2], &length, 4);
+  }
+  expect_error([&] { import_mesh_from_memory(bytes, MeshFormat::three_ds, {}, "deep.3ds"); }, ErrorCode::bad_mesh,
+               {"deep.3ds"});
+}
+
+// The octahedron skinned to one joint: every vertex fully weighted to joint 0.
+std::string dae_skinned_octahedron(const std::string& weights_count = "6", const std::string& vcount = "1 1 1 1 1 1",
+                                   const std::string& v = "0 0 0 0 0 0 0 0 0 0 0 0") {
+  const std::string controllers = R"(<library_controllers><controller id="c"><skin source="#g">
+    <bind_shape_matrix>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</bind_shape_matrix>
+    <source id="c-joints"><Name_array id="c-joints-array" count="1">J</Name_array>
+      <technique_common><accessor source="#c-joints-array" count="1" stride="1"><param name="JOINT" type="name"/></accessor></technique_common></source>
+    <source id="c-bind"><float_array id="c-bind-array" count="16">1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</float_array>
+      <technique_common><accessor source="#c-bind-array" count="1" stride="16"><param name="TRANSFORM" type="float4x4"/></accessor></technique_common></source>
+    <source id="c-w"><float_array id="c-w-array" count="1">1</float_array>
+      <technique_common><accessor source="#c-w-array" count="1" stride="1"><param name="WEIGHT" type="float"/></accessor></technique_common></source>
+    <joints><input semantic="JOINT" source="#c-joints"/><input semantic="INV_BIND_MATRIX" source="#c-bind"/></joints>
+    <vertex_weights count=")" + weights_count + R"("><input semantic="JOINT" source="#c-joints" offset="0"/><input semantic="WEIGHT" source="#c-w" offset="1"/>
+      <vcount>)" + vcount + "</vcount><v>" + v + R"(</v></vertex_weights>
+  </skin></controller></library_controllers>
+  <library_visual_scenes>)";
+  const std::string dae = replaced(dae_octahedron(), "<library_visual_scenes>", controllers);
+  return replaced(dae, R"(<node id="n" name="octa_node"><instance_geometry url="#g"/></node>)",
+                  R"(<node id="J" sid="J" name="J" type="JOINT"/><node id="n" name="octa_node"><instance_controller url="#c"><skeleton>#J</skeleton></instance_controller></node>)");
+}
+
+TEST(import_mesh, collada_skin_weights_past_their_joints_weights_or_vertices_are_refused) {
+  // Each shape crashed the Release tool inside assimp 5.2.4's loader: SEGV, assertion abort, SEGV.
+  expect_octahedron(import_mesh_from_memory(dae_skinned_octahedron(), MeshFormat::dae, {}, "skin.dae"));
+  expect_error([] { import_mesh_from_memory(dae_skinned_octahedron("6", "1 1 1 1 1 1", "900000000 0 0 0 0 0 0 0 0 0 0 0"),
+                                            MeshFormat::dae, {}, "joint.dae"); },
+               ErrorCode::bad_mesh, {"joint.dae: <vertex_weights> at byte ", "names joint 900000000, but '#c-joints' has 1"});
+  expect_error([] { import_mesh_from_memory(dae_skinned_octahedron("6", "1 1 1 1 1 1", "0 900000000 0 0 0 0 0 0 0 0 0 0"),
+                                            MeshFormat::dae, {}, "weight.dae"); },
+               ErrorCode::bad_mesh, {"weight.dae: <vertex_weights>", "names weight 900000000, but '#c-w' has 1"});
+  expect_error([] { import_mesh_from_memory(dae_skinned_octahedron("1", "1", "0 0"), MeshFormat::dae, {}, "few.dae"); },
+               ErrorCode::bad_mesh, {"few.dae: <vertex_weights>", "count=1, but its mesh '#g' has 6 vertices"});
+}
+
 }  // namespace
 }  // namespace pattern

@@ -150,6 +150,33 @@ TEST(tool, demo_run_writes_the_output_contract_bit_identically_twice) {
   EXPECT_FALSE(first_pattern.empty());
 }
 
+
+// solver.max_seconds from a scene: the run still ends with exit 0, flat patterns written, and
+// the report says the solve was stopped by the time limit.
+TEST(tool, solver_time_limit_stops_the_solve_and_the_report_says_so) {
+  testing::TempDir dir;
+  nlohmann::json scene = nlohmann::json::parse(read_file(demo_scene));
+  for (auto& piece : scene["pieces"])
+    piece["mesh"] = (demo_scene.parent_path() / piece["mesh"].get<std::string>()).lexically_normal().string();
+  scene["solver"]["max_seconds"] = 1e-3;
+  scene.erase("output");
+  const fs::path scene_file = dir / "timed.json";
+  std::ofstream(scene_file) << scene.dump(1);
+  const fs::path out = dir / "out";
+  const auto r = run_tool({"run", scene_file.string(), "--output", out.string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto report = nlohmann::json::parse(read_file(out / "report.json"));
+  bool found = false;
+  for (const auto& stage : report["stages"])
+    if (stage["name"] == "solve.relax") {
+      found = true;
+      EXPECT_TRUE(stage["figures"]["time_limited"].get<bool>()) << stage.dump();
+      EXPECT_FALSE(stage["figures"]["converged"].get<bool>());
+    }
+  EXPECT_TRUE(found) << "no solve.relax stage in the report";
+  for (const char* piece : {"front", "back"}) EXPECT_TRUE(fs::is_regular_file(out / piece / "pattern.obj")) << piece;
+}
+
 }  // namespace
 }  // namespace pattern
 

@@ -346,25 +346,53 @@ inline void extreme_pressures_give_finite_results(double edge, const std::vector
   }
 }
 
-// The same cylinder from metres (r = 54.75 m) down to micrometres (r = 54.75 um), with a strain
-// anchor (scale-free): the strains must not depend on the scale.
-inline void mesh_scale_does_not_change_strains(double edge, const std::vector<double>& scales) {
+// The same cylinder from metres (r = 54.75 m) down to micrometres (r = 54.75 um): the strains
+// must not depend on the scale. A pressure anchor's pressure scales by 1 / s (Laplace's law,
+// p = T / R, keeps the strain); a strain anchor is scale-free as it is. The iteration, too, must
+// not depend on the unit: unconverged runs must stop at the same strains.
+inline void mesh_scale_does_not_change_strains(double edge, const std::vector<double>& scales, AnchorTarget target) {
   std::optional<double> reference;
   for (double s : scales) {
     SCOPED_TRACE("scale " + std::to_string(s));
     const auto spec = cylinder(edge);
     auto sh = make_cylinder_half_shells(spec);
     Garment g = make_garment({scaled(sh[0], s), scaled(sh[1], s)});
-    add_anchor_at(g, 0, s * Vec3(0, spec.radius, spec.height / 2), 0.1, AnchorTarget::strain);
+    const Vec3 at = s * Vec3(0, spec.radius, spec.height / 2);
+    if (target == AnchorTarget::pressure)
+      add_anchor_at(g, 0, at, 50.0 / s);
+    else
+      add_anchor_at(g, 0, at, 0.1, AnchorTarget::strain);
     const Outcome o = solve_and_check(g);
     if (o.error) {
       ADD_FAILURE() << "scale " << s << ": " << o.error->message();
       continue;
     }
+    // Laplace's case converges; the strain-anchored one is mostly slack and does not (see below).
+    if (target == AnchorTarget::pressure) EXPECT_TRUE(o.relax->converged) << "scale " << s;
     const double eps = mean_strain(*o.relax);
     if (!reference) reference = eps;
     EXPECT_NEAR(eps, *reference, 1e-6 * std::max(1.0, std::abs(*reference))) << "scale " << s;
   }
+}
+
+// One strain anchor and no pressure on a fine cylinder: a mostly slack garment (thousands of
+// bars at zero) whose KKT multipliers lose rank, so default mode does not converge
+// (docs/solver.md, known limits). What must hold even then: finite numbers, the anchor's
+// strain kept, every eps >= 0, and the non-convergence said in a warning.
+inline void slack_garment_with_one_strain_anchor_is_finite_and_reported(double edge) {
+  const auto spec = cylinder(edge);
+  Garment g = shells(spec);
+  add_anchor_at(g, 0, Vec3(0, spec.radius, spec.height / 2), 0.1, AnchorTarget::strain);
+  // 20 iterations show it (at 4 mm each costs about 5 s: every multiplier solve runs to its cap).
+  RelaxOptions options;
+  options.max_iterations = 20;
+  const Outcome o = solve_and_check(g, options);
+  ASSERT_FALSE(o.error) << o.error->message();
+  const RelaxResult& r = *o.relax;
+  ASSERT_TRUE(r.pieces[0].anchors[0].achieved);
+  EXPECT_NEAR(*r.pieces[0].anchors[0].achieved, 0.1, 1e-12);
+  for (const auto& p : r.pieces) EXPECT_GE(p.metrics.strain_min, 0.0);
+  if (!r.converged && !r.stalled) EXPECT_FALSE(r.warnings.empty()) << "an unconverged solve must say so";
 }
 
 // `count` strain anchors spread over one piece.

@@ -17,7 +17,8 @@ TEST(stress_fast, pressure_needing_compression_is_diagnosed) { pressure_needing_
 TEST(stress_fast, contradictory_anchors_close_together_are_finite) { contradictory_anchors_close_together_are_finite(coarse); }
 TEST(stress_fast, extreme_pressures_give_finite_results) { extreme_pressures_give_finite_results(coarse, {1e-3, 1e5}); }
 TEST(stress_fast, mesh_scale_from_metres_to_micrometres_does_not_change_strains) {
-  mesh_scale_does_not_change_strains(coarse, {1e3, 1.0, 1e-3});
+  mesh_scale_does_not_change_strains(coarse, {1e3, 1.0, 1e-3}, AnchorTarget::pressure);
+  mesh_scale_does_not_change_strains(coarse, {1e3, 1.0, 1e-3}, AnchorTarget::strain);
 }
 TEST(stress_fast, a_hundred_anchors_are_handled) { many_anchors_are_handled(coarse, 100); }
 TEST(stress_fast, piece_with_every_boundary_sewn_solves) { piece_with_every_boundary_sewn_solves(coarse); }

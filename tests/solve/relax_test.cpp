@@ -9,6 +9,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "pattern/error.h"
 #include "pattern/mesh/geometry.h"
 #include "pattern/solve/calibrate.h"
 #include "solve/solve_fixtures.h"
@@ -224,6 +225,76 @@ TEST(relax_default, shallow_cap_with_sewn_rim_gets_positive_interior_strain_exac
   EXPECT_LE(r.pieces[0].metrics.E_theta_max, 1e-9);
   EXPECT_GE(r.pieces[0].metrics.strain_min, 0.0);
   EXPECT_GT(mean_interior_strain(g, r), 0.01);
+}
+
+// A hemisphere with a sewn rim and a pressure anchor at its pole, stopped after two iterations
+// (in the penalty phase, not flat yet): its last iterate is replaced by the conformally nearest
+// flat tensile lengths, with the sewn rim kept unstretched.
+Garment sewn_cap_pressed_at_the_pole() {
+  Garment g = sewn_cap(1.0);
+  add_anchor(g, 0, Vec3(0, 0, 40), 50.0);
+  return g;
+}
+
+TEST(relax_default, unconverged_hemisphere_with_sewn_rim_still_ends_exactly_flat_and_tensile) {
+  const Garment g = sewn_cap_pressed_at_the_pole();
+  RelaxOptions o;
+  o.max_iterations = 2;
+  const RelaxResult r = relax_lengths(g, o);
+  expect_all_finite(r);
+  ASSERT_FALSE(r.converged);
+  EXPECT_TRUE(r.projected_flat);
+  EXPECT_LE(r.pieces[0].metrics.E_theta_max, 1e-11);
+  EXPECT_GE(r.pieces[0].metrics.strain_min, 0.0);
+  EXPECT_GT(mean_interior_strain(g, r), 0.05);
+  const Piece& piece = g.pieces[0];
+  for (int e = 0; e < piece.topology.edge_count(); ++e)
+    if (piece.edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[0].strains[e], 0.0) << "sewn bar " << e;
+  bool warned = false;
+  for (const std::string& w : r.warnings) warned |= w.find("conformally nearest flat tensile") != std::string::npos;
+  EXPECT_TRUE(warned) << "the replacement must be reported";
+}
+
+TEST(relax_default, time_limit_stops_the_iteration_and_says_so) {
+  const Garment g = sewn_cap_pressed_at_the_pole();
+  RelaxOptions o;
+  o.max_seconds = 1e-9;
+  const RelaxResult r = relax_lengths(g, o);
+  expect_all_finite(r);
+  EXPECT_TRUE(r.time_limited);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_FALSE(r.converged);
+  // Even with no iteration the pattern is flat and tensile (from the 3D surface).
+  EXPECT_TRUE(r.projected_flat);
+  EXPECT_LE(r.pieces[0].metrics.E_theta_max, 1e-11);
+  EXPECT_GE(r.pieces[0].metrics.strain_min, 0.0);
+  o.max_seconds = 0.0;
+  EXPECT_THROW(relax_lengths(g, o), Error);
+}
+
+// Eq. 22 over the garment counts a sewn node once; per piece it counts it in both pieces. The
+// relative form is sqrt(E_F / nodes) / the mean strain of the non-sewn bars.
+TEST(relax_paper, garment_E_F_counts_sewn_nodes_once_and_E_F_relative_is_rms_per_node_over_strain) {
+  const Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
+  RelaxOptions o;
+  o.mode = RelaxMode::paper;
+  o.max_iterations = 5;
+  const RelaxResult r = relax_lengths(g, o);
+  double pieces_sum = 0, pieces_max = 0;
+  for (const auto& p : r.pieces) pieces_sum += p.metrics.E_F, pieces_max = std::max(pieces_max, p.metrics.E_F);
+  EXPECT_GT(r.E_F, 0.0);
+  EXPECT_LT(r.E_F, pieces_sum);  // the seam nodes carry residual and are counted once
+  EXPECT_GE(r.E_F, pieces_max);
+  for (size_t p = 0; p < g.pieces.size(); ++p) {
+    const Piece& piece = g.pieces[p];
+    double free_sum = 0;
+    int free_bars = 0;
+    for (int e = 0; e < piece.topology.edge_count(); ++e)
+      if (piece.edge_kind[e] != EdgeKind::sewn) free_sum += r.pieces[p].strains[e], ++free_bars;
+    const RelaxMetrics& m = r.pieces[p].metrics;
+    const double expected = std::sqrt(m.E_F / piece.mesh.vertex_count()) / (free_sum / free_bars);
+    EXPECT_NEAR(m.E_F_relative, expected, 1e-12 * expected) << piece.name;
+  }
 }
 
 Garment scaled_cylinder(double k, double pressure) {

@@ -33,7 +33,10 @@ TEST_F(stress, extreme_pressures_give_finite_results) {
   extreme_pressures_give_finite_results(fine, {1e-3, 1e-1, 1e1, 1e3, 1e5});
 }
 TEST_F(stress, mesh_scale_from_metres_to_micrometres_does_not_change_strains) {
-  mesh_scale_does_not_change_strains(fine, {1e3, 1e1, 1.0, 1e-1, 1e-3});
+  mesh_scale_does_not_change_strains(fine, {1e3, 1e1, 1.0, 1e-1, 1e-3}, AnchorTarget::pressure);
+}
+TEST_F(stress, slack_garment_with_one_strain_anchor_is_finite_and_reported) {
+  slack_garment_with_one_strain_anchor_is_finite_and_reported(fine);
 }
 TEST_F(stress, a_thousand_anchors_are_handled) { many_anchors_are_handled(fine / 1.5, 1000); }
 TEST_F(stress, piece_with_every_boundary_sewn_solves) { piece_with_every_boundary_sewn_solves(fine); }

@@ -5,6 +5,7 @@
 // precision while walking the node tree, so that instanced meshes appear once per instance and
 // group selection can use node names as well as mesh names. Welding by position is done by the
 // common code afterwards (assimp's JoinIdenticalVertices keeps UV seams split).
+#include <assimp/BaseImporter.h>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -14,8 +15,11 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include "io/assimp_precheck.h"
 #include "io/import_mesh_internal.h"
 #include "pattern/error.h"
 
@@ -122,9 +126,30 @@ class SceneReader {
   std::map<std::vector<int>, int> labels_;
 };
 
+// When the importers that claim a file's extension refuse it, assimp guesses the format from the
+// content and hands the bytes to whichever importer's signature matches: fuzz_import found a
+// mutated binary PLY, read as .gltf, that crashed assimp's PLY reader (SEGV) that way, past our
+// PLY check. So only the importers of the named format stay registered: a file is read as the
+// format its extension names, or refused.
+void keep_only_importers_of(Assimp::Importer& importer, MeshFormat format) {
+  const std::string extension(to_string(format));
+  std::vector<Assimp::BaseImporter*> others;
+  for (size_t i = 0; i < importer.GetImporterCount(); ++i) {
+    const aiImporterDesc* info = importer.GetImporterInfo(i);
+    std::istringstream list(info && info->mFileExtensions ? info->mFileExtensions : "");
+    bool claims = false;
+    for (std::string e; list >> e;) claims = claims || e == extension;
+    if (!claims) others.push_back(importer.GetImporter(i));
+  }
+  // UnregisterLoader hands the importer back to us (the Importer deletes only registered ones).
+  for (Assimp::BaseImporter* other : others)
+    if (importer.UnregisterLoader(other) == aiReturn_SUCCESS) delete other;
+}
+
 // Properties that keep assimp from doing work we throw away, or from changing coordinates:
 // the scene's "units" say what the file's numbers mean, and we keep the file's axes.
-void configure(Assimp::Importer& importer) {
+void configure(Assimp::Importer& importer, MeshFormat format) {
+  keep_only_importers_of(importer, format);
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_ANIMATIONS, false);
   importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_CAMERAS, false);
@@ -147,16 +172,22 @@ RawMesh convert(const aiScene* scene, Assimp::Importer& importer, const std::str
 }  // namespace
 
 RawMesh read_with_assimp_file(const std::string& path, MeshFormat format, const std::string& what) {
+  if (format == MeshFormat::dae || format == MeshFormat::three_ds) {
+    // The sizes these files declare are checked before assimp trusts them (assimp_precheck.h).
+    // assimp still reads the file from its path, so that it names nodes as it always did.
+    check_sizes_before_assimp(read_whole_file(path), format, what);
+  }
   Assimp::Importer importer;
-  configure(importer);
+  configure(importer, format);
   return convert(importer.ReadFile(path, 0), importer, what, format);
 }
 
 RawMesh read_with_assimp_memory(std::string_view bytes, MeshFormat format, const std::string& what) {
   if (bytes.empty())
     throw Error(ErrorCode::bad_mesh, what + ": the file is empty", "export the mesh again; the file holds no data");
+  check_sizes_before_assimp(bytes, format, what);
   Assimp::Importer importer;
-  configure(importer);
+  configure(importer, format);
   const std::string hint(to_string(format));
   return convert(importer.ReadFileFromMemory(bytes.data(), bytes.size(), 0, hint.c_str()), importer, what, format);
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,6 +49,9 @@ inline constexpr size_t ply_header_limit = 64 * 1024;
 PlyHeader split_ply_header(std::string_view bytes, const std::string& what);
 
 // Through assimp, from a file (so glTF can find its buffers) or from memory.
+// The whole file, or Error(io_failed / bad_mesh) naming it: missing, a folder, unreadable.
+std::string read_whole_file(const std::filesystem::path& file);
+
 RawMesh read_with_assimp_file(const std::string& path, MeshFormat format, const std::string& what);
 RawMesh read_with_assimp_memory(std::string_view bytes, MeshFormat format, const std::string& what);
 

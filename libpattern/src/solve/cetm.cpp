@@ -1,8 +1,11 @@
 #include "pattern/solve/cetm.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <numbers>
 
+#include "pattern/format.h"
 #include "pattern/mesh/geometry.h"
 #include "pattern/solve/sparse_cholesky.h"
 
@@ -107,6 +110,53 @@ CetmResult conformal_flatten(const RelaxModel& model, const std::vector<double>&
   out.lengths = l;
   out.max_defect = n > 0 ? f.lpNorm<Eigen::Infinity>() : 0.0;
   out.converged = out.max_defect <= tolerance * 10;
+  return out;
+}
+
+TensileFlatResult tensile_conformal_flatten(const RelaxModel& model, const std::vector<double>& strains) {
+  TensileFlatResult out;
+  const int nb = model.bar_count;
+  std::vector<double> rest(nb);
+  for (int b = 0; b < nb; ++b) rest[b] = model.lengths[b] / (1.0 + strains[b]);
+  const CetmResult flat = conformal_flatten(model, rest, 100);
+  out.max_defect = flat.max_defect;
+  if (!flat.converged) {
+    out.failure = "the conformal flattening did not converge (largest angle defect " + format_number(flat.max_defect) +
+                  " rad)";
+    return out;
+  }
+  std::vector<double> l0 = flat.lengths;
+  const int np = static_cast<int>(model.bar_offset.size()) - 1;
+  for (int p = 0; p < np; ++p) {
+    double shrink = 1.0;
+    bool has_sewn = false;
+    for (int b = model.bar_offset[p]; b < model.bar_offset[p + 1]; ++b) {
+      if (!std::isfinite(l0[b]) || !(l0[b] > 0)) {
+        out.failure = "the conformal flattening gave bar " + std::to_string(b) + " a length of " + format_number(l0[b]);
+        return out;
+      }
+      shrink = std::min(shrink, model.lengths[b] / l0[b]);
+      has_sewn |= model.sewn[b] != 0;
+    }
+    // A compression within round-off is clamped; a real one can only be undone by shrinking.
+    if (shrink >= 1.0 - 1e-12) continue;
+    if (has_sewn) {
+      out.failure = "piece " + std::to_string(p) + " has sewn bars and its flattening lengthens bars by up to " +
+                    format_number(1.0 / shrink - 1.0) + " of their 3D length";
+      return out;
+    }
+    for (int b = model.bar_offset[p]; b < model.bar_offset[p + 1]; ++b) l0[b] *= shrink;
+    ++out.scaled_pieces;
+  }
+  for (const auto& fb : model.face_bars) {
+    const double a = l0[fb[0]], b = l0[fb[1]], c = l0[fb[2]];
+    if (!(a < b + c && b < a + c && c < a + b)) {
+      out.failure = "the conformal flattening broke the triangle inequality";
+      return out;
+    }
+  }
+  out.strains.resize(nb);
+  for (int b = 0; b < nb; ++b) out.strains[b] = std::max(0.0, model.lengths[b] / l0[b] - 1.0);
   return out;
 }
 

@@ -19,6 +19,13 @@ namespace {
 using SpMat = Eigen::SparseMatrix<double>;
 using Vec = Eigen::VectorXd;
 constexpr double two_pi = 2.0 * std::numbers::pi;
+using Clock = std::chrono::steady_clock;
+
+// options.max_seconds, counted from the start of relax_lengths.
+struct Deadline {
+  std::optional<Clock::time_point> at;
+  bool passed() const { return at && Clock::now() >= *at; }
+};
 
 SpMat weighted_normal_matrix(const SpMat& j, const Vec& w) {
   const SpMat wj = w.asDiagonal() * j;
@@ -28,7 +35,8 @@ SpMat weighted_normal_matrix(const SpMat& j, const Vec& w) {
 }
 
 // Paper mode: x <- x + delta with delta from the normal equations of eq. 19 (eq. 20).
-void solve_paper(const RelaxModel& model, const RelaxOptions& options, RelaxResult& result, Vec& eps) {
+void solve_paper(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
+                 Vec& eps) {
   const int nb = model.bar_count;
   double eps0 = 0.05;
   if (options.initial_strain) {
@@ -59,6 +67,10 @@ void solve_paper(const RelaxModel& model, const RelaxOptions& options, RelaxResu
   SparseCholesky cholesky(options.backend);
   result.tolerance = options.tolerance.value_or(1e-5);
   for (int it = 0; it < options.max_iterations; ++it) {
+    if (deadline.passed()) {
+      result.time_limited = true;
+      break;
+    }
     const RowEvaluation ev = evaluate_rows(model, x, RelaxVariables::root);
     const Vec wr = ev.weight.cwiseProduct(ev.residual);
     const SpMat n = weighted_normal_matrix(ev.jacobian, ev.weight);
@@ -132,8 +144,8 @@ double largest_start_keeping_triangles(const RelaxModel& model, const std::vecto
 // With `cap_start`, the uniform start is capped by largest_start_keeping_triangles (and the
 // call does nothing, reporting `gave_up`, where the cap would not lower it); `gave_up` says
 // whether the system could not be factorised even with the largest damping.
-void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxResult& result, Vec& eps, bool cap_start,
-                   bool& gave_up) {
+void solve_default(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
+                   Vec& eps, bool cap_start, bool& gave_up) {
   gave_up = false;
   const int nb = model.bar_count;
   result.tolerance = options.tolerance.value_or(1e-12);
@@ -319,6 +331,10 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
   double grad_scale = -1;  // |gradient|_inf at the first KKT iteration
   constexpr int stall_window = 15;
   for (int it = 0; it < options.max_iterations; ++it) {
+    if (deadline.passed()) {
+      result.time_limited = true;
+      break;
+    }
     const bool pen = penalty_phase;
     // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
     const Vec grad = a_t * (w2.asDiagonal() * (a * eps - t)) + mu * (eps - start_eps);
@@ -613,16 +629,90 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, RelaxRe
 
 double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
+// The largest violation of flatness: |defect| at interior vertices, the excess of a boundary
+// angle sum over 2 pi (eq. 8), the shortfall of a triangle inequality (eq. 9, with the margin).
+double flatness_violation(const RelaxModel& model, const Vec& eps) {
+  const RowEvaluation ev = evaluate_rows(model, eps, RelaxVariables::strain, true);
+  double worst = 0;
+  for (size_t i = 0; i < ev.kinds.size(); ++i) {
+    const double r = ev.residual[static_cast<int>(i)];
+    if (ev.kinds[i] == RowKind::developability) worst = std::max(worst, std::abs(r));
+    if (ev.kinds[i] == RowKind::boundary_angle) worst = std::max(worst, r);
+    if (ev.kinds[i] == RowKind::triangle) worst = std::max(worst, -r);
+  }
+  return worst;
+}
+
+// Default mode, where the iteration ended without flat lengths (iteration or time limit, or it
+// gave up): the nearest conformally flat tensile lengths of the last iterate, so that the
+// pattern can still be cut; failing that, and only where the iterate is far from flat (a failed
+// iteration, not one stopped on its way), those of the 3D surface. Both must keep the strain
+// anchors. Returns whether it replaced `eps`.
+bool project_to_flat_tensile(const RelaxModel& model, const RelaxOptions& options, RelaxResult& result, Vec& eps,
+                             double violation_before) {
+  // Measured on the 10k-face FEA cylinder stopped at 40 iterations: nearly flat, its own
+  // projection lengthened sewn-side bars, and the 3D surface (zero strain, flat because the
+  // cylinder is developable) would have thrown the whole answer away.
+  constexpr double far_from_flat = 1e-3;  // rad
+  std::string failure;
+  for (int from = 0; from < 2; ++from) {
+    if (from == 1 && !(violation_before > far_from_flat)) break;
+    const std::vector<double> base = from == 0 ? std::vector<double>(eps.data(), eps.data() + eps.size())
+                                               : std::vector<double>(eps.size(), 0.0);
+    const TensileFlatResult flat = tensile_conformal_flatten(model, base);
+    if (!flat.failure.empty()) {
+      failure = flat.failure;
+      continue;
+    }
+    const Vec projected = Eigen::Map<const Vec>(flat.strains.data(), static_cast<int>(flat.strains.size()));
+    const double violation = flatness_violation(model, projected);
+    if (!(violation <= options.flatness_tolerance)) {
+      failure = "the flattened lengths still violate flatness by " + format_number(violation);
+      continue;
+    }
+    // Strain anchors are fixed values, not objectives: a flattening that moves them is no answer.
+    bool anchors_kept = true;
+    for (const auto& row : model.linear_rows)
+      if (row.kind == RowKind::strain_anchor) {
+        const int b = row.coeffs[0].first;
+        anchors_kept &= model.sewn[b] || std::abs(projected[b] - std::max(0.0, row.target)) <= 1e-12 * (1.0 + row.target);
+      }
+    if (!anchors_kept) {
+      failure = "the flattening would change the strain-anchored bars";
+      continue;
+    }
+    eps = projected;
+    result.projected_flat = true;
+    result.warnings.push_back(
+        std::string("default mode: the iteration ended without flat lengths (largest violation ") +
+        format_number(violation_before) + " rad), so they were replaced by the conformally nearest flat tensile lengths of " +
+        (from == 0 ? "its last iterate" : "the 3D surface") +
+        (flat.scaled_pieces ? " (" + std::to_string(flat.scaled_pieces) + " piece(s) shrunk as a whole to stay in tension)"
+                            : std::string()) +
+        ": the pattern can be cut, but its balance and pressures are only the compromise the metrics report");
+    return true;
+  }
+  result.warnings.push_back("default mode: the relaxed lengths are not flat (largest violation " +
+                            format_number(violation_before) + " rad) and could not be made flat in tension (" + failure +
+                            "); the pattern will not lie flat exactly");
+  return false;
+}
+
 }  // namespace
 
 RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   if (options.max_iterations < 1)
     throw Error(ErrorCode::bad_usage, "solver: max_iterations must be at least 1", "give a positive number, e.g. 500");
   RelaxModelOptions mo;
   mo.mode = options.mode;
   mo.developability_weight = options.developability_weight;
   mo.smoothing_weight = options.smoothing;
+  if (options.max_seconds && !(*options.max_seconds > 0))
+    throw Error(ErrorCode::bad_usage, "solver: max_seconds must be positive", "give a number of seconds, e.g. 60, or leave it unset");
+  Deadline deadline;
+  if (options.max_seconds)
+    deadline.at = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*options.max_seconds));
   const RelaxModel model = build_relax_model(garment, mo);
   RelaxResult result;
   result.mode = options.mode;
@@ -632,17 +722,17 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
   if (model.bar_count == 0) {
     eps = Vec();
   } else if (options.mode == RelaxMode::paper) {
-    solve_paper(model, options, result, eps);
+    solve_paper(model, options, deadline, result, eps);
   } else {
     bool gave_up = false;
     const RelaxResult before = result;
-    solve_default(model, options, result, eps, false, gave_up);
+    solve_default(model, options, deadline, result, eps, false, gave_up);
     if (gave_up) {
       // Once more from a start that keeps every triangle (solve_default says why).
       RelaxResult again = before;
       Vec eps_again;
       bool gave_up_again = false;
-      solve_default(model, options, again, eps_again, true, gave_up_again);
+      solve_default(model, options, deadline, again, eps_again, true, gave_up_again);
       if (!gave_up_again) {
         again.warnings.insert(again.warnings.begin(),
                               "default mode: the start strain " + format_number(result.initial_strain) +
@@ -652,6 +742,10 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
         result = std::move(again);
         eps = std::move(eps_again);
       }
+    }
+    if (!result.converged && !result.stalled) {
+      const double violation = flatness_violation(model, eps);
+      if (violation > options.flatness_tolerance) project_to_flat_tensile(model, options, result, eps, violation);
     }
   }
   if (!eps.allFinite())
@@ -706,7 +800,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
     ++mt.interior_vertices;
   }
   std::vector<double> eq_sum(np, 0.0);
-  std::vector<int> eq_rows(np, 0);
+  std::vector<int> eq_rows(np, 0), eq_nodes(np, 0);
   for (size_t i = 0; i < model.nodes.size(); ++i) {
     double sq = 0;
     for (int c = 0; c < 2; ++c) {
@@ -714,6 +808,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       for (const auto& [b, v] : model.paper_equilibrium[i][c]) s += v * eps[b];
       sq += s * s;
     }
+    result.E_F += sq;
     double msq = 0;
     for (int c = 0; c < 2; ++c) {
       double s = 0;
@@ -725,6 +820,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       if (std::find(seen.begin(), seen.end(), ref.piece) != seen.end()) continue;
       seen.push_back(ref.piece);
       result.pieces[ref.piece].metrics.E_F += sq;
+      ++eq_nodes[ref.piece];
       eq_sum[ref.piece] += msq;
       eq_rows[ref.piece] += 2;
     }
@@ -733,6 +829,15 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
     RelaxMetrics& mt = result.pieces[p].metrics;
     if (mt.interior_vertices) mt.E_theta_mean /= mt.interior_vertices;
     mt.equilibrium_rms = eq_rows[p] ? std::sqrt(eq_sum[p] / eq_rows[p]) : 0.0;
+    double free_strain = 0;
+    int free_bars = 0;
+    for (int b = model.bar_offset[p]; b < model.bar_offset[p + 1]; ++b)
+      if (!model.sewn[b]) {
+        free_strain += eps[b];
+        ++free_bars;
+      }
+    free_strain = free_bars ? free_strain / free_bars : 0.0;
+    if (eq_nodes[p] && free_strain > 0) mt.E_F_relative = std::sqrt(mt.E_F / eq_nodes[p]) / free_strain;
   }
   // Anchors.
   std::vector<double> ep_sum(np, 0.0), p0_sum(np, 0.0);
@@ -822,10 +927,12 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
   for (auto& pr : result.pieces) {
     auto& mt = pr.metrics;
     mt.E_F = finite_or_zero(mt.E_F);
+    mt.E_F_relative = finite_or_zero(mt.E_F_relative);
     mt.E_theta_mean = finite_or_zero(mt.E_theta_mean);
     mt.E_theta_max = finite_or_zero(mt.E_theta_max);
   }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.E_F = finite_or_zero(result.E_F);
+  result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }
 

@@ -39,6 +39,8 @@ class SolveRelaxStage final : public Stage {
          "equilibrium; it picks the most even pressure where balance and flatness leave the strain open (0: off)"},
         {"flatness_tolerance", OptionType::number, 1e-11, 1e-15, 1.0, {}, "rad",
          "default mode: largest angle defect at which the relaxed lengths count as flat"},
+        {"max_seconds", OptionType::number, nullptr, 1e-3, 1e7, {}, "s",
+         "stop iterating after this much wall time (the result then depends on the machine's speed); unset: no limit"},
     };
   }
   const StageInfo& info() const override { return info_; }
@@ -58,6 +60,7 @@ class SolveRelaxStage final : public Stage {
     ro.regularization = o.number("damping_floor");
     ro.flatness_tolerance = o.number("flatness_tolerance");
     ro.smoothing = o.number("smoothing");
+    if (o.has("max_seconds")) ro.max_seconds = o.number("max_seconds");
     if (ctx.progress) ctx.progress(info_.name, 0.0, "solving " + std::string(to_string(ro.mode)) + " mode");
     const RelaxResult r = relax_lengths(ctx.garment, ro);
 
@@ -80,6 +83,7 @@ class SolveRelaxStage final : public Stage {
           {"E_P", optional_number(m.E_P)},
           {"E_P_relative", optional_number(m.E_P_relative)},
           {"E_F", m.E_F},
+          {"E_F_relative", m.E_F_relative},
           {"equilibrium_rms", m.equilibrium_rms},
           {"E_theta_mean", m.E_theta_mean},
           {"E_theta_max", m.E_theta_max},
@@ -93,6 +97,8 @@ class SolveRelaxStage final : public Stage {
           {"iterations", r.iterations},
           {"converged", r.converged},
           {"stalled", r.stalled},
+          {"time_limited", r.time_limited},
+          {"projected_flat", r.projected_flat},
           {"final_delta_norm2", r.final_delta_norm2},
           {"final_residual_norm2", r.final_residual_norm2},
           {"seconds", r.seconds},
@@ -120,6 +126,8 @@ class SolveRelaxStage final : public Stage {
         {"iterations", r.iterations},
         {"converged", r.converged},
         {"stalled", r.stalled},
+        {"time_limited", r.time_limited},
+        {"projected_flat", r.projected_flat},
         {"tolerance", r.tolerance},
         {"initial_strain", r.initial_strain},
         {"final_delta_norm2", r.final_delta_norm2},
@@ -135,7 +143,8 @@ class SolveRelaxStage final : public Stage {
                "first-order optimality (stationarity " + format_number(r.history.back().stationarity) +
                "); the result is the best tensile compromise it found");
     else if (!r.converged)
-      ctx.warn("solve.relax did not converge in " + std::to_string(r.iterations) + " iterations (||delta||^2 = " +
+      ctx.warn("solve.relax did not converge in " + std::to_string(r.iterations) + " iterations" +
+               (r.time_limited ? std::string(", stopped by max_seconds") : std::string()) + " (||delta||^2 = " +
                format_number(r.final_delta_norm2) + ", tolerance " + format_number(r.tolerance) +
                "); the result is the last iterate");
     if (ctx.progress) ctx.progress(info_.name, 1.0, "done");

@@ -39,6 +39,9 @@ struct RelaxOptions {
   double smoothing = 0.1;
   // Default mode: the largest angle defect (rad) at which the relaxed lengths count as flat.
   double flatness_tolerance = 1e-11;
+  // Stop iterating after this many seconds of wall time (result.time_limited). A time-limited
+  // result depends on the machine's speed, so it is not bit-reproducible. Unset: no limit.
+  std::optional<double> max_seconds;
 };
 
 struct RelaxIteration {
@@ -57,6 +60,10 @@ struct RelaxMetrics {
   std::optional<double> E_P;           // eq. 21, Pa (absent without pressure anchors)
   std::optional<double> E_P_relative;  // E_P / mean |p0|
   double E_F = 0;           // eq. 22: sum over nodes of the squared tangent components of sum t_e eps_e
+  // E_F does not scale: it grows with the node count and the square of the strain. This is its
+  // size-free form, sqrt(E_F / nodes) / mean strain of the piece's non-sewn bars: the RMS
+  // tangent residual per node relative to the strain level (0 where there is no strain).
+  double E_F_relative = 0;
   double equilibrium_rms = 0;  // RMS of the mode's equilibrium rows (Pa for membrane forces)
   double E_theta_mean = 0;  // eq. 23, rad, over interior vertices
   double E_theta_max = 0;   // eq. 24, rad
@@ -104,11 +111,18 @@ struct RelaxResult {
   // over 15 iterations, every step below the tolerance): the best tensile compromise the
   // iteration finds. The history's last stationarity says how far from optimal it is.
   bool stalled = false;
+  bool time_limited = false;  // stopped by options.max_seconds
+  // Default mode: the iteration ended neither converged nor stalled, and not flat, so the
+  // relaxed lengths were replaced by the nearest conformally flat tensile ones
+  // (tensile_conformal_flatten): a pattern that can be cut, whose balance and pressures are
+  // only the compromise the metrics report.
+  bool projected_flat = false;
   double tolerance = 0;
   double final_delta_norm2 = 0;
   double final_residual_norm2 = 0;
   double initial_strain = 0;  // paper mode: the start
   double seconds = 0;
+  double E_F = 0;       // eq. 22 over the whole garment, each sewn node counted once
   std::string backend;  // which sparse Cholesky ran
   std::vector<std::string> warnings;
   std::vector<RelaxDiagnosis> diagnoses;
