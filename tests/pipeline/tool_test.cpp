@@ -172,6 +172,8 @@ TEST(tool, solver_time_limit_stops_the_solve_and_the_report_says_so) {
       found = true;
       EXPECT_TRUE(stage["figures"]["time_limited"].get<bool>()) << stage.dump();
       EXPECT_FALSE(stage["figures"]["converged"].get<bool>());
+      const auto& history = stage["figures"]["history"];
+      EXPECT_EQ(history["max_angle_defect"].size(), history["delta_norm2"].size());
     }
   EXPECT_TRUE(found) << "no solve.relax stage in the report";
   for (const char* piece : {"front", "back"}) EXPECT_TRUE(fs::is_regular_file(out / piece / "pattern.obj")) << piece;

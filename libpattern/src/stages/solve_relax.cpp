@@ -107,10 +107,11 @@ class SolveRelaxStage final : public Stage {
     }
     ctx.report.solver_backend = r.backend;
     nlohmann::json delta = nlohmann::json::array(), residual = nlohmann::json::array();
-    nlohmann::json stationarity = nlohmann::json::array();
+    nlohmann::json stationarity = nlohmann::json::array(), defect = nlohmann::json::array();
     for (const RelaxIteration& it : r.history) {
       delta.push_back(it.delta_norm2);
       residual.push_back(it.residual_norm2);
+      defect.push_back(it.max_angle_defect);
       stationarity.push_back(it.stationarity);  // -1 where not computed (paper mode, penalty phase)
     }
     nlohmann::json diagnoses = nlohmann::json::array();
@@ -133,7 +134,8 @@ class SolveRelaxStage final : public Stage {
         {"final_delta_norm2", r.final_delta_norm2},
         {"final_residual_norm2", r.final_residual_norm2},
         {"seconds", r.seconds},
-        {"history", {{"delta_norm2", delta}, {"residual_norm2", residual}, {"stationarity", stationarity}}},
+        {"history",
+         {{"delta_norm2", delta}, {"residual_norm2", residual}, {"max_angle_defect", defect}, {"stationarity", stationarity}}},
         {"diagnoses", diagnoses},
     };
     for (const std::string& w : r.warnings) ctx.warn(w);
