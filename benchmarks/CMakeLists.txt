@@ -5,9 +5,11 @@ target_link_libraries(bench_pattern PRIVATE pattern)
 target_compile_definitions(bench_pattern PRIVATE PATTERN_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 set_target_properties(bench_pattern PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 
-# The half-shell cylinder is the solver tests' fixture (tests/solve/solve_fixtures.h, which
-# needs only libpattern): the benchmarks include it rather than keep a copy that could drift.
+# The test fixtures that need only libpattern (tests/support/garment_fixtures.h, the solver
+# tests' half-shell cylinder in tests/solve/solve_fixtures.h): the benchmarks include them
+# rather than keep copies that could drift.
 set(PATTERN_TEST_FIXTURES "${PROJECT_SOURCE_DIR}/tests")
+target_include_directories(bench_pattern PRIVATE "${PATTERN_TEST_FIXTURES}")
 
 # The default-mode solve on the half-shell cylinder with LSCM alongside: the quick instrument for
 # solver speed work (prints one JSON line).

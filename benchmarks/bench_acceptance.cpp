@@ -48,7 +48,6 @@
 #include "pattern/io/output_dir.h"
 #include "pattern/io/scene.h"
 #include "pattern/mesh/geometry.h"
-#include "pattern/mesh/remesh.h"
 #include "pattern/pipeline/pipeline.h"
 #include "pattern/pipeline/registry.h"
 #include "pattern/report.h"
@@ -571,19 +570,7 @@ Args parse_args(int argc, char** argv) {
 int main(int argc, char** argv) {
   const Args args = parse_args(argc, argv);
   json results = {{"benchmark", "solver acceptance (issue 6: acceptance 2 and 4)"}, {"versions", library_versions()}};
-  {
-    char host[256] = {0};
-    gethostname(host, sizeof host - 1);
-    const std::time_t t = std::time(nullptr);
-    char date[64];
-    std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-    const char* blas_threads = std::getenv("OPENBLAS_NUM_THREADS");
-    double load[3] = {0, 0, 0};
-    getloadavg(load, 3);
-    results["machine"] = {{"host", host}, {"cores", sysconf(_SC_NPROCESSORS_ONLN)}, {"date", date},
-                          {"load_average_1min_at_start", load[0]},
-                          {"OPENBLAS_NUM_THREADS", blas_threads ? blas_threads : "unset"}};
-  }
+  results["machine"] = bench::machine_info();
   results["settings"] = {{"sections", args.sections}, {"radii", args.radii}, {"edges", args.edges}, {"meshes", args.meshes},
                          {"modes", args.modes}, {"anchors", args.anchors}, {"max_iterations", args.max_iterations},
                          {"time_limit_seconds", args.time_limit}, {"paper_time_limit_seconds", args.paper_time_limit},
@@ -624,7 +611,7 @@ int main(int argc, char** argv) {
               row = real_case(g, mode, args);
               row["anchor_list"] = anchors;
             } catch (const Error& e) {
-              row = {{"error", std::string(to_string(e.code())) + ": " + e.message()}};
+              row = {{"error", bench::error_text(e)}};
             }
             row["mesh"] = name;
             row["mode"] = mode;

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <exception>
 #include <functional>
 #include <iostream>
@@ -24,6 +26,24 @@ namespace pattern::bench {
 // Finite numbers only: NaN or infinity become null, so that the JSON stays valid and the
 // reader sees the finding instead of a made-up number.
 inline nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+// An Error as one line of a JSON row: "code: message".
+inline std::string error_text(const Error& e) { return std::string(to_string(e.code())) + ": " + e.message(); }
+
+// Where and when a benchmark ran: host, cores, UTC date, the load average at the start (the
+// machine is shared), and the BLAS thread count, which changes CHOLMOD's rounding and speed.
+inline nlohmann::json machine_info() {
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const std::time_t t = std::time(nullptr);
+  char date[64];
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  const char* blas_threads = std::getenv("OPENBLAS_NUM_THREADS");
+  double load[3] = {0, 0, 0};
+  getloadavg(load, 3);
+  return {{"host", host}, {"cores", sysconf(_SC_NPROCESSORS_ONLN)}, {"date", date}, {"load_average_1min_at_start", load[0]},
+          {"OPENBLAS_NUM_THREADS", blas_threads ? blas_threads : "unset"}};
+}
 
 // Runs `body` in a child process limited to `time_limit` seconds of CPU time; returns its JSON
 // with `wall_seconds`, `cpu_seconds` and `peak_rss_mb` added, and `error` set when the child
@@ -52,7 +72,7 @@ inline nlohmann::json in_child(const std::function<nlohmann::json()>& body, int 
     try {
       result = body();
     } catch (const Error& e) {
-      result = {{"error", std::string(to_string(e.code())) + ": " + e.message()}};
+      result = {{"error", error_text(e)}};
     } catch (const std::exception& e) {
       result = {{"error", std::string("exception: ") + e.what()}};
     }

@@ -12,14 +12,8 @@
 //                      [--time-limit 60] [--out results.json]
 // Prints a short table last (CPU seconds: on a shared machine wall times include waiting; the
 // JSON has both). docs/performance.md explains the fields.
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -30,7 +24,6 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -52,6 +45,7 @@
 #include "pattern/solve/relax.h"
 #include "pattern/solve/relax_model.h"
 #include "pattern/solve/sparse_cholesky.h"
+#include "support/garment_fixtures.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -60,9 +54,9 @@ using namespace pattern;
 namespace {
 
 using bench::cpu_now;
+using bench::fmt;
 using bench::in_child;
 using bench::now_seconds;
-using bench::fmt;
 using bench::number;
 using bench::remesh_to;
 using bench::split;
@@ -95,27 +89,11 @@ constexpr double cylinder_radius = 54.75, cylinder_height = 200.0, stiffness = 1
 
 Garment make_garment(const Case& c, RelaxMode mode) {
   Garment g;
-  Piece p;
-  p.name = c.mesh;
-  p.mesh = c.triangles;
-  p.topology = build_topology(p.mesh, p.name);
-  p.reset_edge_kinds();
-  g.pieces.push_back(std::move(p));
+  g.pieces.push_back(make_piece(c.mesh, c.triangles));
   g.material.stiffness = stiffness;
   g.material.pressure_model = mode == RelaxMode::paper ? PressureModel::paper : PressureModel::membrane;
   sew_coincident_boundaries(g, SewOptions{});  // the cylinder's cut sews to itself; the others have no seam
-  Piece& piece = g.pieces[0];
-  int best = 0;
-  for (int v = 1; v < piece.mesh.vertex_count(); ++v)
-    if ((piece.mesh.positions[v] - c.anchor_point).squaredNorm() < (piece.mesh.positions[best] - c.anchor_point).squaredNorm())
-      best = v;
-  Anchor a;
-  a.target = AnchorTarget::pressure;
-  a.value = c.anchor_pressure;
-  a.point = c.anchor_point;
-  a.vertex = best;
-  a.snap_distance = (piece.mesh.positions[best] - c.anchor_point).norm();
-  piece.anchors.push_back(a);
+  testing::add_anchor(g, 0, c.anchor_point, c.anchor_pressure);
   return g;
 }
 
@@ -381,28 +359,20 @@ int main(int argc, char** argv) {
   const double tightest = args.tolerances.back();
 
   json results = {{"benchmark", "run time against error"}, {"versions", library_versions()}};
-  {
-    char host[256] = {0};
-    gethostname(host, sizeof host - 1);
-    const std::time_t t = std::time(nullptr);
-    char date[64];
-    std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-    const char* blas_threads = std::getenv("OPENBLAS_NUM_THREADS");
-    double load[3] = {0, 0, 0};
-    getloadavg(load, 3);
-    results["machine"] = {{"host", host}, {"cores", sysconf(_SC_NPROCESSORS_ONLN)}, {"date", date},
-                          {"load_average_1min_at_start", load[0]},
-                          {"OPENBLAS_NUM_THREADS", blas_threads ? blas_threads : "unset"}};
-  }
+  results["machine"] = bench::machine_info();
   results["settings"] = {{"sizes", args.sizes}, {"meshes", args.meshes}, {"modes", args.modes}, {"tolerances", args.tolerances},
                          {"full_tolerance_max_faces", args.full_tolerance_max_faces},
                          {"max_iterations", args.max_iterations}, {"time_limit_seconds", args.time_limit}};
   json cases = json::array();
   for (const auto& kind : args.meshes) {
     // Per mode, the faces and child CPU seconds of its last tightest-tolerance run on this mesh
-    // kind: a run that linear growth alone (the least any solver needs) puts over the time
-    // limit is not started, and its row says so; it could only have been stopped there.
-    std::map<std::string, std::pair<double, double>> last_cost;
+    // kind: a run that linear growth alone puts over the time limit is not started, and its row
+    // says so; it could only have been stopped there (a solve costs at least linear time per
+    // iteration; a larger mesh needing fewer iterations has not been seen here).
+    struct Cost {
+      double faces, cpu_seconds;
+    };
+    std::map<std::string, Cost> last_cost;
     for (int size : args.sizes) {
       json entry = {{"mesh", kind}, {"target_faces", size}};
       Case c;
@@ -430,14 +400,14 @@ int main(int argc, char** argv) {
         json tight;
         const double faces = c.triangles.face_count();
         if (auto f = last_cost.find(mode); f != last_cost.end()) {
-          const double predicted = f->second.second * faces / f->second.first;
+          const double predicted = f->second.cpu_seconds * faces / f->second.faces;
           if (predicted > args.time_limit) {
             std::cerr << ", " << mode << " (skipped)" << std::flush;
             for (double tol : args.tolerances)
               if (every || tol == tightest)
                 runs.push_back({{"mode", mode}, {"tolerance", tol},
-                                {"error", "not run: at " + std::to_string(static_cast<int>(f->second.first)) +
-                                              " faces it took " + fmt(f->second.second, "%.1f") +
+                                {"error", "not run: at " + std::to_string(static_cast<int>(f->second.faces)) +
+                                              " faces it took " + fmt(f->second.cpu_seconds, "%.1f") +
                                               " s of CPU, so even linear growth puts it over the limit of " +
                                               std::to_string(args.time_limit) + " s"},
                                 {"predicted_cpu_seconds", predicted}});

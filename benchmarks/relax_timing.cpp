@@ -21,8 +21,6 @@
 #include "pattern/flatten/from_lengths.h"
 #include "pattern/flatten/lscm.h"
 #include "pattern/garment.h"
-#include "pattern/mesh/generate.h"
-#include "pattern/mesh/sew.h"
 #include "pattern/solve/relax.h"
 #include "solve/solve_fixtures.h"
 

@@ -304,15 +304,18 @@ std::string dae_octahedron() {
   return out.str();
 }
 
+// A 3DS chunk: id, length (header included), body; little-endian.
+std::string three_ds_chunk(std::uint16_t id, const std::string& body) {
+  std::string out;
+  put(out, id, false);
+  put(out, static_cast<std::uint32_t>(6 + body.size()), false);
+  return out + body;
+}
+
 // A minimal 3DS file: main chunk > editor > object "octa" > triangle mesh (vertices, faces).
 std::string three_ds_octahedron() {
   const TriangleMesh m = octahedron();
-  auto chunk = [](std::uint16_t id, const std::string& body) {
-    std::string out;
-    put(out, id, false);
-    put(out, static_cast<std::uint32_t>(6 + body.size()), false);
-    return out + body;
-  };
+  const auto chunk = three_ds_chunk;
   std::string vertices;
   put(vertices, static_cast<std::uint16_t>(m.vertex_count()), false);
   for (const auto& p : m.positions)
@@ -778,14 +781,6 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   EXPECT_NE(at, std::string::npos) << "'" << from << "' not in the generated file";
   if (at != std::string::npos) text.replace(at, from.size(), to);
   return text;
-}
-
-// One 3DS chunk: id, length (header included), body.
-std::string three_ds_chunk(std::uint16_t id, const std::string& body) {
-  std::string out;
-  put(out, id, false);
-  put(out, static_cast<std::uint32_t>(6 + body.size()), false);
-  return out + body;
 }
 
 TEST(import_mesh, collada_float_array_count_of_1e12_is_refused_before_assimp_reserves_it) {

@@ -36,13 +36,7 @@ inline const bool blas_single_thread = [] {
 }();
 
 using testing::make_garment;
-
-inline int nearest_vertex(const TriangleMesh& mesh, const Vec3& point) {
-  int best = 0;
-  for (int v = 1; v < mesh.vertex_count(); ++v)
-    if ((mesh.positions[v] - point).squaredNorm() < (mesh.positions[best] - point).squaredNorm()) best = v;
-  return best;
-}
+using testing::nearest_vertex;
 
 inline void add_anchor(Garment& g, int piece, int vertex, double value, AnchorTarget target = AnchorTarget::pressure) {
   Anchor a;
@@ -54,7 +48,7 @@ inline void add_anchor(Garment& g, int piece, int vertex, double value, AnchorTa
 }
 
 inline void add_anchor_at(Garment& g, int piece, const Vec3& point, double value, AnchorTarget target = AnchorTarget::pressure) {
-  add_anchor(g, piece, nearest_vertex(g.pieces[piece].mesh, point), value, target);
+  testing::add_anchor(g, piece, point, value, target);
 }
 
 // Moves every vertex by a random vector of length up to `amplitude`, drawn from a generator

@@ -2,6 +2,7 @@
 // of every area (the robustness stress cases, export, flatten, remesh).
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,32 @@ inline Garment make_garment(const std::vector<TriangleMesh>& meshes, bool sew = 
   for (size_t i = 0; i < meshes.size(); ++i) g.pieces.push_back(make_piece("piece" + std::to_string(i), meshes[i]));
   if (sew) sew_coincident_boundaries(g, SewOptions{});
   return g;
+}
+
+// The vertex of `mesh` nearest to `point`.
+inline int nearest_vertex(const TriangleMesh& mesh, const Vec3& point) {
+  int best = -1;
+  double d = std::numeric_limits<double>::infinity();
+  for (int v = 0; v < mesh.vertex_count(); ++v) {
+    const double dv = (mesh.positions[v] - point).norm();
+    if (dv < d) {
+      d = dv;
+      best = v;
+    }
+  }
+  return best;
+}
+
+// A pressure (or strain) anchor at the vertex nearest to `point`, snapped as the scene's anchors are.
+inline void add_anchor(Garment& g, int piece, const Vec3& point, double value,
+                       AnchorTarget target = AnchorTarget::pressure) {
+  Anchor a;
+  a.target = target;
+  a.value = value;
+  a.point = point;
+  a.vertex = nearest_vertex(g.pieces[piece].mesh, point);
+  a.snap_distance = (g.pieces[piece].mesh.positions[a.vertex] - point).norm();
+  g.pieces[piece].anchors.push_back(a);
 }
 
 // The tube of `spec` as the two half-shells of make_cylinder_half_shells, "front" and "back",

@@ -318,7 +318,7 @@ class ColladaScan {
     const std::uint64_t points = p.name == "polylist" ? std::max(p.count, p.vcount_sum)
                                                       : times(p.count, *points_per_primitive(p.name));
     const std::uint64_t indices = times(points, stride);
-    if (indices > size_ || p.count > size_)
+    if (indices > size_)
       throw corrupt(what_, "<" + p.name + "> at byte " + std::to_string(p.at) + " declares count=" +
                                std::to_string(p.count) + (p.name == "polylist" ? " and a <vcount> sum of " +
                                                                                     std::to_string(p.vcount_sum)
@@ -570,11 +570,11 @@ class ThreeDsScan {
   const std::string& what_;
 };
 
-}  // namespace
-
 void check_collada_sizes(std::string_view bytes, const std::string& what) { ColladaScan(bytes, what).run(); }
 
 void check_3ds_sizes(std::string_view bytes, const std::string& what) { ThreeDsScan(bytes, what).run(); }
+
+}  // namespace
 
 void check_sizes_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what) {
   if (format == MeshFormat::dae) check_collada_sizes(bytes, what);

@@ -14,16 +14,16 @@
 
 namespace pattern::detail {
 
-// COLLADA: every <..._array count>, every primitive element's count times its points per
-// primitive times its index stride (<input offset> + 1), every <vcount> sum and <vertex_weights
-// count> against the file's size; and the text of every <p> must be indices only (assimp 5.2.4
-// loops forever, growing a vector, on any other character there).
-void check_collada_sizes(std::string_view bytes, const std::string& what);
-
-// 3DS: every chunk's length against its parent's remaining bytes, and the counts of vertex,
-// face, texture-coordinate and keyframe-track chunks against their chunk's length.
-void check_3ds_sizes(std::string_view bytes, const std::string& what);
-
+// The checks (sizes against the bytes the file has, indices against their arrays):
+// - COLLADA: every <..._array count>; every primitive element's count times its points per
+//   primitive times its index stride (<input offset> + 1); every <vcount> sum and
+//   <vertex_weights count>; every <accessor> inside the array it reads; skin joint and weight
+//   indices inside their arrays and a <vertex_weights> entry for every vertex; and the text of
+//   every <p> must be indices only (assimp 5.2.4 loops forever, growing a vector, on any other
+//   character there).
+// - 3DS: the length of every chunk inside a chunk assimp descends into, against its parent's
+//   remaining bytes; and the counts of vertex, face, face-material, texture-coordinate and
+//   keyframe-track chunks against their chunk's length.
 // Runs the check of `format` (none for the other formats).
 void check_sizes_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what);
 

@@ -10,6 +10,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "io/assimp_precheck.h"
 #include "io/import_mesh_internal.h"
 #include "pattern/error.h"
 
@@ -181,6 +182,20 @@ ImportResult assemble(detail::RawMesh raw, MeshFormat format, const ImportOption
 
 // assimp's message for a cut binary STL is "Failed to determine STL storage representation";
 // say what is wrong instead. `head` is the file's first bytes (at least 84 if it has them).
+std::string read_whole_file(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec))
+    throw Error(ErrorCode::io_failed, file.string() + ": no such file", "check the path (relative paths start at the scene's folder)");
+  if (std::filesystem::is_directory(file, ec))
+    throw Error(ErrorCode::bad_mesh, file.string() + ": is a folder, not a mesh file", "name the mesh file itself");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(ErrorCode::io_failed, file.string() + ": cannot be opened for reading", "check its permissions");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw Error(ErrorCode::io_failed, file.string() + ": reading failed", "check the disk and the file");
+  return std::move(buffer).str();
+}
+
 void check_stl(std::string_view head, std::uintmax_t size, const std::string& what) {
   const size_t text_start = head.find_first_not_of(" \t\r\n");
   const bool says_solid = text_start != std::string_view::npos && head.substr(text_start, 5) == "solid";
@@ -210,7 +225,10 @@ void check_stl(std::string_view head, std::uintmax_t size, const std::string& wh
 // text. Our reader ends a PLY header only at a line of its own `end_header`, as assimp does, so
 // the two agree on where the binary data starts. assimp stays the reader of what it is asked to read.
 void check_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what) {
-  if (!has_own_reader(format)) return;
+  if (!has_own_reader(format)) {
+    detail::check_sizes_before_assimp(bytes, format, what);  // COLLADA and 3DS
+    return;
+  }
   const std::string note = " (" + std::string(to_string(format)) + " files are checked by our reader before assimp reads them)";
   try {
     (void)assemble(read_own(bytes, format, what), format, ImportOptions{}, what);
@@ -245,37 +263,23 @@ MeshFormat format_of(const std::filesystem::path& file) {
 
 }  // namespace
 
-namespace detail {
-
-std::string read_whole_file(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec))
-    throw Error(ErrorCode::io_failed, file.string() + ": no such file", "check the path (relative paths start at the scene's folder)");
-  if (std::filesystem::is_directory(file, ec))
-    throw Error(ErrorCode::bad_mesh, file.string() + ": is a folder, not a mesh file", "name the mesh file itself");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(ErrorCode::io_failed, file.string() + ": cannot be opened for reading", "check its permissions");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw Error(ErrorCode::io_failed, file.string() + ": reading failed", "check the disk and the file");
-  return std::move(buffer).str();
-}
-
-}  // namespace detail
 
 ImportResult import_mesh(const std::filesystem::path& file, const ImportOptions& options) {
   const MeshFormat format = format_of(file);
   const std::string what = file.string();
   if (options.reader == ImportReader::automatic && has_own_reader(format))
-    return assemble(read_own(detail::read_whole_file(file), format, what), format, options, what);
+    return assemble(read_own(read_whole_file(file), format, what), format, options, what);
   if (format == MeshFormat::ply) {
     // The bytes that were checked are the bytes assimp reads (PLY has no side files).
-    const std::string bytes = detail::read_whole_file(file);
+    const std::string bytes = read_whole_file(file);
     check_before_assimp(bytes, format, what);
     return assemble(detail::read_with_assimp_memory(bytes, format, what), format, options, what);
   }
-  // OBJ may name .mtl files beside it, so assimp reads it from the path, after the check.
-  if (has_own_reader(format)) check_before_assimp(detail::read_whole_file(file), format, what);
+  // OBJ may name .mtl files beside it, so assimp reads it from the path, after the check; COLLADA
+  // and 3DS are read from the path as they were before their size check existed (so the file is
+  // read twice).
+  if (has_own_reader(format) || format == MeshFormat::dae || format == MeshFormat::three_ds)
+    check_before_assimp(read_whole_file(file), format, what);
   // assimp reads the file itself (glTF needs its side files); check emptiness first for a clear message.
   std::error_code ec;
   if (!std::filesystem::exists(file, ec))

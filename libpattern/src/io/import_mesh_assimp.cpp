@@ -19,7 +19,6 @@
 #include <string>
 #include <vector>
 
-#include "io/assimp_precheck.h"
 #include "io/import_mesh_internal.h"
 #include "pattern/error.h"
 
@@ -172,11 +171,6 @@ RawMesh convert(const aiScene* scene, Assimp::Importer& importer, const std::str
 }  // namespace
 
 RawMesh read_with_assimp_file(const std::string& path, MeshFormat format, const std::string& what) {
-  if (format == MeshFormat::dae || format == MeshFormat::three_ds) {
-    // The sizes these files declare are checked before assimp trusts them (assimp_precheck.h).
-    // assimp still reads the file from its path, so that it names nodes as it always did.
-    check_sizes_before_assimp(read_whole_file(path), format, what);
-  }
   Assimp::Importer importer;
   configure(importer, format);
   return convert(importer.ReadFile(path, 0), importer, what, format);
@@ -185,7 +179,6 @@ RawMesh read_with_assimp_file(const std::string& path, MeshFormat format, const 
 RawMesh read_with_assimp_memory(std::string_view bytes, MeshFormat format, const std::string& what) {
   if (bytes.empty())
     throw Error(ErrorCode::bad_mesh, what + ": the file is empty", "export the mesh again; the file holds no data");
-  check_sizes_before_assimp(bytes, format, what);
   Assimp::Importer importer;
   configure(importer, format);
   const std::string hint(to_string(format));

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <array>
-#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,13 +44,11 @@ struct PlyHeader {
 // a file whose `end_header` line is lost would be scanned to its end for one.
 inline constexpr size_t ply_header_limit = 64 * 1024;
 // Throws Error(bad_mesh) naming `what` when no `end_header` line starts in the first
-// ply_header_limit bytes.
+// ply_header_limit bytes, or when that line is indented or followed by other words.
 PlyHeader split_ply_header(std::string_view bytes, const std::string& what);
 
-// Through assimp, from a file (so glTF can find its buffers) or from memory.
-// The whole file, or Error(io_failed / bad_mesh) naming it: missing, a folder, unreadable.
-std::string read_whole_file(const std::filesystem::path& file);
-
+// Through assimp, from a file (so glTF can find its buffers) or from memory. The caller has made
+// the checks that must come before assimp trusts the bytes (import_mesh.cpp).
 RawMesh read_with_assimp_file(const std::string& path, MeshFormat format, const std::string& what);
 RawMesh read_with_assimp_memory(std::string_view bytes, MeshFormat format, const std::string& what);
 

@@ -119,7 +119,6 @@ TensileFlatResult tensile_conformal_flatten(const RelaxModel& model, const std::
   std::vector<double> rest(nb);
   for (int b = 0; b < nb; ++b) rest[b] = model.lengths[b] / (1.0 + strains[b]);
   const CetmResult flat = conformal_flatten(model, rest, 100);
-  out.max_defect = flat.max_defect;
   if (!flat.converged) {
     out.failure = "the conformal flattening did not converge (largest angle defect " + format_number(flat.max_defect) +
                   " rad)";
@@ -141,7 +140,7 @@ TensileFlatResult tensile_conformal_flatten(const RelaxModel& model, const std::
     // A compression within round-off is clamped; a real one can only be undone by shrinking.
     if (shrink >= 1.0 - 1e-12) continue;
     if (has_sewn) {
-      out.failure = "piece " + std::to_string(p) + " has sewn bars and its flattening lengthens bars by up to " +
+      out.failure = "piece '" + model.garment->pieces[p].name + "' has sewn bars and its flattening lengthens bars by up to " +
                     format_number(1.0 / shrink - 1.0) + " of their 3D length";
       return out;
     }

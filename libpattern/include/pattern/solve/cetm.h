@@ -26,7 +26,6 @@ CetmResult conformal_flatten(const RelaxModel& model, const std::vector<double>&
 struct TensileFlatResult {
   std::vector<double> strains;  // #bars; empty where it failed
   int scaled_pieces = 0;        // pieces shrunk as a whole to keep every strain >= 0
-  double max_defect = 0;        // rad, over interior vertices
   std::string failure;          // why it failed; empty on success
 };
 
