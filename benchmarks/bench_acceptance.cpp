@@ -218,19 +218,14 @@ RealCase prepare_scene(const std::string& name, const Args& args) {
   Garment& g = c.garment;
   g.material = scene.material;
   RunReport report;
-  std::string ran;
-  for (const PlannedStage& planned : plan.stages) {
-    if (!planned.runs) continue;
-    StageRecord record;
-    record.name = planned.stage->info().name;
-    StageContext context{scene, planned.options, g, output, report, record, {}, std::nullopt};
-    try {
-      planned.stage->run(context);
-    } catch (const Error& e) {
-      throw e.with_context(name + ".json: " + record.name);
-    }
-    ran += (ran.empty() ? "" : ", ") + record.name;
+  try {
+    run_planned_stages(plan, scene, g, output, report);
+  } catch (const Error& e) {
+    throw e.with_context(name + ".json");
   }
+  std::string ran;
+  for (const StageRecord& record : report.stages)
+    if (record.status == StageStatus::ran) ran += (ran.empty() ? "" : ", ") + record.name;
   for (Piece& piece : g.pieces) piece.anchors.clear();  // ours replace the scene's
   c.source = "meshes/scenes/" + name + ".json through " + ran;
   c.prepare_seconds = now_seconds() - start;

@@ -312,8 +312,9 @@ std::string three_ds_chunk(std::uint16_t id, const std::string& body) {
   return out + body;
 }
 
-// A minimal 3DS file: main chunk > editor > object "octa" > triangle mesh (vertices, faces).
-std::string three_ds_octahedron() {
+// A minimal 3DS file: main chunk > editor > object "octa" > triangle mesh (vertices, faces);
+// `face_chunks` go inside the face list, after the faces.
+std::string three_ds_octahedron(const std::string& face_chunks = "") {
   const TriangleMesh m = octahedron();
   const auto chunk = three_ds_chunk;
   std::string vertices;
@@ -326,7 +327,7 @@ std::string three_ds_octahedron() {
     for (int v : t) put(faces, static_cast<std::uint16_t>(v), false);
     put(faces, static_cast<std::uint16_t>(0), false);
   }
-  const std::string mesh = chunk(0x4100, chunk(0x4110, vertices) + chunk(0x4120, faces));
+  const std::string mesh = chunk(0x4100, chunk(0x4110, vertices) + chunk(0x4120, faces + face_chunks));
   const std::string object = chunk(0x4000, std::string("octa") + '\0' + mesh);
   std::string version;
   put(version, static_cast<std::uint32_t>(3), false);
@@ -838,6 +839,21 @@ TEST(import_mesh, three_ds_vertex_count_beyond_its_chunk_is_refused) {
   expect_error([&] { import_mesh_from_memory(longer, MeshFormat::three_ds, {}, "long.3ds"); }, ErrorCode::bad_mesh,
                {"long.3ds: 3DS chunk 0x4110 (vertex list) at byte 39 has length 180",
                 "but chunk 0x4100 (triangle mesh) at byte 33 has only"});
+}
+
+TEST(import_mesh, three_ds_face_material_list_beyond_its_chunk_is_refused_and_one_that_fits_reads) {
+  // A material list inside the face list: a NUL-terminated name, then a uint16 count of face indices.
+  auto materials = [](std::uint16_t count, int indices) {
+    std::string body = std::string("skin") + '\0';
+    put(body, count, false);
+    for (int k = 0; k < indices; ++k) put(body, static_cast<std::uint16_t>(k), false);
+    return three_ds_chunk(0x4130, body);
+  };
+  expect_error([&] { import_mesh_from_memory(three_ds_octahedron(materials(1000, 2)), MeshFormat::three_ds, {}, "mat.3ds"); },
+               ErrorCode::bad_mesh,
+               {"mat.3ds: 3DS chunk 0x4130 (face material list)", "declares 1000 face indices of at least 2 bytes",
+                "holds only 4 bytes after its count"});
+  expect_octahedron(import_mesh_from_memory(three_ds_octahedron(materials(8, 8)), MeshFormat::three_ds, {}, "mat8.3ds"));
 }
 
 TEST(import_mesh, three_ds_keyframe_track_of_3e9_keys_is_refused_before_assimp_reserves_73_gb) {

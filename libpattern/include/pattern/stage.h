@@ -64,7 +64,7 @@ class Stage {
   virtual ~Stage() = default;
   virtual const StageInfo& info() const = 0;
   // Why this scene does not need the stage (nothing to do), or nullopt if it does.
-  virtual std::optional<std::string> not_needed(const Scene& scene, const Options& options) const {
+  virtual std::optional<std::string> not_needed(const Scene& /*scene*/, const Options& /*options*/) const {
     return std::nullopt;
   }
   // Throws Error on failure; the runner prefixes the stage's name.

@@ -109,6 +109,25 @@ bool is_index_text(char c) {
          c == '-';
 }
 
+// Calls take(n) for every run of decimal digits in t, saturating (assimp's strtoul10 reads
+// decimal digits only, and so does its reader of <v>).
+template <class Take>
+void each_number(std::string_view t, Take&& take) {
+  std::uint64_t n = 0;
+  bool in_number = false;
+  for (const char c : t) {
+    if (c >= '0' && c <= '9') {
+      n = plus(times(n, 10), static_cast<std::uint64_t>(c - '0'));
+      in_number = true;
+    } else if (in_number) {
+      take(n);
+      n = 0;
+      in_number = false;
+    }
+  }
+  if (in_number) take(n);
+}
+
 std::string byte_text(char c) {
   const auto b = static_cast<unsigned char>(c);
   const std::string code = "byte " + std::to_string(b);
@@ -224,6 +243,10 @@ class ColladaScan {
       if (in_vertices_ && semantic == "POSITION") positions_of_.emplace(geometry_, id);
       if (weights_ && semantic == "JOINT") weights_->joints = id;
       if (weights_ && semantic == "WEIGHT") weights_->weights = id;
+      if (primitive_)
+        if (const auto offset = count_of("offset"))
+          primitive_->largest_offset = std::max(primitive_->largest_offset, *offset);
+      return;
     }
     if (name == "geometry") {
       geometry_ = attribute(attributes, "id").value_or("");
@@ -261,9 +284,6 @@ class ColladaScan {
       ++accessor_->params;
     } else if (points_per_primitive(name)) {
       primitive_ = Primitive{std::string(name), at, count_of("count").value_or(0), 0, 0};
-    } else if (name == "input" && primitive_) {
-      if (const auto offset = count_of("offset"))
-        primitive_->largest_offset = std::max(primitive_->largest_offset, *offset);
     } else if (name == "vertex_weights") {
       // assimp resizes its per-vertex weight counts to this before reading a <vcount> entry.
       const std::uint64_t count = count_of("count").value_or(0);
@@ -273,7 +293,8 @@ class ColladaScan {
                                  std::to_string(size_) + ")");
       weights_ = Weights{at, count, skin_, "", "", 0, 0, 0};
     } else if (name == "vcount") {
-      vcount_ = Primitive{"vcount", at, 0, 0, 0};
+      vcount_at_ = at;
+      vcount_sum_ = 0;
     } else if (name == "p") {
       p_at_ = at;
     }
@@ -297,14 +318,14 @@ class ColladaScan {
       weights_.reset();
     } else if (name == "p") {
       p_at_.reset();
-    } else if (name == "vcount" && vcount_) {
+    } else if (name == "vcount" && vcount_at_) {
       // Each counted index (or joint-weight pair) takes at least a byte of <p> (or <v>).
-      if (vcount_->vcount_sum > size_)
-        throw corrupt(what_, "<vcount> at byte " + std::to_string(vcount_->at) + " counts " +
-                                 std::to_string(vcount_->vcount_sum) +
-                                 " indices in all, more than the file has bytes (" + std::to_string(size_) + ")");
-      if (primitive_) primitive_->vcount_sum = plus(primitive_->vcount_sum, vcount_->vcount_sum);
-      vcount_.reset();
+      if (vcount_sum_ > size_)
+        throw corrupt(what_, "<vcount> at byte " + std::to_string(*vcount_at_) + " counts " +
+                                 std::to_string(vcount_sum_) + " indices in all, more than the file has bytes (" +
+                                 std::to_string(size_) + ")");
+      if (primitive_) primitive_->vcount_sum = plus(primitive_->vcount_sum, vcount_sum_);
+      vcount_at_.reset();
     } else if (primitive_ && name == primitive_->name) {
       check_primitive(*primitive_);
       primitive_.reset();
@@ -363,27 +384,13 @@ class ColladaScan {
   }
 
   void text(std::string_view t, size_t at) {
-    if (in_v_ && weights_) {
-      // (joint, weight) pairs, as assimp reads them: every run of digits is one number.
-      std::uint64_t n = 0;
-      bool in_number = false;
-      auto take = [&] {
+    // (joint, weight) pairs, as assimp reads them: every run of digits is one number.
+    if (in_v_ && weights_)
+      each_number(t, [&](std::uint64_t n) {
         std::uint64_t& largest = weights_->numbers % 2 == 0 ? weights_->largest_joint : weights_->largest_weight;
         largest = std::max(largest, n);
         ++weights_->numbers;
-        n = 0;
-        in_number = false;
-      };
-      for (const char c : t) {
-        if (c >= '0' && c <= '9') {
-          n = plus(times(n, 10), static_cast<std::uint64_t>(c - '0'));
-          in_number = true;
-        } else if (in_number) {
-          take();
-        }
-      }
-      if (in_number) take();
-    }
+      });
     if (p_at_) {
       for (size_t k = 0; k < t.size(); ++k)
         if (!is_index_text(t[k]))
@@ -392,24 +399,9 @@ class ColladaScan {
                             std::to_string(at + k) + ", which is not part of an index list (digits, signs, spaces)",
                         "the file is corrupt (assimp would never get past this byte); export it again");
     }
-    if (vcount_) {
-      // Every run of digits is one count (assimp's strtoul10 reads decimal digits only).
-      std::uint64_t n = 0;
-      bool in_number = false;
-      for (const char c : t) {
-        if (c >= '0' && c <= '9') {
-          n = plus(times(n, 10), static_cast<std::uint64_t>(c - '0'));
-          in_number = true;
-        } else if (in_number) {
-          vcount_->vcount_sum = plus(vcount_->vcount_sum, n);
-          n = 0;
-          in_number = false;
-        }
-      }
-      // assimp reads only the first text run (pugixml's first text child), so summing every run,
-      // also those after a comment or CDATA inside <vcount>, can only over-count: the bound holds.
-      if (in_number) vcount_->vcount_sum = plus(vcount_->vcount_sum, n);
-    }
+    // assimp reads only the first text run of a <vcount> (pugixml's first text child), so summing
+    // every run, also those after a comment or CDATA inside it, can only over-count: the bound holds.
+    if (vcount_at_) each_number(t, [&](std::uint64_t n) { vcount_sum_ = plus(vcount_sum_, n); });
   }
 
   std::string_view bytes_;
@@ -426,7 +418,8 @@ class ColladaScan {
   std::vector<Accessor> accessors_;
   std::optional<Accessor> accessor_;
   std::optional<Primitive> primitive_;
-  std::optional<Primitive> vcount_;
+  std::optional<size_t> vcount_at_;  // the open <vcount>, and the sum of its counts so far
+  std::uint64_t vcount_sum_ = 0;
   std::optional<size_t> p_at_;
 };
 
@@ -441,45 +434,73 @@ std::uint32_t little_endian(std::string_view bytes, size_t at, int width) {
   return v;
 }
 
+// What assimp's 3DSLoader does with a chunk's body (following its parse functions).
+enum class ChunkBody {
+  children,              // chunks
+  name_then_children,    // a NUL-terminated name, then chunks
+  counted,               // a count, then that many elements
+  counted_then_children, // a count, that many elements, then chunks
+  name_then_counted,     // a NUL-terminated name, then a count and that many elements
+};
+
+// A count of `width` bytes at `count_at` bytes into the body (or after the name) and, from
+// `data_at` bytes into it, that many elements of at least `element` bytes.
+struct ChunkCount {
+  size_t count_at = 0;
+  int width = 2;
+  size_t data_at = 2;
+  std::uint64_t element = 0;
+  const char* elements = "";
+};
+
+// The chunks assimp reads, each with the chunks it is read inside ([parent_first, parent_last];
+// 0 is the file itself). The walk descends only into these, so its depth stays bounded (a chunk
+// nested in itself a thousand times is not descended into, as assimp does not).
+struct ChunkKind {
+  std::uint16_t id;
+  const char* name;
+  std::uint16_t parent_first, parent_last;
+  ChunkBody body;
+  ChunkCount count{};
+};
+
+// Keyframe nodes (0xb002 to 0xb007) hold tracks: 10 bytes of flags, the key count (uint32; uint16
+// and 2 more bytes for scale), then keys of a uint32 frame, uint16 spline flags and the value.
+// assimp reserves the count before it reads a key (3e9 keys, 73 GB, in one fuzzed file).
+constexpr ChunkKind chunk_kinds[] = {
+    {0x4d4d, "main", 0, 0, ChunkBody::children},
+    {0x3d3d, "editor", 0x4d4d, 0x4d4d, ChunkBody::children},
+    {0xb000, "keyframer", 0x4d4d, 0x4d4d, ChunkBody::children},
+    {0x4000, "object", 0x3d3d, 0x3d3d, ChunkBody::name_then_children},
+    {0x4100, "triangle mesh", 0x4000, 0x4000, ChunkBody::children},
+    {0x4110, "vertex list", 0x4100, 0x4100, ChunkBody::counted, {0, 2, 2, 12, "vertices"}},
+    {0x4120, "face list", 0x4100, 0x4100, ChunkBody::counted_then_children, {0, 2, 2, 8, "faces"}},
+    {0x4140, "texture coordinate list", 0x4100, 0x4100, ChunkBody::counted, {0, 2, 2, 8, "texture coordinates"}},
+    {0x4130, "face material list", 0x4120, 0x4120, ChunkBody::name_then_counted, {0, 2, 2, 2, "face indices"}},
+    {0xb002, "keyframe node", 0xb000, 0xb000, ChunkBody::children},
+    {0xb003, "keyframe node", 0xb000, 0xb000, ChunkBody::children},
+    {0xb004, "keyframe node", 0xb000, 0xb000, ChunkBody::children},
+    {0xb005, "keyframe node", 0xb000, 0xb000, ChunkBody::children},
+    {0xb006, "keyframe node", 0xb000, 0xb000, ChunkBody::children},
+    {0xb007, "keyframe node", 0xb000, 0xb000, ChunkBody::children},
+    {0xb020, "position track", 0xb002, 0xb007, ChunkBody::counted, {10, 4, 14, 4 + 2 + 12, "keys"}},
+    {0xb021, "rotation track", 0xb002, 0xb007, ChunkBody::counted, {10, 4, 14, 4 + 2 + 16, "keys"}},
+    {0xb022, "scale track", 0xb002, 0xb007, ChunkBody::counted, {10, 2, 14, 4 + 2 + 12, "keys"}},
+    {0xb024, "roll track", 0xb002, 0xb007, ChunkBody::counted, {10, 4, 14, 4 + 2 + 4, "keys"}},
+};
+
+const ChunkKind* chunk_kind(std::uint16_t id) {
+  for (const ChunkKind& kind : chunk_kinds)
+    if (kind.id == id) return &kind;
+  return nullptr;
+}
+
 std::string chunk_name(std::uint16_t id) {
-  std::string name;
-  switch (id) {
-    case 0x4d4d: name = "main"; break;
-    case 0x3d3d: name = "editor"; break;
-    case 0x4000: name = "object"; break;
-    case 0x4100: name = "triangle mesh"; break;
-    case 0x4110: name = "vertex list"; break;
-    case 0x4120: name = "face list"; break;
-    case 0x4130: name = "face material list"; break;
-    case 0x4140: name = "texture coordinate list"; break;
-    case 0xb000: name = "keyframer"; break;
-    case 0xb020: name = "position track"; break;
-    case 0xb021: name = "rotation track"; break;
-    case 0xb022: name = "scale track"; break;
-    case 0xb024: name = "roll track"; break;
-    default: name = (id >= 0xb002 && id <= 0xb007) ? "keyframe node" : "";
-  }
   static constexpr char hex[] = "0123456789abcdef";
   std::string code = "0x";
   for (int shift = 12; shift >= 0; shift -= 4) code += hex[(id >> shift) & 0xf];
-  return "chunk " + code + (name.empty() ? "" : " (" + name + ")");
-}
-
-// Whether assimp's 3DSLoader reads chunk `id` inside chunk `parent` (0: the file), following its
-// parse functions. The walk descends only there, so its depth stays bounded (a chunk nested in
-// itself a thousand times is not descended into, as assimp does not).
-bool assimp_reads(std::uint16_t parent, std::uint16_t id) {
-  const bool track_node = parent >= 0xb002 && parent <= 0xb007;
-  switch (parent) {
-    case 0: return id == 0x4d4d;
-    case 0x4d4d: return id == 0x3d3d || id == 0xb000;
-    case 0x3d3d: return id == 0x4000;
-    case 0x4000: return id == 0x4100;
-    case 0x4100: return id == 0x4110 || id == 0x4120 || id == 0x4140;
-    case 0x4120: return id == 0x4130;
-    case 0xb000: return id >= 0xb002 && id <= 0xb007;
-    default: return track_node && (id == 0xb020 || id == 0xb021 || id == 0xb022 || id == 0xb024);
-  }
+  const ChunkKind* kind = chunk_kind(id);
+  return "chunk " + code + (kind ? " (" + std::string(kind->name) + ")" : "");
 }
 
 class ThreeDsScan {
@@ -502,64 +523,49 @@ class ThreeDsScan {
         throw corrupt(what_, "3DS " + chunk_name(id) + " at byte " + std::to_string(at) + " has length " +
                                  std::to_string(length) + ", but " + parent + " has only " +
                                  std::to_string(end - at) + " bytes left from there");
-      if (assimp_reads(parent_id, id)) chunk(id, at, at + chunk_header, at + length);
+      const ChunkKind* kind = chunk_kind(id);
+      if (kind && parent_id >= kind->parent_first && parent_id <= kind->parent_last)
+        chunk(*kind, at, at + chunk_header, at + length);
       at += length;
     }
   }
 
-  void chunk(std::uint16_t id, size_t at, size_t body, size_t end) {
-    const std::string here = chunk_name(id) + " at byte " + std::to_string(at);
-    switch (id) {
-      case 0x4d4d:
-      case 0x3d3d:
-      case 0x4100:
-      case 0xb000:
-      case 0xb002:
-      case 0xb003:
-      case 0xb004:
-      case 0xb005:
-      case 0xb006:
-      case 0xb007: children(id, body, end, here); return;
-      case 0x4000: {  // a NUL-terminated name, then the object's chunks
-        const size_t nul = bytes_.find('\0', body);
-        if (nul != std::string_view::npos && nul < end) children(id, nul + 1, end, here);
+  void chunk(const ChunkKind& kind, size_t at, size_t body, size_t end) {
+    const std::string here = chunk_name(kind.id) + " at byte " + std::to_string(at);
+    // The first byte after the name, if the name ends inside the chunk.
+    auto after_name = [&]() -> std::optional<size_t> {
+      const size_t nul = bytes_.substr(0, end).find('\0', body);
+      return nul == std::string_view::npos ? std::nullopt : std::optional<size_t>(nul + 1);
+    };
+    switch (kind.body) {
+      case ChunkBody::children: children(kind.id, body, end, here); return;
+      case ChunkBody::name_then_children:
+        if (const auto from = after_name()) children(kind.id, *from, end, here);
+        return;
+      case ChunkBody::counted: counted(here, body, end, kind.count); return;
+      case ChunkBody::counted_then_children: {
+        const std::uint64_t n = counted(here, body, end, kind.count);
+        children(kind.id, body + kind.count.data_at + static_cast<size_t>(n * kind.count.element), end, here);
         return;
       }
-      case 0x4110: counted(here, body, end, 0, 2, 2, 12, "vertices"); return;
-      case 0x4140: counted(here, body, end, 0, 2, 2, 8, "texture coordinates"); return;
-      case 0x4120: {  // faces of 4 uint16 each, then the face list's own chunks
-        const std::uint64_t faces = counted(here, body, end, 0, 2, 2, 8, "faces");
-        children(id, body + 2 + static_cast<size_t>(faces) * 8, end, here);
+      case ChunkBody::name_then_counted:
+        if (const auto from = after_name()) counted(here, *from, end, kind.count);
         return;
-      }
-      case 0x4130: {  // a NUL-terminated material name, then a uint16 count of face indices
-        const size_t nul = bytes_.find('\0', body);
-        if (nul != std::string_view::npos && nul < end) counted(here, nul + 1, end, 0, 2, 2, 2, "face indices");
-        return;
-      }
-      // Keyframe tracks: 10 bytes of flags, the key count (uint32; uint16 and 2 more bytes for
-      // scale), then keys of a uint32 frame, uint16 spline flags and the value. assimp reserves
-      // the count before it reads a key (3e9 keys, 73 GB, in one fuzzed file).
-      case 0xb020: counted(here, body, end, 10, 4, 14, 4 + 2 + 12, "keys"); return;
-      case 0xb021: counted(here, body, end, 10, 4, 14, 4 + 2 + 16, "keys"); return;
-      case 0xb022: counted(here, body, end, 10, 2, 14, 4 + 2 + 12, "keys"); return;
-      case 0xb024: counted(here, body, end, 10, 4, 14, 4 + 2 + 4, "keys"); return;
-      default: return;
     }
   }
 
-  // The chunk body [body, end) holds a count of `width` bytes at `count_at` bytes into it and,
-  // from `data_at` bytes into it, that many elements of at least `element` bytes. Returns the count.
-  std::uint64_t counted(const std::string& here, size_t body, size_t end, size_t count_at, int width, size_t data_at,
-                        std::uint64_t element, const char* elements) const {
+  // The body [body, end) holds `c`'s count and elements (ChunkCount). Returns the count.
+  std::uint64_t counted(const std::string& here, size_t body, size_t end, const ChunkCount& c) const {
     const size_t size = end - body;
+    const size_t data_at = c.data_at;
+    const std::uint64_t element = c.element;
     if (size < data_at)
       throw corrupt(what_, "3DS " + here + " holds " + std::to_string(size) + " bytes, too few for its " +
                                std::to_string(data_at) + "-byte header");
-    const std::uint64_t count = little_endian(bytes_, body + count_at, width);
+    const std::uint64_t count = little_endian(bytes_, body + c.count_at, c.width);
     const std::uint64_t needed = times(count, element);
     if (needed > size - data_at)
-      throw corrupt(what_, "3DS " + here + " declares " + std::to_string(count) + " " + elements + " of at least " +
+      throw corrupt(what_, "3DS " + here + " declares " + std::to_string(count) + " " + c.elements + " of at least " +
                                std::to_string(element) + " bytes (" + std::to_string(needed) +
                                " bytes), but holds only " +
                                std::to_string(size - data_at) + " bytes after its count");

@@ -269,17 +269,17 @@ ImportResult import_mesh(const std::filesystem::path& file, const ImportOptions&
   const std::string what = file.string();
   if (options.reader == ImportReader::automatic && has_own_reader(format))
     return assemble(read_own(read_whole_file(file), format, what), format, options, what);
-  if (format == MeshFormat::ply) {
-    // The bytes that were checked are the bytes assimp reads (PLY has no side files).
+  if (format == MeshFormat::ply || format == MeshFormat::dae || format == MeshFormat::three_ds) {
+    // The bytes that were checked are the bytes assimp reads: the file is read once, and cannot
+    // change between the check and the read. None of these needs a side file for its geometry
+    // (COLLADA and 3DS name only textures); the shared samples give the same groups, triangles
+    // and positions either way.
     const std::string bytes = read_whole_file(file);
     check_before_assimp(bytes, format, what);
     return assemble(detail::read_with_assimp_memory(bytes, format, what), format, options, what);
   }
-  // OBJ may name .mtl files beside it, so assimp reads it from the path, after the check; COLLADA
-  // and 3DS are read from the path as they were before their size check existed (so the file is
-  // read twice).
-  if (has_own_reader(format) || format == MeshFormat::dae || format == MeshFormat::three_ds)
-    check_before_assimp(read_whole_file(file), format, what);
+  // OBJ may name .mtl files beside it, so assimp reads it from the path, after the check.
+  if (has_own_reader(format)) check_before_assimp(read_whole_file(file), format, what);
   // assimp reads the file itself (glTF needs its side files); check emptiness first for a clear message.
   std::error_code ec;
   if (!std::filesystem::exists(file, ec))

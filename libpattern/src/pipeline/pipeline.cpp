@@ -114,16 +114,8 @@ Plan plan_run(const Registry& registry, const Scene& scene, const RunOptions& op
   return plan;
 }
 
-RunResult run_scene(const Registry& registry, const Scene& scene, const RunOptions& options) {
-  const Plan plan = plan_run(registry, scene, options);
-  OutputDir output(options.output ? *options.output : scene.output);
-  Garment garment;
-  garment.material = scene.material;
-  RunResult result;
-  RunReport& report = result.report;
-  report.scene = scene.file.string();
-  report.versions = library_versions();
-
+void run_planned_stages(const Plan& plan, const Scene& scene, Garment& garment, OutputDir& output, RunReport& report,
+                        const ProgressFn& progress) {
   for (const auto& planned : plan.stages) {
     StageRecord& record = report.stages.emplace_back();
     record.name = planned.stage->info().name;
@@ -132,12 +124,12 @@ RunResult run_scene(const Registry& registry, const Scene& scene, const RunOptio
       record.reason = planned.reason;
       continue;
     }
-    StageContext context{scene, planned.options, garment, output, report, record, options.progress, std::nullopt};
+    StageContext context{scene, planned.options, garment, output, report, record, progress, std::nullopt};
     const auto start = std::chrono::steady_clock::now();
     try {
-      if (options.progress) options.progress(record.name, 0.0, "");
+      if (progress) progress(record.name, 0.0, "");
       planned.stage->run(context);
-      if (options.progress) options.progress(record.name, 1.0, "");
+      if (progress) progress(record.name, 1.0, "");
     } catch (const Error& e) {
       throw e.with_context(record.name);
     } catch (const std::bad_alloc&) {
@@ -154,6 +146,18 @@ RunResult run_scene(const Registry& registry, const Scene& scene, const RunOptio
       done.status = StageStatus::ran;
     }
   }
+}
+
+RunResult run_scene(const Registry& registry, const Scene& scene, const RunOptions& options) {
+  const Plan plan = plan_run(registry, scene, options);
+  OutputDir output(options.output ? *options.output : scene.output);
+  Garment garment;
+  garment.material = scene.material;
+  RunResult result;
+  RunReport& report = result.report;
+  report.scene = scene.file.string();
+  report.versions = library_versions();
+  run_planned_stages(plan, scene, garment, output, report, options.progress);
   write_text_file(output.file("report.json"), report.to_json().dump(2) + "\n");
   output.commit();
   result.output = output.final_path();

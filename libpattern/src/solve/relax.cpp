@@ -237,6 +237,9 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
   // rejects both in turn and the damping climbs while nothing moves.
   std::vector<int> times_freed(nb, 0);
   constexpr int max_times_freed = 3;
+  constexpr int max_lock_releases = 5;
+  int lock_releases = 0;
+  int next_release = 0;
   std::map<ConstraintKey, double> multipliers;
   std::map<ConstraintKey, int> sticky;  // inequality rows kept active while their multiplier is >= 0
   SparseCholesky cholesky(options.backend);
@@ -446,12 +449,31 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     if (grad_scale < 0 && !pen) grad_scale = std::max(grad.lpNorm<Eigen::Infinity>(), 1e-300);
     if (!pen && factorised && delta.allFinite() && lambda.allFinite()) {
       const Vec stat = grad + gt * lambda;
-      double worst = 0;
+      // A bar locked on the bound early, while the active set was still settling, can be all
+      // that keeps a settled iterate from first-order optimality (seen on the 2 mm FEA cylinder,
+      // R 64.75 mm, 50 Pa: 8 bars locked by iteration 11 held the stationarity at 1.3e-3 for 490
+      // iterations, while the rest fell below 1e-6). When the iterate is nearly flat (defect
+      // below 1e-8) and otherwise first-order optimal (the rest below 1e-6, and the locked bars'
+      // violation larger by two orders), they get one more release each; a few times per solve
+      // at most. (Releasing whenever the locked bars dominated, flat or not, slowed the socks,
+      // forearm and liner; waiting for exact flatness missed R 54.75 mm, 100 Pa, whose iterate
+      // never got below 3.6e-10 rad with the lock.)
+      double worst_open = 0, worst_locked = 0;
       for (int b = 0; b < nb; ++b) {
         if (fixed[b]) continue;
-        worst = std::max(worst, at_bound[b] ? std::max(0.0, -stat[b]) : std::abs(stat[b]));
+        const double v = at_bound[b] ? std::max(0.0, -stat[b]) : std::abs(stat[b]);
+        double& worst = at_bound[b] && times_freed[b] >= max_times_freed ? worst_locked : worst_open;
+        worst = std::max(worst, v);
       }
-      rec.stationarity = worst / grad_scale;
+      rec.stationarity = std::max(worst_open, worst_locked) / grad_scale;
+      if (con.max_defect <= 1e-8 && worst_open <= 1e-6 * grad_scale && worst_locked > 100.0 * worst_open &&
+          lock_releases < max_lock_releases && it >= next_release) {
+        for (int b = 0; b < nb; ++b)
+          if (!fixed[b] && at_bound[b] && times_freed[b] >= max_times_freed && -stat[b] > 0.01 * worst_locked)
+            times_freed[b] = max_times_freed - 1;
+        ++lock_releases;
+        next_release = it + stall_window;
+      }
     }
     const Vec r0 = a * eps - t;
     rec.residual_norm2 = r0.dot(w2.asDiagonal() * r0);
@@ -507,6 +529,9 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     const double f0 = objective(eps);
     const double c0 = con.c.size() ? con.c.lpNorm<Eigen::Infinity>() : 0.0;
     const double phi0 = merit(f0, con.c);
+    // The exception is for a step of ordinary size; a step larger than the state itself (a
+    // multiplier solve gone wild) must earn its way through the merit function.
+    const bool maratos_allowed = !pen && delta.norm() <= 1.0 + eps.norm();
     bool accept = false;
     double alpha = 1.0;
     Vec trial;
@@ -521,7 +546,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       const double phi = merit(f1, ct.c);
       // (The absolute slack lets a step that changes nothing be accepted at phi0 = 0.)
       accept = phi <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
-               (!pen && alpha == 1.0 && f1 <= f0 + 1e-12 * std::abs(f0) && c1 <= std::max(10.0 * c0, 1e-7));
+               (maratos_allowed && alpha == 1.0 && f1 <= f0 + 1e-12 * std::abs(f0) && c1 <= std::max(10.0 * c0, 1e-7));
       if (!accept && !pen && alpha == 1.0 && con.c.size() > 0) {
         // Second-order correction (Nocedal and Wright, 18.3): the full step left the curved
         // flat manifold by O(|delta|^2); pull it back with the least-change step that cancels
@@ -543,7 +568,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
           const double f2 = objective(corrected);
           const double c2 = cc.c.size() ? cc.c.lpNorm<Eigen::Infinity>() : 0.0;
           if (merit(f2, cc.c) <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
-              (f2 <= f0 + 1e-12 * std::abs(f0) && c2 <= std::max(10.0 * c0, 1e-7))) {
+              (maratos_allowed && f2 <= f0 + 1e-12 * std::abs(f0) && c2 <= std::max(10.0 * c0, 1e-7))) {
             trial = corrected;
             ct = cc;
             accept = true;

@@ -36,6 +36,12 @@ struct Plan {
 // stage section or for a stage whose needs no running stage provides.
 Plan plan_run(const Registry& registry, const Scene& scene, const RunOptions& options);
 
+// Runs the plan's stages in order on `garment`, recording each (ran, or skipped and why) in
+// `report.stages`. Errors are rethrown with the stage's name in front; out of memory and other
+// exceptions become Errors. Writes nothing but what the stages write into `output`.
+void run_planned_stages(const Plan& plan, const Scene& scene, Garment& garment, OutputDir& output, RunReport& report,
+                        const ProgressFn& progress = {});
+
 struct RunResult {
   RunReport report;
   std::filesystem::path output;  // the committed output folder
