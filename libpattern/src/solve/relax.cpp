@@ -452,12 +452,14 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       // A bar locked on the bound early, while the active set was still settling, can be all
       // that keeps a settled iterate from first-order optimality (seen on the 2 mm FEA cylinder,
       // R 64.75 mm, 50 Pa: 8 bars locked by iteration 11 held the stationarity at 1.3e-3 for 490
-      // iterations, while the rest fell below 1e-6). When the iterate is nearly flat (defect
-      // below 1e-8) and otherwise first-order optimal (the rest below 1e-6, and the locked bars'
-      // violation larger by two orders), they get one more release each; a few times per solve
-      // at most. (Releasing whenever the locked bars dominated, flat or not, slowed the socks,
-      // forearm and liner; waiting for exact flatness missed R 54.75 mm, 100 Pa, whose iterate
-      // never got below 3.6e-10 rad with the lock.)
+      // iterations, while the rest fell below 1e-6). When the iterate is stuck (stationarity
+      // down by less than a tenth over stall_window iterations), nearly flat (defect below 1e-8)
+      // and otherwise first-order optimal (the rest below 1e-6, the locked bars' violation larger
+      // by two orders), they get one more release each; a few times per solve at most.
+      // (Releasing whenever the locked bars dominated slowed the socks, forearm and liner;
+      // waiting for exact flatness missed R 54.75 mm, 100 Pa, whose iterate never got below
+      // 3.6e-10 rad with the lock; without the stuck test a release stopped R 54.75 mm, 150 Pa
+      // from converging.)
       double worst_open = 0, worst_locked = 0;
       for (int b = 0; b < nb; ++b) {
         if (fixed[b]) continue;
@@ -466,7 +468,13 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
         worst = std::max(worst, v);
       }
       rec.stationarity = std::max(worst_open, worst_locked) / grad_scale;
-      if (con.max_defect <= 1e-8 && worst_open <= 1e-6 * grad_scale && worst_locked > 100.0 * worst_open &&
+      // Stuck: the stationarity has not fallen by a tenth over the last stall_window iterations.
+      const size_t past = result.history.size() >= static_cast<size_t>(stall_window)
+                              ? result.history.size() - static_cast<size_t>(stall_window)
+                              : result.history.size();
+      const bool stuck = past < result.history.size() && result.history[past].stationarity >= 0 &&
+                         rec.stationarity >= 0.9 * result.history[past].stationarity;
+      if (stuck && con.max_defect <= 1e-8 && worst_open <= 1e-6 * grad_scale && worst_locked > 100.0 * worst_open &&
           lock_releases < max_lock_releases && it >= next_release) {
         for (int b = 0; b < nb; ++b)
           if (!fixed[b] && at_bound[b] && times_freed[b] >= max_times_freed && -stat[b] > 0.01 * worst_locked)
