@@ -77,10 +77,10 @@ TEST(relax_fea, one_tube_cut_along_one_seam_matches_all_six_fea_rows_at_8_mm) {
 }
 
 TEST(relax_fea, pattern_circumference_strain_matches_all_six_fea_rows_at_4_and_2_mm) {
-  // Measured: passes at 4 mm (worst row 0.18 %), but one row (R = 64.75, 150 Pa) takes 460
-  // iterations there; the whole test takes several minutes.
+  // Measured (fifth session): passes in 25 minutes; worst row 0.18 % at 4 mm (22 to 43
+  // iterations) and 0.097 % at 2 mm (103 to 407 iterations).
   if (!std::getenv("PATTERN_SLOW_TESTS"))
-    GTEST_SKIP() << "slow (several minutes on 2 cores); set PATTERN_SLOW_TESTS=1 to run it";
+    GTEST_SKIP() << "slow (about 25 minutes on 2 cores); set PATTERN_SLOW_TESTS=1 to run it";
   check_fea_table({4.0, 2.0});
 }
 
