@@ -182,20 +182,6 @@ ImportResult assemble(detail::RawMesh raw, MeshFormat format, const ImportOption
 
 // assimp's message for a cut binary STL is "Failed to determine STL storage representation";
 // say what is wrong instead. `head` is the file's first bytes (at least 84 if it has them).
-std::string read_whole_file(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec))
-    throw Error(ErrorCode::io_failed, file.string() + ": no such file", "check the path (relative paths start at the scene's folder)");
-  if (std::filesystem::is_directory(file, ec))
-    throw Error(ErrorCode::bad_mesh, file.string() + ": is a folder, not a mesh file", "name the mesh file itself");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(ErrorCode::io_failed, file.string() + ": cannot be opened for reading", "check its permissions");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw Error(ErrorCode::io_failed, file.string() + ": reading failed", "check the disk and the file");
-  return std::move(buffer).str();
-}
-
 void check_stl(std::string_view head, std::uintmax_t size, const std::string& what) {
   const size_t text_start = head.find_first_not_of(" \t\r\n");
   const bool says_solid = text_start != std::string_view::npos && head.substr(text_start, 5) == "solid";
@@ -215,6 +201,19 @@ void check_stl(std::string_view head, std::uintmax_t size, const std::string& wh
                 "the file is truncated or not an STL file; export it again");
 }
 
+std::string read_whole_file(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec))
+    throw Error(ErrorCode::io_failed, file.string() + ": no such file", "check the path (relative paths start at the scene's folder)");
+  if (std::filesystem::is_directory(file, ec))
+    throw Error(ErrorCode::bad_mesh, file.string() + ": is a folder, not a mesh file", "name the mesh file itself");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(ErrorCode::io_failed, file.string() + ": cannot be opened for reading", "check its permissions");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw Error(ErrorCode::io_failed, file.string() + ": reading failed", "check the disk and the file");
+  return std::move(buffer).str();
+}
 
 // assimp 5.2.4's OBJ, OFF and PLY readers are not safe on malformed input (all found by
 // fuzz_import with the assimp reader): a binary PLY whose header lacks 'end_header' makes it read
@@ -262,7 +261,6 @@ MeshFormat format_of(const std::filesystem::path& file) {
 }
 
 }  // namespace
-
 
 ImportResult import_mesh(const std::filesystem::path& file, const ImportOptions& options) {
   const MeshFormat format = format_of(file);

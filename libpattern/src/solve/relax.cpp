@@ -27,6 +27,16 @@ struct Deadline {
   bool passed() const { return at && Clock::now() >= *at; }
 };
 
+// How far one flatness row is from holding: |defect| at an interior vertex, the excess of a
+// boundary angle sum over 2 pi (eq. 8), the shortfall of a triangle inequality (eq. 9, with the
+// margin); 0 for other rows.
+double flatness_row_violation(RowKind kind, double residual) {
+  if (kind == RowKind::developability) return std::abs(residual);
+  if (kind == RowKind::boundary_angle) return std::max(0.0, residual);
+  if (kind == RowKind::triangle) return std::max(0.0, -residual);
+  return 0.0;
+}
+
 SpMat weighted_normal_matrix(const SpMat& j, const Vec& w) {
   const SpMat wj = w.asDiagonal() * j;
   SpMat n = SpMat(wj.transpose()) * wj;
@@ -282,13 +292,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
   // Flat: the developability rows hold, and the inequality rows hold where they are violated.
   auto flat_enough = [&](const Constraints& con) {
     double worst = 0;
-    for (int i = 0; i < con.c.size(); ++i) {
-      const RowKind k = con.keys[i].kind;
-      const double v = k == RowKind::developability  ? std::abs(con.c[i])
-                       : k == RowKind::boundary_angle ? std::max(0.0, con.c[i])
-                                                       : std::max(0.0, -con.c[i]);
-      worst = std::max(worst, v);
-    }
+    for (int i = 0; i < con.c.size(); ++i) worst = std::max(worst, flatness_row_violation(con.keys[i].kind, con.c[i]));
     return worst <= options.flatness_tolerance;
   };
 
@@ -469,11 +473,10 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       }
       rec.stationarity = std::max(worst_open, worst_locked) / grad_scale;
       // Stuck: the stationarity has not fallen by a tenth over the last stall_window iterations.
-      const size_t past = result.history.size() >= static_cast<size_t>(stall_window)
-                              ? result.history.size() - static_cast<size_t>(stall_window)
-                              : result.history.size();
-      const bool stuck = past < result.history.size() && result.history[past].stationarity >= 0 &&
-                         rec.stationarity >= 0.9 * result.history[past].stationarity;
+      const auto& history = result.history;
+      const bool stuck = history.size() >= static_cast<size_t>(stall_window) &&
+                         history[history.size() - stall_window].stationarity >= 0 &&
+                         rec.stationarity >= 0.9 * history[history.size() - stall_window].stationarity;
       if (stuck && con.max_defect <= 1e-8 && worst_open <= 1e-6 * grad_scale && worst_locked > 100.0 * worst_open &&
           lock_releases < max_lock_releases && it >= next_release) {
         for (int b = 0; b < nb; ++b)
@@ -662,17 +665,12 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
 
 double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
-// The largest violation of flatness: |defect| at interior vertices, the excess of a boundary
-// angle sum over 2 pi (eq. 8), the shortfall of a triangle inequality (eq. 9, with the margin).
+// The largest violation of flatness over every flatness row (flatness_row_violation).
 double flatness_violation(const RelaxModel& model, const Vec& eps) {
   const RowEvaluation ev = evaluate_rows(model, eps, RelaxVariables::strain, true);
   double worst = 0;
-  for (size_t i = 0; i < ev.kinds.size(); ++i) {
-    const double r = ev.residual[static_cast<int>(i)];
-    if (ev.kinds[i] == RowKind::developability) worst = std::max(worst, std::abs(r));
-    if (ev.kinds[i] == RowKind::boundary_angle) worst = std::max(worst, r);
-    if (ev.kinds[i] == RowKind::triangle) worst = std::max(worst, -r);
-  }
+  for (size_t i = 0; i < ev.kinds.size(); ++i)
+    worst = std::max(worst, flatness_row_violation(ev.kinds[i], ev.residual[static_cast<int>(i)]));
   return worst;
 }
 
