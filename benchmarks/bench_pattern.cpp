@@ -227,6 +227,7 @@ json solve_run(const Case& c, const std::string& mode_name, double tolerance, co
         row["iterations"] = r.iterations;
         row["converged"] = r.converged;
         row["projected_flat"] = r.projected_flat;  // default mode: replaced by flat tensile lengths at the end
+        row["interior_point_from"] = r.interior_point_from;  // default mode: where the barrier took over the bounds
         row["final_delta_norm2"] = number(r.final_delta_norm2);
         row["backend"] = r.backend;
         const RelaxMetrics& m = r.pieces.at(0).metrics;

@@ -12,6 +12,7 @@
 #include "pattern/io/output_dir.h"
 #include "pattern/io/scene.h"
 #include "pattern/pipeline/registry.h"
+#include "pattern/solve/relax.h"
 #include "pattern/stage.h"
 #include "remesh/scene_cut.h"
 #include "support/run_tool.h"
@@ -116,6 +117,30 @@ TEST(scenes, knee_sleeve_scene_gives_one_piece_with_a_self_seam_and_two_free_cuf
   EXPECT_EQ(chain.garment.pieces[0].topology.boundary_loops.size(), 1u);
   EXPECT_GT(count_kind(chain.garment.pieces[0], EdgeKind::free), 0);
   expect_remesh_quality(chain);
+}
+
+// Issue 6's acceptance 4 for the free knee sleeve (no anchor): its optimum has most bars slack,
+// which breaks the bound active set down (docs/solver.md item 12); the interior-point method
+// must still converge to exactly flat, tensile lengths, with the sewn seam unstretched. (Before
+// the triangle rows could stay in the working set, item 10, it stalled at stationarity 8e-3.)
+TEST(scenes, knee_sleeve_without_anchors_converges_exactly_flat_and_tensile) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");
+  testing::TempDir dir;
+  const Chain chain = run_chain(scene_path("knee_sleeve"), to_tags, dir / "out");
+  ASSERT_EQ(chain.garment.pieces.size(), 1u);
+  ASSERT_TRUE(chain.garment.pieces[0].anchors.empty()) << "the chain stops before anchors.place";
+  const RelaxResult r = relax_lengths(chain.garment, {});
+  EXPECT_GT(r.interior_point_from, 0);
+  ASSERT_FALSE(r.history.empty());
+  EXPECT_TRUE(r.converged) << r.iterations << " iterations, stationarity " << r.history.back().stationarity;
+  EXPECT_FALSE(r.projected_flat);
+  const auto& m = r.pieces[0].metrics;
+  EXPECT_LE(m.E_theta_max, 1e-9);
+  EXPECT_GE(m.strain_min, 0.0);
+  EXPECT_GT(m.strain_mean, 0.0) << "a knee is not developable: flat lengths need strain";
+  const Piece& piece = chain.garment.pieces[0];
+  for (int e = 0; e < piece.topology.edge_count(); ++e)
+    if (piece.edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[0].strains[e], 0.0);
 }
 
 TEST(scenes, forearm_scene_gives_front_and_back_sewn_on_two_seams) {

@@ -390,6 +390,39 @@ TEST(relax_paper, anchor_at_zero_mean_curvature_is_reported_not_divided_by) {
   EXPECT_FALSE(r.warnings.empty());
 }
 
+// A cylinder held only by one strain anchor is mostly slack. The bound active set's multiplier
+// solve breaks down on it (stationarity 1e61 and 1e67 in its first two KKT iterations), so the
+// solve goes on as an interior-point method; that must end first-order optimal, flat and
+// tensile, with the anchor kept and the barrier lowered monotonically to its last value.
+TEST(relax_default, slack_cylinder_with_one_strain_anchor_converges_flat_and_tensile_by_the_interior_point_method) {
+  Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
+  g.pieces[0].anchors[0].target = AnchorTarget::strain;
+  g.pieces[0].anchors[0].value = 0.2;
+  const RelaxResult r = relax_lengths(g, {});
+  expect_all_finite(r);
+  ASSERT_GT(r.interior_point_from, 0) << "the active set did not break down: this test no longer covers the switch";
+  EXPECT_TRUE(r.converged);
+  EXPECT_FALSE(r.projected_flat);
+  ASSERT_FALSE(r.history.empty());
+  EXPECT_GE(r.history.back().stationarity, 0.0);
+  EXPECT_LE(r.history.back().stationarity, 1e-9);
+  EXPECT_EQ(r.history.back().barrier, 1e-10);
+  for (size_t i = r.interior_point_from + 1; i < r.history.size(); ++i) {
+    EXPECT_GT(r.history[i].barrier, 0.0) << "iteration " << i;
+    EXPECT_LE(r.history[i].barrier, r.history[i - 1].barrier) << "iteration " << i;
+  }
+  for (const auto& p : r.pieces) {
+    EXPECT_LE(p.metrics.E_theta_max, 1e-9) << p.name;
+    EXPECT_GE(p.metrics.strain_min, 0.0) << p.name;
+  }
+  ASSERT_EQ(r.pieces[0].anchors.size(), 1u);
+  ASSERT_TRUE(r.pieces[0].anchors[0].achieved.has_value());
+  EXPECT_NEAR(*r.pieces[0].anchors[0].achieved, 0.2, 1e-12);
+  for (size_t p = 0; p < g.pieces.size(); ++p)
+    for (int e = 0; e < g.pieces[p].topology.edge_count(); ++e)
+      if (g.pieces[p].edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[p].strains[e], 0.0);
+}
+
 TEST(relax_paper, strain_anchor_fixes_the_strain_of_its_bars) {
   Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
   g.pieces[0].anchors[0].target = AnchorTarget::strain;

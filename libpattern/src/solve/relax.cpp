@@ -27,6 +27,10 @@ struct Deadline {
   bool passed() const { return at && Clock::now() >= *at; }
 };
 
+// A bar below this strain counts as slack: paper mode's x^2 and the interior-point method's
+// barrier only approach zero.
+constexpr double slack_strain = 1e-12;
+
 // How far one flatness row is from holding: |defect| at an interior vertex, the excess of a
 // boundary angle sum over 2 pi (eq. 8), the shortfall of a triangle inequality (eq. 9, with the
 // margin); 0 for other rows.
@@ -240,6 +244,32 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     const Vec r = a * e - t;
     return 0.5 * r.dot(w2.asDiagonal() * r) + 0.5 * mu * (e - start_eps).squaredNorm();
   };
+  // Interior-point mode (switched on where the bound active set breaks down, see there): the
+  // bounds eps >= 0 become the barrier -mu sum log eps over the free bars, in primal-dual form
+  // (the bounds' multipliers z with z eps -> mu). No bar is then on the bound, so no flatness
+  // row is left without a free bar. mu = theta * |gradient| * mean strain, theta from 0.01 down
+  // to 1e-10 (from 0.1, the 8 mm cylinder with one strain anchor did not become flat in 500
+  // iterations; from 0.01 it converged in 70, and the free knee sleeve ends at the same point
+  // from either).
+  bool barrier = false;
+  double barrier_theta = 0, barrier_unit = 0;
+  constexpr double barrier_theta_min = 1e-10;
+  auto barrier_mu = [&] { return barrier ? barrier_theta * barrier_unit : 0.0; };
+  auto lower_barrier = [&] {
+    barrier_theta = std::max(barrier_theta_min, std::min(0.2 * barrier_theta, std::pow(barrier_theta, 1.5)));
+  };
+  Vec bound_dual = Vec::Zero(nb);
+  auto merit_objective = [&](const Vec& e) {
+    double f = objective(e);
+    if (!barrier) return f;
+    const double m = barrier_mu();
+    for (int b = 0; b < nb; ++b)
+      if (!fixed[b]) {
+        if (!(e[b] > 0)) return std::numeric_limits<double>::infinity();
+        f -= m * std::log(e[b]);
+      }
+    return f;
+  };
 
   std::vector<std::uint8_t> at_bound(nb, 0);
   // Anti-cycling: a bar freed from the bound this many times stays on it. Without this the
@@ -251,7 +281,15 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
   int lock_releases = 0;
   int next_release = 0;
   std::map<ConstraintKey, double> multipliers;
-  std::map<ConstraintKey, int> sticky;  // inequality rows kept active while their multiplier is >= 0
+  // Inequality rows kept active while their multiplier is >= 0: boundary-angle rows always,
+  // triangle rows only in the interior-point mode. A triangle row that is not kept enters the
+  // step once violated, the step pulls the triangle back, and the next step violates it again:
+  // on the free knee sleeve that zig-zag at a free-cuff bar near strain 1.02 held the
+  // stationarity at 8e-3 and stalled the solve after 123 iterations; kept, it converges in 37.
+  // Kept in the active-set mode too, it made the anchored knee cases converge, but the socks
+  // scene no longer did (500 iterations, 2.5e-5 rad, instead of 47) and the 2 mm FEA row
+  // R 64.75 mm, 150 Pa took 275 iterations instead of 145 (docs/solver.md item 10).
+  std::map<ConstraintKey, int> sticky;
   SparseCholesky cholesky(options.backend);
 
   struct Constraints {
@@ -272,7 +310,8 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
         use = true;
         out.max_defect = std::max(out.max_defect, std::abs(ev.residual[i]));
       } else if (k == RowKind::boundary_angle || k == RowKind::triangle) {
-        use = ev.residual[i] * (k == RowKind::boundary_angle ? 1.0 : -1.0) > 0 || sticky.count(key);
+        const bool violated = ev.residual[i] * (k == RowKind::boundary_angle ? 1.0 : -1.0) > 0;
+        use = violated || (sticky.count(key) && (k == RowKind::boundary_angle || barrier));
       }
       if (!use) continue;
       rows.push_back(static_cast<int>(i));
@@ -334,6 +373,8 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
   bool penalty_phase = con.max_defect > 1e-4;
   double rho_p = -1;
   int rejections_in_a_row = 0;
+  int breakdowns_in_a_row = 0;  // KKT iterations whose multiplier solve broke down
+  int next_stall_check = 0;
   int non_finite_steps = 0;
   double grad_scale = -1;  // |gradient|_inf at the first KKT iteration
   constexpr int stall_window = 15;
@@ -344,7 +385,14 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     }
     const bool pen = penalty_phase;
     // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
-    const Vec grad = a_t * (w2.asDiagonal() * (a * eps - t)) + mu * (eps - start_eps);
+    Vec grad = a_t * (w2.asDiagonal() * (a * eps - t)) + mu * (eps - start_eps);
+    Vec barrier_diag = Vec::Zero(nb);
+    if (barrier)
+      for (int b = 0; b < nb; ++b)
+        if (!fixed[b]) {
+          grad[b] -= barrier_mu() / eps[b];
+          barrier_diag[b] = bound_dual[b] / eps[b];
+        }
     Vec lambda = Vec::Zero(con.c.size());
     for (int i = 0; i < con.c.size(); ++i) {
       auto f = multipliers.find(con.keys[i]);
@@ -356,7 +404,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     for (int i = 0; i < con.c.size(); ++i)
       if (con.keys[i].kind != RowKind::triangle) row_multiplier[con.keys[i].where] = lambda[i];
     SpMat hl = pen ? SpMat(h) : SpMat(h + angle_sum_hessian(model, eps, row_multiplier));
-    for (int b = 0; b < nb; ++b) hl.coeffRef(b, b) += damping * (hdiag[b] + scale);
+    for (int b = 0; b < nb; ++b) hl.coeffRef(b, b) += damping * (hdiag[b] + scale) + barrier_diag[b];
     hl.makeCompressed();
     const SpMat gtg = SpMat(con.g.transpose()) * con.g;
     double gscale = 0;
@@ -427,7 +475,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       delta = fixed_step - (m_base + solve_free(gt * lambda));
       int added = 0;
       for (int b = 0; b < nb; ++b)
-        if (!held(b) && eps[b] + delta[b] < 0) {
+        if (!barrier && !held(b) && eps[b] + delta[b] < 0) {
           at_bound[b] = 1;
           ++added;
         }
@@ -490,6 +538,48 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     rec.residual_norm2 = r0.dot(w2.asDiagonal() * r0);
     rec.max_angle_defect = con.max_defect;
     rec.step = damping;
+    rec.barrier = barrier_theta;
+    // The bound active set breaks down where the optimum has most bars slack (the free knee
+    // sleeve: 3,118 of 7,275 bars at zero): its step drives bars negative, the bound takes
+    // them, the flatness rows are left with no free bar or one of tiny gradient, and the
+    // multipliers' Schur complement loses rank (multipliers 1e43 to 1e61). A single such
+    // iteration recovers (the anchored knee sleeve shows one or two); three in a row never did,
+    // so the solve goes on as an interior-point method from the current lengths, the slack bars
+    // lifted to a tenth of the mean strain.
+    if (!pen && factorised) {
+      const bool breakdown = !lambda.allFinite() || !delta.allFinite() || rec.stationarity > 1e6;
+      breakdowns_in_a_row = breakdown ? breakdowns_in_a_row + 1 : 0;
+    }
+    if (!barrier && breakdowns_in_a_row >= 3) {
+      barrier = true;
+      result.interior_point_from = it + 1;
+      std::fill(at_bound.begin(), at_bound.end(), 0);
+      multipliers.clear();
+      sticky.clear();
+      double mean = 0;
+      int count = 0;
+      for (int b = 0; b < nb; ++b)
+        if (!fixed[b]) {
+          mean += eps[b];
+          ++count;
+        }
+      mean = count ? mean / count : 0.0;
+      const double floor = std::max(0.1 * mean, 1e-4);
+      for (int b = 0; b < nb; ++b)
+        if (!fixed[b]) eps[b] = std::max(eps[b], floor);
+      barrier_unit = grad_scale * std::max(mean, 1e-3);
+      barrier_theta = 0.01;
+      nu = 0;  // the broken-down multipliers had raised it to their own size
+      for (int b = 0; b < nb; ++b) bound_dual[b] = fixed[b] ? 0.0 : barrier_mu() / eps[b];
+      con = constraints_at(eps);
+      penalty_phase = con.max_defect > 1e-4;
+      damping = 1e-2;
+      rejections_in_a_row = 0;
+      rec.delta_norm2 = 0;
+      result.history.push_back(rec);
+      result.iterations = it + 1;
+      continue;
+    }
     // The objective is a sum of squares: a feasible point where it is zero is optimal, whatever
     // the factorisation says (at eps = 0 the system can be only semi-definite, and whether
     // CHOLMOD accepts it then depended on the BLAS thread count).
@@ -537,22 +627,27 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     // decrease of the merit or, against the Maratos effect (which rejects good full steps near
     // the solution because the violation grows by O(|delta|^2)), when the objective decreases
     // and the violation stays small.
-    const double f0 = objective(eps);
+    const double f0 = merit_objective(eps);
     const double c0 = con.c.size() ? con.c.lpNorm<Eigen::Infinity>() : 0.0;
     const double phi0 = merit(f0, con.c);
     // The exception is for a step of ordinary size; a step larger than the state itself (a
     // multiplier solve gone wild) must earn its way through the merit function.
     const bool maratos_allowed = !pen && delta.norm() <= 1.0 + eps.norm();
     bool accept = false;
-    double alpha = 1.0;
+    // Interior-point mode: no further than 0.995 of the way to the bound.
+    double alpha_first = 1.0;
+    if (barrier)
+      for (int b = 0; b < nb; ++b)
+        if (!fixed[b] && delta[b] < 0) alpha_first = std::min(alpha_first, -0.995 * eps[b] / delta[b]);
+    double alpha = alpha_first;
     Vec trial;
     Constraints ct;
     for (int ls = 0; ls < 16 && !accept; ++ls, alpha *= 0.5) {
       trial = eps + alpha * delta;
       for (int b = 0; b < nb; ++b)
-        if (trial[b] < 0 || (alpha == 1.0 && at_bound[b])) trial[b] = 0;  // exactly on the bound
+        if (!barrier && (trial[b] < 0 || (alpha == 1.0 && at_bound[b]))) trial[b] = 0;  // exactly on the bound
       ct = constraints_at(trial);
-      const double f1 = objective(trial);
+      const double f1 = merit_objective(trial);
       const double c1 = ct.c.size() ? ct.c.lpNorm<Eigen::Infinity>() : 0.0;
       const double phi = merit(f1, ct.c);
       // (The absolute slack lets a step that changes nothing be accepted at phi0 = 0.)
@@ -572,11 +667,14 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
         Vec mu_soc = Vec::Zero(con.c.size());
         schur_solve(c_soc, mu_soc);
         Vec corrected = trial - solve_free(gt * mu_soc);
-        if (corrected.allFinite()) {
+        bool inside = corrected.allFinite();
+        if (barrier)
+          for (int b = 0; b < nb && inside; ++b) inside = fixed[b] || corrected[b] > 0;
+        if (inside) {
           for (int b = 0; b < nb; ++b)
             if (corrected[b] < 0 || at_bound[b]) corrected[b] = 0;
           Constraints cc = constraints_at(corrected);
-          const double f2 = objective(corrected);
+          const double f2 = merit_objective(corrected);
           const double c2 = cc.c.size() ? cc.c.lpNorm<Eigen::Infinity>() : 0.0;
           if (merit(f2, cc.c) <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
               (maratos_allowed && f2 <= f0 + 1e-12 * std::abs(f0) && c2 <= std::max(10.0 * c0, 1e-7))) {
@@ -588,6 +686,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       }
     }
     alpha *= 2.0;
+    const bool first_trial = alpha == alpha_first;
     if (accept && alpha < 1.0)
       for (int b = 0; b < nb; ++b)
         if (at_bound[b] && trial[b] > 0) at_bound[b] = 0;
@@ -603,8 +702,25 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       }
       // Without pressure anchors, a KKT step that left the flat manifold noticeably is
       // projected back (with anchors this was measured to slow the FEA cylinders down).
-      if (!pen && !has_pressure_rows && ct.max_defect > 1e-5) project_flat(trial, ct);
+      if (!pen && !barrier && !has_pressure_rows && ct.max_defect > 1e-5) project_flat(trial, ct);
       rec.delta_norm2 = (trial - eps).squaredNorm();
+      if (barrier) {
+        // The bounds' multipliers follow their Newton step, no further than 0.995 of the way to
+        // zero, and within a factor 1e10 of mu / eps (as IPOPT keeps them).
+        Vec dz = Vec::Zero(nb);
+        double alpha_z = 1.0;
+        for (int b = 0; b < nb; ++b)
+          if (!fixed[b]) {
+            dz[b] = barrier_mu() / eps[b] - bound_dual[b] - bound_dual[b] / eps[b] * delta[b];
+            if (dz[b] < 0) alpha_z = std::min(alpha_z, -0.995 * bound_dual[b] / dz[b]);
+          }
+        for (int b = 0; b < nb; ++b)
+          if (!fixed[b]) {
+            const double z = bound_dual[b] + alpha_z * dz[b];
+            const double central = barrier_mu() / trial[b];
+            bound_dual[b] = std::clamp(z, central / 1e10, central * 1e10);
+          }
+      }
       eps = trial;
       if (pen) {
         if (ct.max_defect > 0.9 * con.max_defect) rho_p = std::min(rho_p * 10.0, 1e6 * scale / gscale);
@@ -615,7 +731,15 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       }
       con = ct;
       rejections_in_a_row = 0;
-      damping = alpha == 1.0 ? std::max(damping / 4.0, options.regularization) : std::min(damping * 4.0, 1e8);
+      damping = first_trial ? std::max(damping / 4.0, options.regularization) : std::min(damping * 4.0, 1e8);
+      // The barrier is lowered once its own problem is nearly solved (first-order optimal to
+      // ten times the barrier parameter, and nearly flat), or once the steps have died out.
+      if (barrier && !pen && barrier_theta > barrier_theta_min &&
+          ((rec.stationarity >= 0 && rec.stationarity <= 10.0 * barrier_theta && con.max_defect <= 1e-6) ||
+           (rec.delta_norm2 <= result.tolerance && damping < 1.0))) {
+        lower_barrier();
+        damping = std::max(damping, 1e-4);
+      }
     } else {
       rec.delta_norm2 = 0;
       // The bound set was chosen for a step that is not taken: keep only bars that are at zero.
@@ -631,10 +755,18 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       }
     }
     rec.bars_at_zero = static_cast<int>(std::count(at_bound.begin(), at_bound.end(), 1));
+    if (barrier)
+      for (int b = 0; b < nb; ++b) rec.bars_at_zero += !fixed[b] && eps[b] < slack_strain;
     result.history.push_back(rec);
     result.iterations = it + 1;
-    // Converged: a small step that is not small only because of heavy damping, and flat.
-    if (accept && !pen && rec.delta_norm2 <= result.tolerance && damping < 1.0 && flat_enough(con)) {
+    // Converged: a small step that is not small only because of heavy damping, and flat. In
+    // the interior-point mode, at the last barrier parameter, also when first-order optimal to
+    // ten times that parameter: a slack garment's steps keep creeping along directions that
+    // no row determines (seen at 5e-12 for 400 iterations on the 8 mm cylinder with one strain
+    // anchor, stationarity 1e-10) while nothing that matters moves.
+    if (accept && !pen && damping < 1.0 && flat_enough(con) && (!barrier || barrier_theta <= barrier_theta_min) &&
+        (rec.delta_norm2 <= result.tolerance ||
+         (barrier && rec.stationarity >= 0 && rec.stationarity <= 10.0 * barrier_theta_min))) {
       result.converged = true;
       break;
     }
@@ -642,7 +774,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     // itself over the last `stall_window` iterations while every step was below the tolerance.
     // Measured on the cut tights and the socks: the iterate then stays where it is for the rest
     // of max_iterations (stationarity stuck, steps 0 or 1e-15), so running on only costs time.
-    if (!pen && flat_enough(con) && it + 1 >= stall_window) {
+    if (!pen && flat_enough(con) && it + 1 >= stall_window && it >= next_stall_check) {
       const auto begin = result.history.end() - stall_window;
       double lo = begin->residual_norm2, hi = lo, biggest_step = 0;
       bool all_kkt = true;
@@ -653,8 +785,14 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
         all_kkt &= h->stationarity >= 0;
       }
       if (all_kkt && hi - lo <= 1e-7 * std::abs(hi) && biggest_step <= result.tolerance) {
-        result.stalled = true;
-        break;
+        if (!barrier || barrier_theta <= barrier_theta_min) {
+          result.stalled = true;
+          break;
+        }
+        // Stuck at this barrier parameter: lower it, and give the next one a full window.
+        lower_barrier();
+        damping = std::max(std::min(damping, 1e-2), 1e-4);
+        next_stall_check = it + stall_window;
       }
     }
   }
@@ -804,7 +942,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       mt.strain_min = std::min(mt.strain_min, s);
       mt.strain_max = std::max(mt.strain_max, s);
       mt.strain_mean += s / n;
-      if (options.mode == RelaxMode::paper ? s < 1e-12 : s == 0.0) ++mt.bars_at_zero;
+      if (s < slack_strain) ++mt.bars_at_zero;
     }
   }
   for (int p = 0; p < np; ++p) {

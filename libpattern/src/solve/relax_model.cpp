@@ -419,7 +419,7 @@ std::vector<double> relaxed_angle_sums(const RelaxModel& model, const std::vecto
 }
 
 RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& values, RelaxVariables vars,
-                            bool all_angle_rows) {
+                            bool all_inequality_rows) {
   const int nb = model.bar_count;
   const bool root = vars == RelaxVariables::root;
   // d eps / d value and d l0 / d value per bar.
@@ -472,7 +472,7 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
       jacobian.add(d, g.dc * drest[d]);
     }
     const double r = sum - two_pi;
-    if (!row.interior && !(r > 0) && !all_angle_rows) {
+    if (!row.interior && !(r > 0) && !all_inequality_rows) {
       jacobian.discard_row();
       continue;
     }
@@ -487,7 +487,7 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
       if (rest[fb[k]] > rest[fb[longest]]) longest = k;
     const int kb = fb[longest], ib = fb[(longest + 1) % 3], jb = fb[(longest + 2) % 3];
     const double r = rest[ib] + rest[jb] - (1.0 + model.triangle_margin) * rest[kb];
-    if (!(r < 0)) continue;
+    if (!(r < 0) && !all_inequality_rows) continue;
     add_row(RowKind::triangle, r, 1.0, static_cast<int>(f));
     jacobian.add(ib, drest[ib]);
     jacobian.add(jb, drest[jb]);

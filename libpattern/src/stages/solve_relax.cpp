@@ -99,6 +99,7 @@ class SolveRelaxStage final : public Stage {
           {"stalled", r.stalled},
           {"time_limited", r.time_limited},
           {"projected_flat", r.projected_flat},
+          {"interior_point_from", r.interior_point_from},
           {"final_delta_norm2", r.final_delta_norm2},
           {"final_residual_norm2", r.final_residual_norm2},
           {"seconds", r.seconds},
@@ -108,11 +109,13 @@ class SolveRelaxStage final : public Stage {
     ctx.report.solver_backend = r.backend;
     nlohmann::json delta = nlohmann::json::array(), residual = nlohmann::json::array();
     nlohmann::json stationarity = nlohmann::json::array(), defect = nlohmann::json::array();
+    nlohmann::json barrier = nlohmann::json::array();
     for (const RelaxIteration& it : r.history) {
       delta.push_back(it.delta_norm2);
       residual.push_back(it.residual_norm2);
       defect.push_back(it.max_angle_defect);
       stationarity.push_back(it.stationarity);  // -1 where not computed (paper mode, penalty phase)
+      barrier.push_back(it.barrier);
     }
     nlohmann::json diagnoses = nlohmann::json::array();
     for (const RelaxDiagnosis& d : r.diagnoses) {
@@ -129,13 +132,15 @@ class SolveRelaxStage final : public Stage {
         {"stalled", r.stalled},
         {"time_limited", r.time_limited},
         {"projected_flat", r.projected_flat},
+        {"interior_point_from", r.interior_point_from},
         {"tolerance", r.tolerance},
         {"initial_strain", r.initial_strain},
         {"final_delta_norm2", r.final_delta_norm2},
         {"final_residual_norm2", r.final_residual_norm2},
         {"seconds", r.seconds},
         {"history",
-         {{"delta_norm2", delta}, {"residual_norm2", residual}, {"max_angle_defect", defect}, {"stationarity", stationarity}}},
+         {{"delta_norm2", delta}, {"residual_norm2", residual}, {"max_angle_defect", defect}, {"stationarity", stationarity},
+          {"barrier", barrier}}},
         {"diagnoses", diagnoses},
     };
     for (const std::string& w : r.warnings) ctx.warn(w);

@@ -49,11 +49,14 @@ struct RelaxIteration {
   double residual_norm2 = 0;  // ||b_a||^2 + ||b_i||^2 (paper: weighted rows; default: weighted objective rows)
   double max_angle_defect = 0;  // rad, over interior vertices, before the step
   double step = 1.0;            // line-search step length (1 in paper mode)
-  int bars_at_zero = 0;         // default mode: bars held at eps = 0 by the bound
+  int bars_at_zero = 0;  // default mode: bars held at eps = 0 by the bound, or below 1e-12 in the interior-point mode
   // Default mode, KKT phase: the largest violation of first-order optimality (gradient plus
   // multipliers times the constraint gradients, on free bars; its negative part on bars at
   // the bound), relative to the gradient at the first KKT iteration. -1 where not computed.
   double stationarity = -1;
+  // Default mode after the switch to the interior-point method: the barrier parameter theta
+  // (mu relative to |gradient| x mean strain); 0 before it.
+  double barrier = 0;
 };
 
 struct RelaxMetrics {
@@ -69,7 +72,7 @@ struct RelaxMetrics {
   double E_theta_max = 0;   // eq. 24, rad
   double strain_min = 0, strain_mean = 0, strain_max = 0;
   int bars = 0;
-  int bars_at_zero = 0;  // eps == 0 exactly (default) or eps < 1e-12 (paper)
+  int bars_at_zero = 0;  // eps < 1e-12 (in default mode exactly 0 unless the interior-point method ran)
   int interior_vertices = 0;
   // The least mean area stretch any flat tensile pattern of the piece needs (area_stretch_bound.h);
   // absent for a piece without boundary.
@@ -117,6 +120,10 @@ struct RelaxResult {
   // (tensile_conformal_flatten): a pattern that can be cut, whose balance and pressures are
   // only the compromise the metrics report.
   bool projected_flat = false;
+  // Default mode: the iteration (1-based) from which the bounds eps >= 0 were kept by a barrier
+  // instead of the active set, because the active set's multiplier solve broke down three
+  // iterations in a row; -1 where it did not.
+  int interior_point_from = -1;
   double tolerance = 0;
   double final_delta_norm2 = 0;
   double final_residual_norm2 = 0;

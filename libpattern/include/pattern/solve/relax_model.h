@@ -122,9 +122,11 @@ std::vector<double> relaxed_angle_sums(const RelaxModel& model, const std::vecto
 // Evaluates the rows at `values`: every linear row, the developability rows of interior
 // vertices, the boundary-angle rows whose eq. 8 is violated, the triangle rows whose eq. 9 is
 // violated (or nearly, within the margin) and, in root variables, one sewn or damping row per
-// bar. `all_angle_rows` keeps every boundary row (residual as is), for tests.
+// bar. `all_inequality_rows` keeps every boundary-angle and triangle row, holding or not
+// (residual as is), so that a working set can keep a row that holds (default mode's sticky
+// rows) and tests can follow a row across perturbations.
 RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& values, RelaxVariables vars,
-                            bool all_angle_rows = false);
+                            bool all_inequality_rows = false);
 
 // Sum over angle rows r of multipliers[r] * (Hessian of row r's angle sum by eps), #bars by
 // #bars, in strain variables: the constraint-curvature term of the Lagrangian's Hessian that
