@@ -28,8 +28,8 @@ struct Deadline {
 };
 
 // A bar below this strain counts as slack: paper mode's x^2 and the interior-point method's
-// barrier only approach zero.
-constexpr double slack_strain = 1e-12;
+// barrier only approach zero (the barrier leaves slack bars small but positive).
+constexpr double slack_strain = 1e-9;
 
 // How far one flatness row is from holding: |defect| at an interior vertex, the excess of a
 // boundary angle sum over 2 pi (eq. 8), the shortfall of a triangle inequality (eq. 9, with the
@@ -374,15 +374,50 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
   double rho_p = -1;
   int rejections_in_a_row = 0;
   int breakdowns_in_a_row = 0;  // KKT iterations whose multiplier solve broke down
+  struct StalledIterate {
+    Vec eps;
+    RelaxIteration record;
+    int give_up_at = 0;  // the interior-point phase's last iteration
+  };
+  std::optional<StalledIterate> stalled_at;
   int next_stall_check = 0;
   int non_finite_steps = 0;
   double grad_scale = -1;  // |gradient|_inf at the first KKT iteration
   constexpr int stall_window = 15;
+  // From the current lengths: slack bars lifted to `lift` times the mean strain, the barrier at
+  // `theta`.
+  auto enter_interior_point = [&](int it, double lift, double theta) {
+    barrier = true;
+    result.interior_point_from = it + 1;
+    std::fill(at_bound.begin(), at_bound.end(), 0);
+    multipliers.clear();
+    sticky.clear();
+    double mean = 0;
+    int count = 0;
+    for (int b = 0; b < nb; ++b)
+      if (!fixed[b]) {
+        mean += eps[b];
+        ++count;
+      }
+    mean = count ? mean / count : 0.0;
+    const double floor = std::max(lift * mean, 1e-4);
+    for (int b = 0; b < nb; ++b)
+      if (!fixed[b]) eps[b] = std::max(eps[b], floor);
+    barrier_unit = grad_scale * std::max(mean, 1e-3);
+    barrier_theta = theta;
+    nu = 0;  // broken-down multipliers had raised it to their own size
+    for (int b = 0; b < nb; ++b) bound_dual[b] = fixed[b] ? 0.0 : barrier_mu() / eps[b];
+    con = constraints_at(eps);
+    penalty_phase = con.max_defect > 1e-4;
+    damping = 1e-2;
+    rejections_in_a_row = 0;
+  };
   for (int it = 0; it < options.max_iterations; ++it) {
     if (deadline.passed()) {
       result.time_limited = true;
       break;
     }
+    if (stalled_at && it > stalled_at->give_up_at) break;
     const bool pen = penalty_phase;
     // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
     Vec grad = a_t * (w2.asDiagonal() * (a * eps - t)) + mu * (eps - start_eps);
@@ -551,30 +586,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       breakdowns_in_a_row = breakdown ? breakdowns_in_a_row + 1 : 0;
     }
     if (!barrier && breakdowns_in_a_row >= 3) {
-      barrier = true;
-      result.interior_point_from = it + 1;
-      std::fill(at_bound.begin(), at_bound.end(), 0);
-      multipliers.clear();
-      sticky.clear();
-      double mean = 0;
-      int count = 0;
-      for (int b = 0; b < nb; ++b)
-        if (!fixed[b]) {
-          mean += eps[b];
-          ++count;
-        }
-      mean = count ? mean / count : 0.0;
-      const double floor = std::max(0.1 * mean, 1e-4);
-      for (int b = 0; b < nb; ++b)
-        if (!fixed[b]) eps[b] = std::max(eps[b], floor);
-      barrier_unit = grad_scale * std::max(mean, 1e-3);
-      barrier_theta = 0.01;
-      nu = 0;  // the broken-down multipliers had raised it to their own size
-      for (int b = 0; b < nb; ++b) bound_dual[b] = fixed[b] ? 0.0 : barrier_mu() / eps[b];
-      con = constraints_at(eps);
-      penalty_phase = con.max_defect > 1e-4;
-      damping = 1e-2;
-      rejections_in_a_row = 0;
+      enter_interior_point(it, 0.1, 0.01);
       rec.delta_norm2 = 0;
       result.history.push_back(rec);
       result.iterations = it + 1;
@@ -606,7 +618,8 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     if (!delta.allFinite() || !lambda.allFinite()) {
       // A breakdown of the multiplier solve (an inconsistent linearisation): damp harder and
       // fall back to the penalty phase rather than take the step.
-      if (++non_finite_steps > 20)
+      if (++non_finite_steps > 20 && stalled_at) break;  // back to the stalled iterate, below
+      if (non_finite_steps > 20)
         throw Error(ErrorCode::solver_failed, "default-mode step is not finite at iteration " + std::to_string(it + 1),
                     "the mesh may have degenerate triangles; validate it first");
       for (int b = 0; b < nb; ++b)
@@ -785,6 +798,18 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
         all_kkt &= h->stationarity >= 0;
       }
       if (all_kkt && hi - lo <= 1e-7 * std::abs(hi) && biggest_step <= result.tolerance) {
+        // A stalled active set (flat, but short of first-order optimality; the liner and the
+        // anchored knee sleeve) goes on as the interior-point method, entered gently (slack
+        // bars lifted to 1e-3 of the mean strain, theta 1e-6) so as not to undo the progress.
+        // Should that phase fail, the stalled iterate is the answer, as before.
+        if (!barrier) {
+          // It gets as many iterations as the active set had, and at least 60 (it needed 27 to
+          // 37 on the liner and the knee sleeve).
+          stalled_at = StalledIterate{eps, result.history.back(), it + std::max(60, it + 1)};
+          enter_interior_point(it, 1e-3, 1e-6);
+          next_stall_check = it + stall_window;
+          continue;
+        }
         if (!barrier || barrier_theta <= barrier_theta_min) {
           result.stalled = true;
           break;
@@ -795,6 +820,16 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
         next_stall_check = it + stall_window;
       }
     }
+  }
+  if (stalled_at && !result.converged && !result.stalled) {
+    result.warnings.push_back("default mode: the interior-point phase after the stall at iteration " +
+                              std::to_string(result.interior_point_from) + " did not converge (" +
+                              (result.time_limited ? "time limit" : gave_up ? "gave up" : "out of iterations") +
+                              "); the result is the stalled flat iterate it started from");
+    eps = stalled_at->eps;
+    result.history.push_back(stalled_at->record);
+    result.stalled = true;
+    gave_up = false;
   }
   const Vec r = a * eps - t;
   result.final_residual_norm2 = r.dot(w2.asDiagonal() * r);

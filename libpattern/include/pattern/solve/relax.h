@@ -49,7 +49,7 @@ struct RelaxIteration {
   double residual_norm2 = 0;  // ||b_a||^2 + ||b_i||^2 (paper: weighted rows; default: weighted objective rows)
   double max_angle_defect = 0;  // rad, over interior vertices, before the step
   double step = 1.0;            // line-search step length (1 in paper mode)
-  int bars_at_zero = 0;  // default mode: bars held at eps = 0 by the bound, or below 1e-12 in the interior-point mode
+  int bars_at_zero = 0;  // default mode: bars held at eps = 0 by the bound, or below 1e-9 in the interior-point mode
   // Default mode, KKT phase: the largest violation of first-order optimality (gradient plus
   // multipliers times the constraint gradients, on free bars; its negative part on bars at
   // the bound), relative to the gradient at the first KKT iteration. -1 where not computed.
@@ -72,7 +72,7 @@ struct RelaxMetrics {
   double E_theta_max = 0;   // eq. 24, rad
   double strain_min = 0, strain_mean = 0, strain_max = 0;
   int bars = 0;
-  int bars_at_zero = 0;  // eps < 1e-12 (in default mode exactly 0 unless the interior-point method ran)
+  int bars_at_zero = 0;  // eps < 1e-9 (in default mode exactly 0 unless the interior-point method ran)
   int interior_vertices = 0;
   // The least mean area stretch any flat tensile pattern of the piece needs (area_stretch_bound.h);
   // absent for a piece without boundary.
