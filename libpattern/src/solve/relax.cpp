@@ -151,7 +151,8 @@ double largest_start_keeping_triangles(const RelaxModel& model, const std::vecto
 
 // Default mode: minimise the weighted equilibrium and pressure rows (linear in eps) subject to
 // exact flatness (developability, active eq. 8 and eq. 9 rows as equalities), sewn bars and
-// strain anchors fixed, and eps >= 0 by an active set. Each step is the equality-constrained
+// strain anchors fixed, and eps >= 0 by an active set (by a primal-dual barrier where that
+// breaks down or stalls, docs/solver.md item 12). Each step is the equality-constrained
 // Gauss-Newton (KKT) step, computed with one positive definite factorisation of
 // H + rho G^T G and Uzawa updates of the multipliers; a backtracking line search on an exact
 // penalty merit function globalises it.
@@ -384,8 +385,8 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
   int non_finite_steps = 0;
   double grad_scale = -1;  // |gradient|_inf at the first KKT iteration
   constexpr int stall_window = 15;
-  // From the current lengths: slack bars lifted to `lift` times the mean strain, the barrier at
-  // `theta`.
+  // From the current lengths: slack bars lifted to `lift` times the mean strain (at least 1e-4),
+  // the barrier at `theta`.
   auto enter_interior_point = [&](int it, double lift, double theta) {
     barrier = true;
     result.interior_point_from = it + 1;
@@ -580,13 +581,16 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     // multipliers' Schur complement loses rank (multipliers 1e43 to 1e61). A single such
     // iteration recovers (the anchored knee sleeve shows one or two); three in a row never did,
     // so the solve goes on as an interior-point method from the current lengths, the slack bars
-    // lifted to a tenth of the mean strain.
-    if (!pen && factorised) {
+    // lifted to a tenth of the mean strain. (Penalty iterations end a row.)
+    if (pen) {
+      breakdowns_in_a_row = 0;
+    } else if (factorised) {
       const bool breakdown = !lambda.allFinite() || !delta.allFinite() || rec.stationarity > 1e6;
       breakdowns_in_a_row = breakdown ? breakdowns_in_a_row + 1 : 0;
     }
     if (!barrier && breakdowns_in_a_row >= 3) {
       enter_interior_point(it, 0.1, 0.01);
+      next_stall_check = it + stall_window;
       rec.delta_norm2 = 0;
       result.history.push_back(rec);
       result.iterations = it + 1;
@@ -700,6 +704,9 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     }
     alpha *= 2.0;
     const bool first_trial = alpha == alpha_first;
+    // A step the fraction to the boundary cut short is small because a bar is near its bound,
+    // not because the iterate has stopped moving.
+    const bool step_cut = barrier && alpha_first < 1.0;
     if (accept && alpha < 1.0)
       for (int b = 0; b < nb; ++b)
         if (at_bound[b] && trial[b] > 0) at_bound[b] = 0;
@@ -749,7 +756,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       // ten times the barrier parameter, and nearly flat), or once the steps have died out.
       if (barrier && !pen && barrier_theta > barrier_theta_min &&
           ((rec.stationarity >= 0 && rec.stationarity <= 10.0 * barrier_theta && con.max_defect <= 1e-6) ||
-           (rec.delta_norm2 <= result.tolerance && damping < 1.0))) {
+           (rec.delta_norm2 <= result.tolerance && damping < 1.0 && !step_cut))) {
         lower_barrier();
         damping = std::max(damping, 1e-4);
       }
@@ -778,7 +785,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     // no row determines (seen at 5e-12 for 400 iterations on the 8 mm cylinder with one strain
     // anchor, stationarity 1e-10) while nothing that matters moves.
     if (accept && !pen && damping < 1.0 && flat_enough(con) && (!barrier || barrier_theta <= barrier_theta_min) &&
-        (rec.delta_norm2 <= result.tolerance ||
+        ((rec.delta_norm2 <= result.tolerance && !step_cut) ||
          (barrier && rec.stationarity >= 0 && rec.stationarity <= 10.0 * barrier_theta_min))) {
       result.converged = true;
       break;
@@ -800,8 +807,9 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       if (all_kkt && hi - lo <= 1e-7 * std::abs(hi) && biggest_step <= result.tolerance) {
         // A stalled active set (flat, but short of first-order optimality; the liner and the
         // anchored knee sleeve) goes on as the interior-point method, entered gently (slack
-        // bars lifted to 1e-3 of the mean strain, theta 1e-6) so as not to undo the progress.
-        // Should that phase fail, the stalled iterate is the answer, as before.
+        // bars lifted to 1e-3 of the mean strain or 1e-4, whichever is larger; theta 1e-6) so
+        // as not to undo the progress. Should that phase fail, the stalled iterate is the
+        // answer, as before.
         if (!barrier) {
           // It gets as many iterations as the active set had, and at least 60 (it needed 27 to
           // 37 on the liner and the knee sleeve).
@@ -821,10 +829,15 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       }
     }
   }
-  if (stalled_at && !result.converged && !result.stalled) {
+  // The interior-point phase after a stall: where it failed, or stalled itself no lower than
+  // the iterate it started from, that iterate is the answer.
+  if (stalled_at && !result.converged && (!result.stalled || objective(stalled_at->eps) <= objective(eps))) {
     result.warnings.push_back("default mode: the interior-point phase after the stall at iteration " +
                               std::to_string(result.interior_point_from) + " did not converge (" +
-                              (result.time_limited ? "time limit" : gave_up ? "gave up" : "out of iterations") +
+                              (result.stalled       ? "it stalled too"
+                               : result.time_limited ? "time limit"
+                               : gave_up             ? "gave up"
+                                                     : "out of iterations") +
                               "); the result is the stalled flat iterate it started from");
     eps = stalled_at->eps;
     result.history.push_back(stalled_at->record);

@@ -72,7 +72,7 @@ struct RelaxMetrics {
   double E_theta_max = 0;   // eq. 24, rad
   double strain_min = 0, strain_mean = 0, strain_max = 0;
   int bars = 0;
-  int bars_at_zero = 0;  // eps < 1e-9 (in default mode exactly 0 unless the interior-point method ran)
+  int bars_at_zero = 0;  // eps < 1e-9 (the bound's exact zeros, and the barrier's small positive strains)
   int interior_vertices = 0;
   // The least mean area stretch any flat tensile pattern of the piece needs (area_stretch_bound.h);
   // absent for a piece without boundary.
@@ -121,8 +121,10 @@ struct RelaxResult {
   // only the compromise the metrics report.
   bool projected_flat = false;
   // Default mode: the iteration (1-based) from which the bounds eps >= 0 were kept by a barrier
-  // instead of the active set, because the active set's multiplier solve broke down three
-  // iterations in a row; -1 where it did not.
+  // instead of the active set, because the active set's multiplier solve broke down three KKT
+  // iterations in a row or the active set stalled; -1 where neither happened. (After a stall
+  // the result may still be the stalled iterate, with a warning, where the barrier phase did
+  // not do better.)
   int interior_point_from = -1;
   double tolerance = 0;
   double final_delta_norm2 = 0;
