@@ -818,7 +818,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
           next_stall_check = it + stall_window;
           continue;
         }
-        if (!barrier || barrier_theta <= barrier_theta_min) {
+        if (barrier_theta <= barrier_theta_min) {
           result.stalled = true;
           break;
         }
