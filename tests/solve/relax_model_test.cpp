@@ -27,6 +27,14 @@ Garment small_garment(PressureModel model) {
   return g;
 }
 
+// Every inequality row, holding or not, so that a row can be followed across perturbations.
+RowSelection every_row() {
+  RowSelection s;
+  s.boundary_angle_rows = InequalityRows::all;
+  s.triangle_rows = InequalityRows::all;
+  return s;
+}
+
 Eigen::VectorXd random_values(int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.2, 0.6);
@@ -37,7 +45,7 @@ Eigen::VectorXd random_values(int n, unsigned seed) {
 
 // Max |J - J_fd| over the rows of `kind`, relative to max |J|; and how many rows were checked.
 std::pair<double, int> jacobian_error(const RelaxModel& model, const Eigen::VectorXd& x, RelaxVariables vars, RowKind kind) {
-  const RowEvaluation base = evaluate_rows(model, x, vars, true);
+  const RowEvaluation base = evaluate_rows(model, x, vars, every_row());
   const Eigen::MatrixXd j = Eigen::MatrixXd(base.jacobian);
   double worst = 0, scale = 0;
   int rows = 0;
@@ -46,8 +54,8 @@ std::pair<double, int> jacobian_error(const RelaxModel& model, const Eigen::Vect
     Eigen::VectorXd xp = x, xm = x;
     xp[c] += h;
     xm[c] -= h;
-    const RowEvaluation ep = evaluate_rows(model, xp, vars, true);
-    const RowEvaluation em = evaluate_rows(model, xm, vars, true);
+    const RowEvaluation ep = evaluate_rows(model, xp, vars, every_row());
+    const RowEvaluation em = evaluate_rows(model, xm, vars, every_row());
     // Rows are matched by (kind, where): the active set must not change under the perturbation.
     std::map<std::pair<int, int>, int> index_p, index_m;
     for (size_t i = 0; i < ep.kinds.size(); ++i) index_p[{static_cast<int>(ep.kinds[i]), ep.where[i]}] = static_cast<int>(i);
@@ -63,6 +71,47 @@ std::pair<double, int> jacobian_error(const RelaxModel& model, const Eigen::Vect
     }
   }
   return {scale > 0 ? worst / scale : worst, rows};
+}
+
+// The solver's line search reads residuals only; they must be those of the full evaluation, bit
+// for bit, or its accepted step would differ from the one the Jacobian is built for.
+TEST(relax_model, residual_only_evaluation_gives_the_same_rows_and_residuals_without_a_jacobian) {
+  const Garment g = small_garment(PressureModel::membrane);
+  for (const RelaxMode mode : {RelaxMode::paper, RelaxMode::standard}) {
+    RelaxModelOptions o;
+    o.mode = mode;
+    const RelaxModel model = build_relax_model(g, o);
+    Eigen::VectorXd x = random_values(model.bar_count, 5);
+    const auto& fb = model.face_bars[3];  // one violated triangle, as in the Jacobian test
+    x[fb[0]] = 0.01;
+    x[fb[1]] = x[fb[2]] = 4.0;
+    for (const RelaxVariables vars : {RelaxVariables::root, RelaxVariables::strain})
+      for (const InequalityRows which : {InequalityRows::violated, InequalityRows::all}) {
+        RowSelection full;
+        full.boundary_angle_rows = full.triangle_rows = which;
+        RowSelection values_only = full;
+        values_only.jacobian = false;
+        const RowEvaluation a = evaluate_rows(model, x, vars, full);
+        const RowEvaluation b = evaluate_rows(model, x, vars, values_only);
+        ASSERT_GT(a.jacobian.nonZeros(), 0);
+        EXPECT_EQ(b.jacobian.nonZeros(), 0);
+        ASSERT_EQ(a.kinds, b.kinds);
+        ASSERT_EQ(a.where, b.where);
+        ASSERT_EQ(a.residual.size(), b.residual.size());
+        for (int i = 0; i < a.residual.size(); ++i) EXPECT_EQ(a.residual[i], b.residual[i]) << "row " << i;
+        EXPECT_EQ(a.weight, b.weight);
+        int triangles = 0;
+        for (RowKind k : a.kinds) triangles += k == RowKind::triangle;
+        if (which == InequalityRows::all)
+          EXPECT_EQ(triangles, static_cast<int>(model.face_bars.size()));
+        else
+          EXPECT_GE(triangles, 1);
+        RowSelection no_linear = full;
+        no_linear.linear_rows = false;
+        const RowEvaluation c = evaluate_rows(model, x, vars, no_linear);
+        EXPECT_EQ(c.kinds.size() + model.linear_rows.size(), a.kinds.size());
+      }
+  }
 }
 
 class RowJacobian : public ::testing::TestWithParam<std::tuple<RowKind, RelaxMode, RelaxVariables>> {};
@@ -83,7 +132,7 @@ TEST_P(RowJacobian, jacobian_matches_central_differences) {
     x[fb[1]] = big;
     x[fb[2]] = big;
   }
-  const RowEvaluation ev = evaluate_rows(model, x, vars, true);
+  const RowEvaluation ev = evaluate_rows(model, x, vars, every_row());
   int present = 0;
   for (RowKind k : ev.kinds) present += k == kind;
   ASSERT_GT(present, 0) << "no row of kind " << to_string(kind) << " at this point";
@@ -132,7 +181,7 @@ TEST(relax_model, angle_sum_hessian_matches_differences_of_the_jacobian) {
   const Eigen::MatrixXd h = Eigen::MatrixXd(angle_sum_hessian(model, eps, mult));
   // Gradient of sum_r mult_r * anglesum_r, from the developability and boundary rows.
   auto gradient = [&](const Eigen::VectorXd& e) {
-    const RowEvaluation ev = evaluate_rows(model, e, RelaxVariables::strain, true);
+    const RowEvaluation ev = evaluate_rows(model, e, RelaxVariables::strain, every_row());
     Eigen::VectorXd w = Eigen::VectorXd::Zero(ev.residual.size());
     for (size_t i = 0; i < ev.kinds.size(); ++i)
       if (ev.kinds[i] == RowKind::developability || ev.kinds[i] == RowKind::boundary_angle) w[i] = mult[ev.where[i]];

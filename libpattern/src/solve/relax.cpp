@@ -299,8 +299,15 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     std::vector<ConstraintKey> keys;
     double max_defect = 0;
   };
-  auto constraints_at = [&](const Vec& e) {
-    const RowEvaluation ev = evaluate_rows(model, e, RelaxVariables::strain, true);
+  // Without `with_gradient`, `g` is left empty: a line-search trial needs the values only, and
+  // the accepted point is evaluated again with its gradient.
+  auto constraints_at = [&](const Vec& e, bool with_gradient = true) {
+    RowSelection selection;
+    selection.linear_rows = false;
+    selection.boundary_angle_rows = InequalityRows::all;
+    selection.triangle_rows = barrier ? InequalityRows::all : InequalityRows::violated;
+    selection.jacobian = with_gradient;
+    const RowEvaluation ev = evaluate_rows(model, e, RelaxVariables::strain, selection);
     std::vector<int> rows;
     Constraints out;
     for (size_t i = 0; i < ev.kinds.size(); ++i) {
@@ -319,12 +326,12 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       out.keys.push_back(key);
     }
     out.c.resize(static_cast<int>(rows.size()));
+    for (size_t r = 0; r < rows.size(); ++r) out.c[static_cast<int>(r)] = ev.residual[rows[r]];
+    if (!with_gradient) return out;
     std::vector<Eigen::Triplet<double>> gt;
     SpMat jt = ev.jacobian.transpose();  // column i = row i's gradient
-    for (size_t r = 0; r < rows.size(); ++r) {
-      out.c[static_cast<int>(r)] = ev.residual[rows[r]];
+    for (size_t r = 0; r < rows.size(); ++r)
       for (SpMat::InnerIterator it(jt, rows[r]); it; ++it) gt.emplace_back(static_cast<int>(r), it.row(), it.value());
-    }
     out.g.resize(static_cast<int>(rows.size()), nb);
     out.g.setFromTriplets(gt.begin(), gt.end());
     return out;
@@ -663,7 +670,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       trial = eps + alpha * delta;
       for (int b = 0; b < nb; ++b)
         if (!barrier && (trial[b] < 0 || (alpha == 1.0 && at_bound[b]))) trial[b] = 0;  // exactly on the bound
-      ct = constraints_at(trial);
+      ct = constraints_at(trial, false);
       const double f1 = merit_objective(trial);
       const double c1 = ct.c.size() ? ct.c.lpNorm<Eigen::Infinity>() : 0.0;
       const double phi = merit(f1, ct.c);
@@ -690,7 +697,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
         if (inside) {
           for (int b = 0; b < nb; ++b)
             if (corrected[b] < 0 || at_bound[b]) corrected[b] = 0;
-          Constraints cc = constraints_at(corrected);
+          Constraints cc = constraints_at(corrected, false);
           const double f2 = merit_objective(corrected);
           const double c2 = cc.c.size() ? cc.c.lpNorm<Eigen::Infinity>() : 0.0;
           if (merit(f2, cc.c) <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
@@ -711,6 +718,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       for (int b = 0; b < nb; ++b)
         if (at_bound[b] && trial[b] > 0) at_bound[b] = 0;
     if (accept) {
+      ct = constraints_at(trial);  // before the working set below changes
       multipliers.clear();
       sticky.clear();
       for (int i = 0; i < con.c.size(); ++i) {
@@ -853,7 +861,12 @@ double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
 // The largest violation of flatness over every flatness row (flatness_row_violation).
 double flatness_violation(const RelaxModel& model, const Vec& eps) {
-  const RowEvaluation ev = evaluate_rows(model, eps, RelaxVariables::strain, true);
+  RowSelection selection;
+  selection.linear_rows = false;
+  selection.boundary_angle_rows = InequalityRows::all;
+  selection.triangle_rows = InequalityRows::all;
+  selection.jacobian = false;
+  const RowEvaluation ev = evaluate_rows(model, eps, RelaxVariables::strain, selection);
   double worst = 0;
   for (size_t i = 0; i < ev.kinds.size(); ++i)
     worst = std::max(worst, flatness_row_violation(ev.kinds[i], ev.residual[static_cast<int>(i)]));

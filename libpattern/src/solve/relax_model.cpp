@@ -419,9 +419,10 @@ std::vector<double> relaxed_angle_sums(const RelaxModel& model, const std::vecto
 }
 
 RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& values, RelaxVariables vars,
-                            bool all_inequality_rows) {
+                            const RowSelection& selection) {
   const int nb = model.bar_count;
   const bool root = vars == RelaxVariables::root;
+  const bool with_jacobian = selection.jacobian;
   // d eps / d value and d l0 / d value per bar.
   std::vector<double> eps(nb), deps(nb), rest(nb), drest(nb);
   for (int b = 0; b < nb; ++b) {
@@ -433,10 +434,8 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
   }
   // This runs several times per solver iteration (every line-search trial): the row buffers are
   // sized once, from the model, instead of growing row by row.
-  size_t max_rows = model.linear_rows.size() + model.angle_rows.size() + model.face_bars.size() + (root ? nb : 0);
-  size_t max_entries = 3 * model.face_bars.size() + (root ? nb : 0);
-  for (const auto& row : model.linear_rows) max_entries += row.coeffs.size();
-  for (const auto& row : model.angle_rows) max_entries += 3 * row.corners.size();
+  const size_t linear_rows = selection.linear_rows ? model.linear_rows.size() : 0;
+  const size_t max_rows = linear_rows + model.angle_rows.size() + model.face_bars.size() + (root ? nb : 0);
   RowEvaluation out;
   std::vector<double> residual, weight;
   residual.reserve(max_rows);
@@ -444,42 +443,57 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
   out.kinds.reserve(max_rows);
   out.where.reserve(max_rows);
   RowMajorBuilder jacobian;
-  jacobian.reserve(max_rows, max_entries);
+  if (with_jacobian) {
+    size_t max_entries = 3 * model.face_bars.size() + (root ? nb : 0);
+    for (size_t i = 0; i < linear_rows; ++i) max_entries += model.linear_rows[i].coeffs.size();
+    for (const auto& row : model.angle_rows) max_entries += 3 * row.corners.size();
+    jacobian.reserve(max_rows, max_entries);
+  }
   auto add_row = [&](RowKind kind, double r, double w, int at) {
     residual.push_back(r);
     weight.push_back(w);
     out.kinds.push_back(kind);
     out.where.push_back(at);
   };
-  for (size_t i = 0; i < model.linear_rows.size(); ++i) {
+  for (size_t i = 0; i < linear_rows; ++i) {
     const auto& row = model.linear_rows[i];
     double r = -row.target;
     for (const auto& [b, c] : row.coeffs) r += c * eps[b];
     add_row(row.kind, r, row.weight, static_cast<int>(i));
+    if (!with_jacobian) continue;
     for (const auto& [b, c] : row.coeffs) jacobian.add(b, c * deps[b]);
     jacobian.end_row();
   }
+  const bool all_boundary_angles = selection.boundary_angle_rows == InequalityRows::all;
   for (size_t i = 0; i < model.angle_rows.size(); ++i) {
     const auto& row = model.angle_rows[i];
     double sum = 0;
-    for (const auto& [f, c] : row.corners) {
-      const auto& fb = model.face_bars[f];
-      const int a = fb[c], b = fb[(c + 1) % 3], d = fb[(c + 2) % 3];
-      const AngleWithGradient g = corner_angle(rest[a], rest[b], rest[d]);
-      sum += g.angle;
-      jacobian.add(a, g.da * drest[a]);
-      jacobian.add(b, g.db * drest[b]);
-      jacobian.add(d, g.dc * drest[d]);
+    if (with_jacobian) {
+      for (const auto& [f, c] : row.corners) {
+        const auto& fb = model.face_bars[f];
+        const int a = fb[c], b = fb[(c + 1) % 3], d = fb[(c + 2) % 3];
+        const AngleWithGradient g = corner_angle(rest[a], rest[b], rest[d]);
+        sum += g.angle;
+        jacobian.add(a, g.da * drest[a]);
+        jacobian.add(b, g.db * drest[b]);
+        jacobian.add(d, g.dc * drest[d]);
+      }
+    } else {
+      for (const auto& [f, c] : row.corners) {
+        const auto& fb = model.face_bars[f];
+        sum += angle_from_lengths(rest[fb[c]], rest[fb[(c + 1) % 3]], rest[fb[(c + 2) % 3]]);
+      }
     }
     const double r = sum - two_pi;
-    if (!row.interior && !(r > 0) && !all_inequality_rows) {
-      jacobian.discard_row();
+    if (!row.interior && !(r > 0) && !all_boundary_angles) {
+      if (with_jacobian) jacobian.discard_row();
       continue;
     }
     add_row(row.interior ? RowKind::developability : RowKind::boundary_angle, r, model.developability_weight,
             static_cast<int>(i));
-    jacobian.end_row();
+    if (with_jacobian) jacobian.end_row();
   }
+  const bool all_triangles = selection.triangle_rows == InequalityRows::all;
   for (size_t f = 0; f < model.face_bars.size(); ++f) {
     const auto& fb = model.face_bars[f];
     int longest = 0;
@@ -487,8 +501,9 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
       if (rest[fb[k]] > rest[fb[longest]]) longest = k;
     const int kb = fb[longest], ib = fb[(longest + 1) % 3], jb = fb[(longest + 2) % 3];
     const double r = rest[ib] + rest[jb] - (1.0 + model.triangle_margin) * rest[kb];
-    if (!(r < 0) && !all_inequality_rows) continue;
+    if (!(r < 0) && !all_triangles) continue;
     add_row(RowKind::triangle, r, 1.0, static_cast<int>(f));
+    if (!with_jacobian) continue;
     jacobian.add(ib, drest[ib]);
     jacobian.add(jb, drest[jb]);
     jacobian.add(kb, -(1.0 + model.triangle_margin) * drest[kb]);
@@ -500,13 +515,14 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
         add_row(RowKind::sewn, values[b], 1.0, b);
       else
         add_row(RowKind::damping, 0.0, 1.0, b);
+      if (!with_jacobian) continue;
       jacobian.add(b, 1.0);
       jacobian.end_row();
     }
   const int rows = static_cast<int>(residual.size());
   out.residual = Eigen::Map<Eigen::VectorXd>(residual.data(), rows);
   out.weight = Eigen::Map<Eigen::VectorXd>(weight.data(), rows);
-  out.jacobian = jacobian.to_matrix(nb);
+  if (with_jacobian) out.jacobian = jacobian.to_matrix(nb);
   return out;
 }
 

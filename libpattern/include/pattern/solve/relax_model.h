@@ -119,14 +119,26 @@ std::vector<double> relaxed_lengths(const RelaxModel& model, const Eigen::Vector
 // Angle sum of the relaxed lengths at every angle row.
 std::vector<double> relaxed_angle_sums(const RelaxModel& model, const std::vector<double>& rest);
 
-// Evaluates the rows at `values`: every linear row, the developability rows of interior
-// vertices, the boundary-angle rows whose eq. 8 is violated, the triangle rows whose eq. 9 is
-// violated (or nearly, within the margin) and, in root variables, one sewn or damping row per
-// bar. `all_inequality_rows` keeps every boundary-angle and triangle row, holding or not
-// (residual as is), so that a working set can keep a row that holds (default mode's sticky
-// rows) and tests can follow a row across perturbations.
+// Which rows evaluate_rows emits, and whether it builds their Jacobian.
+enum class InequalityRows {
+  violated,  // eq. 8 / eq. 9 violated (a triangle within the margin counts as violated)
+  all,       // every row, holding or not (residual as is)
+};
+struct RowSelection {
+  bool linear_rows = true;  // equilibrium, pressure and strain-anchor rows
+  InequalityRows boundary_angle_rows = InequalityRows::violated;
+  InequalityRows triangle_rows = InequalityRows::violated;
+  // Without it `jacobian` is left empty: a merit or flatness test reads residuals only, and the
+  // Jacobian is most of the cost (every line-search trial evaluates the rows).
+  bool jacobian = true;
+};
+
+// Evaluates the rows at `values`: the linear rows, the developability rows of interior
+// vertices, the boundary-angle and triangle rows `selection` asks for and, in root variables,
+// one sewn or damping row per bar. Keeping rows that hold lets a working set keep a row that
+// holds (default mode's sticky rows) and tests follow a row across perturbations.
 RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& values, RelaxVariables vars,
-                            bool all_inequality_rows = false);
+                            const RowSelection& selection = {});
 
 // Sum over angle rows r of multipliers[r] * (Hessian of row r's angle sum by eps), #bars by
 // #bars, in strain variables: the constraint-curvature term of the Lagrangian's Hessian that
