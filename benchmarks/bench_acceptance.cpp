@@ -455,16 +455,17 @@ void print_tables(const json& results, const Args& args) {
                                         : (e["source"].get<std::string>() + ", " + std::to_string(e["faces"].get<int>()) +
                                            " faces, " + std::to_string(e["bars"].get<int>()) + " bars")
                                               .c_str());
-    std::printf("%-18s %-7s %2s %4s %4s %5s %4s %9s %9s %9s %7s %9s %9s %9s %9s %9s %5s %6s %4s\n", "mesh", "mode", "an", "it",
-                "conv", "stall", "ip", "Eth_max", "Eth_mean", "E_F", "E_F_rel", "E_P", "E_P_rel", "eps_min", "eps_mean", "eps_max", "zero", "cpu_s",
+    std::printf("%-18s %-7s %2s %4s %4s %5s %4s %9s %9s %9s %9s %7s %9s %9s %9s %9s %9s %5s %6s %4s\n", "mesh", "mode", "an", "it",
+                "conv", "stall", "ip", "stat", "Eth_max", "Eth_mean", "E_F", "E_F_rel", "E_P", "E_P_rel", "eps_min", "eps_mean", "eps_max", "zero", "cpu_s",
                 "met");
     for (const json& r : results["real_meshes"]["runs"]) {
       const json m = r.value("metrics", json::object());
       const int ip = r.value("interior_point_from", -1);
-      std::printf("%-18s %-7s %2d %4s %4s %5s %4s %9s %9s %9s %7s %9s %9s %9s %9s %9s %5s %6s %4s%s\n",
+      std::printf("%-18s %-7s %2d %4s %4s %5s %4s %9s %9s %9s %9s %7s %9s %9s %9s %9s %9s %5s %6s %4s%s\n",
                   r["mesh"].get<std::string>().c_str(), r["mode"].get<std::string>().c_str(), r["anchors"].get<int>(),
                   fmt(r.value("iterations", json()), "%.0f").c_str(), yes_no(r, "converged").c_str(), yes_no(r, "stalled").c_str(),
-                  ip > 0 ? std::to_string(ip).c_str() : "-", fmt(m.value("E_theta_max", json())).c_str(), fmt(m.value("E_theta_mean", json())).c_str(),
+                  ip > 0 ? std::to_string(ip).c_str() : "-", fmt(r.value("final_stationarity", json())).c_str(),
+                  fmt(m.value("E_theta_max", json())).c_str(), fmt(m.value("E_theta_mean", json())).c_str(),
                   fmt(m.value("E_F", json())).c_str(), fmt(m.value("E_F_relative", json()), "%.3f").c_str(),
                   fmt(m.value("E_P", json())).c_str(),
                   fmt(m.value("E_P_relative", json())).c_str(), fmt(m.value("strain_min", json())).c_str(),

@@ -154,6 +154,37 @@ TEST(scenes, forearm_scene_gives_front_and_back_sewn_on_two_seams) {
   expect_remesh_quality(chain);
 }
 
+// The bound active set's step test passes on the free forearm sleeve while 35 bars locked on
+// the bound by the anti-cycling rule still want to leave it (stationarity 0.64, the other bars
+// optimal to 1e-7): the locks are released and the solve goes on to first-order optimality.
+TEST(scenes, free_forearm_sleeve_converges_first_order_optimal_once_its_locked_bars_are_released) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
+  testing::TempDir dir;
+  const Chain chain = run_chain(scene_path("forearm_two_piece"), to_tags, dir / "out");
+  ASSERT_EQ(chain.garment.pieces.size(), 2u);
+  const RelaxResult r = relax_lengths(chain.garment, {});
+  ASSERT_FALSE(r.history.empty());
+  ASSERT_EQ(r.pieces.size(), 2u);
+  EXPECT_TRUE(r.converged);
+  EXPECT_FALSE(r.stalled);
+  EXPECT_EQ(r.interior_point_from, -1) << "the active set alone";
+  // The release happened: on the way a step small enough for the step test was taken at a
+  // stationarity of 0.1 or more (the locked bars').
+  bool step_test_passed_short_of_optimality = false;
+  for (size_t i = 0; i + 1 < r.history.size(); ++i)
+    step_test_passed_short_of_optimality |= r.history[i].delta_norm2 > 0 && r.history[i].delta_norm2 <= r.tolerance &&
+                                            r.history[i].stationarity >= 0.1;
+  EXPECT_TRUE(step_test_passed_short_of_optimality);
+  for (const std::string& w : r.warnings) EXPECT_EQ(w.find("first-order optimality"), std::string::npos) << w;
+  const double stationarity = r.history.back().stationarity;
+  EXPECT_GE(stationarity, 0.0);
+  EXPECT_LE(stationarity, 1e-5) << r.iterations << " iterations";
+  for (const auto& piece : r.pieces) {
+    EXPECT_LE(piece.metrics.E_theta_max, 1e-9);
+    EXPECT_GE(piece.metrics.strain_min, 0.0);
+  }
+}
+
 TEST(scenes, tights_scene_cuts_sixteen_disks_sewn_on_thirty_four_seams_with_quality) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
   testing::TempDir dir;

@@ -279,6 +279,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
   std::vector<int> times_freed(nb, 0);
   constexpr int max_times_freed = 3;
   constexpr int max_lock_releases = 5;
+  constexpr int stall_window = 15;
   int lock_releases = 0;
   int next_release = 0;
   std::map<ConstraintKey, double> multipliers;
@@ -382,16 +383,27 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
   double rho_p = -1;
   int rejections_in_a_row = 0;
   int breakdowns_in_a_row = 0;  // KKT iterations whose multiplier solve broke down
-  struct StalledIterate {
+  // A flat iterate the solve went on from, and returns to should the going-on not do better:
+  // the active set's stall (continued by the interior-point method), or its step-test
+  // convergence with locked bars that keep it from first-order optimality (continued with the
+  // locks released).
+  enum class SavedBecause { stalled, locked_bars };
+  struct SavedIterate {
     Vec eps;
     RelaxIteration record;
-    int give_up_at = 0;  // the interior-point phase's last iteration
+    int give_up_at = 0;  // the going-on's last iteration
+    SavedBecause because = SavedBecause::stalled;
+    int iteration = 0;  // 1-based
   };
-  std::optional<StalledIterate> stalled_at;
+  std::optional<SavedIterate> saved;
   int next_stall_check = 0;
   int non_finite_steps = 0;
   double grad_scale = -1;  // |gradient|_inf at the first KKT iteration
-  constexpr int stall_window = 15;
+  // The iterations a release of the locks gets to reach a first-order optimal point.
+  constexpr int lock_release_budget = 40;
+  double last_locked_stationarity = 0;  // at the last release at convergence
+  bool locked_again = false;            // and the release did not lower it
+  bool steps_not_finite = false;        // the going-on from a saved iterate ended so
   // From the current lengths: slack bars lifted to `lift` times the mean strain (at least 1e-4),
   // the barrier at `theta`.
   auto enter_interior_point = [&](int it, double lift, double theta) {
@@ -425,7 +437,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       result.time_limited = true;
       break;
     }
-    if (stalled_at && it > stalled_at->give_up_at) break;
+    if (saved && it > saved->give_up_at) break;
     const bool pen = penalty_phase;
     // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
     Vec grad = a_t * (w2.asDiagonal() * (a * eps - t)) + mu * (eps - start_eps);
@@ -538,12 +550,16 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       if (added == 0 && freed == 0) break;
     }
     RelaxIteration rec;
+    // Largest violation of first-order optimality over the bars not locked on the bound, and
+    // over the locked ones (unscaled; -1 where this iteration did not compute them).
+    double worst_open = -1, worst_locked = -1;
+    Vec stat;
     // First-order optimality of the current iterate, relative to the gradient at the start:
     // the multipliers balance the gradient on the free bars, and no bar on the bound would
     // rather move off it. Small steps alone do not show it: heavy damping makes them small too.
     if (grad_scale < 0 && !pen) grad_scale = std::max(grad.lpNorm<Eigen::Infinity>(), 1e-300);
     if (!pen && factorised && delta.allFinite() && lambda.allFinite()) {
-      const Vec stat = grad + gt * lambda;
+      stat = grad + gt * lambda;
       // A bar locked on the bound early, while the active set was still settling, can be all
       // that keeps a settled iterate from first-order optimality (seen on the 2 mm FEA cylinder,
       // R 64.75 mm, 50 Pa: 8 bars locked by iteration 11 held the stationarity at 1.3e-3 for 490
@@ -555,7 +571,7 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       // waiting for exact flatness missed R 54.75 mm, 100 Pa, whose iterate never got below
       // 3.6e-10 rad with the lock; without the stuck test a release stopped R 54.75 mm, 150 Pa
       // from converging.)
-      double worst_open = 0, worst_locked = 0;
+      worst_open = worst_locked = 0;
       for (int b = 0; b < nb; ++b) {
         if (fixed[b]) continue;
         const double v = at_bound[b] ? std::max(0.0, -stat[b]) : std::abs(stat[b]);
@@ -596,6 +612,9 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       breakdowns_in_a_row = breakdown ? breakdowns_in_a_row + 1 : 0;
     }
     if (!barrier && breakdowns_in_a_row >= 3) {
+      // After a release of locks (below) the interior-point phase gets the budget it gets
+      // after a stall.
+      if (saved) saved->give_up_at = it + std::max(60, it + 1);
       enter_interior_point(it, 0.1, 0.01);
       next_stall_check = it + stall_window;
       rec.delta_norm2 = 0;
@@ -629,7 +648,10 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     if (!delta.allFinite() || !lambda.allFinite()) {
       // A breakdown of the multiplier solve (an inconsistent linearisation): damp harder and
       // fall back to the penalty phase rather than take the step.
-      if (++non_finite_steps > 20 && stalled_at) break;  // back to the stalled iterate, below
+      if (++non_finite_steps > 20 && saved) {
+        steps_not_finite = true;
+        break;  // back to the saved iterate, below
+      }
       if (non_finite_steps > 20)
         throw Error(ErrorCode::solver_failed, "default-mode step is not finite at iteration " + std::to_string(it + 1),
                     "the mesh may have degenerate triangles; validate it first");
@@ -795,6 +817,39 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
     if (accept && !pen && damping < 1.0 && flat_enough(con) && (!barrier || barrier_theta <= barrier_theta_min) &&
         ((rec.delta_norm2 <= result.tolerance && !step_cut) ||
          (barrier && rec.stationarity >= 0 && rec.stationarity <= 10.0 * barrier_theta_min))) {
+      // The step test also passes where bars locked on the bound by the anti-cycling rule want
+      // to leave it while the rest is optimal: 11 of the 16 real-mesh cases that converged in
+      // the sixth session did so at stationarity 0.09 to 1.8, the free bars at 1e-9 to 2e-7.
+      // The locks are released and the solve goes on: the forearm, the liner with 3 and 4
+      // anchors and the socks with 1 then converge first-order optimal. Where the bars lock
+      // again with no progress, or going on takes longer than lock_release_budget, the
+      // converged iterate is the answer, as before. (Going on from it by the interior-point
+      // method instead was measured: within 60 iterations it converged only on the socks with
+      // 4 anchors and the free forearm.)
+      if (!barrier && worst_locked > 100.0 * worst_open && worst_locked > 1e-6 * grad_scale) {
+        if (saved) {
+          // Locked again: released again while each release lowers the stationarity by 30 %
+          // or more (the forearm: 0.64, 0.017, then optimal; 0.13, 5.3e-3, 3.0e-3, then
+          // optimal); otherwise back to the first converged iterate (the socks with 3 anchors:
+          // 1.85, then 1.83).
+          // Either way this iterate, flat and past the step test too, replaces the saved one
+          // where it is lower by the objective.
+          if (objective(eps) < objective(saved->eps)) *saved = {eps, result.history.back(), 0, SavedBecause::locked_bars, it + 1};
+          if (!(rec.stationarity <= 0.7 * last_locked_stationarity)) {
+            locked_again = true;
+            break;
+          }
+        } else {
+          saved = SavedIterate{eps, result.history.back(), 0, SavedBecause::locked_bars, it + 1};
+        }
+        saved->give_up_at = it + lock_release_budget;
+        next_stall_check = it + stall_window;  // the window held the steps before the release
+        last_locked_stationarity = rec.stationarity;
+        // Every lock, not only those of the bars that want to leave (releasing only those, the
+        // forearm with 1, 3 and 4 anchors did not converge within 60 iterations).
+        for (int b = 0; b < nb; ++b) times_freed[b] = std::min(times_freed[b], max_times_freed - 1);
+        continue;
+      }
       result.converged = true;
       break;
     }
@@ -817,11 +872,12 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
         // anchored knee sleeve) goes on as the interior-point method, entered gently (slack
         // bars lifted to 1e-3 of the mean strain or 1e-4, whichever is larger; theta 1e-6) so
         // as not to undo the progress. Should that phase fail, the stalled iterate is the
-        // answer, as before.
+        // answer, as before; after a release of locks (above), the converged one before it.
         if (!barrier) {
-          // It gets as many iterations as the active set had, and at least 60 (it needed 27 to
-          // 37 on the liner and the knee sleeve).
-          stalled_at = StalledIterate{eps, result.history.back(), it + std::max(60, it + 1)};
+          if (!saved) saved = SavedIterate{eps, result.history.back(), 0, SavedBecause::stalled, it + 1};
+          // It gets as many iterations as the solve had, and at least 60 (it needed 27 to 37
+          // on the liner and the knee sleeve).
+          saved->give_up_at = it + std::max(60, it + 1);
           enter_interior_point(it, 1e-3, 1e-6);
           next_stall_check = it + stall_window;
           continue;
@@ -837,19 +893,35 @@ void solve_default(const RelaxModel& model, const RelaxOptions& options, const D
       }
     }
   }
-  // The interior-point phase after a stall: where it failed, or stalled itself no lower than
-  // the iterate it started from, that iterate is the answer.
-  if (stalled_at && !result.converged && (!result.stalled || objective(stalled_at->eps) <= objective(eps))) {
-    result.warnings.push_back("default mode: the interior-point phase after the stall at iteration " +
-                              std::to_string(result.interior_point_from) + " did not converge (" +
-                              (result.stalled       ? "it stalled too"
-                               : result.time_limited ? "time limit"
-                               : gave_up             ? "gave up"
-                                                     : "out of iterations") +
-                              "); the result is the stalled flat iterate it started from");
-    eps = stalled_at->eps;
-    result.history.push_back(stalled_at->record);
-    result.stalled = true;
+  // Where going on from a saved iterate failed, that iterate is the answer; after a stall also
+  // where the interior-point phase stalled itself no lower.
+  if (saved && !result.converged &&
+      (saved->because == SavedBecause::locked_bars || !result.stalled || objective(saved->eps) <= objective(eps))) {
+    const std::string why = locked_again          ? "the bars locked again"
+                            : steps_not_finite    ? "its steps were not finite"
+                            : result.stalled      ? "it stalled"
+                            : result.time_limited ? "time limit"
+                            : gave_up             ? "gave up"
+                            : result.iterations >= options.max_iterations ? "out of iterations"
+                                                                          : "out of its iteration budget";
+    if (saved->because == SavedBecause::stalled) {
+      result.warnings.push_back("default mode: the interior-point phase after the stall at iteration " +
+                                std::to_string(result.interior_point_from) + " did not converge (" + why +
+                                "); the result is the stalled flat iterate it started from");
+      result.stalled = true;
+    } else {
+      result.warnings.push_back(
+          "default mode: converged at iteration " + std::to_string(saved->iteration) +
+          " short of first-order optimality (stationarity " + format_number(saved->record.stationarity) +
+          "): bars locked on the bound want to leave it; going on from there" +
+          (result.interior_point_from > saved->iteration ? ", the locks released and then by the interior-point method,"
+                                                         : " with the locks released") +
+          " did not converge (" + why + "), so the result is that iterate");
+      result.converged = true;
+      result.stalled = false;
+    }
+    eps = saved->eps;
+    result.history.push_back(saved->record);
     gave_up = false;
   }
   const Vec r = a * eps - t;

@@ -122,9 +122,9 @@ struct RelaxResult {
   bool projected_flat = false;
   // Default mode: the iteration (1-based) from which the bounds eps >= 0 were kept by a barrier
   // instead of the active set, because the active set's multiplier solve broke down three KKT
-  // iterations in a row or the active set stalled; -1 where neither happened. (After a stall
-  // the result may still be the stalled iterate, with a warning, where the barrier phase did
-  // not do better.)
+  // iterations in a row or the active set stalled; -1 where neither happened. (After a stall,
+  // or a release of locked bars at convergence that it followed, the result may still be the
+  // iterate saved before it, with a warning, where the barrier phase did not do better.)
   int interior_point_from = -1;
   double tolerance = 0;
   double final_delta_norm2 = 0;

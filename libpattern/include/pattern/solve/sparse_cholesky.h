@@ -41,7 +41,7 @@ class SparseCholesky {
   void factorize(const Eigen::SparseMatrix<double>& a, const std::string& what = "normal equations");
 
   // Like factorize, but returns false instead of throwing when the matrix is not positive
-  // definite (used to adapt a damping term).
+  // definite (used to adapt a damping term), and without the fallback once CHOLMOD has said so.
   bool try_factorize(const Eigen::SparseMatrix<double>& a);
 
   // #n solution of a x = b for the last factorised matrix.
@@ -54,6 +54,8 @@ class SparseCholesky {
   int factorizations() const { return factorizations_; }
 
  private:
+  enum class Fallback { after_cholmod, none };
+  void factorize(const Eigen::SparseMatrix<double>& a, const std::string& what, Fallback fallback);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   CholeskyBackend preferred_;
