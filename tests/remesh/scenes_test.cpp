@@ -143,6 +143,47 @@ TEST(scenes, knee_sleeve_without_anchors_converges_exactly_flat_and_tensile) {
     if (piece.edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[0].strains[e], 0.0);
 }
 
+// The knee sleeve with three pressure anchors (the benchmark's: along the long axis, each asking
+// what a uniform strain of 0.10, 0.15 or 0.08 gives there) stalls in the bound active set,
+// flat but short of first-order optimality; it goes on from the stall by the interior-point
+// method (docs/solver.md item 12) and converges, meeting its anchors.
+TEST(scenes, anchored_knee_sleeve_goes_on_from_its_stall_by_the_interior_point_method_and_converges) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");
+  testing::TempDir dir;
+  Chain chain = run_chain(scene_path("knee_sleeve"), to_tags, dir / "out");
+  ASSERT_EQ(chain.garment.pieces.size(), 1u);
+  Piece& piece = chain.garment.pieces[0];
+  const std::vector<std::pair<int, double>> anchors = {{343, 10.658244601299923}, {444, 101.49183240364691}, {276, 55.04079830210512}};
+  for (const auto& [vertex, pressure] : anchors) {
+    ASSERT_LT(vertex, piece.mesh.vertex_count()) << "the remeshed knee sleeve is not the benchmark's";
+    Anchor a;
+    a.vertex = vertex;
+    a.point = piece.mesh.positions[vertex];
+    a.value = pressure;
+    piece.anchors.push_back(a);
+  }
+  const RelaxResult r = relax_lengths(chain.garment, {});
+  ASSERT_GT(r.interior_point_from, 1);
+  const RelaxIteration& last_active_set = r.history[static_cast<size_t>(r.interior_point_from - 1)];
+  EXPECT_EQ(last_active_set.barrier, 0.0);
+  // A stall, not a breakdown: motionless, and the stationarity finite and well below 1e6.
+  EXPECT_LE(last_active_set.delta_norm2, r.tolerance);
+  EXPECT_GE(last_active_set.stationarity, 1e-4);
+  EXPECT_LT(last_active_set.stationarity, 1e6);
+  EXPECT_GT(r.history[static_cast<size_t>(r.interior_point_from)].barrier, 0.0);
+  EXPECT_TRUE(r.converged) << r.iterations << " iterations";
+  EXPECT_FALSE(r.stalled);
+  EXPECT_LE(r.history.back().stationarity, 1e-4);
+  const PieceRelaxResult& p = r.pieces[0];
+  EXPECT_LE(p.metrics.E_theta_max, 1e-9);
+  EXPECT_GE(p.metrics.strain_min, 0.0);
+  ASSERT_EQ(p.anchors.size(), anchors.size());
+  for (const AnchorResult& a : p.anchors) {
+    ASSERT_TRUE(a.achieved.has_value());
+    EXPECT_NEAR(*a.achieved / a.value, 1.0, 0.01) << "anchor at vertex " << a.vertex;
+  }
+}
+
 TEST(scenes, forearm_scene_gives_front_and_back_sewn_on_two_seams) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
   testing::TempDir dir;
