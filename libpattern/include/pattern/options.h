@@ -18,12 +18,12 @@ std::string_view to_string(OptionType type);
 struct OptionSpec {
   std::string name;
   OptionType type = OptionType::number;
-  nlohmann::json default_value;  // null: the option has no default and is absent unless given
-  std::optional<double> min;     // inclusive, for number and integer
-  std::optional<double> max;     // inclusive
-  std::vector<std::string> choices;  // for choice and string_list
-  std::string unit;                  // "mm", "Pa", "" for none
-  std::string help;
+  nlohmann::json default_value{};  // null: the option has no default and is absent unless given
+  std::optional<double> min{};     // inclusive, for number and integer
+  std::optional<double> max{};     // inclusive
+  std::vector<std::string> choices{};  // for choice and string_list
+  std::string unit{};                  // "mm", "Pa", "" for none
+  std::string help{};
 };
 
 // The values of one stage's options: the scene's section checked against the specs, with

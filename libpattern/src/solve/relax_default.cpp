@@ -1,0 +1,1098 @@
+#include "solve/relax_default.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pattern/error.h"
+#include "pattern/format.h"
+#include "pattern/solve/cetm.h"
+
+namespace pattern::relax_detail {
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+using Vec = Eigen::VectorXd;
+
+struct ConstraintKey {
+  RowKind kind;
+  int where;
+  friend auto operator<=>(const ConstraintKey&, const ConstraintKey&) = default;
+};
+
+// The largest uniform start strain of the free bars at which every triangle that mixes held
+// bars (sewn, strain-anchored, at their values in `eps`) and free ones keeps a + b >= 1.2 c;
+// +infinity where no triangle limits it. Free bars shrink by 1 / (1 + strain) while held ones
+// keep their lengths, so too large a start breaks those triangles: above a strain of 1 every
+// seam triangle with two free sides is degenerate. Measured on the cut leg (start 1.24): 177
+// degenerate corners, whose angle Hessians (1 / sin^2) made the Lagrangian's Hessian indefinite
+// beyond any damping, and the solve gave up. With s = 1 / (1 + strain) every side is linear in
+// s: free ones s * l, held ones fixed. Used for a second attempt only: as the first start it
+// kept the tights' pieces (every boundary sewn, start capped from 0.32 to 0.03) from flatness.
+double largest_start_keeping_triangles(const RelaxModel& model, const std::vector<std::uint8_t>& fixed, const Vec& eps) {
+  double s_min = 0;
+  for (const auto& fb : model.face_bars)
+    for (int k = 0; k < 3; ++k) {
+      double slope = 0, offset = 0;
+      for (int j = 0; j < 3; ++j) {
+        const int b = fb[j];
+        const double coeff = j == k ? -1.2 : 1.0;
+        if (fixed[b])
+          offset += coeff * model.lengths[b] / (1.0 + eps[b]);
+        else
+          slope += coeff * model.lengths[b];
+      }
+      // Only triangles valid at the 3D lengths (s = 1) that shrinking can break.
+      if (slope > 0 && offset < 0 && slope + offset >= 0) s_min = std::max(s_min, -offset / slope);
+    }
+  return s_min > 0 ? 1.0 / s_min - 1.0 : std::numeric_limits<double>::infinity();
+}
+
+// Interior-point mode: the smallest barrier parameter theta (see DefaultSolve::barrier).
+constexpr double barrier_theta_min = 1e-10;
+// Anti-cycling: a bar freed from the bound this many times stays on it. Without this the
+// active set can alternate between two sets whose steps undo each other, the line search
+// rejects both in turn and the damping climbs while nothing moves.
+constexpr int max_times_freed = 3;
+constexpr int max_lock_releases = 5;
+constexpr int stall_window = 15;
+// The iterations a release of the locks gets to reach a first-order optimal point.
+constexpr int lock_release_budget = 40;
+
+// The flatness rows of the working set at some lengths: their values, their gradients (the
+// rows of `g`) and which rows they are.
+struct Constraints {
+  Vec c;
+  SpMat g;
+  std::vector<ConstraintKey> keys;
+  double max_defect = 0;
+};
+
+// A flat iterate the solve went on from, and returns to should the going-on not do better:
+// the active set's stall (continued by the interior-point method), or its step-test
+// convergence with locked bars that keep it from first-order optimality (continued with the
+// locks released).
+enum class SavedBecause { stalled, locked_bars };
+struct SavedIterate {
+  Vec eps;
+  RelaxIteration record;
+  int give_up_at = 0;  // the going-on's last iteration
+  SavedBecause because = SavedBecause::stalled;
+  int iteration = 0;  // 1-based
+};
+
+// What a part of an iteration leaves the loop to do.
+enum class Next { go_on, next_iteration, stop };
+
+// One iteration's linearisation at the current iterate, and the step computed from it.
+struct Step {
+  int it = 0;
+  bool pen = false;  // a penalty-phase iteration
+  Vec grad;
+  Vec barrier_diag;
+  Vec lambda;  // the multipliers of the working set's rows
+  SpMat hl;    // the Lagrangian's Hessian, damped
+  double gscale = 0;
+  double rho = 0;
+  SpMat m0;  // hl + rho G^T G
+  SpMat gt;
+  Vec delta;
+  bool factorised = true;
+  RelaxIteration rec;
+  // Largest violation of first-order optimality over the bars not locked on the bound, and
+  // over the locked ones (unscaled; -1 where this iteration did not compute them).
+  double worst_open = -1, worst_locked = -1;
+};
+
+// What the line search along a step found.
+struct LineSearch {
+  bool accept = false;
+  double alpha = 1.0;
+  Vec trial;
+  Constraints ct;
+  bool first_trial = false;
+  // A step the fraction to the boundary cut short is small because a bar is near its bound,
+  // not because the iterate has stopped moving.
+  bool step_cut = false;
+};
+
+class DefaultSolve {
+ public:
+  DefaultSolve(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
+               Vec& eps, bool& gave_up)
+      : model(model),
+        options(options),
+        deadline(deadline),
+        result(result),
+        eps(eps),
+        gave_up(gave_up),
+        nb(model.bar_count),
+        fixed(nb, 0),
+        bound_dual(Vec::Zero(nb)),
+        at_bound(nb, 0),
+        times_freed(nb, 0),
+        cholesky(options.backend) {}
+
+  void run(bool cap_start);
+
+ private:
+  // Setting up.
+  bool set_start(bool cap_start);
+  void set_objective();
+  void start_from_flat();
+  // What the iteration evaluates.
+  double objective(const Vec& e) const;
+  double barrier_mu() const { return barrier ? barrier_theta * barrier_unit : 0.0; }
+  void lower_barrier();
+  double merit_objective(const Vec& e) const;
+  Constraints constraints_at(const Vec& e, bool with_gradient = true) const;
+  bool flat_enough(const Constraints& con) const;
+  bool held(int b) const { return fixed[b] || at_bound[b]; }
+  bool project_flat(Vec& e, Constraints& c);
+  void enter_interior_point(int it, double lift, double theta);
+  // The steps of one iteration, in order.
+  Step linearise(int it);
+  Vec solve_free(Vec v);
+  void schur_solve(const Step& s, const Vec& rhs, Vec& x);
+  void solve_step(Step& s);
+  void measure_stationarity(Step& s);
+  void release_locks_if_stuck(const Step& s, const Vec& stat);
+  void describe_iterate(Step& s);
+  Next enter_interior_point_on_breakdowns(Step& s);
+  Next test_zero_objective(Step& s);
+  Next recover_unfactorised(Step& s);
+  Next recover_non_finite(Step& s);
+  void set_merit_penalty(Step& s);
+  double merit(const Step& s, double f, const Vec& c) const;
+  LineSearch line_search(const Step& s);
+  void take_step(Step& s, LineSearch& ls);
+  void update_bound_dual(const Step& s, const Vec& trial);
+  void reject_step(Step& s);
+  void record(Step& s);
+  // An iteration that takes no step (a switch, a recovery, an end): its record, step 0.
+  void record_without_step(RelaxIteration& rec, int it);
+  Next convergence_test(const Step& s, const LineSearch& ls);
+  Next stall_test(const Step& s);
+  void restore_saved();
+
+  const RelaxModel& model;
+  const RelaxOptions& options;
+  const Deadline& deadline;
+  RelaxResult& result;
+  Vec& eps;
+  bool& gave_up;
+  const int nb;
+
+  // Fixed bars (their values are in eps).
+  std::vector<std::uint8_t> fixed;
+  // The objective 1/2 |A eps - t|^2_W2 + mu/2 |eps - start_eps|^2 and its Hessian h.
+  SpMat a;
+  SpMat a_t;
+  Vec t;
+  Vec w2;
+  SpMat h;
+  Vec hdiag;
+  double scale = 0;
+  double mu = 0;
+  Vec start_eps;
+  bool has_pressure_rows = false;
+
+  // Interior-point mode (switched on where the bound active set breaks down, see there): the
+  // bounds eps >= 0 become the barrier -mu sum log eps over the free bars, in primal-dual form
+  // (the bounds' multipliers z with z eps -> mu). No bar is then on the bound, so no flatness
+  // row is left without a free bar. mu = theta * |gradient| * mean strain, theta from 0.01 down
+  // to 1e-10 (from 0.1, the 8 mm cylinder with one strain anchor did not become flat in 500
+  // iterations; from 0.01 it converged in 70, and the free knee sleeve ends at the same point
+  // from either).
+  bool barrier = false;
+  double barrier_theta = 0, barrier_unit = 0;
+  Vec bound_dual;
+
+  // The bound active set, and the anti-cycling locks (times_freed, max_times_freed).
+  std::vector<std::uint8_t> at_bound;
+  std::vector<int> times_freed;
+  int lock_releases = 0;
+  int next_release = 0;
+  std::map<ConstraintKey, double> multipliers;
+  // Inequality rows kept active while their multiplier is >= 0: boundary-angle rows always,
+  // triangle rows only in the interior-point mode. A triangle row that is not kept enters the
+  // step once violated, the step pulls the triangle back, and the next step violates it again:
+  // on the free knee sleeve that zig-zag at a free-cuff bar near strain 1.02 held the
+  // stationarity at 8e-3 and stalled the solve after 123 iterations; kept, it converges in 37.
+  // Kept in the active-set mode too, it made the anchored knee cases converge, but the socks
+  // scene no longer did (500 iterations, 2.5e-5 rad, instead of 47) and the 2 mm FEA row
+  // R 64.75 mm, 150 Pa took 275 iterations instead of 145 (docs/solver.md item 10).
+  std::map<ConstraintKey, int> sticky;
+  SparseCholesky cholesky;
+
+  double nu = 0;          // penalty of the merit function, only increased
+  double damping = 1e-2;  // Levenberg-Marquardt factor on diag(H) + mean diag(H)
+  Constraints con;        // the working set at eps
+  // Far from flat, the KKT step's linearisation is poor and may be inconsistent with the bounds;
+  // a penalty phase (flatness as heavily weighted least squares, rho_p raised until the defect
+  // falls) brings the iterate near, then the KKT phase makes it exact.
+  bool penalty_phase = false;
+  double rho_p = -1;
+  int rejections_in_a_row = 0;
+  int breakdowns_in_a_row = 0;  // KKT iterations whose multiplier solve broke down
+  std::optional<SavedIterate> saved;
+  int next_stall_check = 0;
+  int non_finite_steps = 0;
+  double grad_scale = -1;               // |gradient|_inf at the first KKT iteration
+  double last_locked_stationarity = 0;  // at the last release at convergence
+  bool locked_again = false;            // and the release did not lower it
+  bool steps_not_finite = false;        // the going-on from a saved iterate ended so
+};
+
+void DefaultSolve::run(bool cap_start) {
+  gave_up = false;
+  result.tolerance = options.tolerance.value_or(1e-12);
+  if (!set_start(cap_start)) return;
+  set_objective();
+  start_from_flat();
+  for (int it = 0; it < options.max_iterations; ++it) {
+    if (deadline.passed()) {
+      result.time_limited = true;
+      break;
+    }
+    if (saved && it > saved->give_up_at) break;
+    Step s = linearise(it);
+    solve_step(s);
+    measure_stationarity(s);
+    describe_iterate(s);
+    Next next = enter_interior_point_on_breakdowns(s);
+    if (next == Next::go_on) next = test_zero_objective(s);
+    if (next == Next::go_on) next = recover_unfactorised(s);
+    if (next == Next::go_on) next = recover_non_finite(s);
+    if (next == Next::stop) break;
+    if (next == Next::next_iteration) continue;
+    set_merit_penalty(s);
+    LineSearch ls = line_search(s);
+    if (ls.accept)
+      take_step(s, ls);
+    else
+      reject_step(s);
+    record(s);
+    next = convergence_test(s, ls);
+    if (next == Next::go_on) next = stall_test(s);
+    if (next == Next::stop) break;
+  }
+  restore_saved();
+  const Vec r = a * eps - t;
+  result.final_residual_norm2 = r.dot(w2.asDiagonal() * r);
+  result.final_delta_norm2 = result.history.empty() ? 0.0 : result.history.back().delta_norm2;
+}
+
+// The fixed bars and their values, and the start of the free ones; false (gave_up) where
+// `cap_start` would not lower the start.
+bool DefaultSolve::set_start(bool cap_start) {
+  // Fixed bars and their values.
+  eps = Vec::Zero(nb);
+  for (const auto& row : model.linear_rows)
+    if (row.kind == RowKind::strain_anchor) {
+      const int b = row.coeffs[0].first;
+      fixed[b] = 1;
+      eps[b] = std::max(0.0, row.target);
+    }
+  for (int b = 0; b < nb; ++b)
+    if (model.sewn[b]) {
+      if (fixed[b] && eps[b] != 0)
+        result.warnings.push_back("a strain anchor asks strain " + format_number(eps[b]) +
+                                  " of a sewn bar; sewn bars stay unstretched (Assumption 5)");
+      fixed[b] = 1;
+      eps[b] = 0;
+    }
+  // Start: the uniform strain that meets the pressure anchors on average (0 without anchors).
+  double sum = 0;
+  int count = 0;
+  for (const auto& an : model.anchors)
+    if (an.target == AnchorTarget::pressure && an.has_row) {
+      double c = 0;
+      for (const auto& [b, v] : an.pressure_coeffs) c += model.sewn[b] ? 0.0 : v;
+      // Only where a few bars under tension can give the pressure (not at a flat or concave
+      // point, where the estimate would be huge).
+      if (c > 0 && an.value > 0 && an.value / c < 2.0) {
+        sum += an.value / c;
+        ++count;
+      }
+    }
+  double start_strain = count > 0 ? sum / count : 0.0;
+  if (cap_start) {
+    const double cap = largest_start_keeping_triangles(model, fixed, eps);
+    // Nothing to try again where the cap does not lower the start.
+    if (!(cap < start_strain)) {
+      gave_up = true;
+      return false;
+    }
+    start_strain = cap;
+  }
+  for (int b = 0; b < nb; ++b)
+    if (!fixed[b]) eps[b] = start_strain;
+  result.initial_strain = start_strain;
+  return true;
+}
+
+void DefaultSolve::set_objective() {
+  // Objective rows: equilibrium and pressure.
+  std::vector<Eigen::Triplet<double>> at;
+  std::vector<double> target, weight;
+  for (const auto& row : model.linear_rows) {
+    if (row.kind == RowKind::strain_anchor) continue;
+    const int r = static_cast<int>(target.size());
+    for (const auto& [b, c] : row.coeffs) at.emplace_back(r, b, c);
+    target.push_back(row.target);
+    weight.push_back(row.weight);
+  }
+  a = SpMat(static_cast<int>(target.size()), nb);
+  a.setFromTriplets(at.begin(), at.end());
+  t = Eigen::Map<Vec>(target.data(), static_cast<int>(target.size()));
+  w2 = Eigen::Map<Vec>(weight.data(), static_cast<int>(weight.size())).cwiseAbs2();
+  h = SpMat(a.transpose()) * w2.asDiagonal() * a;
+  scale = 0;
+  for (int b = 0; b < nb; ++b) scale += h.coeff(b, b);
+  scale = scale > 0 ? scale / nb : 1.0;
+  // No bias towards any particular strain: a vanishing ridge only keeps H positive definite;
+  // directions that no row determines are held by the Levenberg-Marquardt damping, whose floor
+  // is options.regularization, so the iteration stops moving in them (as the paper's damping
+  // rows do) instead of drifting.
+  mu = 1e-14 * scale;
+  SpMat identity(nb, nb);
+  identity.setIdentity();
+  // Among equally good solutions, the one nearest the uniform start (the role the paper's
+  // damping rows play): + mu/2 ||eps - eps_start||^2.
+  h += mu * identity;
+  start_eps = eps;
+  h.makeCompressed();
+  hdiag = h.diagonal();
+  a_t = a.transpose();
+}
+
+// The working set at the start, the start projected onto flat lengths where that is better,
+// and whether the solve begins in the penalty phase.
+void DefaultSolve::start_from_flat() {
+  con = constraints_at(eps);
+  // Without pressure anchors (a free or sewn-rim piece that only has to be flattened), start
+  // from the conformal projection. With anchors the penalty phase's path was measured to be
+  // better (the projection's start put hundreds of bars on the bound on the FEA cylinders).
+  for (const auto& row : model.linear_rows) has_pressure_rows |= row.kind == RowKind::pressure;
+  if (!has_pressure_rows && con.max_defect > 1e-4 && project_flat(eps, con)) start_eps = eps;
+  penalty_phase = con.max_defect > 1e-4;
+}
+
+double DefaultSolve::objective(const Vec& e) const {
+  const Vec r = a * e - t;
+  return 0.5 * r.dot(w2.asDiagonal() * r) + 0.5 * mu * (e - start_eps).squaredNorm();
+}
+
+void DefaultSolve::lower_barrier() {
+  barrier_theta = std::max(barrier_theta_min, std::min(0.2 * barrier_theta, std::pow(barrier_theta, 1.5)));
+}
+
+double DefaultSolve::merit_objective(const Vec& e) const {
+  double f = objective(e);
+  if (!barrier) return f;
+  const double m = barrier_mu();
+  for (int b = 0; b < nb; ++b)
+    if (!fixed[b]) {
+      if (!(e[b] > 0)) return std::numeric_limits<double>::infinity();
+      f -= m * std::log(e[b]);
+    }
+  return f;
+}
+
+// Without `with_gradient`, `g` is left empty: a line-search trial needs the values only, and
+// the accepted point is evaluated again with its gradient.
+Constraints DefaultSolve::constraints_at(const Vec& e, bool with_gradient) const {
+  RowSelection selection;
+  selection.linear_rows = false;
+  selection.boundary_angle_rows = InequalityRows::all;
+  selection.triangle_rows = barrier ? InequalityRows::all : InequalityRows::violated;
+  selection.jacobian = with_gradient;
+  const RowEvaluation ev = evaluate_rows(model, e, RelaxVariables::strain, selection);
+  std::vector<int> rows;
+  Constraints out;
+  for (size_t i = 0; i < ev.kinds.size(); ++i) {
+    const RowKind k = ev.kinds[i];
+    const ConstraintKey key{k, ev.where[i]};
+    bool use = false;
+    if (k == RowKind::developability) {
+      use = true;
+      out.max_defect = std::max(out.max_defect, std::abs(ev.residual[i]));
+    } else if (k == RowKind::boundary_angle || k == RowKind::triangle) {
+      const bool violated = ev.residual[i] * (k == RowKind::boundary_angle ? 1.0 : -1.0) > 0;
+      use = violated || (sticky.count(key) && (k == RowKind::boundary_angle || barrier));
+    }
+    if (!use) continue;
+    rows.push_back(static_cast<int>(i));
+    out.keys.push_back(key);
+  }
+  out.c.resize(static_cast<int>(rows.size()));
+  for (size_t r = 0; r < rows.size(); ++r) out.c[static_cast<int>(r)] = ev.residual[rows[r]];
+  if (!with_gradient) return out;
+  std::vector<Eigen::Triplet<double>> gt;
+  SpMat jt = ev.jacobian.transpose();  // column i = row i's gradient
+  for (size_t r = 0; r < rows.size(); ++r)
+    for (SpMat::InnerIterator it(jt, rows[r]); it; ++it) gt.emplace_back(static_cast<int>(r), it.row(), it.value());
+  out.g.resize(static_cast<int>(rows.size()), nb);
+  out.g.setFromTriplets(gt.begin(), gt.end());
+  return out;
+}
+
+// Flat: the developability rows hold, and the inequality rows hold where they are violated.
+bool DefaultSolve::flat_enough(const Constraints& con) const {
+  double worst = 0;
+  for (int i = 0; i < con.c.size(); ++i) worst = std::max(worst, flatness_row_violation(con.keys[i].kind, con.c[i]));
+  return worst <= options.flatness_tolerance;
+}
+
+// Projection onto flat lengths (discrete conformal equivalence, boundary kept); bars it
+// would compress, and held bars, are reset. Returns whether it reduced the defect.
+bool DefaultSolve::project_flat(Vec& e, Constraints& c) {
+  std::vector<double> rest(nb);
+  for (int b = 0; b < nb; ++b) rest[b] = model.lengths[b] / (1.0 + e[b]);
+  const CetmResult flat = conformal_flatten(model, rest);
+  if (!(flat.max_defect < c.max_defect)) return false;
+  Vec projected(nb);
+  for (int b = 0; b < nb; ++b) {
+    const double v = model.lengths[b] / flat.lengths[b] - 1.0;
+    // A nearly closed piece (a sock's toe) needs extreme conformal factors: no projection.
+    if (!std::isfinite(v) || v > 3.0) return false;
+    projected[b] = fixed[b] ? e[b] : std::max(0.0, v);
+  }
+  Constraints pc = constraints_at(projected);
+  if (!(pc.max_defect < c.max_defect)) return false;
+  e = projected;
+  c = pc;
+  return true;
+}
+
+// From the current lengths: slack bars lifted to `lift` times the mean strain (at least 1e-4),
+// the barrier at `theta`.
+void DefaultSolve::enter_interior_point(int it, double lift, double theta) {
+  barrier = true;
+  result.interior_point_from = it + 1;
+  std::fill(at_bound.begin(), at_bound.end(), 0);
+  multipliers.clear();
+  sticky.clear();
+  double mean = 0;
+  int count = 0;
+  for (int b = 0; b < nb; ++b)
+    if (!fixed[b]) {
+      mean += eps[b];
+      ++count;
+    }
+  mean = count ? mean / count : 0.0;
+  const double floor = std::max(lift * mean, 1e-4);
+  for (int b = 0; b < nb; ++b)
+    if (!fixed[b]) eps[b] = std::max(eps[b], floor);
+  barrier_unit = grad_scale * std::max(mean, 1e-3);
+  barrier_theta = theta;
+  nu = 0;  // broken-down multipliers had raised it to their own size
+  for (int b = 0; b < nb; ++b) bound_dual[b] = fixed[b] ? 0.0 : barrier_mu() / eps[b];
+  con = constraints_at(eps);
+  penalty_phase = con.max_defect > 1e-4;
+  damping = 1e-2;
+  rejections_in_a_row = 0;
+}
+
+// The gradient, the damped Hessian of the Lagrangian and the matrix M = H_L + rho G^T G at eps.
+Step DefaultSolve::linearise(int it) {
+  Step s;
+  s.it = it;
+  s.pen = penalty_phase;
+  const bool pen = s.pen;
+  // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
+  s.grad = a_t * (w2.asDiagonal() * (a * eps - t)) + mu * (eps - start_eps);
+  Vec& grad = s.grad;
+  s.barrier_diag = Vec::Zero(nb);
+  Vec& barrier_diag = s.barrier_diag;
+  if (barrier)
+    for (int b = 0; b < nb; ++b)
+      if (!fixed[b]) {
+        grad[b] -= barrier_mu() / eps[b];
+        barrier_diag[b] = bound_dual[b] / eps[b];
+      }
+  s.lambda = Vec::Zero(con.c.size());
+  Vec& lambda = s.lambda;
+  for (int i = 0; i < con.c.size(); ++i) {
+    auto f = multipliers.find(con.keys[i]);
+    if (f != multipliers.end()) lambda[i] = f->second;
+  }
+  // The constraints' curvature (the multipliers times the angle sums' Hessians): without it
+  // the steps along the flat manifold converge only linearly.
+  std::vector<double> row_multiplier(model.angle_rows.size(), 0.0);
+  for (int i = 0; i < con.c.size(); ++i)
+    if (con.keys[i].kind != RowKind::triangle) row_multiplier[con.keys[i].where] = lambda[i];
+  s.hl = pen ? SpMat(h) : SpMat(h + angle_sum_hessian(model, eps, row_multiplier));
+  SpMat& hl = s.hl;
+  for (int b = 0; b < nb; ++b) hl.coeffRef(b, b) += damping * (hdiag[b] + scale) + barrier_diag[b];
+  hl.makeCompressed();
+  const SpMat gtg = SpMat(con.g.transpose()) * con.g;
+  double gscale = 0;
+  for (int b = 0; b < nb; ++b) gscale += gtg.coeff(b, b);
+  gscale = gscale > 0 ? gscale / nb : 1.0;
+  s.gscale = gscale;
+  if (rho_p < 0) rho_p = 1e2 * scale / gscale;
+  s.rho = pen ? rho_p : 1e6 * scale / gscale;
+  s.m0 = hl + s.rho * gtg;
+  s.m0.makeCompressed();
+  s.gt = con.g.transpose();
+  return s;
+}
+
+// With the current factorisation of M (held bars eliminated).
+Vec DefaultSolve::solve_free(Vec v) {
+  for (int b = 0; b < nb; ++b)
+    if (held(b)) v[b] = 0;
+  Vec x = cholesky.solve(v);
+  for (int b = 0; b < nb; ++b)
+    if (held(b)) x[b] = 0;
+  return x;
+}
+
+// (G M^-1 G') x = rhs by conjugate gradients, from x.
+void DefaultSolve::schur_solve(const Step& s, const Vec& rhs, Vec& x) {
+  const SpMat& g = con.g;
+  const SpMat& gt = s.gt;
+  Vec res = rhs - g * solve_free(gt * x);
+  Vec dir = res;
+  double rr = res.squaredNorm();
+  const double stop = std::max(1e-30, 1e-26 * rhs.squaredNorm());
+  for (int k = 0; k < 200 && rr > stop; ++k) {
+    const Vec sd = g * solve_free(gt * dir);
+    const double denom = dir.dot(sd);
+    if (!(denom > 0)) break;
+    const double step = rr / denom;
+    if (!std::isfinite(step)) break;
+    x += step * dir;
+    res -= step * sd;
+    const double rr_new = res.squaredNorm();
+    dir = res + (rr_new / rr) * dir;
+    rr = rr_new;
+  }
+}
+
+// The step solves the QP  min 1/2 d' H_L d + grad' d  s.t.  G d = -c,  eps + d >= 0,
+// by an active set on the bounds: bars that would go negative are put on the bound, bars
+// on it whose multiplier is negative are freed, until neither happens.
+void DefaultSolve::solve_step(Step& s) {
+  const bool pen = s.pen;
+  const Vec& grad = s.grad;
+  const SpMat& hl = s.hl;
+  const SpMat& gt = s.gt;
+  const double rho = s.rho;
+  Vec& lambda = s.lambda;
+  s.delta = Vec::Zero(nb);
+  Vec& delta = s.delta;
+  s.factorised = true;
+  int bound_changes = 0;
+  for (int inner = 0; inner < 20; ++inner) {
+    SpMat m = s.m0;
+    for (int col = 0; col < m.outerSize(); ++col)
+      for (SpMat::InnerIterator v(m, col); v; ++v)
+        if (held(static_cast<int>(v.row())) || held(col)) v.valueRef() = v.row() == col ? 1.0 : 0.0;
+    if (!cholesky.try_factorize(m)) {
+      s.factorised = false;
+      break;
+    }
+    result.backend = cholesky.backend_name();
+    // Held bars move to their bound (or stay); the free ones see that move in grad and c.
+    Vec fixed_step = Vec::Zero(nb);
+    for (int b = 0; b < nb; ++b)
+      if (at_bound[b]) fixed_step[b] = -eps[b];
+    const Vec grad_f = grad + hl * fixed_step;
+    const Vec c_f = con.c + con.g * fixed_step;
+    // delta_f = -M^-1 (grad + rho G' c + G' lambda), lambda from the Schur complement
+    // (G M^-1 G') lambda = c - G M^-1 (grad + rho G' c) by conjugate gradients.
+    const Vec m_base = solve_free(grad_f + rho * (gt * c_f));
+    if (pen) lambda.setZero();
+    if (c_f.size() > 0 && !pen) schur_solve(s, c_f - con.g * m_base, lambda);
+    delta = fixed_step - (m_base + solve_free(gt * lambda));
+    int added = 0;
+    for (int b = 0; b < nb; ++b)
+      if (!barrier && !held(b) && eps[b] + delta[b] < 0) {
+        at_bound[b] = 1;
+        ++added;
+      }
+    int freed = 0;
+    if (added == 0) {
+      const Vec stationarity =
+          pen ? Vec(hl * delta + grad + rho * (gt * (con.c + con.g * delta))) : Vec(hl * delta + grad + gt * lambda);
+      const double tol = 1e-12 * (grad.lpNorm<Eigen::Infinity>() + scale * 1e-12);
+      for (int b = 0; b < nb; ++b)
+        if (at_bound[b] && stationarity[b] < -tol && times_freed[b] < max_times_freed) {
+          at_bound[b] = 0;
+          ++times_freed[b];
+          ++freed;
+        }
+    }
+    bound_changes += added + freed;
+    if (added == 0 && freed == 0) break;
+  }
+}
+
+// First-order optimality of the current iterate, relative to the gradient at the start:
+// the multipliers balance the gradient on the free bars, and no bar on the bound would
+// rather move off it. Small steps alone do not show it: heavy damping makes them small too.
+void DefaultSolve::measure_stationarity(Step& s) {
+  const Vec& grad = s.grad;
+  if (grad_scale < 0 && !s.pen) grad_scale = std::max(grad.lpNorm<Eigen::Infinity>(), 1e-300);
+  if (!s.pen && s.factorised && s.delta.allFinite() && s.lambda.allFinite()) {
+    const Vec stat = grad + s.gt * s.lambda;
+    double& worst_open = s.worst_open;
+    double& worst_locked = s.worst_locked;
+    worst_open = worst_locked = 0;
+    for (int b = 0; b < nb; ++b) {
+      if (fixed[b]) continue;
+      const double v = at_bound[b] ? std::max(0.0, -stat[b]) : std::abs(stat[b]);
+      double& worst = at_bound[b] && times_freed[b] >= max_times_freed ? worst_locked : worst_open;
+      worst = std::max(worst, v);
+    }
+    s.rec.stationarity = std::max(worst_open, worst_locked) / grad_scale;
+    release_locks_if_stuck(s, stat);
+  }
+}
+
+// A bar locked on the bound early, while the active set was still settling, can be all
+// that keeps a settled iterate from first-order optimality (seen on the 2 mm FEA cylinder,
+// R 64.75 mm, 50 Pa: 8 bars locked by iteration 11 held the stationarity at 1.3e-3 for 490
+// iterations, while the rest fell below 1e-6). When the iterate is stuck (stationarity
+// down by less than a tenth over stall_window iterations), nearly flat (defect below 1e-8)
+// and otherwise first-order optimal (the rest below 1e-6, the locked bars' violation larger
+// by two orders), they get one more release each; a few times per solve at most.
+// (Releasing whenever the locked bars dominated slowed the socks, forearm and liner;
+// waiting for exact flatness missed R 54.75 mm, 100 Pa, whose iterate never got below
+// 3.6e-10 rad with the lock; without the stuck test a release stopped R 54.75 mm, 150 Pa
+// from converging.)
+void DefaultSolve::release_locks_if_stuck(const Step& s, const Vec& stat) {
+  const int it = s.it;
+  const double worst_open = s.worst_open, worst_locked = s.worst_locked;
+  // Stuck: the stationarity has not fallen by a tenth over the last stall_window iterations.
+  const auto& history = result.history;
+  const bool stuck = history.size() >= static_cast<size_t>(stall_window) &&
+                     history[history.size() - stall_window].stationarity >= 0 &&
+                     s.rec.stationarity >= 0.9 * history[history.size() - stall_window].stationarity;
+  if (stuck && con.max_defect <= 1e-8 && worst_open <= 1e-6 * grad_scale && worst_locked > 100.0 * worst_open &&
+      lock_releases < max_lock_releases && it >= next_release) {
+    for (int b = 0; b < nb; ++b)
+      if (!fixed[b] && at_bound[b] && times_freed[b] >= max_times_freed && -stat[b] > 0.01 * worst_locked)
+        times_freed[b] = max_times_freed - 1;
+    ++lock_releases;
+    next_release = it + stall_window;
+  }
+}
+
+void DefaultSolve::describe_iterate(Step& s) {
+  const Vec r0 = a * eps - t;
+  s.rec.residual_norm2 = r0.dot(w2.asDiagonal() * r0);
+  s.rec.max_angle_defect = con.max_defect;
+  s.rec.step = damping;
+  s.rec.barrier = barrier_theta;
+}
+
+// The bound active set breaks down where the optimum has most bars slack (the free knee
+// sleeve: 3,118 of 7,275 bars at zero): its step drives bars negative, the bound takes
+// them, the flatness rows are left with no free bar or one of tiny gradient, and the
+// multipliers' Schur complement loses rank (multipliers 1e43 to 1e61). A single such
+// iteration recovers (the anchored knee sleeve shows one or two); three in a row never did,
+// so the solve goes on as an interior-point method from the current lengths, the slack bars
+// lifted to a tenth of the mean strain. (Penalty iterations end a row.)
+Next DefaultSolve::enter_interior_point_on_breakdowns(Step& s) {
+  const int it = s.it;
+  RelaxIteration& rec = s.rec;
+  if (s.pen) {
+    breakdowns_in_a_row = 0;
+  } else if (s.factorised) {
+    const bool breakdown = !s.lambda.allFinite() || !s.delta.allFinite() || rec.stationarity > 1e6;
+    breakdowns_in_a_row = breakdown ? breakdowns_in_a_row + 1 : 0;
+  }
+  if (!barrier && breakdowns_in_a_row >= 3) {
+    // After a release of locks (below) the interior-point phase gets the budget it gets
+    // after a stall.
+    if (saved) saved->give_up_at = it + std::max(60, it + 1);
+    enter_interior_point(it, 0.1, 0.01);
+    next_stall_check = it + stall_window;
+    record_without_step(rec, it);
+    return Next::next_iteration;
+  }
+  return Next::go_on;
+}
+
+// The objective is a sum of squares: a feasible point where it is zero is optimal, whatever
+// the factorisation says (at eps = 0 the system can be only semi-definite, and whether
+// CHOLMOD accepts it then depended on the BLAS thread count).
+Next DefaultSolve::test_zero_objective(Step& s) {
+  RelaxIteration& rec = s.rec;
+  if (!s.pen && rec.residual_norm2 <= 1e-30 && flat_enough(con)) {
+    record_without_step(rec, s.it);
+    result.converged = true;
+    return Next::stop;
+  }
+  return Next::go_on;
+}
+
+Next DefaultSolve::recover_unfactorised(Step& s) {
+  const int it = s.it;
+  RelaxIteration& rec = s.rec;
+  if (!s.factorised) {
+    if (damping >= 1e8) {
+      result.warnings.push_back("default mode: the system could not be factorised even with the largest damping; "
+                                "stopped at iteration " + std::to_string(it + 1));
+      gave_up = true;
+      return Next::stop;
+    }
+    damping = std::min(std::max(damping * 10.0, 1e-10), 1e8);
+    record_without_step(rec, it);
+    return Next::next_iteration;
+  }
+  return Next::go_on;
+}
+
+Next DefaultSolve::recover_non_finite(Step& s) {
+  const int it = s.it;
+  RelaxIteration& rec = s.rec;
+  if (!s.delta.allFinite() || !s.lambda.allFinite()) {
+    // A breakdown of the multiplier solve (an inconsistent linearisation): damp harder and
+    // fall back to the penalty phase rather than take the step.
+    if (++non_finite_steps > 20 && saved) {
+      steps_not_finite = true;
+      return Next::stop;  // back to the saved iterate, restore_saved
+    }
+    if (non_finite_steps > 20)
+      throw Error(ErrorCode::solver_failed, "default-mode step is not finite at iteration " + std::to_string(it + 1),
+                  "the mesh may have degenerate triangles; validate it first");
+    for (int b = 0; b < nb; ++b)
+      if (at_bound[b] && eps[b] > 0) at_bound[b] = 0;
+    multipliers.clear();
+    sticky.clear();
+    penalty_phase = true;
+    damping = std::min(std::max(damping * 10.0, 1e-4), 1e8);
+    record_without_step(rec, it);
+    return Next::next_iteration;
+  }
+  return Next::go_on;
+}
+
+void DefaultSolve::set_merit_penalty(Step& s) {
+  Vec& lambda = s.lambda;
+  if (s.pen) lambda = s.rho * (con.c + con.g * s.delta);
+  nu = std::max(nu, 1.1 * (lambda.size() ? lambda.lpNorm<Eigen::Infinity>() : 0.0));
+}
+
+double DefaultSolve::merit(const Step& s, double f, const Vec& c) const {
+  return s.pen ? f + 0.5 * s.rho * c.squaredNorm() : f + nu * c.lpNorm<1>();
+}
+
+// Backtracking line search along delta on the merit f + nu |c|_1. A step is accepted on a
+// decrease of the merit or, against the Maratos effect (which rejects good full steps near
+// the solution because the violation grows by O(|delta|^2)), when the objective decreases
+// and the violation stays small.
+LineSearch DefaultSolve::line_search(const Step& s) {
+  const bool pen = s.pen;
+  const Vec& delta = s.delta;
+  const SpMat& gt = s.gt;
+  LineSearch out;
+  bool& accept = out.accept;
+  Vec& trial = out.trial;
+  Constraints& ct = out.ct;
+  const double f0 = merit_objective(eps);
+  const double c0 = con.c.size() ? con.c.lpNorm<Eigen::Infinity>() : 0.0;
+  const double phi0 = merit(s, f0, con.c);
+  // The exception is for a step of ordinary size; a step larger than the state itself (a
+  // multiplier solve gone wild) must earn its way through the merit function.
+  const bool maratos_allowed = !pen && delta.norm() <= 1.0 + eps.norm();
+  accept = false;
+  // Interior-point mode: no further than 0.995 of the way to the bound.
+  double alpha_first = 1.0;
+  if (barrier)
+    for (int b = 0; b < nb; ++b)
+      if (!fixed[b] && delta[b] < 0) alpha_first = std::min(alpha_first, -0.995 * eps[b] / delta[b]);
+  double alpha = alpha_first;
+  for (int ls = 0; ls < 16 && !accept; ++ls, alpha *= 0.5) {
+    trial = eps + alpha * delta;
+    for (int b = 0; b < nb; ++b)
+      if (!barrier && (trial[b] < 0 || (alpha == 1.0 && at_bound[b]))) trial[b] = 0;  // exactly on the bound
+    ct = constraints_at(trial, false);
+    const double f1 = merit_objective(trial);
+    const double c1 = ct.c.size() ? ct.c.lpNorm<Eigen::Infinity>() : 0.0;
+    const double phi = merit(s, f1, ct.c);
+    // (The absolute slack lets a step that changes nothing be accepted at phi0 = 0.)
+    accept = phi <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
+             (maratos_allowed && alpha == 1.0 && f1 <= f0 + 1e-12 * std::abs(f0) && c1 <= std::max(10.0 * c0, 1e-7));
+    if (!accept && !pen && alpha == 1.0 && con.c.size() > 0) {
+      // Second-order correction (Nocedal and Wright, 18.3): the full step left the curved
+      // flat manifold by O(|delta|^2); pull it back with the least-change step that cancels
+      // the constraint values at the trial point, then judge the corrected point.
+      std::map<ConstraintKey, double> at_trial;
+      for (int i = 0; i < ct.c.size(); ++i) at_trial[ct.keys[i]] = ct.c[i];
+      Vec c_soc = Vec::Zero(con.c.size());
+      for (int i = 0; i < con.c.size(); ++i) {
+        auto f = at_trial.find(con.keys[i]);
+        if (f != at_trial.end()) c_soc[i] = f->second;
+      }
+      Vec mu_soc = Vec::Zero(con.c.size());
+      schur_solve(s, c_soc, mu_soc);
+      Vec corrected = trial - solve_free(gt * mu_soc);
+      bool inside = corrected.allFinite();
+      if (barrier)
+        for (int b = 0; b < nb && inside; ++b) inside = fixed[b] || corrected[b] > 0;
+      if (inside) {
+        for (int b = 0; b < nb; ++b)
+          if (corrected[b] < 0 || at_bound[b]) corrected[b] = 0;
+        Constraints cc = constraints_at(corrected, false);
+        const double f2 = merit_objective(corrected);
+        const double c2 = cc.c.size() ? cc.c.lpNorm<Eigen::Infinity>() : 0.0;
+        if (merit(s, f2, cc.c) <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
+            (maratos_allowed && f2 <= f0 + 1e-12 * std::abs(f0) && c2 <= std::max(10.0 * c0, 1e-7))) {
+          trial = corrected;
+          ct = cc;
+          accept = true;
+        }
+      }
+    }
+  }
+  alpha *= 2.0;
+  out.alpha = alpha;
+  out.first_trial = alpha == alpha_first;
+  out.step_cut = barrier && alpha_first < 1.0;
+  return out;
+}
+
+// An accepted step: the new working set and multipliers, the penalty phase's progress, the
+// damping, and the barrier lowered where its own problem is nearly solved.
+void DefaultSolve::take_step(Step& s, LineSearch& ls) {
+  const bool pen = s.pen;
+  const Vec& lambda = s.lambda;
+  RelaxIteration& rec = s.rec;
+  Vec& trial = ls.trial;
+  Constraints& ct = ls.ct;
+  if (ls.alpha < 1.0)
+    for (int b = 0; b < nb; ++b)
+      if (at_bound[b] && trial[b] > 0) at_bound[b] = 0;
+  ct = constraints_at(trial);  // before the working set below changes
+  multipliers.clear();
+  sticky.clear();
+  for (int i = 0; i < con.c.size(); ++i) {
+    multipliers[con.keys[i]] = lambda[i];
+    // Boundary angle rows are g <= 0, binding with lambda >= 0; triangle rows are r >= 0,
+    // binding with lambda <= 0.
+    const double sign = con.keys[i].kind == RowKind::boundary_angle ? 1.0 : -1.0;
+    if (con.keys[i].kind != RowKind::developability && sign * lambda[i] > 0) sticky[con.keys[i]] = 1;
+  }
+  // Without pressure anchors, a KKT step that left the flat manifold noticeably is
+  // projected back (with anchors this was measured to slow the FEA cylinders down).
+  if (!pen && !barrier && !has_pressure_rows && ct.max_defect > 1e-5) project_flat(trial, ct);
+  rec.delta_norm2 = (trial - eps).squaredNorm();
+  if (barrier) update_bound_dual(s, trial);
+  eps = trial;
+  if (pen) {
+    if (ct.max_defect > 0.9 * con.max_defect) rho_p = std::min(rho_p * 10.0, 1e6 * scale / s.gscale);
+    if (ct.max_defect < 3e-2) {
+      penalty_phase = false;
+      damping = std::max(damping, 1e-4);
+    }
+  }
+  con = ct;
+  rejections_in_a_row = 0;
+  damping = ls.first_trial ? std::max(damping / 4.0, options.regularization) : std::min(damping * 4.0, 1e8);
+  // The barrier is lowered once its own problem is nearly solved (first-order optimal to
+  // ten times the barrier parameter, and nearly flat), or once the steps have died out.
+  if (barrier && !pen && barrier_theta > barrier_theta_min &&
+      ((rec.stationarity >= 0 && rec.stationarity <= 10.0 * barrier_theta && con.max_defect <= 1e-6) ||
+       (rec.delta_norm2 <= result.tolerance && damping < 1.0 && !ls.step_cut))) {
+    lower_barrier();
+    damping = std::max(damping, 1e-4);
+  }
+}
+
+// The bounds' multipliers follow their Newton step, no further than 0.995 of the way to
+// zero, and within a factor 1e10 of mu / eps (as IPOPT keeps them). Before eps moves to `trial`.
+void DefaultSolve::update_bound_dual(const Step& s, const Vec& trial) {
+  const Vec& delta = s.delta;
+  Vec dz = Vec::Zero(nb);
+  double alpha_z = 1.0;
+  for (int b = 0; b < nb; ++b)
+    if (!fixed[b]) {
+      dz[b] = barrier_mu() / eps[b] - bound_dual[b] - bound_dual[b] / eps[b] * delta[b];
+      if (dz[b] < 0) alpha_z = std::min(alpha_z, -0.995 * bound_dual[b] / dz[b]);
+    }
+  for (int b = 0; b < nb; ++b)
+    if (!fixed[b]) {
+      const double z = bound_dual[b] + alpha_z * dz[b];
+      const double central = barrier_mu() / trial[b];
+      bound_dual[b] = std::clamp(z, central / 1e10, central * 1e10);
+    }
+}
+
+void DefaultSolve::reject_step(Step& s) {
+  s.rec.delta_norm2 = 0;
+  // The bound set was chosen for a step that is not taken: keep only bars that are at zero.
+  for (int b = 0; b < nb; ++b)
+    if (at_bound[b] && eps[b] > 0) at_bound[b] = 0;
+  damping = std::min(damping * 30.0, 1e8);
+  if (!s.pen && ++rejections_in_a_row >= 4 && con.max_defect > 1e-9) {
+    // The KKT phase is stuck away from flatness: back to the penalty phase, stiffer.
+    penalty_phase = true;
+    rho_p = std::min(rho_p * 10.0, 1e6 * scale / s.gscale);
+    damping = 1e-2;
+    rejections_in_a_row = 0;
+  }
+}
+
+void DefaultSolve::record_without_step(RelaxIteration& rec, int it) {
+  rec.delta_norm2 = 0;
+  result.history.push_back(rec);
+  result.iterations = it + 1;
+}
+
+void DefaultSolve::record(Step& s) {
+  RelaxIteration& rec = s.rec;
+  rec.bars_at_zero = static_cast<int>(std::count(at_bound.begin(), at_bound.end(), 1));
+  if (barrier)
+    for (int b = 0; b < nb; ++b) rec.bars_at_zero += !fixed[b] && eps[b] < slack_strain;
+  result.history.push_back(rec);
+  result.iterations = s.it + 1;
+}
+
+// Converged: a small step that is not small only because of heavy damping, and flat. In
+// the interior-point mode, at the last barrier parameter, also when first-order optimal to
+// ten times that parameter: a slack garment's steps keep creeping along directions that
+// no row determines (seen at 5e-12 for 400 iterations on the 8 mm cylinder with one strain
+// anchor, stationarity 1e-10) while nothing that matters moves.
+Next DefaultSolve::convergence_test(const Step& s, const LineSearch& ls) {
+  const int it = s.it;
+  const RelaxIteration& rec = s.rec;
+  const double worst_open = s.worst_open, worst_locked = s.worst_locked;
+  if (ls.accept && !s.pen && damping < 1.0 && flat_enough(con) && (!barrier || barrier_theta <= barrier_theta_min) &&
+      ((rec.delta_norm2 <= result.tolerance && !ls.step_cut) ||
+       (barrier && rec.stationarity >= 0 && rec.stationarity <= 10.0 * barrier_theta_min))) {
+    // The step test also passes where bars locked on the bound by the anti-cycling rule want
+    // to leave it while the rest is optimal: 11 of the 16 real-mesh cases that converged in
+    // the sixth session did so at stationarity 0.09 to 1.8, the free bars at 1e-9 to 2e-7.
+    // The locks are released and the solve goes on: the forearm, the liner with 3 and 4
+    // anchors and the socks with 1 then converge first-order optimal. Where the bars lock
+    // again with no progress, or going on takes longer than lock_release_budget, the
+    // converged iterate is the answer, as before. (Going on from it by the interior-point
+    // method instead was measured: within 60 iterations it converged only on the socks with
+    // 4 anchors and the free forearm.)
+    if (!barrier && worst_locked > 100.0 * worst_open && worst_locked > 1e-6 * grad_scale) {
+      if (saved) {
+        // Locked again: released again while each release lowers the stationarity by 30 %
+        // or more (the forearm: 0.64, 0.017, then optimal; 0.13, 5.3e-3, 3.0e-3, then
+        // optimal); otherwise back to the first converged iterate (the socks with 3 anchors:
+        // 1.85, then 1.83).
+        // Either way this iterate, flat and past the step test too, replaces the saved one
+        // where it is lower by the objective.
+        if (objective(eps) < objective(saved->eps)) *saved = {eps, result.history.back(), 0, SavedBecause::locked_bars, it + 1};
+        if (!(rec.stationarity <= 0.7 * last_locked_stationarity)) {
+          locked_again = true;
+          return Next::stop;
+        }
+      } else {
+        saved = SavedIterate{eps, result.history.back(), 0, SavedBecause::locked_bars, it + 1};
+      }
+      saved->give_up_at = it + lock_release_budget;
+      next_stall_check = it + stall_window;  // the window held the steps before the release
+      last_locked_stationarity = rec.stationarity;
+      // Every lock, not only those of the bars that want to leave (releasing only those, the
+      // forearm with 1, 3 and 4 anchors did not converge within 60 iterations).
+      for (int b = 0; b < nb; ++b) times_freed[b] = std::min(times_freed[b], max_times_freed - 1);
+      return Next::next_iteration;
+    }
+    result.converged = true;
+    return Next::stop;
+  }
+  return Next::go_on;
+}
+
+// Stalled: flat, in the KKT phase, and the objective has not moved by more than 1e-7 of
+// itself over the last `stall_window` iterations while every step was below the tolerance.
+// Measured on the cut tights and the socks: the iterate then stays where it is for the rest
+// of max_iterations (stationarity stuck, steps 0 or 1e-15), so running on only costs time.
+Next DefaultSolve::stall_test(const Step& s) {
+  const int it = s.it;
+  if (!s.pen && flat_enough(con) && it + 1 >= stall_window && it >= next_stall_check) {
+    const auto begin = result.history.end() - stall_window;
+    double lo = begin->residual_norm2, hi = lo, biggest_step = 0;
+    bool all_kkt = true;
+    for (auto entry = begin; entry != result.history.end(); ++entry) {
+      lo = std::min(lo, entry->residual_norm2);
+      hi = std::max(hi, entry->residual_norm2);
+      biggest_step = std::max(biggest_step, entry->delta_norm2);
+      all_kkt &= entry->stationarity >= 0;
+    }
+    if (all_kkt && hi - lo <= 1e-7 * std::abs(hi) && biggest_step <= result.tolerance) {
+      // A stalled active set (flat, but short of first-order optimality; the liner and the
+      // anchored knee sleeve) goes on as the interior-point method, entered gently (slack
+      // bars lifted to 1e-3 of the mean strain or 1e-4, whichever is larger; theta 1e-6) so
+      // as not to undo the progress. Should that phase fail, the stalled iterate is the
+      // answer, as before; after a release of locks (convergence_test), the converged one
+      // before it.
+      if (!barrier) {
+        if (!saved) saved = SavedIterate{eps, result.history.back(), 0, SavedBecause::stalled, it + 1};
+        // It gets as many iterations as the solve had, and at least 60 (it needed 27 to 37
+        // on the liner and the knee sleeve).
+        saved->give_up_at = it + std::max(60, it + 1);
+        enter_interior_point(it, 1e-3, 1e-6);
+        next_stall_check = it + stall_window;
+        return Next::next_iteration;
+      }
+      if (barrier_theta <= barrier_theta_min) {
+        result.stalled = true;
+        return Next::stop;
+      }
+      // Stuck at this barrier parameter: lower it, and give the next one a full window.
+      lower_barrier();
+      damping = std::max(std::min(damping, 1e-2), 1e-4);
+      next_stall_check = it + stall_window;
+    }
+  }
+  return Next::go_on;
+}
+
+// Where going on from a saved iterate failed, that iterate is the answer; after a stall also
+// where the interior-point phase stalled itself no lower.
+void DefaultSolve::restore_saved() {
+  if (saved && !result.converged &&
+      (saved->because == SavedBecause::locked_bars || !result.stalled || objective(saved->eps) <= objective(eps))) {
+    const std::string why = locked_again          ? "the bars locked again"
+                            : steps_not_finite    ? "its steps were not finite"
+                            : result.stalled      ? "it stalled"
+                            : result.time_limited ? "time limit"
+                            : gave_up             ? "gave up"
+                            : result.iterations >= options.max_iterations ? "out of iterations"
+                                                                          : "out of its iteration budget";
+    if (saved->because == SavedBecause::stalled) {
+      result.warnings.push_back("default mode: the interior-point phase after the stall at iteration " +
+                                std::to_string(result.interior_point_from) + " did not converge (" + why +
+                                "); the result is the stalled flat iterate it started from");
+      result.stalled = true;
+    } else {
+      result.warnings.push_back(
+          "default mode: converged at iteration " + std::to_string(saved->iteration) +
+          " short of first-order optimality (stationarity " + format_number(saved->record.stationarity) +
+          "): bars locked on the bound want to leave it; going on from there" +
+          (result.interior_point_from > saved->iteration ? ", the locks released and then by the interior-point method,"
+                                                         : " with the locks released") +
+          " did not converge (" + why + "), so the result is that iterate");
+      result.converged = true;
+      result.stalled = false;
+    }
+    eps = saved->eps;
+    result.history.push_back(saved->record);
+    gave_up = false;
+  }
+}
+
+}  // namespace
+
+void solve_default(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
+                   Vec& eps, bool cap_start, bool& gave_up) {
+  DefaultSolve(model, options, deadline, result, eps, gave_up).run(cap_start);
+}
+
+}  // namespace pattern::relax_detail

@@ -1,0 +1,24 @@
+// The default-mode solver of relax_lengths (relax_default.cpp). Private to src/solve.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "pattern/solve/relax.h"
+#include "solve/relax_common.h"
+
+namespace pattern::relax_detail {
+
+// Default mode: minimise the weighted equilibrium and pressure rows (linear in eps) subject to
+// exact flatness (developability, active eq. 8 and eq. 9 rows as equalities), sewn bars and
+// strain anchors fixed, and eps >= 0 by an active set (by a primal-dual barrier where that
+// breaks down or stalls, docs/solver.md item 12). Each step is the equality-constrained
+// Gauss-Newton (KKT) step, computed with one positive definite factorisation of
+// H + rho G^T G and Uzawa updates of the multipliers; a backtracking line search on an exact
+// penalty merit function globalises it.
+// With `cap_start`, the uniform start is capped by largest_start_keeping_triangles (and the
+// call does nothing, reporting `gave_up`, where the cap would not lower it); `gave_up` says
+// whether the system could not be factorised even with the largest damping.
+void solve_default(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
+                   Eigen::VectorXd& eps, bool cap_start, bool& gave_up);
+
+}  // namespace pattern::relax_detail
