@@ -201,7 +201,8 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
     const RelaxResult before = result;
     solve_default(model, options, deadline, result, eps, false, gave_up);
     if (gave_up) {
-      // Once more from a start that keeps every triangle (solve_default says why).
+      // Once more from a start that keeps every triangle (largest_start_keeping_triangles in
+      // relax_default.cpp says why).
       RelaxResult again = before;
       Vec eps_again;
       bool gave_up_again = false;

@@ -58,7 +58,7 @@ constexpr double barrier_theta_min = 1e-10;
 // active set can alternate between two sets whose steps undo each other, the line search
 // rejects both in turn and the damping climbs while nothing moves.
 constexpr int max_times_freed = 3;
-constexpr int max_lock_releases = 5;
+constexpr int max_lock_releases = 5;  // of release_locks_if_stuck, per solve
 constexpr int stall_window = 15;
 // The iterations a release of the locks gets to reach a first-order optimal point.
 constexpr int lock_release_budget = 40;
@@ -163,7 +163,7 @@ class DefaultSolve {
   void release_locks_if_stuck(const Step& s, const Vec& stat);
   void describe_iterate(Step& s);
   Next enter_interior_point_on_breakdowns(Step& s);
-  Next test_zero_objective(Step& s);
+  Next stop_at_zero_objective(Step& s);
   Next recover_unfactorised(Step& s);
   Next recover_non_finite(Step& s);
   void set_merit_penalty(Step& s);
@@ -175,8 +175,8 @@ class DefaultSolve {
   void record(Step& s);
   // An iteration that takes no step (a switch, a recovery, an end): its record, step 0.
   void record_without_step(RelaxIteration& rec, int it);
-  Next convergence_test(const Step& s, const LineSearch& ls);
-  Next stall_test(const Step& s);
+  Next converge_or_release_locks(const Step& s, const LineSearch& ls);
+  Next handle_stall(const Step& s);
   void restore_saved();
 
   const RelaxModel& model;
@@ -201,11 +201,12 @@ class DefaultSolve {
   Vec start_eps;
   bool has_pressure_rows = false;
 
-  // Interior-point mode (switched on where the bound active set breaks down, see there): the
-  // bounds eps >= 0 become the barrier -mu sum log eps over the free bars, in primal-dual form
-  // (the bounds' multipliers z with z eps -> mu). No bar is then on the bound, so no flatness
-  // row is left without a free bar. mu = theta * |gradient| * mean strain, theta from 0.01 down
-  // to 1e-10 (from 0.1, the 8 mm cylinder with one strain anchor did not become flat in 500
+  // Interior-point mode (switched on where the bound active set breaks down,
+  // enter_interior_point_on_breakdowns, or stalls, handle_stall): the bounds eps >= 0 become the
+  // barrier -mu sum log eps over the free bars (mu = barrier_mu(), not the ridge `mu` above),
+  // in primal-dual form (the bounds' multipliers z with z eps -> mu). No bar is then on the
+  // bound, so no flatness row is left without a free bar. mu = theta * |gradient| * mean
+  // strain, theta from 0.01 (1e-6 after a stall) down to 1e-10 (from 0.1, the 8 mm cylinder with one strain anchor did not become flat in 500
   // iterations; from 0.01 it converged in 70, and the free knee sleeve ends at the same point
   // from either).
   bool barrier = false;
@@ -229,7 +230,7 @@ class DefaultSolve {
   std::map<ConstraintKey, int> sticky;
   SparseCholesky cholesky;
 
-  double nu = 0;          // penalty of the merit function, only increased
+  double nu = 0;          // penalty of the merit function, only increased (reset on entering the interior point)
   double damping = 1e-2;  // Levenberg-Marquardt factor on diag(H) + mean diag(H)
   Constraints con;        // the working set at eps
   // Far from flat, the KKT step's linearisation is poor and may be inconsistent with the bounds;
@@ -265,7 +266,7 @@ void DefaultSolve::run(bool cap_start) {
     measure_stationarity(s);
     describe_iterate(s);
     Next next = enter_interior_point_on_breakdowns(s);
-    if (next == Next::go_on) next = test_zero_objective(s);
+    if (next == Next::go_on) next = stop_at_zero_objective(s);
     if (next == Next::go_on) next = recover_unfactorised(s);
     if (next == Next::go_on) next = recover_non_finite(s);
     if (next == Next::stop) break;
@@ -277,8 +278,8 @@ void DefaultSolve::run(bool cap_start) {
     else
       reject_step(s);
     record(s);
-    next = convergence_test(s, ls);
-    if (next == Next::go_on) next = stall_test(s);
+    next = converge_or_release_locks(s, ls);
+    if (next == Next::go_on) next = handle_stall(s);
     if (next == Next::stop) break;
   }
   restore_saved();
@@ -362,8 +363,8 @@ void DefaultSolve::set_objective() {
   mu = 1e-14 * scale;
   SpMat identity(nb, nb);
   identity.setIdentity();
-  // Among equally good solutions, the one nearest the uniform start (the role the paper's
-  // damping rows play): + mu/2 ||eps - eps_start||^2.
+  // + mu/2 ||eps - eps_start||^2 with that vanishing mu, around the start (start_from_flat may
+  // move the start to its conformal projection).
   h += mu * identity;
   start_eps = eps;
   h.makeCompressed();
@@ -589,7 +590,6 @@ void DefaultSolve::solve_step(Step& s) {
   s.delta = Vec::Zero(nb);
   Vec& delta = s.delta;
   s.factorised = true;
-  int bound_changes = 0;
   for (int inner = 0; inner < 20; ++inner) {
     SpMat m = s.m0;
     for (int col = 0; col < m.outerSize(); ++col)
@@ -630,12 +630,12 @@ void DefaultSolve::solve_step(Step& s) {
           ++freed;
         }
     }
-    bound_changes += added + freed;
     if (added == 0 && freed == 0) break;
   }
 }
 
-// First-order optimality of the current iterate, relative to the gradient at the start:
+// First-order optimality of the current iterate, relative to the gradient at the first KKT
+// iteration (it also releases locks where the iterate is stuck, release_locks_if_stuck):
 // the multipliers balance the gradient on the free bars, and no bar on the bound would
 // rather move off it. Small steps alone do not show it: heavy damping makes them small too.
 void DefaultSolve::measure_stationarity(Step& s) {
@@ -711,8 +711,8 @@ Next DefaultSolve::enter_interior_point_on_breakdowns(Step& s) {
     breakdowns_in_a_row = breakdown ? breakdowns_in_a_row + 1 : 0;
   }
   if (!barrier && breakdowns_in_a_row >= 3) {
-    // After a release of locks (below) the interior-point phase gets the budget it gets
-    // after a stall.
+    // After a release of locks at convergence (converge_or_release_locks) the interior-point
+    // phase gets the budget it gets after a stall.
     if (saved) saved->give_up_at = it + std::max(60, it + 1);
     enter_interior_point(it, 0.1, 0.01);
     next_stall_check = it + stall_window;
@@ -725,7 +725,7 @@ Next DefaultSolve::enter_interior_point_on_breakdowns(Step& s) {
 // The objective is a sum of squares: a feasible point where it is zero is optimal, whatever
 // the factorisation says (at eps = 0 the system can be only semi-definite, and whether
 // CHOLMOD accepts it then depended on the BLAS thread count).
-Next DefaultSolve::test_zero_objective(Step& s) {
+Next DefaultSolve::stop_at_zero_objective(Step& s) {
   RelaxIteration& rec = s.rec;
   if (!s.pen && rec.residual_norm2 <= 1e-30 && flat_enough(con)) {
     record_without_step(rec, s.it);
@@ -787,7 +787,8 @@ double DefaultSolve::merit(const Step& s, double f, const Vec& c) const {
   return s.pen ? f + 0.5 * s.rho * c.squaredNorm() : f + nu * c.lpNorm<1>();
 }
 
-// Backtracking line search along delta on the merit f + nu |c|_1. A step is accepted on a
+// Backtracking line search along delta on the merit (f + nu |c|_1 in the KKT phase, f + rho/2
+// |c|^2 in the penalty phase). A step is accepted on a
 // decrease of the merit or, against the Maratos effect (which rejects good full steps near
 // the solution because the violation grows by O(|delta|^2)), when the objective decreases
 // and the violation stays small.
@@ -963,7 +964,7 @@ void DefaultSolve::record(Step& s) {
 // ten times that parameter: a slack garment's steps keep creeping along directions that
 // no row determines (seen at 5e-12 for 400 iterations on the 8 mm cylinder with one strain
 // anchor, stationarity 1e-10) while nothing that matters moves.
-Next DefaultSolve::convergence_test(const Step& s, const LineSearch& ls) {
+Next DefaultSolve::converge_or_release_locks(const Step& s, const LineSearch& ls) {
   const int it = s.it;
   const RelaxIteration& rec = s.rec;
   const double worst_open = s.worst_open, worst_locked = s.worst_locked;
@@ -1013,7 +1014,7 @@ Next DefaultSolve::convergence_test(const Step& s, const LineSearch& ls) {
 // itself over the last `stall_window` iterations while every step was below the tolerance.
 // Measured on the cut tights and the socks: the iterate then stays where it is for the rest
 // of max_iterations (stationarity stuck, steps 0 or 1e-15), so running on only costs time.
-Next DefaultSolve::stall_test(const Step& s) {
+Next DefaultSolve::handle_stall(const Step& s) {
   const int it = s.it;
   if (!s.pen && flat_enough(con) && it + 1 >= stall_window && it >= next_stall_check) {
     const auto begin = result.history.end() - stall_window;
@@ -1030,7 +1031,7 @@ Next DefaultSolve::stall_test(const Step& s) {
       // anchored knee sleeve) goes on as the interior-point method, entered gently (slack
       // bars lifted to 1e-3 of the mean strain or 1e-4, whichever is larger; theta 1e-6) so
       // as not to undo the progress. Should that phase fail, the stalled iterate is the
-      // answer, as before; after a release of locks (convergence_test), the converged one
+      // answer, as before; after a release of locks (converge_or_release_locks), the converged one
       // before it.
       if (!barrier) {
         if (!saved) saved = SavedIterate{eps, result.history.back(), 0, SavedBecause::stalled, it + 1};

@@ -16,8 +16,9 @@ namespace pattern::relax_detail {
 // H + rho G^T G and Uzawa updates of the multipliers; a backtracking line search on an exact
 // penalty merit function globalises it.
 // With `cap_start`, the uniform start is capped by largest_start_keeping_triangles (and the
-// call does nothing, reporting `gave_up`, where the cap would not lower it); `gave_up` says
-// whether the system could not be factorised even with the largest damping.
+// call iterates not at all, reporting `gave_up`, where the cap would not lower it: `eps` is
+// then the start); `gave_up` says whether the system could not be factorised even with the
+// largest damping (false where a saved iterate was returned instead).
 void solve_default(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
                    Eigen::VectorXd& eps, bool cap_start, bool& gave_up);
 
