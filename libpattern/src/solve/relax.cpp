@@ -104,12 +104,7 @@ double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
 // The largest violation of flatness over every flatness row (flatness_row_violation).
 double flatness_violation(const RelaxModel& model, const Vec& eps) {
-  RowSelection selection;
-  selection.linear_rows = false;
-  selection.boundary_angle_rows = InequalityRows::all;
-  selection.triangle_rows = InequalityRows::all;
-  selection.jacobian = false;
-  const RowEvaluation ev = evaluate_rows(model, eps, RelaxVariables::strain, selection);
+  const RowEvaluation ev = evaluate_rows(model, eps, RelaxVariables::strain, flatness_rows(InequalityRows::all, false));
   double worst = 0;
   for (size_t i = 0; i < ev.kinds.size(); ++i)
     worst = std::max(worst, flatness_row_violation(ev.kinds[i], ev.residual[static_cast<int>(i)]));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,6 +71,7 @@ struct Constraints {
   SpMat g;
   std::vector<ConstraintKey> keys;
   double max_defect = 0;
+  bool has_gradient = false;  // `g` built (constraints_at's with_gradient)
 };
 
 // A flat iterate the solve went on from, and returns to should the going-on not do better:
@@ -227,7 +229,7 @@ class DefaultSolve {
   // Kept in the active-set mode too, it made the anchored knee cases converge, but the socks
   // scene no longer did (500 iterations, 2.5e-5 rad, instead of 47) and the 2 mm FEA row
   // R 64.75 mm, 150 Pa took 275 iterations instead of 145 (docs/solver.md item 10).
-  std::map<ConstraintKey, int> sticky;
+  std::set<ConstraintKey> sticky;
   SparseCholesky cholesky;
 
   double nu = 0;          // penalty of the merit function, only increased (reset on entering the interior point)
@@ -405,15 +407,12 @@ double DefaultSolve::merit_objective(const Vec& e) const {
   return f;
 }
 
-// Without `with_gradient`, `g` is left empty: a line-search trial needs the values only, and
-// the accepted point is evaluated again with its gradient.
+// Without `with_gradient`, `g` is left empty: a later line-search trial needs the values only,
+// and the accepted point is evaluated again with its gradient where it has none.
 Constraints DefaultSolve::constraints_at(const Vec& e, bool with_gradient) const {
-  RowSelection selection;
-  selection.linear_rows = false;
-  selection.boundary_angle_rows = InequalityRows::all;
-  selection.triangle_rows = barrier ? InequalityRows::all : InequalityRows::violated;
-  selection.jacobian = with_gradient;
-  const RowEvaluation ev = evaluate_rows(model, e, RelaxVariables::strain, selection);
+  const RowEvaluation ev = evaluate_rows(
+      model, e, RelaxVariables::strain,
+      flatness_rows(barrier ? InequalityRows::all : InequalityRows::violated, with_gradient));
   std::vector<int> rows;
   Constraints out;
   for (size_t i = 0; i < ev.kinds.size(); ++i) {
@@ -425,7 +424,9 @@ Constraints DefaultSolve::constraints_at(const Vec& e, bool with_gradient) const
       out.max_defect = std::max(out.max_defect, std::abs(ev.residual[i]));
     } else if (k == RowKind::boundary_angle || k == RowKind::triangle) {
       const bool violated = ev.residual[i] * (k == RowKind::boundary_angle ? 1.0 : -1.0) > 0;
-      use = violated || (sticky.count(key) && (k == RowKind::boundary_angle || barrier));
+      // (Triangle rows that hold are evaluated in the interior-point mode only, so only there
+      // can the sticky rule keep one; see `sticky`.)
+      use = violated || sticky.count(key);
     }
     if (!use) continue;
     rows.push_back(static_cast<int>(i));
@@ -434,6 +435,7 @@ Constraints DefaultSolve::constraints_at(const Vec& e, bool with_gradient) const
   out.c.resize(static_cast<int>(rows.size()));
   for (size_t r = 0; r < rows.size(); ++r) out.c[static_cast<int>(r)] = ev.residual[rows[r]];
   if (!with_gradient) return out;
+  out.has_gradient = true;
   std::vector<Eigen::Triplet<double>> gt;
   SpMat jt = ev.jacobian.transpose();  // column i = row i's gradient
   for (size_t r = 0; r < rows.size(); ++r)
@@ -817,7 +819,8 @@ LineSearch DefaultSolve::line_search(const Step& s) {
     trial = eps + alpha * delta;
     for (int b = 0; b < nb; ++b)
       if (!barrier && (trial[b] < 0 || (alpha == 1.0 && at_bound[b]))) trial[b] = 0;  // exactly on the bound
-    ct = constraints_at(trial, false);
+    // The first trial, usually the one taken, with its gradient; the others values only.
+    ct = constraints_at(trial, ls == 0);
     const double f1 = merit_objective(trial);
     const double c1 = ct.c.size() ? ct.c.lpNorm<Eigen::Infinity>() : 0.0;
     const double phi = merit(s, f1, ct.c);
@@ -874,7 +877,7 @@ void DefaultSolve::take_step(Step& s, LineSearch& ls) {
   if (ls.alpha < 1.0)
     for (int b = 0; b < nb; ++b)
       if (at_bound[b] && trial[b] > 0) at_bound[b] = 0;
-  ct = constraints_at(trial);  // before the working set below changes
+  if (!ct.has_gradient) ct = constraints_at(trial);  // before the working set below changes
   multipliers.clear();
   sticky.clear();
   for (int i = 0; i < con.c.size(); ++i) {
@@ -882,7 +885,7 @@ void DefaultSolve::take_step(Step& s, LineSearch& ls) {
     // Boundary angle rows are g <= 0, binding with lambda >= 0; triangle rows are r >= 0,
     // binding with lambda <= 0.
     const double sign = con.keys[i].kind == RowKind::boundary_angle ? 1.0 : -1.0;
-    if (con.keys[i].kind != RowKind::developability && sign * lambda[i] > 0) sticky[con.keys[i]] = 1;
+    if (con.keys[i].kind != RowKind::developability && sign * lambda[i] > 0) sticky.insert(con.keys[i]);
   }
   // Without pressure anchors, a KKT step that left the flat manifold noticeably is
   // projected back (with anchors this was measured to slow the FEA cylinders down).
@@ -978,16 +981,16 @@ Next DefaultSolve::converge_or_release_locks(const Step& s, const LineSearch& ls
     // anchors and the socks with 1 then converge first-order optimal. Where the bars lock
     // again with no progress, or going on takes longer than lock_release_budget, the
     // converged iterate is the answer, as before. (Going on from it by the interior-point
-    // method instead was measured: within 60 iterations it converged only on the socks with
-    // 4 anchors and the free forearm.)
+    // method instead was measured: with at least 60 iterations it converged on 4 of the 10
+    // cases it was tried on, the other 6 taking 100 to 112 iterations for the same answer.)
     if (!barrier && worst_locked > 100.0 * worst_open && worst_locked > 1e-6 * grad_scale) {
       if (saved) {
-        // Locked again: released again while each release lowers the stationarity by 30 %
-        // or more (the forearm: 0.64, 0.017, then optimal; 0.13, 5.3e-3, 3.0e-3, then
-        // optimal); otherwise back to the first converged iterate (the socks with 3 anchors:
-        // 1.85, then 1.83).
-        // Either way this iterate, flat and past the step test too, replaces the saved one
-        // where it is lower by the objective.
+        // Locked again (in the active set a saved iterate is always this rule's: a stall's
+        // comes with the barrier, which stays on). Released again while each release lowers
+        // the stationarity by 30 % or more (the forearm: 0.64, 0.017, then optimal; 0.13,
+        // 5.3e-3, 3.0e-3, then optimal); otherwise back to the saved iterate (the socks with 3
+        // anchors: 1.85, then 1.83). Either way this iterate, flat and past the step test too,
+        // replaces the saved one where it is lower by the objective.
         if (objective(eps) < objective(saved->eps)) *saved = {eps, result.history.back(), 0, SavedBecause::locked_bars, it + 1};
         if (!(rec.stationarity <= 0.7 * last_locked_stationarity)) {
           locked_again = true;
@@ -1000,7 +1003,8 @@ Next DefaultSolve::converge_or_release_locks(const Step& s, const LineSearch& ls
       next_stall_check = it + stall_window;  // the window held the steps before the release
       last_locked_stationarity = rec.stationarity;
       // Every lock, not only those of the bars that want to leave (releasing only those, the
-      // forearm with 1, 3 and 4 anchors did not converge within 60 iterations).
+      // forearm with 1, 3 and 4 anchors did not converge within 30 to 37 iterations, as many
+      // again as before the release).
       for (int b = 0; b < nb; ++b) times_freed[b] = std::min(times_freed[b], max_times_freed - 1);
       return Next::next_iteration;
     }

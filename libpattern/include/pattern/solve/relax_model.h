@@ -133,6 +133,17 @@ struct RowSelection {
   bool jacobian = true;
 };
 
+// The flatness rows only (developability, every boundary-angle row, the triangle rows asked
+// for): what a working set or a flatness test reads.
+inline RowSelection flatness_rows(InequalityRows triangle_rows, bool jacobian) {
+  RowSelection s;
+  s.linear_rows = false;
+  s.boundary_angle_rows = InequalityRows::all;
+  s.triangle_rows = triangle_rows;
+  s.jacobian = jacobian;
+  return s;
+}
+
 // Evaluates the rows at `values`: the linear rows, the developability rows of interior
 // vertices, the boundary-angle and triangle rows `selection` asks for and, in root variables,
 // one sewn or damping row per bar. Keeping rows that hold lets a working set keep a row that
