@@ -368,9 +368,20 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         const double cpu_start = cpu_now();
         const RelaxResult r = relax_lengths(g, o);
         json row = {{"iterations", r.iterations}, {"converged", r.converged}, {"stalled", r.stalled},
-                    {"time_limited", r.time_limited}, {"projected_flat", r.projected_flat},
+                    {"time_limited", r.time_limited}, {"projected_flat", r.projected_flat}, {"restored_flat", r.restored_flat},
                     {"interior_point_from", r.interior_point_from}, {"final_delta_norm2", number(r.final_delta_norm2)}, {"solve_seconds", r.seconds},
                     {"solve_cpu_seconds", cpu_now() - cpu_start}, {"backend", r.backend}};
+        // How hard the steps' QPs were: solves of bound pivoting per iteration, and the steps a
+        // blocking inequality row cut short.
+        int qp_max = 0, qp_total = 0, blocked = 0;
+        for (const RelaxIteration& h : r.history) {
+          qp_max = std::max(qp_max, h.qp_solves);
+          qp_total += h.qp_solves;
+          blocked += h.blocked;
+        }
+        row["qp_solves_max"] = qp_max;
+        row["qp_solves_total"] = qp_total;
+        row["blocked_steps"] = blocked;
         if (!r.history.empty() && r.history.back().stationarity >= 0)
           row["final_stationarity"] = number(r.history.back().stationarity);
         row["metrics"] = garment_metrics(r);

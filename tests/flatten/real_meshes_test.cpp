@@ -161,11 +161,11 @@ TEST(RealMeshes, socks_scene_run_reports_valid_patterns_for_every_method) {
 }
 
 // The OpenLimb leg cut into a liner's front and back halves, one 50 Pa anchor on each: uncut it
-// needs 6.8 times its area (needs_cut); cut, default mode ends on exactly flat, tensile relaxed
-// lengths that give both anchors their pressure, and the pattern is valid. (It stalls short of
-// first-order optimality, after a restart from a start that keeps the triangles; measured: 122
-// iterations, E_theta_max 1e-13, E_P relative 1e-4. Before the restart it gave up after 26
-// iterations with E_theta_max 0.024 and 0.029.)
+// needs 6.8 times its area (needs_cut); cut, default mode converges, after a restart from a
+// start that keeps the triangles, to exactly flat, tensile relaxed lengths that give both
+// anchors their pressure, and the pattern is valid. (Before the restart it gave up after 26
+// iterations with E_theta_max 0.024 and 0.029; until the eighth session's bound pivoting and
+// ratio test it then stalled short of first-order optimality after 122 iterations.)
 TEST(RealMeshes, liner_scene_converges_exactly_flat_in_tension_and_meets_its_anchors) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "openlimb/Mean_Skin_Shape.stl");
   const testing::TempDir dir;
@@ -174,7 +174,8 @@ TEST(RealMeshes, liner_scene_converges_exactly_flat_in_tension_and_meets_its_anc
     ASSERT_TRUE(report["pieces"].contains(piece)) << piece;
     const nlohmann::json& entry = report["pieces"][piece];
     const nlohmann::json& solve = entry["solve"];
-    EXPECT_TRUE(solve["converged"].get<bool>() || solve["stalled"].get<bool>()) << piece;
+    EXPECT_TRUE(solve["converged"].get<bool>()) << piece;
+    EXPECT_FALSE(solve["stalled"].get<bool>()) << piece;
     EXPECT_LE(solve["E_theta_max"].get<double>(), 1e-9) << piece;
     EXPECT_GE(solve["strain_min"].get<double>(), 0.0) << piece;
     EXPECT_LE(solve["E_P_relative"].get<double>(), 1e-3) << piece;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <set>
 
 #include "pattern/error.h"
 #include "pattern/io/output_dir.h"
@@ -73,23 +74,27 @@ const StageRecord& record_of(const Chain& chain, const std::string& name) {
 }
 
 
-// Largest relative difference, over all seams, between the flat lengths of the two sides.
+// The relative difference of the flat lengths of a seam's two sides (1 where a side has no
+// pattern).
+double sewn_length_difference(const Garment& g, const Seam& seam) {
+  const Piece &a = g.pieces[seam.side_a.piece], &b = g.pieces[seam.side_b.piece];
+  EXPECT_EQ(a.flat_positions.size(), a.mesh.positions.size()) << a.name;
+  EXPECT_EQ(b.flat_positions.size(), b.mesh.positions.size()) << b.name;
+  if (a.flat_positions.size() != a.mesh.positions.size() || b.flat_positions.size() != b.mesh.positions.size())
+    return 1.0;
+  EXPECT_EQ(seam.side_a.vertices.size(), seam.side_b.vertices.size());
+  double la = 0, lb = 0;
+  for (size_t i = 0; i + 1 < seam.side_a.vertices.size(); ++i) {
+    la += (a.flat_positions[seam.side_a.vertices[i + 1]] - a.flat_positions[seam.side_a.vertices[i]]).norm();
+    lb += (b.flat_positions[seam.side_b.vertices[i + 1]] - b.flat_positions[seam.side_b.vertices[i]]).norm();
+  }
+  return std::abs(la - lb) / std::max(la, lb);
+}
+
+// The largest of those over all seams.
 double worst_sewn_length_difference(const Garment& g) {
   double worst = 0.0;
-  for (const auto& seam : g.seams) {
-    const Piece &a = g.pieces[seam.side_a.piece], &b = g.pieces[seam.side_b.piece];
-    EXPECT_EQ(a.flat_positions.size(), a.mesh.positions.size()) << a.name;
-    EXPECT_EQ(b.flat_positions.size(), b.mesh.positions.size()) << b.name;
-    if (a.flat_positions.size() != a.mesh.positions.size() || b.flat_positions.size() != b.mesh.positions.size())
-      return 1.0;
-    EXPECT_EQ(seam.side_a.vertices.size(), seam.side_b.vertices.size());
-    double la = 0, lb = 0;
-    for (size_t i = 0; i + 1 < seam.side_a.vertices.size(); ++i) {
-      la += (a.flat_positions[seam.side_a.vertices[i + 1]] - a.flat_positions[seam.side_a.vertices[i]]).norm();
-      lb += (b.flat_positions[seam.side_b.vertices[i + 1]] - b.flat_positions[seam.side_b.vertices[i]]).norm();
-    }
-    worst = std::max(worst, std::abs(la - lb) / std::max(la, lb));
-  }
+  for (const auto& seam : g.seams) worst = std::max(worst, sewn_length_difference(g, seam));
   return worst;
 }
 
@@ -119,10 +124,11 @@ TEST(scenes, knee_sleeve_scene_gives_one_piece_with_a_self_seam_and_two_free_cuf
   expect_remesh_quality(chain);
 }
 
-// Issue 6's acceptance 4 for the free knee sleeve (no anchor): its optimum has most bars slack,
-// which breaks the bound active set down (docs/solver.md item 12); the interior-point method
-// must still converge to exactly flat, tensile lengths, with the sewn seam unstretched. (Before
-// the triangle rows could stay in the working set, item 10, it stalled at stationarity 8e-3.)
+// Issue 6's acceptance 4 for the free knee sleeve (no anchor): its optimum has most bars slack.
+// Before the eighth session that broke the bound active set down and the interior-point method
+// took over (docs/solver.md item 12); either way the solve must converge first-order optimal to
+// exactly flat, tensile lengths, with the sewn seam unstretched. (Before the triangle rows could
+// stay in the working set, item 10, it stalled at stationarity 8e-3.)
 TEST(scenes, knee_sleeve_without_anchors_converges_exactly_flat_and_tensile) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");
   testing::TempDir dir;
@@ -130,9 +136,10 @@ TEST(scenes, knee_sleeve_without_anchors_converges_exactly_flat_and_tensile) {
   ASSERT_EQ(chain.garment.pieces.size(), 1u);
   ASSERT_TRUE(chain.garment.pieces[0].anchors.empty()) << "the chain stops before anchors.place";
   const RelaxResult r = relax_lengths(chain.garment, {});
-  EXPECT_GT(r.interior_point_from, 0);
   ASSERT_FALSE(r.history.empty());
   EXPECT_TRUE(r.converged) << r.iterations << " iterations, stationarity " << r.history.back().stationarity;
+  EXPECT_GE(r.history.back().stationarity, 0.0);
+  EXPECT_LE(r.history.back().stationarity, 1e-5);
   EXPECT_FALSE(r.projected_flat);
   const auto& m = r.pieces[0].metrics;
   EXPECT_LE(m.E_theta_max, 1e-9);
@@ -143,45 +150,73 @@ TEST(scenes, knee_sleeve_without_anchors_converges_exactly_flat_and_tensile) {
     if (piece.edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[0].strains[e], 0.0);
 }
 
-// The knee sleeve with three pressure anchors (the benchmark's: along the long axis, each asking
-// what a uniform strain of 0.10, 0.15 or 0.08 gives there) stalls in the bound active set,
-// flat but short of first-order optimality; it goes on from the stall by the interior-point
-// method (docs/solver.md item 12) and converges, meeting its anchors.
-TEST(scenes, anchored_knee_sleeve_goes_on_from_its_stall_by_the_interior_point_method_and_converges) {
-  PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");
-  testing::TempDir dir;
-  Chain chain = run_chain(scene_path("knee_sleeve"), to_tags, dir / "out");
-  ASSERT_EQ(chain.garment.pieces.size(), 1u);
-  Piece& piece = chain.garment.pieces[0];
-  const std::vector<std::pair<int, double>> anchors = {{343, 10.658244601299923}, {444, 101.49183240364691}, {276, 55.04079830210512}};
+// Where the benchmark puts pressure anchors (bench_acceptance's add_anchors: along the piece's
+// long axis, each asking what a uniform strain of 0.10, 0.15 or 0.08 gives there): vertex and
+// pressure, copied from its output. The remeshed pieces are deterministic; a count check
+// catches a change.
+void add_benchmark_anchors(Piece& piece, const std::vector<std::pair<int, double>>& anchors) {
   for (const auto& [vertex, pressure] : anchors) {
-    ASSERT_LT(vertex, piece.mesh.vertex_count()) << "the remeshed knee sleeve is not the benchmark's";
+    ASSERT_LT(vertex, piece.mesh.vertex_count()) << "the remeshed piece is not the benchmark's";
     Anchor a;
     a.vertex = vertex;
     a.point = piece.mesh.positions[vertex];
     a.value = pressure;
     piece.anchors.push_back(a);
   }
-  const RelaxResult r = relax_lengths(chain.garment, {});
-  ASSERT_GT(r.interior_point_from, 1);
-  const RelaxIteration& last_active_set = r.history[static_cast<size_t>(r.interior_point_from - 1)];
-  EXPECT_EQ(last_active_set.barrier, 0.0);
-  // A stall, not a breakdown: motionless, and the stationarity finite and well below 1e6.
-  EXPECT_LE(last_active_set.delta_norm2, r.tolerance);
-  EXPECT_GE(last_active_set.stationarity, 1e-4);
-  EXPECT_LT(last_active_set.stationarity, 1e6);
-  EXPECT_GT(r.history[static_cast<size_t>(r.interior_point_from)].barrier, 0.0);
+}
+
+void expect_first_order_optimal_by_the_active_set(const RelaxResult& r) {
+  ASSERT_FALSE(r.history.empty());
   EXPECT_TRUE(r.converged) << r.iterations << " iterations";
   EXPECT_FALSE(r.stalled);
-  EXPECT_LE(r.history.back().stationarity, 1e-4);
-  const PieceRelaxResult& p = r.pieces[0];
-  EXPECT_LE(p.metrics.E_theta_max, 1e-9);
-  EXPECT_GE(p.metrics.strain_min, 0.0);
-  ASSERT_EQ(p.anchors.size(), anchors.size());
-  for (const AnchorResult& a : p.anchors) {
-    ASSERT_TRUE(a.achieved.has_value());
-    EXPECT_NEAR(*a.achieved / a.value, 1.0, 0.01) << "anchor at vertex " << a.vertex;
+  EXPECT_EQ(r.interior_point_from, -1) << "the active set alone";
+  EXPECT_GE(r.history.back().stationarity, 0.0);
+  EXPECT_LE(r.history.back().stationarity, 1e-5) << r.iterations << " iterations";
+  for (const std::string& w : r.warnings) EXPECT_EQ(w.find("first-order optimality"), std::string::npos) << w;
+  for (const auto& piece : r.pieces) {
+    EXPECT_LE(piece.metrics.E_theta_max, 1e-9);
+    EXPECT_GE(piece.metrics.strain_min, 0.0);
+    for (const AnchorResult& a : piece.anchors) {
+      ASSERT_TRUE(a.achieved.has_value());
+      EXPECT_NEAR(*a.achieved / a.value, 1.0, 0.01) << "anchor at vertex " << a.vertex;
+    }
   }
+}
+
+// The knee sleeve with the benchmark's three anchors stalled in the bound active set, flat but
+// short of first-order optimality, until the eighth session (then the interior-point method
+// took it on from the stall in 65 iterations); with the step's bounds found by pivoting, and
+// blocking rows in the working set, the active set converges by itself.
+TEST(scenes, anchored_knee_sleeve_converges_first_order_optimal_by_the_active_set) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");
+  testing::TempDir dir;
+  Chain chain = run_chain(scene_path("knee_sleeve"), to_tags, dir / "out");
+  ASSERT_EQ(chain.garment.pieces.size(), 1u);
+  add_benchmark_anchors(chain.garment.pieces[0],
+                        {{343, 10.658244601299923}, {444, 101.49183240364691}, {276, 55.04079830210512}});
+  const RelaxResult r = relax_lengths(chain.garment, {});
+  expect_first_order_optimal_by_the_active_set(r);
+  ASSERT_EQ(r.pieces[0].anchors.size(), 3u);
+}
+
+// The liner's back half with the benchmark's one anchor: its steps run into the row of one
+// triangle, outside the working set, whose violation grows in proportion to the step. Met only
+// through the merit function, that held the solve at stationarity 0.62 until the damping had
+// stopped every step (a stall, and the interior-point method after it, which did not converge
+// in its budget). The ratio test cuts those steps at the row and puts it in the working set.
+TEST(scenes, liner_with_one_anchor_converges_first_order_optimal_once_its_blocking_triangle_joins_the_working_set) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");
+  testing::TempDir dir;
+  Chain chain = run_chain(scene_path("liner"), to_tags, dir / "out");
+  const int back = chain.garment.piece_index("back");
+  ASSERT_GE(back, 0);
+  for (const Piece& piece : chain.garment.pieces) ASSERT_TRUE(piece.anchors.empty()) << "the chain stops before anchors.place";
+  add_benchmark_anchors(chain.garment.pieces[static_cast<size_t>(back)], {{611, 6.297070571854961}});
+  const RelaxResult r = relax_lengths(chain.garment, {});
+  expect_first_order_optimal_by_the_active_set(r);
+  int blocked = 0;
+  for (const RelaxIteration& h : r.history) blocked += h.blocked;
+  EXPECT_GT(blocked, 0) << "no step met a blocking row: this test no longer covers the ratio test";
 }
 
 TEST(scenes, forearm_scene_gives_front_and_back_sewn_on_two_seams) {
@@ -195,35 +230,20 @@ TEST(scenes, forearm_scene_gives_front_and_back_sewn_on_two_seams) {
   expect_remesh_quality(chain);
 }
 
-// The bound active set's step test passes on the free forearm sleeve while 35 bars locked on
-// the bound by the anti-cycling rule still want to leave it (stationarity 0.64, the other bars
-// optimal to 1e-7): the locks are released and the solve goes on to first-order optimality.
-TEST(scenes, free_forearm_sleeve_converges_first_order_optimal_once_its_locked_bars_are_released) {
+// Until the eighth session the step test passed on the free forearm sleeve while 35 bars
+// locked on the bound by the old anti-cycling rule still wanted to leave it (stationarity 0.64,
+// the other bars optimal to 1e-7). Bound pivoting needs no locks: every step's QP is solved,
+// and the solve converges first-order optimal by the active set alone, every QP within its cap.
+TEST(scenes, free_forearm_sleeve_converges_first_order_optimal_by_the_active_set) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
   testing::TempDir dir;
   const Chain chain = run_chain(scene_path("forearm_two_piece"), to_tags, dir / "out");
   ASSERT_EQ(chain.garment.pieces.size(), 2u);
   const RelaxResult r = relax_lengths(chain.garment, {});
-  ASSERT_FALSE(r.history.empty());
   ASSERT_EQ(r.pieces.size(), 2u);
-  EXPECT_TRUE(r.converged);
-  EXPECT_FALSE(r.stalled);
-  EXPECT_EQ(r.interior_point_from, -1) << "the active set alone";
-  // The release happened: on the way a step small enough for the step test was taken at a
-  // stationarity of 0.1 or more (the locked bars').
-  bool step_test_passed_short_of_optimality = false;
-  for (size_t i = 0; i + 1 < r.history.size(); ++i)
-    step_test_passed_short_of_optimality |= r.history[i].delta_norm2 > 0 && r.history[i].delta_norm2 <= r.tolerance &&
-                                            r.history[i].stationarity >= 0.1;
-  EXPECT_TRUE(step_test_passed_short_of_optimality);
-  for (const std::string& w : r.warnings) EXPECT_EQ(w.find("first-order optimality"), std::string::npos) << w;
-  const double stationarity = r.history.back().stationarity;
-  EXPECT_GE(stationarity, 0.0);
-  EXPECT_LE(stationarity, 1e-5) << r.iterations << " iterations";
-  for (const auto& piece : r.pieces) {
-    EXPECT_LE(piece.metrics.E_theta_max, 1e-9);
-    EXPECT_GE(piece.metrics.strain_min, 0.0);
-  }
+  expect_first_order_optimal_by_the_active_set(r);
+  for (const RelaxIteration& h : r.history)
+    if (h.stationarity >= 0) EXPECT_LT(h.qp_solves, 20) << "a QP that did not settle";
 }
 
 TEST(scenes, tights_scene_cuts_sixteen_disks_sewn_on_thirty_four_seams_with_quality) {
@@ -250,37 +270,59 @@ TEST(scenes, tights_scene_cuts_sixteen_disks_sewn_on_thirty_four_seams_with_qual
   EXPECT_EQ(record_of(chain, "seams.cut").figures["region_faces"], 5300);
 }
 
-// The whole chain on the tights at 16 mm (15.3k faces): the solve takes about 6 minutes on two
-// cores, so it runs only when PATTERN_SLOW_TESTS is set. It asserts what the chain achieves
-// (docs/remesh_and_cut.md has the figures): the solve does not converge (its equilibrium residual
-// stops falling after about 25 iterations: flatness under the sewn boundaries would need
-// compression), but it ends on exactly flat lengths, so every piece lays flat without a flip or a
-// crossing and the two sides of every seam have one flat length. Whether it converged is recorded
-// as a test property, not asserted.
-TEST(scenes, tights_chain_gives_valid_flat_pieces_whose_sewn_sides_have_equal_lengths) {
+// The whole chain on the tights at 16 mm (15.3k faces, every piece sewn all round): the solve
+// takes about 3 minutes on two cores, so it runs only when PATTERN_SLOW_TESTS is set. Since the
+// eighth session's bound pivoting and ratio test it converges first-order optimal (346
+// iterations; before, it stalled flat after about 25, short of optimality), and every piece
+// lays flat without a flip or a crossing. Where a piece's exactly flat lengths do not embed
+// (its exact layout crosses its own boundary: right_back at this resolution), its pattern
+// cannot give them, and the seams along it differ; the stage must then say so for each such
+// seam. Every other seam has one flat length on both sides. (docs/remesh_and_cut.md)
+TEST(scenes, tights_chain_converges_to_valid_flat_pieces_whose_sewn_sides_match_or_are_reported) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
   if (!std::getenv("PATTERN_SLOW_TESTS")) GTEST_SKIP() << "slow (solves 15k faces for minutes): set PATTERN_SLOW_TESTS=1";
   testing::TempDir dir;
   const Chain chain = run_chain(scene_path("tights"), to_flat, dir / "out", [](Scene& scene) {
     scene.sections["remesh"]["target_edge_length"] = 16.0;
-    scene.sections["solver"]["max_iterations"] = 150;
     // So that an invalid pattern is reported below for every piece, not as the first one's error.
     scene.sections["flatten"]["require_valid"] = false;
   });
   ASSERT_EQ(chain.garment.pieces.size(), 16u);
   expect_remesh_quality(chain);
   ASSERT_EQ(chain.garment.seams.size(), 34u);
-  RecordProperty("solve_converged", record_of(chain, "solve.relax").figures["converged"].get<bool>() ? "yes" : "no");
+  const auto& solve = record_of(chain, "solve.relax").figures;
+  EXPECT_TRUE(solve["converged"].get<bool>()) << solve["iterations"];
+  EXPECT_LE(solve["history"]["stationarity"].back().get<double>(), 1e-5);
+  std::set<std::string> not_embedded;
   for (const auto& piece : chain.garment.pieces) {
     SCOPED_TRACE(piece.name);
     const auto& report = chain.report.pieces[piece.name];
-    EXPECT_LT(report["solve"]["E_theta_max"].get<double>(), 1e-9);  // measured: at most 3.1e-13
+    EXPECT_LT(report["solve"]["E_theta_max"].get<double>(), 1e-9);  // measured: at most 2.1e-13
     const auto& validity = report["flatten"]["validity"];
     EXPECT_EQ(validity["flipped_triangles"].get<int>(), 0);
     EXPECT_EQ(validity["boundary_crossings"].get<int>(), 0);
     EXPECT_EQ(validity["non_finite_positions"].get<int>(), 0);
+    if (report["flatten"]["E_L"].get<double>() > 1e-9) {
+      // Lengths that do not embed: the exact layout realised them, but crossed its boundary.
+      EXPECT_LE(report["flatten"]["E_L_layout"].get<double>(), 1e-9);
+      EXPECT_EQ(report["flatten"]["refine_start"].get<std::string>(), "tutte");
+      not_embedded.insert(piece.name);
+    }
   }
-  EXPECT_LT(worst_sewn_length_difference(chain.garment), 1e-6);  // measured: 1.7e-15
+  EXPECT_LE(not_embedded.size(), 2u) << "most pieces must embed";
+  const auto& flatten = record_of(chain, "flatten.lengths");
+  for (const auto& seam : chain.garment.seams) {
+    SCOPED_TRACE(seam.name);
+    const Piece &a = chain.garment.pieces[seam.side_a.piece], &b = chain.garment.pieces[seam.side_b.piece];
+    const double difference = sewn_length_difference(chain.garment, seam);
+    if (!not_embedded.count(a.name) && !not_embedded.count(b.name)) {
+      EXPECT_LT(difference, 1e-6);  // measured: 1.7e-15
+    } else if (difference > 1e-6) {
+      bool warned = false;
+      for (const std::string& w : flatten.warnings) warned |= w.find("seam " + seam.name + ":") != std::string::npos;
+      EXPECT_TRUE(warned) << "no warning for a seam whose sides differ by " << difference;
+    }
+  }
 }
 
 TEST(scenes, a_seam_point_off_the_body_fails_the_cut_stage_with_a_scene_error) {

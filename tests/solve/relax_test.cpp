@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "pattern/error.h"
+#include "pattern/mesh/generate.h"
 #include "pattern/mesh/geometry.h"
 #include "pattern/solve/calibrate.h"
 #include "solve/solve_fixtures.h"
@@ -38,6 +39,12 @@ double anchor_ring_circumference(const Garment& g, const RelaxResult& r) {
     }
   }
   return c;
+}
+
+bool warns(const RelaxResult& r, const std::string& text) {
+  for (const std::string& w : r.warnings)
+    if (w.find(text) != std::string::npos) return true;
+  return false;
 }
 
 void expect_all_finite(const RelaxResult& r) {
@@ -250,9 +257,40 @@ TEST(relax_default, unconverged_hemisphere_with_sewn_rim_still_ends_exactly_flat
   const Piece& piece = g.pieces[0];
   for (int e = 0; e < piece.topology.edge_count(); ++e)
     if (piece.edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[0].strains[e], 0.0) << "sewn bar " << e;
-  bool warned = false;
-  for (const std::string& w : r.warnings) warned |= w.find("conformally nearest flat tensile") != std::string::npos;
-  EXPECT_TRUE(warned) << "the replacement must be reported";
+  EXPECT_TRUE(warns(r, "conformally nearest flat tensile")) << "the replacement must be reported";
+}
+
+// A saddle and its mirror image (x -> -x), sewn where their boundaries meet, with a strain
+// anchor, stopped after 3 iterations 6.9e-3 rad from flat. The conformal flattening of a
+// saddle under sewn bars would lengthen bars by 6.9 %, so it cannot keep the lengths in
+// tension; Gauss-Newton steps on flatness alone must make them flat instead, keeping eps >= 0,
+// the sewn bars unstretched and the strain anchor at its value, and say so.
+TEST(relax_default, unconverged_sewn_saddle_is_made_flat_by_gauss_newton_on_flatness_alone) {
+  SaddleSpec spec;
+  const TriangleMesh top = make_saddle(spec);
+  TriangleMesh bottom = top;
+  for (auto& p : bottom.positions) p.x() = -p.x();
+  for (auto& t : bottom.triangles) std::swap(t[1], t[2]);
+  Garment g = make_garment({top, bottom});
+  ASSERT_FALSE(g.seams.empty());
+  add_anchor(g, 0, Vec3(-25, 0, 0), 0.1, AnchorTarget::strain);
+  RelaxOptions o;
+  o.max_iterations = 3;
+  const RelaxResult r = relax_lengths(g, o);
+  expect_all_finite(r);
+  ASSERT_FALSE(r.converged);
+  EXPECT_FALSE(r.projected_flat);
+  EXPECT_TRUE(r.restored_flat);
+  EXPECT_TRUE(warns(r, "Gauss-Newton steps on flatness alone")) << "the restoration must be reported";
+  for (size_t p = 0; p < g.pieces.size(); ++p) {
+    EXPECT_LE(r.pieces[p].metrics.E_theta_max, 1e-11);
+    EXPECT_GE(r.pieces[p].metrics.strain_min, 0.0);
+    for (int e = 0; e < g.pieces[p].topology.edge_count(); ++e)
+      if (g.pieces[p].edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[p].strains[e], 0.0);
+  }
+  ASSERT_EQ(r.pieces[0].anchors.size(), 1u);
+  ASSERT_TRUE(r.pieces[0].anchors[0].achieved.has_value());
+  EXPECT_NEAR(*r.pieces[0].anchors[0].achieved, 0.1, 1e-12);
 }
 
 TEST(relax_default, time_limit_stops_the_iteration_and_says_so) {
@@ -390,27 +428,16 @@ TEST(relax_paper, anchor_at_zero_mean_curvature_is_reported_not_divided_by) {
   EXPECT_FALSE(r.warnings.empty());
 }
 
-// A cylinder held only by one strain anchor is mostly slack. The bound active set's multiplier
-// solve breaks down on it (stationarity 1e61 and 1e67 in its first two KKT iterations), so the
-// solve goes on as an interior-point method; that must end first-order optimal, flat and
-// tensile, with the anchor kept and the barrier lowered monotonically to its last value.
-TEST(relax_default, slack_cylinder_with_one_strain_anchor_converges_flat_and_tensile_by_the_interior_point_method) {
-  Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
-  g.pieces[0].anchors[0].target = AnchorTarget::strain;
-  g.pieces[0].anchors[0].value = 0.2;
-  const RelaxResult r = relax_lengths(g, {});
+// A cylinder held only by one strain anchor is mostly slack: most of its bars end on the bound.
+// The answer must be first-order optimal, flat and tensile, with the anchor kept and the sewn
+// bars at zero, whichever way the bounds are kept.
+void expect_slack_cylinder_answer(const Garment& g, const RelaxResult& r, double stationarity) {
   expect_all_finite(r);
-  ASSERT_GT(r.interior_point_from, 0) << "the active set did not break down: this test no longer covers the switch";
   EXPECT_TRUE(r.converged);
   EXPECT_FALSE(r.projected_flat);
   ASSERT_FALSE(r.history.empty());
   EXPECT_GE(r.history.back().stationarity, 0.0);
-  EXPECT_LE(r.history.back().stationarity, 1e-9);
-  EXPECT_EQ(r.history.back().barrier, 1e-10);
-  for (size_t i = r.interior_point_from + 1; i < r.history.size(); ++i) {
-    EXPECT_GT(r.history[i].barrier, 0.0) << "iteration " << i;
-    EXPECT_LE(r.history[i].barrier, r.history[i - 1].barrier) << "iteration " << i;
-  }
+  EXPECT_LE(r.history.back().stationarity, stationarity);
   for (const auto& p : r.pieces) {
     EXPECT_LE(p.metrics.E_theta_max, 1e-9) << p.name;
     EXPECT_GE(p.metrics.strain_min, 0.0) << p.name;
@@ -421,6 +448,44 @@ TEST(relax_default, slack_cylinder_with_one_strain_anchor_converges_flat_and_ten
   for (size_t p = 0; p < g.pieces.size(); ++p)
     for (int e = 0; e < g.pieces[p].topology.edge_count(); ++e)
       if (g.pieces[p].edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[p].strains[e], 0.0);
+}
+
+Garment slack_cylinder() {
+  Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
+  g.pieces[0].anchors[0].target = AnchorTarget::strain;
+  g.pieces[0].anchors[0].value = 0.2;
+  return g;
+}
+
+// Until the eighth session the active set's multiplier solve broke down here (stationarity
+// 1e61 and 1e67 in its first two KKT iterations) and the solve had to go on by the barrier;
+// with the bounds found by pivoting it does not.
+TEST(relax_default, slack_cylinder_with_one_strain_anchor_converges_flat_and_tensile_by_the_active_set) {
+  const Garment g = slack_cylinder();
+  const RelaxResult r = relax_lengths(g, {});
+  EXPECT_EQ(r.interior_point_from, -1);
+  expect_slack_cylinder_answer(g, r, 1e-6);
+}
+
+// The same by the interior-point method from the start (`bounds: interior_point`): the
+// barrier falls monotonically to its last value.
+TEST(relax_default, slack_cylinder_with_one_strain_anchor_converges_flat_and_tensile_by_the_interior_point_method) {
+  const Garment g = slack_cylinder();
+  RelaxOptions o;
+  o.bounds = BoundMethod::interior_point;
+  const RelaxResult r = relax_lengths(g, o);
+  EXPECT_EQ(r.interior_point_from, 0);
+  expect_slack_cylinder_answer(g, r, 1e-9);
+  // Both ways reach the same minimum.
+  const RelaxResult active_set = relax_lengths(g, {});
+  EXPECT_NEAR(r.final_residual_norm2 / active_set.final_residual_norm2, 1.0, 1e-6)
+      << r.final_residual_norm2 << " against " << active_set.final_residual_norm2;
+  EXPECT_EQ(r.history.back().barrier, 1e-10);
+  EXPECT_GT(r.history.front().barrier, 0.0);
+  for (size_t i = 1; i < r.history.size(); ++i) {
+    EXPECT_GT(r.history[i].barrier, 0.0) << "iteration " << i;
+    EXPECT_LE(r.history[i].barrier, r.history[i - 1].barrier) << "iteration " << i;
+  }
 }
 
 TEST(relax_paper, strain_anchor_fixes_the_strain_of_its_bars) {

@@ -11,6 +11,7 @@
 
 #include "pattern/error.h"
 #include "pattern/format.h"
+#include "pattern/solve/bound_pivoting.h"
 #include "pattern/solve/cetm.h"
 
 namespace pattern::relax_detail {
@@ -55,36 +56,31 @@ double largest_start_keeping_triangles(const RelaxModel& model, const std::vecto
 
 // Interior-point mode: the smallest barrier parameter theta (see DefaultSolve::barrier).
 constexpr double barrier_theta_min = 1e-10;
-// Anti-cycling: a bar freed from the bound this many times stays on it. Without this the
-// active set can alternate between two sets whose steps undo each other, the line search
-// rejects both in turn and the damping climbs while nothing moves.
-constexpr int max_times_freed = 3;
-constexpr int max_lock_releases = 5;  // of release_locks_if_stuck, per solve
 constexpr int stall_window = 15;
-// The iterations a release of the locks gets to reach a first-order optimal point.
-constexpr int lock_release_budget = 40;
+// Second-order corrections of a rejected full step, at most (IPOPT's max_soc is 4; each must
+// lower the violation by 1 %, as its kappa_soc asks).
+constexpr int max_corrections = 6;
 
 // The flatness rows of the working set at some lengths: their values, their gradients (the
-// rows of `g`) and which rows they are.
+// rows of `g`) and which rows they are; and the inequality rows that hold outside it, for the
+// line search's ratio test (values and gradients, built with `g`).
 struct Constraints {
   Vec c;
   SpMat g;
   std::vector<ConstraintKey> keys;
   double max_defect = 0;
   bool has_gradient = false;  // `g` built (constraints_at's with_gradient)
+  Vec inactive_c;
+  SpMat inactive_g;
+  std::vector<ConstraintKey> inactive_keys;
 };
 
-// A flat iterate the solve went on from, and returns to should the going-on not do better:
-// the active set's stall (continued by the interior-point method), or its step-test
-// convergence with locked bars that keep it from first-order optimality (continued with the
-// locks released).
-enum class SavedBecause { stalled, locked_bars };
+// The active set's stalled flat iterate, which the interior-point method goes on from; the
+// answer should that not do better.
 struct SavedIterate {
   Vec eps;
   RelaxIteration record;
   int give_up_at = 0;  // the going-on's last iteration
-  SavedBecause because = SavedBecause::stalled;
-  int iteration = 0;  // 1-based
 };
 
 // What a part of an iteration leaves the loop to do.
@@ -105,9 +101,6 @@ struct Step {
   Vec delta;
   bool factorised = true;
   RelaxIteration rec;
-  // Largest violation of first-order optimality over the bars not locked on the bound, and
-  // over the locked ones (unscaled; -1 where this iteration did not compute them).
-  double worst_open = -1, worst_locked = -1;
 };
 
 // What the line search along a step found.
@@ -117,9 +110,13 @@ struct LineSearch {
   Vec trial;
   Constraints ct;
   bool first_trial = false;
-  // A step the fraction to the boundary cut short is small because a bar is near its bound,
+  // A step the fraction to the boundary or a blocking row cut short is small because of that,
   // not because the iterate has stopped moving.
   bool step_cut = false;
+  // The inequality row outside the working set that the step met first (the ratio test), and
+  // whether it met it at once, so that no step is taken.
+  std::optional<ConstraintKey> blocking;
+  bool blocked_at_start = false;
 };
 
 class DefaultSolve {
@@ -136,7 +133,6 @@ class DefaultSolve {
         fixed(nb, 0),
         bound_dual(Vec::Zero(nb)),
         at_bound(nb, 0),
-        times_freed(nb, 0),
         cholesky(options.backend) {}
 
   void run(bool cap_start);
@@ -160,9 +156,9 @@ class DefaultSolve {
   Step linearise(int it);
   Vec solve_free(Vec v);
   void schur_solve(const Step& s, const Vec& rhs, Vec& x);
+  bool solve_with_held(Step& s);
   void solve_step(Step& s);
   void measure_stationarity(Step& s);
-  void release_locks_if_stuck(const Step& s, const Vec& stat);
   void describe_iterate(Step& s);
   Next enter_interior_point_on_breakdowns(Step& s);
   Next stop_at_zero_objective(Step& s);
@@ -170,14 +166,17 @@ class DefaultSolve {
   Next recover_non_finite(Step& s);
   void set_merit_penalty(Step& s);
   double merit(const Step& s, double f, const Vec& c) const;
+  double ratio_test(const Step& s, LineSearch& ls) const;
+  bool correct(const Step& s, LineSearch& ls, double phi0, double f0, double c0, bool maratos_allowed);
   LineSearch line_search(const Step& s);
+  void add_to_working_set(const ConstraintKey& key);
   void take_step(Step& s, LineSearch& ls);
   void update_bound_dual(const Step& s, const Vec& trial);
   void reject_step(Step& s);
   void record(Step& s);
   // An iteration that takes no step (a switch, a recovery, an end): its record, step 0.
   void record_without_step(RelaxIteration& rec, int it);
-  Next converge_or_release_locks(const Step& s, const LineSearch& ls);
+  Next converge(const Step& s, const LineSearch& ls);
   Next handle_stall(const Step& s);
   void restore_saved();
 
@@ -215,20 +214,16 @@ class DefaultSolve {
   double barrier_theta = 0, barrier_unit = 0;
   Vec bound_dual;
 
-  // The bound active set, and the anti-cycling locks (times_freed, max_times_freed).
+  // The bars held on the bound by the step's QP (solve_step), kept from one iteration to the
+  // next as the start of the next QP's pivoting.
   std::vector<std::uint8_t> at_bound;
-  std::vector<int> times_freed;
-  int lock_releases = 0;
-  int next_release = 0;
   std::map<ConstraintKey, double> multipliers;
-  // Inequality rows kept active while their multiplier is >= 0: boundary-angle rows always,
-  // triangle rows only in the interior-point mode. A triangle row that is not kept enters the
-  // step once violated, the step pulls the triangle back, and the next step violates it again:
-  // on the free knee sleeve that zig-zag at a free-cuff bar near strain 1.02 held the
-  // stationarity at 8e-3 and stalled the solve after 123 iterations; kept, it converges in 37.
-  // Kept in the active-set mode too, it made the anchored knee cases converge, but the socks
-  // scene no longer did (500 iterations, 2.5e-5 rad, instead of 47) and the 2 mm FEA row
-  // R 64.75 mm, 150 Pa took 275 iterations instead of 145 (docs/solver.md item 10).
+  // Inequality rows (boundary angle, triangle) kept in the working set while their multiplier
+  // binds, and the row a step was blocked by (add_to_working_set). A triangle row that is not
+  // kept enters the step once violated, the step pulls the triangle back, and the next step
+  // violates it again: on the free knee sleeve that zig-zag at a free-cuff bar near strain 1.02
+  // held the stationarity at 8e-3 and stalled the solve after 123 iterations (docs/solver.md
+  // item 10).
   std::set<ConstraintKey> sticky;
   SparseCholesky cholesky;
 
@@ -245,10 +240,8 @@ class DefaultSolve {
   std::optional<SavedIterate> saved;
   int next_stall_check = 0;
   int non_finite_steps = 0;
-  double grad_scale = -1;               // |gradient|_inf at the first KKT iteration
-  double last_locked_stationarity = 0;  // at the last release at convergence
-  bool locked_again = false;            // and the release did not lower it
-  bool steps_not_finite = false;        // the going-on from a saved iterate ended so
+  double grad_scale = -1;         // |gradient|_inf at the first KKT iteration
+  bool steps_not_finite = false;  // the going-on from a saved iterate ended so
 };
 
 void DefaultSolve::run(bool cap_start) {
@@ -257,6 +250,10 @@ void DefaultSolve::run(bool cap_start) {
   if (!set_start(cap_start)) return;
   set_objective();
   start_from_flat();
+  if (options.bounds == BoundMethod::interior_point) {
+    grad_scale = std::max((a_t * (w2.asDiagonal() * (a * eps - t))).lpNorm<Eigen::Infinity>(), 1e-300);
+    enter_interior_point(-1, 0.1, 0.01);
+  }
   for (int it = 0; it < options.max_iterations; ++it) {
     if (deadline.passed()) {
       result.time_limited = true;
@@ -275,12 +272,18 @@ void DefaultSolve::run(bool cap_start) {
     if (next == Next::next_iteration) continue;
     set_merit_penalty(s);
     LineSearch ls = line_search(s);
+    if (ls.blocked_at_start) {
+      add_to_working_set(*ls.blocking);
+      s.rec.blocked = true;
+      record_without_step(s.rec, it);
+      continue;
+    }
     if (ls.accept)
       take_step(s, ls);
     else
       reject_step(s);
     record(s);
-    next = converge_or_release_locks(s, ls);
+    next = converge(s, ls);
     if (next == Next::go_on) next = handle_stall(s);
     if (next == Next::stop) break;
   }
@@ -408,12 +411,13 @@ double DefaultSolve::merit_objective(const Vec& e) const {
 }
 
 // Without `with_gradient`, `g` is left empty: a later line-search trial needs the values only,
-// and the accepted point is evaluated again with its gradient where it has none.
+// and the accepted point is evaluated again with its gradient where it has none. Every
+// inequality row is evaluated, those that hold too: the working set keeps binding ones
+// (`sticky`), and the ratio test needs the others.
 Constraints DefaultSolve::constraints_at(const Vec& e, bool with_gradient) const {
-  const RowEvaluation ev = evaluate_rows(
-      model, e, RelaxVariables::strain,
-      flatness_rows(barrier ? InequalityRows::all : InequalityRows::violated, with_gradient));
-  std::vector<int> rows;
+  const RowEvaluation ev =
+      evaluate_rows(model, e, RelaxVariables::strain, flatness_rows(InequalityRows::all, with_gradient));
+  std::vector<int> rows, inactive;
   Constraints out;
   for (size_t i = 0; i < ev.kinds.size(); ++i) {
     const RowKind k = ev.kinds[i];
@@ -424,9 +428,8 @@ Constraints DefaultSolve::constraints_at(const Vec& e, bool with_gradient) const
       out.max_defect = std::max(out.max_defect, std::abs(ev.residual[i]));
     } else if (k == RowKind::boundary_angle || k == RowKind::triangle) {
       const bool violated = ev.residual[i] * (k == RowKind::boundary_angle ? 1.0 : -1.0) > 0;
-      // (Triangle rows that hold are evaluated in the interior-point mode only, so only there
-      // can the sticky rule keep one; see `sticky`.)
       use = violated || sticky.count(key);
+      if (!use) inactive.push_back(static_cast<int>(i));
     }
     if (!use) continue;
     rows.push_back(static_cast<int>(i));
@@ -436,12 +439,22 @@ Constraints DefaultSolve::constraints_at(const Vec& e, bool with_gradient) const
   for (size_t r = 0; r < rows.size(); ++r) out.c[static_cast<int>(r)] = ev.residual[rows[r]];
   if (!with_gradient) return out;
   out.has_gradient = true;
-  std::vector<Eigen::Triplet<double>> gt;
-  SpMat jt = ev.jacobian.transpose();  // column i = row i's gradient
-  for (size_t r = 0; r < rows.size(); ++r)
-    for (SpMat::InnerIterator it(jt, rows[r]); it; ++it) gt.emplace_back(static_cast<int>(r), it.row(), it.value());
-  out.g.resize(static_cast<int>(rows.size()), nb);
-  out.g.setFromTriplets(gt.begin(), gt.end());
+  const SpMat jt = ev.jacobian.transpose();  // column i = row i's gradient
+  const auto gather = [&](const std::vector<int>& which) {
+    std::vector<Eigen::Triplet<double>> entries;
+    for (size_t r = 0; r < which.size(); ++r)
+      for (SpMat::InnerIterator it(jt, which[r]); it; ++it) entries.emplace_back(static_cast<int>(r), it.row(), it.value());
+    SpMat g(static_cast<int>(which.size()), nb);
+    g.setFromTriplets(entries.begin(), entries.end());
+    return g;
+  };
+  out.g = gather(rows);
+  out.inactive_g = gather(inactive);
+  out.inactive_c.resize(static_cast<int>(inactive.size()));
+  for (size_t r = 0; r < inactive.size(); ++r) {
+    out.inactive_c[static_cast<int>(r)] = ev.residual[inactive[r]];
+    out.inactive_keys.push_back(ConstraintKey{ev.kinds[inactive[r]], ev.where[inactive[r]]});
+  }
   return out;
 }
 
@@ -579,112 +592,83 @@ void DefaultSolve::schur_solve(const Step& s, const Vec& rhs, Vec& x) {
   }
 }
 
-// The step solves the QP  min 1/2 d' H_L d + grad' d  s.t.  G d = -c,  eps + d >= 0,
-// by an active set on the bounds: bars that would go negative are put on the bound, bars
-// on it whose multiplier is negative are freed, until neither happens.
+// The step with the bars of `at_bound` held on the bound (moved to zero) and the others free:
+// false where M, so reduced, is not positive definite.
+bool DefaultSolve::solve_with_held(Step& s) {
+  SpMat m = s.m0;
+  for (int col = 0; col < m.outerSize(); ++col)
+    for (SpMat::InnerIterator v(m, col); v; ++v)
+      if (held(static_cast<int>(v.row())) || held(col)) v.valueRef() = v.row() == col ? 1.0 : 0.0;
+  if (!cholesky.try_factorize(m)) return false;
+  result.backend = cholesky.backend_name();
+  // Held bars move to their bound (or stay); the free ones see that move in grad and c.
+  Vec fixed_step = Vec::Zero(nb);
+  for (int b = 0; b < nb; ++b)
+    if (at_bound[b]) fixed_step[b] = -eps[b];
+  const Vec grad_f = s.grad + s.hl * fixed_step;
+  const Vec c_f = con.c + con.g * fixed_step;
+  // delta_f = -M^-1 (grad + rho G' c + G' lambda), lambda from the Schur complement
+  // (G M^-1 G') lambda = c - G M^-1 (grad + rho G' c) by conjugate gradients.
+  const Vec m_base = solve_free(grad_f + s.rho * (s.gt * c_f));
+  if (s.pen) s.lambda.setZero();
+  if (c_f.size() > 0 && !s.pen) schur_solve(s, c_f - con.g * m_base, s.lambda);
+  s.delta = fixed_step - (m_base + solve_free(s.gt * s.lambda));
+  return true;
+}
+
+// The step solves the QP  min 1/2 d' H_L d + grad' d  s.t.  G d = -c,  eps + d >= 0.
+// Its bounds are found by block principal pivoting (pivot_bounds): bars that would go
+// negative are put on the bound and bars on it whose multiplier is negative are freed, all at
+// once while that lowers the count of such bars, one at a time otherwise, so that it cannot
+// cycle. Before (fourth to seventh sessions) the exchanges were all at once, and a bar freed
+// three times was locked on the bound for the rest of the solve: without the lock the cut
+// socks' active set alternated between two sets whose steps undid each other, and with it 11
+// of the 16 real-mesh cases that converged stopped short of first-order optimality, held up
+// by locked bars (docs/solver.md item 5). Pivoting starts from the last iteration's set; it
+// took 1 to 10 solves per step on the free socks. Where it has not settled after its cap
+// (below), the last solve's step is taken, clipped at the bound.
 void DefaultSolve::solve_step(Step& s) {
-  const bool pen = s.pen;
-  const Vec& grad = s.grad;
-  const SpMat& hl = s.hl;
-  const SpMat& gt = s.gt;
-  const double rho = s.rho;
-  Vec& lambda = s.lambda;
   s.delta = Vec::Zero(nb);
-  Vec& delta = s.delta;
   s.factorised = true;
-  for (int inner = 0; inner < 20; ++inner) {
-    SpMat m = s.m0;
-    for (int col = 0; col < m.outerSize(); ++col)
-      for (SpMat::InnerIterator v(m, col); v; ++v)
-        if (held(static_cast<int>(v.row())) || held(col)) v.valueRef() = v.row() == col ? 1.0 : 0.0;
-    if (!cholesky.try_factorize(m)) {
-      s.factorised = false;
-      break;
-    }
-    result.backend = cholesky.backend_name();
-    // Held bars move to their bound (or stay); the free ones see that move in grad and c.
-    Vec fixed_step = Vec::Zero(nb);
-    for (int b = 0; b < nb; ++b)
-      if (at_bound[b]) fixed_step[b] = -eps[b];
-    const Vec grad_f = grad + hl * fixed_step;
-    const Vec c_f = con.c + con.g * fixed_step;
-    // delta_f = -M^-1 (grad + rho G' c + G' lambda), lambda from the Schur complement
-    // (G M^-1 G') lambda = c - G M^-1 (grad + rho G' c) by conjugate gradients.
-    const Vec m_base = solve_free(grad_f + rho * (gt * c_f));
-    if (pen) lambda.setZero();
-    if (c_f.size() > 0 && !pen) schur_solve(s, c_f - con.g * m_base, lambda);
-    delta = fixed_step - (m_base + solve_free(gt * lambda));
-    int added = 0;
-    for (int b = 0; b < nb; ++b)
-      if (!barrier && !held(b) && eps[b] + delta[b] < 0) {
-        at_bound[b] = 1;
-        ++added;
-      }
-    int freed = 0;
-    if (added == 0) {
-      const Vec stationarity =
-          pen ? Vec(hl * delta + grad + rho * (gt * (con.c + con.g * delta))) : Vec(hl * delta + grad + gt * lambda);
-      const double tol = 1e-12 * (grad.lpNorm<Eigen::Infinity>() + scale * 1e-12);
-      for (int b = 0; b < nb; ++b)
-        if (at_bound[b] && stationarity[b] < -tol && times_freed[b] < max_times_freed) {
-          at_bound[b] = 0;
-          ++times_freed[b];
-          ++freed;
-        }
-    }
-    if (added == 0 && freed == 0) break;
+  if (barrier) {  // no bar is on the bound
+    s.factorised = solve_with_held(s);
+    s.rec.qp_solves = 1;
+    return;
   }
+  const double tol = 1e-12 * (s.grad.lpNorm<Eigen::Infinity>() + scale * 1e-12);
+  // At most 20 solves (the old loop's cap): on the free and anchored knee sleeve the early
+  // QPs, with thousands of bars changing sides, did not settle within 60 either, and those 60
+  // solves cost 1.9 to 3.7 times the solve time (16.0 against 4.3 s free, 12.7 against 6.7 s
+  // with three anchors; eighth session).
+  BoundPivotingOptions pivoting_options;
+  pivoting_options.max_solves = 20;
+  const BoundPivotingResult pivoting =
+      pivot_bounds(at_bound, [&](const std::vector<std::uint8_t>&, std::vector<int>& infeasible) {
+        if (!solve_with_held(s)) return false;
+        // The bounds' multipliers: the QP's stationarity on the held bars.
+        const Vec z = s.pen ? Vec(s.hl * s.delta + s.grad + s.rho * (s.gt * (con.c + con.g * s.delta)))
+                            : Vec(s.hl * s.delta + s.grad + s.gt * s.lambda);
+        for (int b = 0; b < nb; ++b)
+          if (!fixed[b] && (at_bound[b] ? z[b] < -tol : eps[b] + s.delta[b] < 0)) infeasible.push_back(b);
+        return true;
+      }, pivoting_options);
+  s.factorised = !pivoting.solve_failed;
+  s.rec.qp_solves = pivoting.solves;
 }
 
 // First-order optimality of the current iterate, relative to the gradient at the first KKT
-// iteration (it also releases locks where the iterate is stuck, release_locks_if_stuck):
-// the multipliers balance the gradient on the free bars, and no bar on the bound would
-// rather move off it. Small steps alone do not show it: heavy damping makes them small too.
+// iteration: the multipliers balance the gradient on the free bars, and no bar on the bound
+// would rather move off it. Small steps alone do not show it: heavy damping makes them small
+// too.
 void DefaultSolve::measure_stationarity(Step& s) {
   const Vec& grad = s.grad;
   if (grad_scale < 0 && !s.pen) grad_scale = std::max(grad.lpNorm<Eigen::Infinity>(), 1e-300);
   if (!s.pen && s.factorised && s.delta.allFinite() && s.lambda.allFinite()) {
     const Vec stat = grad + s.gt * s.lambda;
-    double& worst_open = s.worst_open;
-    double& worst_locked = s.worst_locked;
-    worst_open = worst_locked = 0;
-    for (int b = 0; b < nb; ++b) {
-      if (fixed[b]) continue;
-      const double v = at_bound[b] ? std::max(0.0, -stat[b]) : std::abs(stat[b]);
-      double& worst = at_bound[b] && times_freed[b] >= max_times_freed ? worst_locked : worst_open;
-      worst = std::max(worst, v);
-    }
-    s.rec.stationarity = std::max(worst_open, worst_locked) / grad_scale;
-    release_locks_if_stuck(s, stat);
-  }
-}
-
-// A bar locked on the bound early, while the active set was still settling, can be all
-// that keeps a settled iterate from first-order optimality (seen on the 2 mm FEA cylinder,
-// R 64.75 mm, 50 Pa: 8 bars locked by iteration 11 held the stationarity at 1.3e-3 for 490
-// iterations, while the rest fell below 1e-6). When the iterate is stuck (stationarity
-// down by less than a tenth over stall_window iterations), nearly flat (defect below 1e-8)
-// and otherwise first-order optimal (the rest below 1e-6, the locked bars' violation larger
-// by two orders), they get one more release each; a few times per solve at most.
-// (Releasing whenever the locked bars dominated slowed the socks, forearm and liner;
-// waiting for exact flatness missed R 54.75 mm, 100 Pa, whose iterate never got below
-// 3.6e-10 rad with the lock; without the stuck test a release stopped R 54.75 mm, 150 Pa
-// from converging.)
-void DefaultSolve::release_locks_if_stuck(const Step& s, const Vec& stat) {
-  const int it = s.it;
-  const double worst_open = s.worst_open, worst_locked = s.worst_locked;
-  // Stuck: the stationarity has not fallen by a tenth over the last stall_window iterations.
-  const auto& history = result.history;
-  const bool stuck = history.size() >= static_cast<size_t>(stall_window) &&
-                     history[history.size() - stall_window].stationarity >= 0 &&
-                     s.rec.stationarity >= 0.9 * history[history.size() - stall_window].stationarity;
-  if (stuck && con.max_defect <= 1e-8 && worst_open <= 1e-6 * grad_scale && worst_locked > 100.0 * worst_open &&
-      lock_releases < max_lock_releases && it >= next_release) {
+    double worst = 0;
     for (int b = 0; b < nb; ++b)
-      if (!fixed[b] && at_bound[b] && times_freed[b] >= max_times_freed && -stat[b] > 0.01 * worst_locked)
-        times_freed[b] = max_times_freed - 1;
-    ++lock_releases;
-    next_release = it + stall_window;
+      if (!fixed[b]) worst = std::max(worst, at_bound[b] ? std::max(0.0, -stat[b]) : std::abs(stat[b]));
+    s.rec.stationarity = worst / grad_scale;
   }
 }
 
@@ -713,9 +697,6 @@ Next DefaultSolve::enter_interior_point_on_breakdowns(Step& s) {
     breakdowns_in_a_row = breakdown ? breakdowns_in_a_row + 1 : 0;
   }
   if (!barrier && breakdowns_in_a_row >= 3) {
-    // After a release of locks at convergence (converge_or_release_locks) the interior-point
-    // phase gets the budget it gets after a stall.
-    if (saved) saved->give_up_at = it + std::max(60, it + 1);
     enter_interior_point(it, 0.1, 0.01);
     next_stall_check = it + stall_window;
     record_without_step(rec, it);
@@ -789,15 +770,81 @@ double DefaultSolve::merit(const Step& s, double f, const Vec& c) const {
   return s.pen ? f + 0.5 * s.rho * c.squaredNorm() : f + nu * c.lpNorm<1>();
 }
 
+// The ratio test of a primal active-set method (Nocedal and Wright, 16.5): the largest step
+// length in (0, 1] at which no inequality row outside the working set is violated to first
+// order, and the row that limits it (ls.blocking). Without it the line search only met such a
+// row through the merit: on the liner with one anchor the steps ran into one triangle's row,
+// its violation grew linearly with the step, and the damping climbed until nothing moved
+// (stalled at stationarity 0.62 for 30 iterations).
+double DefaultSolve::ratio_test(const Step& s, LineSearch& ls) const {
+  double alpha = 1.0;
+  if (s.pen || con.inactive_c.size() == 0) return alpha;
+  const Vec rate = con.inactive_g * s.delta;
+  for (int i = 0; i < rate.size(); ++i) {
+    // Boundary angle rows hold at c <= 0, triangle rows at r >= 0.
+    const bool triangle = con.inactive_keys[i].kind == RowKind::triangle;
+    const double room = triangle ? con.inactive_c[i] : -con.inactive_c[i];
+    const double towards = triangle ? -rate[i] : rate[i];
+    if (towards > 0 && room >= 0 && room < alpha * towards) {
+      alpha = room / towards;
+      ls.blocking = con.inactive_keys[i];
+    }
+  }
+  return alpha;
+}
+
+// Second-order corrections of a rejected full step (Nocedal and Wright, 18.3): the step left
+// the curved flat manifold by O(|delta|^2); pull it back with the least-change step that
+// cancels the constraint values at the trial point, judge the corrected point, and correct
+// again from there while each correction lowers the violation by 1 %. One correction was
+// all there was until the eighth session: on the free socks it left 0.0042 rad of a full
+// step's 0.021, the step was cut to 1/32, and the active set crept on for 150 iterations.
+bool DefaultSolve::correct(const Step& s, LineSearch& ls, double phi0, double f0, double c0, bool maratos_allowed) {
+  Vec point = ls.trial;
+  Constraints at_point = ls.ct;
+  double c_last = at_point.c.size() ? at_point.c.lpNorm<Eigen::Infinity>() : 0.0;
+  for (int k = 0; k < max_corrections; ++k) {
+    std::map<ConstraintKey, double> at_trial;
+    for (int i = 0; i < at_point.c.size(); ++i) at_trial[at_point.keys[i]] = at_point.c[i];
+    Vec c_soc = Vec::Zero(con.c.size());
+    for (int i = 0; i < con.c.size(); ++i) {
+      auto f = at_trial.find(con.keys[i]);
+      if (f != at_trial.end()) c_soc[i] = f->second;
+    }
+    Vec mu_soc = Vec::Zero(con.c.size());
+    schur_solve(s, c_soc, mu_soc);
+    Vec corrected = point - solve_free(s.gt * mu_soc);
+    bool inside = corrected.allFinite();
+    if (barrier)
+      for (int b = 0; b < nb && inside; ++b) inside = fixed[b] || corrected[b] > 0;
+    if (!inside) return false;
+    for (int b = 0; b < nb; ++b)
+      if (corrected[b] < 0 || at_bound[b]) corrected[b] = 0;
+    Constraints cc = constraints_at(corrected, false);
+    const double f2 = merit_objective(corrected);
+    const double c2 = cc.c.size() ? cc.c.lpNorm<Eigen::Infinity>() : 0.0;
+    if (merit(s, f2, cc.c) <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
+        (maratos_allowed && f2 <= f0 + 1e-12 * std::abs(f0) && c2 <= std::max(10.0 * c0, 1e-7))) {
+      ls.trial = corrected;
+      ls.ct = cc;
+      return true;
+    }
+    if (!(c2 < 0.99 * c_last)) return false;
+    c_last = c2;
+    point = corrected;
+    at_point = cc;
+  }
+  return false;
+}
+
 // Backtracking line search along delta on the merit (f + nu |c|_1 in the KKT phase, f + rho/2
-// |c|^2 in the penalty phase). A step is accepted on a
+// |c|^2 in the penalty phase), from the ratio test's step length. A step is accepted on a
 // decrease of the merit or, against the Maratos effect (which rejects good full steps near
 // the solution because the violation grows by O(|delta|^2)), when the objective decreases
 // and the violation stays small.
 LineSearch DefaultSolve::line_search(const Step& s) {
   const bool pen = s.pen;
   const Vec& delta = s.delta;
-  const SpMat& gt = s.gt;
   LineSearch out;
   bool& accept = out.accept;
   Vec& trial = out.trial;
@@ -814,6 +861,16 @@ LineSearch DefaultSolve::line_search(const Step& s) {
   if (barrier)
     for (int b = 0; b < nb; ++b)
       if (!fixed[b] && delta[b] < 0) alpha_first = std::min(alpha_first, -0.995 * eps[b] / delta[b]);
+  const double alpha_block = ratio_test(s, out);
+  if (out.blocking && alpha_block <= 1e-8) {
+    out.blocked_at_start = true;  // the row joins the working set first
+    return out;
+  }
+  if (alpha_block < alpha_first) {
+    alpha_first = alpha_block;
+  } else {
+    out.blocking.reset();  // the fraction to the boundary, not the row, cuts the step
+  }
   double alpha = alpha_first;
   for (int ls = 0; ls < 16 && !accept; ++ls, alpha *= 0.5) {
     trial = eps + alpha * delta;
@@ -827,43 +884,21 @@ LineSearch DefaultSolve::line_search(const Step& s) {
     // (The absolute slack lets a step that changes nothing be accepted at phi0 = 0.)
     accept = phi <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
              (maratos_allowed && alpha == 1.0 && f1 <= f0 + 1e-12 * std::abs(f0) && c1 <= std::max(10.0 * c0, 1e-7));
-    if (!accept && !pen && alpha == 1.0 && con.c.size() > 0) {
-      // Second-order correction (Nocedal and Wright, 18.3): the full step left the curved
-      // flat manifold by O(|delta|^2); pull it back with the least-change step that cancels
-      // the constraint values at the trial point, then judge the corrected point.
-      std::map<ConstraintKey, double> at_trial;
-      for (int i = 0; i < ct.c.size(); ++i) at_trial[ct.keys[i]] = ct.c[i];
-      Vec c_soc = Vec::Zero(con.c.size());
-      for (int i = 0; i < con.c.size(); ++i) {
-        auto f = at_trial.find(con.keys[i]);
-        if (f != at_trial.end()) c_soc[i] = f->second;
-      }
-      Vec mu_soc = Vec::Zero(con.c.size());
-      schur_solve(s, c_soc, mu_soc);
-      Vec corrected = trial - solve_free(gt * mu_soc);
-      bool inside = corrected.allFinite();
-      if (barrier)
-        for (int b = 0; b < nb && inside; ++b) inside = fixed[b] || corrected[b] > 0;
-      if (inside) {
-        for (int b = 0; b < nb; ++b)
-          if (corrected[b] < 0 || at_bound[b]) corrected[b] = 0;
-        Constraints cc = constraints_at(corrected, false);
-        const double f2 = merit_objective(corrected);
-        const double c2 = cc.c.size() ? cc.c.lpNorm<Eigen::Infinity>() : 0.0;
-        if (merit(s, f2, cc.c) <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
-            (maratos_allowed && f2 <= f0 + 1e-12 * std::abs(f0) && c2 <= std::max(10.0 * c0, 1e-7))) {
-          trial = corrected;
-          ct = cc;
-          accept = true;
-        }
-      }
-    }
+    if (!accept && !pen && alpha == 1.0 && con.c.size() > 0) accept = correct(s, out, phi0, f0, c0, maratos_allowed);
   }
   alpha *= 2.0;
   out.alpha = alpha;
   out.first_trial = alpha == alpha_first;
-  out.step_cut = barrier && alpha_first < 1.0;
+  // Only a step taken as far as its blocking row brings the row to its bound.
+  if (!(accept && out.first_trial)) out.blocking.reset();
+  out.step_cut = alpha_first < 1.0;
   return out;
+}
+
+// A row a step was blocked by joins the working set, and stays while its multiplier binds.
+void DefaultSolve::add_to_working_set(const ConstraintKey& key) {
+  sticky.insert(key);
+  con = constraints_at(eps);
 }
 
 // An accepted step: the new working set and multipliers, the penalty phase's progress, the
@@ -910,6 +945,10 @@ void DefaultSolve::take_step(Step& s, LineSearch& ls) {
        (rec.delta_norm2 <= result.tolerance && damping < 1.0 && !ls.step_cut))) {
     lower_barrier();
     damping = std::max(damping, 1e-4);
+  }
+  if (ls.blocking) {
+    add_to_working_set(*ls.blocking);
+    rec.blocked = true;
   }
 }
 
@@ -967,47 +1006,11 @@ void DefaultSolve::record(Step& s) {
 // ten times that parameter: a slack garment's steps keep creeping along directions that
 // no row determines (seen at 5e-12 for 400 iterations on the 8 mm cylinder with one strain
 // anchor, stationarity 1e-10) while nothing that matters moves.
-Next DefaultSolve::converge_or_release_locks(const Step& s, const LineSearch& ls) {
-  const int it = s.it;
+Next DefaultSolve::converge(const Step& s, const LineSearch& ls) {
   const RelaxIteration& rec = s.rec;
-  const double worst_open = s.worst_open, worst_locked = s.worst_locked;
   if (ls.accept && !s.pen && damping < 1.0 && flat_enough(con) && (!barrier || barrier_theta <= barrier_theta_min) &&
       ((rec.delta_norm2 <= result.tolerance && !ls.step_cut) ||
        (barrier && rec.stationarity >= 0 && rec.stationarity <= 10.0 * barrier_theta_min))) {
-    // The step test also passes where bars locked on the bound by the anti-cycling rule want
-    // to leave it while the rest is optimal: 11 of the 16 real-mesh cases that converged in
-    // the sixth session did so at stationarity 0.09 to 1.8, the free bars at 1e-9 to 2e-7.
-    // The locks are released and the solve goes on: the forearm, the liner with 3 and 4
-    // anchors and the socks with 1 then converge first-order optimal. Where the bars lock
-    // again with no progress, or going on takes longer than lock_release_budget, the
-    // converged iterate is the answer, as before. (Going on from it by the interior-point
-    // method instead was measured: with at least 60 iterations it converged on 4 of the 10
-    // cases it was tried on, the other 6 taking 100 to 112 iterations for the same answer.)
-    if (!barrier && worst_locked > 100.0 * worst_open && worst_locked > 1e-6 * grad_scale) {
-      if (saved) {
-        // Locked again (in the active set a saved iterate is always this rule's: a stall's
-        // comes with the barrier, which stays on). Released again while each release lowers
-        // the stationarity by 30 % or more (the forearm: 0.64, 0.017, then optimal; 0.13,
-        // 5.3e-3, 3.0e-3, then optimal); otherwise back to the saved iterate (the socks with 3
-        // anchors: 1.85, then 1.83). Either way this iterate, flat and past the step test too,
-        // replaces the saved one where it is lower by the objective.
-        if (objective(eps) < objective(saved->eps)) *saved = {eps, result.history.back(), 0, SavedBecause::locked_bars, it + 1};
-        if (!(rec.stationarity <= 0.7 * last_locked_stationarity)) {
-          locked_again = true;
-          return Next::stop;
-        }
-      } else {
-        saved = SavedIterate{eps, result.history.back(), 0, SavedBecause::locked_bars, it + 1};
-      }
-      saved->give_up_at = it + lock_release_budget;
-      next_stall_check = it + stall_window;  // the window held the steps before the release
-      last_locked_stationarity = rec.stationarity;
-      // Every lock, not only those of the bars that want to leave (releasing only those, the
-      // forearm with 1, 3 and 4 anchors did not converge within 30 to 37 iterations, as many
-      // again as before the release).
-      for (int b = 0; b < nb; ++b) times_freed[b] = std::min(times_freed[b], max_times_freed - 1);
-      return Next::next_iteration;
-    }
     result.converged = true;
     return Next::stop;
   }
@@ -1035,10 +1038,9 @@ Next DefaultSolve::handle_stall(const Step& s) {
       // anchored knee sleeve) goes on as the interior-point method, entered gently (slack
       // bars lifted to 1e-3 of the mean strain or 1e-4, whichever is larger; theta 1e-6) so
       // as not to undo the progress. Should that phase fail, the stalled iterate is the
-      // answer, as before; after a release of locks (converge_or_release_locks), the converged one
-      // before it.
+      // answer, as before.
       if (!barrier) {
-        if (!saved) saved = SavedIterate{eps, result.history.back(), 0, SavedBecause::stalled, it + 1};
+        saved = SavedIterate{eps, result.history.back(), 0};
         // It gets as many iterations as the solve had, and at least 60 (it needed 27 to 37
         // on the liner and the knee sleeve).
         saved->give_up_at = it + std::max(60, it + 1);
@@ -1059,34 +1061,20 @@ Next DefaultSolve::handle_stall(const Step& s) {
   return Next::go_on;
 }
 
-// Where going on from a saved iterate failed, that iterate is the answer; after a stall also
-// where the interior-point phase stalled itself no lower.
+// Where going on from the stalled iterate failed, that iterate is the answer, unless the
+// interior-point phase stalled itself lower.
 void DefaultSolve::restore_saved() {
-  if (saved && !result.converged &&
-      (saved->because == SavedBecause::locked_bars || !result.stalled || objective(saved->eps) <= objective(eps))) {
-    const std::string why = locked_again          ? "the bars locked again"
-                            : steps_not_finite    ? "its steps were not finite"
+  if (saved && !result.converged && (!result.stalled || objective(saved->eps) <= objective(eps))) {
+    const std::string why = steps_not_finite      ? "its steps were not finite"
                             : result.stalled      ? "it stalled"
                             : result.time_limited ? "time limit"
                             : gave_up             ? "gave up"
                             : result.iterations >= options.max_iterations ? "out of iterations"
                                                                           : "out of its iteration budget";
-    if (saved->because == SavedBecause::stalled) {
-      result.warnings.push_back("default mode: the interior-point phase after the stall at iteration " +
-                                std::to_string(result.interior_point_from) + " did not converge (" + why +
-                                "); the result is the stalled flat iterate it started from");
-      result.stalled = true;
-    } else {
-      result.warnings.push_back(
-          "default mode: converged at iteration " + std::to_string(saved->iteration) +
-          " short of first-order optimality (stationarity " + format_number(saved->record.stationarity) +
-          "): bars locked on the bound want to leave it; going on from there" +
-          (result.interior_point_from > saved->iteration ? ", the locks released and then by the interior-point method,"
-                                                         : " with the locks released") +
-          " did not converge (" + why + "), so the result is that iterate");
-      result.converged = true;
-      result.stalled = false;
-    }
+    result.warnings.push_back("default mode: the interior-point phase after the stall at iteration " +
+                              std::to_string(result.interior_point_from) + " did not converge (" + why +
+                              "); the result is the stalled flat iterate it started from");
+    result.stalled = true;
     eps = saved->eps;
     result.history.push_back(saved->record);
     gave_up = false;

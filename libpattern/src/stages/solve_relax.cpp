@@ -22,6 +22,9 @@ class SolveRelaxStage final : public Stage {
          "'paper': the paper as written (eq. 5 pressure, weighted least squares, x <- x + delta); 'default': "
          "membrane pressure (Laplace's law), exactly flat relaxed lengths, Levenberg-Marquardt convergence"},
         {"max_iterations", OptionType::integer, 500, 1.0, 1e6, {}, "", "iterations before giving up"},
+        {"bounds", OptionType::choice, "active_set", std::nullopt, std::nullopt, {"active_set", "interior_point"}, "",
+         "default mode: keep eps >= 0 by an active set (falling back to the interior-point method where it breaks "
+         "down or stalls), or by the interior-point method from the start (for mostly slack garments)"},
         {"tolerance", OptionType::number, nullptr, 0.0, 1.0, {}, "",
          "stop when ||delta||^2 is below this; unset: 1e-5 in paper mode (the paper's), 1e-12 in default mode"},
         {"developability_weight", OptionType::number, 5.0, 0.0, 1e6, {}, "",
@@ -50,6 +53,7 @@ class SolveRelaxStage final : public Stage {
     RelaxOptions ro;
     ro.mode = o.string("mode") == "paper" ? RelaxMode::paper : RelaxMode::standard;
     ro.max_iterations = o.integer("max_iterations");
+    ro.bounds = o.string("bounds") == "interior_point" ? BoundMethod::interior_point : BoundMethod::active_set;
     if (o.has("tolerance")) ro.tolerance = o.number("tolerance");
     ro.developability_weight = o.number("developability_weight");
     if (o.has("initial_strain")) ro.initial_strain = o.number("initial_strain");
@@ -99,6 +103,7 @@ class SolveRelaxStage final : public Stage {
           {"stalled", r.stalled},
           {"time_limited", r.time_limited},
           {"projected_flat", r.projected_flat},
+        {"restored_flat", r.restored_flat},
           {"interior_point_from", r.interior_point_from},
           {"final_delta_norm2", r.final_delta_norm2},
           {"final_residual_norm2", r.final_residual_norm2},
@@ -109,8 +114,11 @@ class SolveRelaxStage final : public Stage {
     ctx.report.solver_backend = r.backend;
     nlohmann::json delta = nlohmann::json::array(), residual = nlohmann::json::array();
     nlohmann::json stationarity = nlohmann::json::array(), defect = nlohmann::json::array();
-    nlohmann::json barrier = nlohmann::json::array();
+    nlohmann::json barrier = nlohmann::json::array(), qp_solves = nlohmann::json::array();
+    nlohmann::json blocked = nlohmann::json::array();
     for (const RelaxIteration& it : r.history) {
+      qp_solves.push_back(it.qp_solves);
+      blocked.push_back(it.blocked);
       delta.push_back(it.delta_norm2);
       residual.push_back(it.residual_norm2);
       defect.push_back(it.max_angle_defect);
@@ -132,6 +140,7 @@ class SolveRelaxStage final : public Stage {
         {"stalled", r.stalled},
         {"time_limited", r.time_limited},
         {"projected_flat", r.projected_flat},
+        {"restored_flat", r.restored_flat},
         {"interior_point_from", r.interior_point_from},
         {"tolerance", r.tolerance},
         {"initial_strain", r.initial_strain},
@@ -140,7 +149,7 @@ class SolveRelaxStage final : public Stage {
         {"seconds", r.seconds},
         {"history",
          {{"delta_norm2", delta}, {"residual_norm2", residual}, {"max_angle_defect", defect}, {"stationarity", stationarity},
-          {"barrier", barrier}}},
+          {"barrier", barrier}, {"qp_solves", qp_solves}, {"blocked", blocked}}},
         {"diagnoses", diagnoses},
     };
     for (const std::string& w : r.warnings) ctx.warn(w);

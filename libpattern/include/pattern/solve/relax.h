@@ -15,8 +15,21 @@
 
 namespace pattern {
 
+// Default mode: how the bounds eps >= 0 are kept.
+enum class BoundMethod {
+  // An active set, found for each step's QP by bound pivoting (bound_pivoting.h); where its
+  // multiplier solve breaks down three times in a row, or it stalls, the solve goes on by the
+  // interior-point method.
+  active_set,
+  // The interior-point method (a barrier on the bounds) from the first iteration: for a garment
+  // most of whose bars are slack. Slower where few are: on the 4 mm FEA cylinders it stopped at
+  // 500 iterations or failed (sixth session).
+  interior_point,
+};
+
 struct RelaxOptions {
   RelaxMode mode = RelaxMode::standard;
+  BoundMethod bounds = BoundMethod::active_set;
   int max_iterations = 500;
   // Stop when ||delta||^2 < tolerance. Unset: 1e-5 in paper mode (the paper's), 1e-12 in default.
   std::optional<double> tolerance;
@@ -57,6 +70,11 @@ struct RelaxIteration {
   // Default mode after the switch to the interior-point method: the barrier parameter theta
   // (mu relative to |gradient| x mean strain); 0 before it.
   double barrier = 0;
+  // Default mode: the solves of the step's QP that bound pivoting took (bound_pivoting.h; 1 in
+  // the interior-point mode, 0 in paper mode), and whether the step was cut short by an
+  // inequality row outside the working set, which then joined it (the ratio test).
+  int qp_solves = 0;
+  bool blocked = false;
 };
 
 struct RelaxMetrics {
@@ -120,11 +138,15 @@ struct RelaxResult {
   // (tensile_conformal_flatten): a pattern that can be cut, whose balance and pressures are
   // only the compromise the metrics report.
   bool projected_flat = false;
-  // Default mode: the iteration (1-based) from which the bounds eps >= 0 were kept by a barrier
-  // instead of the active set, because the active set's multiplier solve broke down three KKT
-  // iterations in a row or the active set stalled; -1 where neither happened. (After a stall,
-  // or a release of locked bars at convergence that it followed, the result may still be the
-  // iterate saved before it, with a warning, where the barrier phase did not do better.)
+  // Default mode: where that projection could not keep the lengths in tension, they were made
+  // flat by Gauss-Newton steps on the flatness rows alone from the last iterate instead
+  // (restore_flatness.h), with a warning.
+  bool restored_flat = false;
+  // Default mode: the index in `history` of the first iteration that kept the bounds eps >= 0
+  // by a barrier instead of the active set, because the active set's multiplier solve broke
+  // down three KKT iterations in a row or the active set stalled; 0 where `bounds` asked for the
+  // barrier from the start; -1 where none did. (After a stall the result may still be the
+  // stalled iterate, with a warning, where the barrier phase did not do better.)
   int interior_point_from = -1;
   double tolerance = 0;
   double final_delta_norm2 = 0;
