@@ -172,7 +172,7 @@ void expect_first_order_optimal_by_the_active_set(const RelaxResult& r) {
   EXPECT_EQ(r.interior_point_from, -1) << "the active set alone";
   EXPECT_GE(r.history.back().stationarity, 0.0);
   EXPECT_LE(r.history.back().stationarity, 1e-5) << r.iterations << " iterations";
-  for (const std::string& w : r.warnings) EXPECT_EQ(w.find("first-order optimality"), std::string::npos) << w;
+  for (const std::string& w : r.warnings) EXPECT_EQ(w.find("did not converge"), std::string::npos) << w;
   for (const auto& piece : r.pieces) {
     EXPECT_LE(piece.metrics.E_theta_max, 1e-9);
     EXPECT_GE(piece.metrics.strain_min, 0.0);
@@ -192,8 +192,8 @@ TEST(scenes, anchored_knee_sleeve_converges_first_order_optimal_by_the_active_se
   testing::TempDir dir;
   Chain chain = run_chain(scene_path("knee_sleeve"), to_tags, dir / "out");
   ASSERT_EQ(chain.garment.pieces.size(), 1u);
-  add_benchmark_anchors(chain.garment.pieces[0],
-                        {{343, 10.658244601299923}, {444, 101.49183240364691}, {276, 55.04079830210512}});
+  ASSERT_NO_FATAL_FAILURE(add_benchmark_anchors(
+      chain.garment.pieces[0], {{343, 10.658244601299923}, {444, 101.49183240364691}, {276, 55.04079830210512}}));
   const RelaxResult r = relax_lengths(chain.garment, {});
   expect_first_order_optimal_by_the_active_set(r);
   ASSERT_EQ(r.pieces[0].anchors.size(), 3u);
@@ -211,7 +211,7 @@ TEST(scenes, liner_with_one_anchor_converges_first_order_optimal_once_its_blocki
   const int back = chain.garment.piece_index("back");
   ASSERT_GE(back, 0);
   for (const Piece& piece : chain.garment.pieces) ASSERT_TRUE(piece.anchors.empty()) << "the chain stops before anchors.place";
-  add_benchmark_anchors(chain.garment.pieces[static_cast<size_t>(back)], {{611, 6.297070571854961}});
+  ASSERT_NO_FATAL_FAILURE(add_benchmark_anchors(chain.garment.pieces[static_cast<size_t>(back)], {{611, 6.297070571854961}}));
   const RelaxResult r = relax_lengths(chain.garment, {});
   expect_first_order_optimal_by_the_active_set(r);
   int blocked = 0;

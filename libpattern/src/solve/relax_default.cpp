@@ -100,6 +100,7 @@ struct Step {
   SpMat gt;
   Vec delta;
   bool factorised = true;
+  bool qp_solved = true;  // bound pivoting found the QP's solution within its cap
   RelaxIteration rec;
 };
 
@@ -251,7 +252,9 @@ void DefaultSolve::run(bool cap_start) {
   set_objective();
   start_from_flat();
   if (options.bounds == BoundMethod::interior_point) {
-    grad_scale = std::max((a_t * (w2.asDiagonal() * (a * eps - t))).lpNorm<Eigen::Infinity>(), 1e-300);
+    // The gradient at the start (the scale of the barrier; `scale` where it is zero).
+    const double g0 = (a_t * (w2.asDiagonal() * (a * eps - t))).lpNorm<Eigen::Infinity>();
+    grad_scale = g0 > 0 ? g0 : scale;
     enter_interior_point(-1, 0.1, 0.01);
   }
   for (int it = 0; it < options.max_iterations; ++it) {
@@ -273,6 +276,9 @@ void DefaultSolve::run(bool cap_start) {
     set_merit_penalty(s);
     LineSearch ls = line_search(s);
     if (ls.blocked_at_start) {
+      // The bound set was chosen for a step that is not taken (as in reject_step).
+      for (int b = 0; b < nb; ++b)
+        if (at_bound[b] && eps[b] > 0) at_bound[b] = 0;
       add_to_working_set(*ls.blocking);
       s.rec.blocked = true;
       record_without_step(s.rec, it);
@@ -619,8 +625,8 @@ bool DefaultSolve::solve_with_held(Step& s) {
 // The step solves the QP  min 1/2 d' H_L d + grad' d  s.t.  G d = -c,  eps + d >= 0.
 // Its bounds are found by block principal pivoting (pivot_bounds): bars that would go
 // negative are put on the bound and bars on it whose multiplier is negative are freed, all at
-// once while that lowers the count of such bars, one at a time otherwise, so that it cannot
-// cycle. Before (fourth to seventh sessions) the exchanges were all at once, and a bar freed
+// once while that lowers the count of such bars, one at a time otherwise (Murty's rule, which
+// cannot cycle on a strictly convex QP). Before (fourth to seventh sessions) the exchanges were all at once, and a bar freed
 // three times was locked on the bound for the rest of the solve: without the lock the cut
 // socks' active set alternated between two sets whose steps undid each other, and with it 11
 // of the 16 real-mesh cases that converged stopped short of first-order optimality, held up
@@ -632,10 +638,17 @@ void DefaultSolve::solve_step(Step& s) {
   s.factorised = true;
   if (barrier) {  // no bar is on the bound
     s.factorised = solve_with_held(s);
+    s.qp_solved = s.factorised;
     s.rec.qp_solves = 1;
     return;
   }
   const double tol = 1e-12 * (s.grad.lpNorm<Eigen::Infinity>() + scale * 1e-12);
+  // A free bar counts as past its bound only beyond rounding: a bar at zero that the flatness
+  // rows keep there comes back at about -1e-15, and counted infeasible it was exchanged back
+  // and forth by the single-pivot rule until the cap (the 8 mm cylinder with one strain
+  // anchor, 14 pivots of one bar), or held on noise alone (268 and 1086 bars of the flat disk
+  // and the zero-pressure cylinder, whose flatness rows then lost their free bars).
+  const auto past_bound = [&](int b) { return eps[b] + s.delta[b] < -1e-12 * (1.0 + eps[b]); };
   // At most 20 solves (the old loop's cap): on the free and anchored knee sleeve the early
   // QPs, with thousands of bars changing sides, did not settle within 60 either, and those 60
   // solves cost 1.9 to 3.7 times the solve time (16.0 against 4.3 s free, 12.7 against 6.7 s
@@ -649,10 +662,11 @@ void DefaultSolve::solve_step(Step& s) {
         const Vec z = s.pen ? Vec(s.hl * s.delta + s.grad + s.rho * (s.gt * (con.c + con.g * s.delta)))
                             : Vec(s.hl * s.delta + s.grad + s.gt * s.lambda);
         for (int b = 0; b < nb; ++b)
-          if (!fixed[b] && (at_bound[b] ? z[b] < -tol : eps[b] + s.delta[b] < 0)) infeasible.push_back(b);
+          if (!fixed[b] && (at_bound[b] ? z[b] < -tol : past_bound(b))) infeasible.push_back(b);
         return true;
       }, pivoting_options);
   s.factorised = !pivoting.solve_failed;
+  s.qp_solved = pivoting.optimal;
   s.rec.qp_solves = pivoting.solves;
 }
 
@@ -1008,8 +1022,11 @@ void DefaultSolve::record(Step& s) {
 // anchor, stationarity 1e-10) while nothing that matters moves.
 Next DefaultSolve::converge(const Step& s, const LineSearch& ls) {
   const RelaxIteration& rec = s.rec;
+  // A small step says the iterate is optimal only where it solves the QP (pivoting may stop
+  // at its cap), or where the iterate is first-order optimal anyway.
+  const bool step_means_optimal = s.qp_solved || (rec.stationarity >= 0 && rec.stationarity <= 1e-6);
   if (ls.accept && !s.pen && damping < 1.0 && flat_enough(con) && (!barrier || barrier_theta <= barrier_theta_min) &&
-      ((rec.delta_norm2 <= result.tolerance && !ls.step_cut) ||
+      ((rec.delta_norm2 <= result.tolerance && !ls.step_cut && step_means_optimal) ||
        (barrier && rec.stationarity >= 0 && rec.stationarity <= 10.0 * barrier_theta_min))) {
     result.converged = true;
     return Next::stop;

@@ -26,12 +26,12 @@ FlatnessRestoration restore_flatness(const RelaxModel& model, Eigen::VectorXd& e
         evaluate_rows(model, e, RelaxVariables::strain, flatness_rows(InequalityRows::violated, true));
     std::vector<int> rows;
     out.violation = 0;
+    if (!ev.residual.allFinite()) return out;
     for (size_t i = 0; i < ev.kinds.size(); ++i) {
       const double v = flatness_row_violation(ev.kinds[i], ev.residual[static_cast<int>(i)]);
       out.violation = std::max(out.violation, v);
       if (ev.kinds[i] == RowKind::developability || v > 0) rows.push_back(static_cast<int>(i));
     }
-    if (!std::isfinite(out.violation)) return out;
     if (out.violation <= tolerance) {
       out.flat = true;
       eps = e;

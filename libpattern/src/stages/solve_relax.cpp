@@ -103,7 +103,7 @@ class SolveRelaxStage final : public Stage {
           {"stalled", r.stalled},
           {"time_limited", r.time_limited},
           {"projected_flat", r.projected_flat},
-        {"restored_flat", r.restored_flat},
+          {"restored_flat", r.restored_flat},
           {"interior_point_from", r.interior_point_from},
           {"final_delta_norm2", r.final_delta_norm2},
           {"final_residual_norm2", r.final_residual_norm2},
