@@ -58,6 +58,16 @@ inline std::string listing(const fs::path& dir) {
   return out;
 }
 
+// How long the tool may take before it counts as hung. Under ASan + UBSan (scripts/ci_sanitize)
+// it runs several times slower: the elephant with 106 holes, which the solver takes to its 500
+// iterations before the flattening refuses it (21 s in Release since the eighth session),
+// went over 60 s there.
+#if defined(__SANITIZE_ADDRESS__)
+inline constexpr std::chrono::seconds hang_limit{240};
+#else
+inline constexpr std::chrono::seconds hang_limit{60};
+#endif
+
 // Runs the tool on `scene_file` as `input` says and checks the four properties. The output
 // folder is `dir/out` (given with --output for `run`; the scene's own "output" is `out` too).
 inline void expect_refused(const BadInput& input, const fs::path& scene_file, const fs::path& dir) {
@@ -71,8 +81,8 @@ inline void expect_refused(const BadInput& input, const fs::path& scene_file, co
     args.push_back(out.string());
     args.push_back("--quiet");
   }
-  const auto run = pattern::testing::run_tool(args, std::chrono::seconds(60), dir);
-  EXPECT_FALSE(run.timed_out) << input.name << ": the tool hung (killed after 60 s)";
+  const auto run = pattern::testing::run_tool(args, hang_limit, dir);
+  EXPECT_FALSE(run.timed_out) << input.name << ": the tool hung (killed after " << hang_limit.count() << " s)";
   EXPECT_EQ(run.signal, 0) << input.name << ": the tool crashed with signal " << run.signal << "\n" << run.err;
   EXPECT_TRUE(std::find(input.exit_codes.begin(), input.exit_codes.end(), run.exit_code) != input.exit_codes.end())
       << input.name << ": exit status " << run.exit_code << "\nstdout: " << run.out << "\nstderr: " << run.err;
