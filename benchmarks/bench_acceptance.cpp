@@ -51,6 +51,7 @@
 #include "pattern/pipeline/pipeline.h"
 #include "pattern/pipeline/registry.h"
 #include "pattern/report.h"
+#include "pattern/solve/axis_anchors.h"
 #include "pattern/solve/pressure.h"
 #include "pattern/solve/relax.h"
 #include "solve/solve_fixtures.h"
@@ -232,60 +233,17 @@ RealCase prepare_scene(const std::string& name, const Args& args) {
   return c;
 }
 
-// `count` pressure anchors spread along the long axis (of the bounding box) of the garment's
-// largest piece, at fractions of its extent, on its +next-axis side; each target is the
-// pressure a uniform strain of 0.08-0.15 gives there under the mode's pressure model, so that
-// the targets are about feasible. Vertices where that pressure is not positive under both
-// models (concave, flat, or eq. 5 undefined) are passed over, so that both modes get the same
+// `count` pressure anchors by axis_anchors (pattern/solve/axis_anchors.h), under the mode's
+// pressure model, so that the targets are about feasible and both modes get the same
 // vertices. Returns what was placed.
 json add_anchors(Garment& g, int count, RelaxMode mode) {
-  json placed = json::array();
-  if (count == 0) return placed;
-  int pi = 0;
-  for (int p = 1; p < static_cast<int>(g.pieces.size()); ++p)
-    if (g.pieces[p].mesh.face_count() > g.pieces[pi].mesh.face_count()) pi = p;
-  Piece& piece = g.pieces[pi];
-  const Box3 box = bounding_box(piece.mesh);
-  const Vec3 ext = box.max - box.min;
-  int axis = 0;
-  for (int k = 1; k < 3; ++k)
-    if (ext[k] > ext[axis]) axis = k;
-  const int other = (axis + 1) % 3;
-  const std::vector<double> fractions = count == 1   ? std::vector<double>{0.5}
-                                        : count == 3 ? std::vector<double>{0.3, 0.5, 0.7}
-                                                     : std::vector<double>{0.25, 0.4, 0.55, 0.7};
-  const std::vector<double> strains = {0.10, 0.15, 0.08, 0.12};
   const PressureModel model = mode == RelaxMode::paper ? PressureModel::paper : g.material.pressure_model;
-  std::vector<int> used;
-  for (int i = 0; i < count; ++i) {
-    const std::vector<double> uniform(piece.topology.edge_count(), strains[i]);
-    const std::vector<double> membrane = membrane_pressures(piece.mesh, piece.topology, uniform, g.material.stiffness);
-    const std::vector<std::optional<double>> paper = paper_pressures(piece.mesh, piece.topology, uniform, g.material.s);
-    const double level = box.min[axis] + fractions[i] * ext[axis];
-    int best = -1;
-    double best_d = 1e300;
-    for (int v = 0; v < piece.mesh.vertex_count(); ++v) {
-      if (piece.topology.is_boundary_vertex[v] || piece.topology.vertex_edges.size(v) == 0) continue;
-      if (!(membrane[v] > 0) || !paper[v] || !(*paper[v] > 0)) continue;
-      if (std::find(used.begin(), used.end(), v) != used.end()) continue;
-      const Vec3& p = piece.mesh.positions[v];
-      const double d = std::abs(p[axis] - level) * 10 - p[other];
-      if (d < best_d) best_d = d, best = v;
-    }
-    if (best < 0)
-      throw Error(ErrorCode::bad_mesh, "piece '" + piece.name + "': no interior vertex with a positive pressure for anchor " +
-                                           std::to_string(i), "the piece is flat or concave everywhere");
-    used.push_back(best);
-    Anchor a;
-    a.target = AnchorTarget::pressure;
-    a.vertex = best;
-    a.point = piece.mesh.positions[best];
-    a.value = model == PressureModel::membrane ? membrane[best] : *paper[best];
-    piece.anchors.push_back(a);
-    placed.push_back({{"piece", piece.name}, {"vertex", best}, {"point", {a.point.x(), a.point.y(), a.point.z()}},
-                      {"pressure", a.value}, {"uniform_strain", strains[i]}});
-  }
-  return placed;
+  const AxisAnchors placed = add_axis_anchors(g, count, model);
+  json list = json::array();
+  for (const AxisAnchor& a : placed.anchors)
+    list.push_back({{"piece", g.pieces[placed.piece].name}, {"vertex", a.vertex}, {"point", {a.point.x(), a.point.y(), a.point.z()}},
+                    {"pressure", a.pressure}, {"uniform_strain", a.uniform_strain}});
+  return list;
 }
 
 // The garment's figures from the per-piece ones: E_theta_max, strain min and max over pieces;

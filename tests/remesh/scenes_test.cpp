@@ -13,6 +13,7 @@
 #include "pattern/io/output_dir.h"
 #include "pattern/io/scene.h"
 #include "pattern/pipeline/registry.h"
+#include "pattern/solve/axis_anchors.h"
 #include "pattern/solve/relax.h"
 #include "pattern/stage.h"
 #include "remesh/scene_cut.h"
@@ -150,21 +151,6 @@ TEST(scenes, knee_sleeve_without_anchors_converges_exactly_flat_and_tensile) {
     if (piece.edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[0].strains[e], 0.0);
 }
 
-// Where the benchmark puts pressure anchors (bench_acceptance's add_anchors: along the piece's
-// long axis, each asking what a uniform strain of 0.10, 0.15 or 0.08 gives there): vertex and
-// pressure, copied from its output. The remeshed pieces are deterministic; a count check
-// catches a change.
-void add_benchmark_anchors(Piece& piece, const std::vector<std::pair<int, double>>& anchors) {
-  for (const auto& [vertex, pressure] : anchors) {
-    ASSERT_LT(vertex, piece.mesh.vertex_count()) << "the remeshed piece is not the benchmark's";
-    Anchor a;
-    a.vertex = vertex;
-    a.point = piece.mesh.positions[vertex];
-    a.value = pressure;
-    piece.anchors.push_back(a);
-  }
-}
-
 void expect_first_order_optimal_by_the_active_set(const RelaxResult& r) {
   ASSERT_FALSE(r.history.empty());
   EXPECT_TRUE(r.converged) << r.iterations << " iterations";
@@ -192,8 +178,9 @@ TEST(scenes, anchored_knee_sleeve_converges_first_order_optimal_by_the_active_se
   testing::TempDir dir;
   Chain chain = run_chain(scene_path("knee_sleeve"), to_tags, dir / "out");
   ASSERT_EQ(chain.garment.pieces.size(), 1u);
-  ASSERT_NO_FATAL_FAILURE(add_benchmark_anchors(
-      chain.garment.pieces[0], {{343, 10.658244601299923}, {444, 101.49183240364691}, {276, 55.04079830210512}}));
+  // The benchmark's three anchors (bench_acceptance, axis_anchors.h).
+  const AxisAnchors placed = add_axis_anchors(chain.garment, 3, PressureModel::membrane);
+  ASSERT_EQ(placed.anchors.size(), 3u);
   const RelaxResult r = relax_lengths(chain.garment, {});
   expect_first_order_optimal_by_the_active_set(r);
   ASSERT_EQ(r.pieces[0].anchors.size(), 3u);
@@ -211,7 +198,9 @@ TEST(scenes, liner_with_one_anchor_converges_first_order_optimal_once_its_blocki
   const int back = chain.garment.piece_index("back");
   ASSERT_GE(back, 0);
   for (const Piece& piece : chain.garment.pieces) ASSERT_TRUE(piece.anchors.empty()) << "the chain stops before anchors.place";
-  ASSERT_NO_FATAL_FAILURE(add_benchmark_anchors(chain.garment.pieces[static_cast<size_t>(back)], {{611, 6.297070571854961}}));
+  // The benchmark's one anchor (bench_acceptance, axis_anchors.h), on the back half.
+  const AxisAnchors placed = add_axis_anchors(chain.garment, 1, PressureModel::membrane);
+  ASSERT_EQ(placed.piece, back);
   const RelaxResult r = relax_lengths(chain.garment, {});
   expect_first_order_optimal_by_the_active_set(r);
   int blocked = 0;
