@@ -327,7 +327,8 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         const RelaxResult r = relax_lengths(g, o);
         json row = {{"iterations", r.iterations}, {"converged", r.converged}, {"stalled", r.stalled},
                     {"time_limited", r.time_limited}, {"projected_flat", r.projected_flat}, {"restored_flat", r.restored_flat},
-                    {"interior_point_from", r.interior_point_from}, {"final_delta_norm2", number(r.final_delta_norm2)}, {"solve_seconds", r.seconds},
+                    {"interior_point_from", r.interior_point_from}, {"final_delta_norm2", number(r.final_delta_norm2)},
+                    {"final_residual_norm2", number(r.final_residual_norm2)}, {"solve_seconds", r.seconds},
                     {"solve_cpu_seconds", cpu_now() - cpu_start}, {"backend", r.backend}};
         // How hard the steps' QPs were: solves of bound pivoting per iteration, and the steps a
         // blocking inequality row cut short.

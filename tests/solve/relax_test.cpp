@@ -243,20 +243,28 @@ Garment sewn_cap_pressed_at_the_pole() {
   return g;
 }
 
-TEST(relax_default, unconverged_hemisphere_with_sewn_rim_still_ends_exactly_flat_and_tensile) {
-  const Garment g = sewn_cap_pressed_at_the_pole();
+// Stopped after `iterations`, unconverged: the answer must still be finite, exactly flat and
+// tensile on every piece, with every sewn bar unstretched.
+RelaxResult stopped_yet_flat_and_tensile(const Garment& g, int iterations) {
   RelaxOptions o;
-  o.max_iterations = 2;
+  o.max_iterations = iterations;
   const RelaxResult r = relax_lengths(g, o);
   expect_all_finite(r);
-  ASSERT_FALSE(r.converged);
+  EXPECT_FALSE(r.converged);
+  for (size_t p = 0; p < g.pieces.size(); ++p) {
+    EXPECT_LE(r.pieces[p].metrics.E_theta_max, 1e-11) << g.pieces[p].name;
+    EXPECT_GE(r.pieces[p].metrics.strain_min, 0.0) << g.pieces[p].name;
+    for (int e = 0; e < g.pieces[p].topology.edge_count(); ++e)
+      if (g.pieces[p].edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[p].strains[e], 0.0) << "sewn bar " << e;
+  }
+  return r;
+}
+
+TEST(relax_default, unconverged_hemisphere_with_sewn_rim_still_ends_exactly_flat_and_tensile) {
+  const Garment g = sewn_cap_pressed_at_the_pole();
+  const RelaxResult r = stopped_yet_flat_and_tensile(g, 2);
   EXPECT_TRUE(r.projected_flat);
-  EXPECT_LE(r.pieces[0].metrics.E_theta_max, 1e-11);
-  EXPECT_GE(r.pieces[0].metrics.strain_min, 0.0);
   EXPECT_GT(mean_interior_strain(g, r), 0.05);
-  const Piece& piece = g.pieces[0];
-  for (int e = 0; e < piece.topology.edge_count(); ++e)
-    if (piece.edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[0].strains[e], 0.0) << "sewn bar " << e;
   EXPECT_TRUE(warns(r, "conformally nearest flat tensile")) << "the replacement must be reported";
 }
 
@@ -274,20 +282,10 @@ TEST(relax_default, unconverged_sewn_saddle_is_made_flat_by_gauss_newton_on_flat
   Garment g = make_garment({top, bottom});
   ASSERT_FALSE(g.seams.empty());
   add_anchor(g, 0, Vec3(-25, 0, 0), 0.1, AnchorTarget::strain);
-  RelaxOptions o;
-  o.max_iterations = 3;
-  const RelaxResult r = relax_lengths(g, o);
-  expect_all_finite(r);
-  ASSERT_FALSE(r.converged);
+  const RelaxResult r = stopped_yet_flat_and_tensile(g, 3);
   EXPECT_FALSE(r.projected_flat);
   EXPECT_TRUE(r.restored_flat);
   EXPECT_TRUE(warns(r, "Gauss-Newton steps on flatness alone")) << "the restoration must be reported";
-  for (size_t p = 0; p < g.pieces.size(); ++p) {
-    EXPECT_LE(r.pieces[p].metrics.E_theta_max, 1e-11);
-    EXPECT_GE(r.pieces[p].metrics.strain_min, 0.0);
-    for (int e = 0; e < g.pieces[p].topology.edge_count(); ++e)
-      if (g.pieces[p].edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[p].strains[e], 0.0);
-  }
   ASSERT_EQ(r.pieces[0].anchors.size(), 1u);
   ASSERT_TRUE(r.pieces[0].anchors[0].achieved.has_value());
   EXPECT_NEAR(*r.pieces[0].anchors[0].achieved, 0.1, 1e-12);

@@ -116,8 +116,9 @@ double flatness_violation(const RelaxModel& model, const Vec& eps) {
 // gave up): the nearest conformally flat tensile lengths of the last iterate, so that the
 // pattern can still be cut; failing that, and only where the iterate is far from flat (a failed
 // iteration, not one stopped on its way), those of the 3D surface. Both must keep the strain
-// anchors. Returns whether it replaced `eps`.
-bool project_to_flat_tensile(const RelaxModel& model, const RelaxOptions& options, RelaxResult& result, Vec& eps,
+// anchors. Failing both, Gauss-Newton on flatness alone from the last iterate
+// (restore_flatness). Returns whether it replaced `eps`.
+bool make_flat_tensile(const RelaxModel& model, const RelaxOptions& options, RelaxResult& result, Vec& eps,
                              double violation_before) {
   // Measured on the 10k-face FEA cylinder stopped at 40 iterations: nearly flat, its own
   // projection lengthened sewn-side bars, and the 3D surface (zero strain, flat because the
@@ -230,7 +231,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
     }
     if (!result.converged && !result.stalled) {
       const double violation = flatness_violation(model, eps);
-      if (violation > options.flatness_tolerance) project_to_flat_tensile(model, options, result, eps, violation);
+      if (violation > options.flatness_tolerance) make_flat_tensile(model, options, result, eps, violation);
     }
   }
   if (!eps.allFinite())

@@ -104,6 +104,13 @@ struct Step {
   RelaxIteration rec;
 };
 
+// The merit's parts where the line search starts, and whether a full step may be taken by the
+// Maratos exception.
+struct MeritStart {
+  double f = 0, c = 0, phi = 0;
+  bool maratos_allowed = false;
+};
+
 // What the line search along a step found.
 struct LineSearch {
   bool accept = false;
@@ -168,13 +175,14 @@ class DefaultSolve {
   void set_merit_penalty(Step& s);
   double merit(const Step& s, double f, const Vec& c) const;
   double ratio_test(const Step& s, LineSearch& ls) const;
-  bool correct(const Step& s, LineSearch& ls, double phi0, double f0, double c0, bool maratos_allowed);
+  bool acceptable(const Step& s, const MeritStart& start, double f, const Vec& c, bool full_step) const;
+  bool correct(const Step& s, LineSearch& ls, const MeritStart& start);
   LineSearch line_search(const Step& s);
   void add_to_working_set(const ConstraintKey& key);
   void take_step(Step& s, LineSearch& ls);
   void update_bound_dual(const Step& s, const Vec& trial);
   void reject_step(Step& s);
-  void record(Step& s);
+  void record(RelaxIteration& rec, int it);
   // An iteration that takes no step (a switch, a recovery, an end): its record, step 0.
   void record_without_step(RelaxIteration& rec, int it);
   Next converge(const Step& s, const LineSearch& ls);
@@ -288,7 +296,7 @@ void DefaultSolve::run(bool cap_start) {
       take_step(s, ls);
     else
       reject_step(s);
-    record(s);
+    record(s.rec, s.it);
     next = converge(s, ls);
     if (next == Next::go_on) next = handle_stall(s);
     if (next == Next::stop) break;
@@ -807,13 +815,24 @@ double DefaultSolve::ratio_test(const Step& s, LineSearch& ls) const {
   return alpha;
 }
 
+// A trial point of objective `f` and constraint values `c` is taken on a decrease of the merit
+// (the absolute slack lets a step that changes nothing be taken at a merit of 0) or, for a
+// full step, by the Maratos exception: the objective does not rise and the violation stays
+// within 10 times the current one (or 1e-7).
+bool DefaultSolve::acceptable(const Step& s, const MeritStart& start, double f, const Vec& c, bool full_step) const {
+  if (merit(s, f, c) <= start.phi + 1e-12 * std::abs(start.phi) + 1e-24 * scale) return true;
+  const double c_inf = c.size() ? c.lpNorm<Eigen::Infinity>() : 0.0;
+  return full_step && start.maratos_allowed && f <= start.f + 1e-12 * std::abs(start.f) &&
+         c_inf <= std::max(10.0 * start.c, 1e-7);
+}
+
 // Second-order corrections of a rejected full step (Nocedal and Wright, 18.3): the step left
 // the curved flat manifold by O(|delta|^2); pull it back with the least-change step that
 // cancels the constraint values at the trial point, judge the corrected point, and correct
 // again from there while each correction lowers the violation by 1 %. One correction was
 // all there was until the eighth session: on the free socks it left 0.0042 rad of a full
 // step's 0.021, the step was cut to 1/32, and the active set crept on for 150 iterations.
-bool DefaultSolve::correct(const Step& s, LineSearch& ls, double phi0, double f0, double c0, bool maratos_allowed) {
+bool DefaultSolve::correct(const Step& s, LineSearch& ls, const MeritStart& start) {
   Vec point = ls.trial;
   Constraints at_point = ls.ct;
   double c_last = at_point.c.size() ? at_point.c.lpNorm<Eigen::Infinity>() : 0.0;
@@ -837,8 +856,7 @@ bool DefaultSolve::correct(const Step& s, LineSearch& ls, double phi0, double f0
     Constraints cc = constraints_at(corrected, false);
     const double f2 = merit_objective(corrected);
     const double c2 = cc.c.size() ? cc.c.lpNorm<Eigen::Infinity>() : 0.0;
-    if (merit(s, f2, cc.c) <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
-        (maratos_allowed && f2 <= f0 + 1e-12 * std::abs(f0) && c2 <= std::max(10.0 * c0, 1e-7))) {
+    if (acceptable(s, start, f2, cc.c, true)) {
       ls.trial = corrected;
       ls.ct = cc;
       return true;
@@ -863,12 +881,13 @@ LineSearch DefaultSolve::line_search(const Step& s) {
   bool& accept = out.accept;
   Vec& trial = out.trial;
   Constraints& ct = out.ct;
-  const double f0 = merit_objective(eps);
-  const double c0 = con.c.size() ? con.c.lpNorm<Eigen::Infinity>() : 0.0;
-  const double phi0 = merit(s, f0, con.c);
+  MeritStart start;
+  start.f = merit_objective(eps);
+  start.c = con.c.size() ? con.c.lpNorm<Eigen::Infinity>() : 0.0;
+  start.phi = merit(s, start.f, con.c);
   // The exception is for a step of ordinary size; a step larger than the state itself (a
   // multiplier solve gone wild) must earn its way through the merit function.
-  const bool maratos_allowed = !pen && delta.norm() <= 1.0 + eps.norm();
+  start.maratos_allowed = !pen && delta.norm() <= 1.0 + eps.norm();
   accept = false;
   // Interior-point mode: no further than 0.995 of the way to the bound.
   double alpha_first = 1.0;
@@ -892,13 +911,8 @@ LineSearch DefaultSolve::line_search(const Step& s) {
       if (!barrier && (trial[b] < 0 || (alpha == 1.0 && at_bound[b]))) trial[b] = 0;  // exactly on the bound
     // The first trial, usually the one taken, with its gradient; the others values only.
     ct = constraints_at(trial, ls == 0);
-    const double f1 = merit_objective(trial);
-    const double c1 = ct.c.size() ? ct.c.lpNorm<Eigen::Infinity>() : 0.0;
-    const double phi = merit(s, f1, ct.c);
-    // (The absolute slack lets a step that changes nothing be accepted at phi0 = 0.)
-    accept = phi <= phi0 + 1e-12 * std::abs(phi0) + 1e-24 * scale ||
-             (maratos_allowed && alpha == 1.0 && f1 <= f0 + 1e-12 * std::abs(f0) && c1 <= std::max(10.0 * c0, 1e-7));
-    if (!accept && !pen && alpha == 1.0 && con.c.size() > 0) accept = correct(s, out, phi0, f0, c0, maratos_allowed);
+    accept = acceptable(s, start, merit_objective(trial), ct.c, alpha == 1.0);
+    if (!accept && !pen && alpha == 1.0 && con.c.size() > 0) accept = correct(s, out, start);
   }
   alpha *= 2.0;
   out.alpha = alpha;
@@ -1002,17 +1016,15 @@ void DefaultSolve::reject_step(Step& s) {
 
 void DefaultSolve::record_without_step(RelaxIteration& rec, int it) {
   rec.delta_norm2 = 0;
-  result.history.push_back(rec);
-  result.iterations = it + 1;
+  record(rec, it);
 }
 
-void DefaultSolve::record(Step& s) {
-  RelaxIteration& rec = s.rec;
+void DefaultSolve::record(RelaxIteration& rec, int it) {
   rec.bars_at_zero = static_cast<int>(std::count(at_bound.begin(), at_bound.end(), 1));
   if (barrier)
     for (int b = 0; b < nb; ++b) rec.bars_at_zero += !fixed[b] && eps[b] < slack_strain;
   result.history.push_back(rec);
-  result.iterations = s.it + 1;
+  result.iterations = it + 1;
 }
 
 // Converged: a small step that is not small only because of heavy damping, and flat. In

@@ -2,8 +2,8 @@
 // The bounds of a convex QP by block principal pivoting (Judice and Pires 1994), with Murty's
 // single-pivot rule as the backup that keeps it from cycling (as Kim and Park 2011 do for
 // nonnegative least squares). Exchanging every infeasible variable at once is fast but can
-// cycle: it did on 3 of 1,200 random positive definite QPs of 3 to 6 variables, and on 18 of
-// 40,000 of 3 to 10 in another search. Where the number of
+// cycle: it did on 3 of 1,200 random positive definite QPs of 3 to 6 variables (and on 18 of
+// 40,000 of 3 to 10 in a reviewer's search). Where the number of
 // infeasible variables has not fallen below its best for `block_trials` exchanges in a row,
 // only the infeasible variable of largest index is exchanged, which terminates on every
 // problem with a positive definite reduced Hessian; once the count falls below its best, block

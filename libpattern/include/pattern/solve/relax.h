@@ -61,7 +61,7 @@ struct RelaxIteration {
   double delta_norm2 = 0;     // ||delta||^2 of the step taken (in the mode's variables)
   double residual_norm2 = 0;  // ||b_a||^2 + ||b_i||^2 (paper: weighted rows; default: weighted objective rows)
   double max_angle_defect = 0;  // rad, over interior vertices, before the step
-  double step = 1.0;            // line-search step length (1 in paper mode)
+  double step = 1.0;            // paper mode: 1; default mode: the step's Levenberg-Marquardt damping
   int bars_at_zero = 0;  // default mode: bars held at eps = 0 by the bound, or below 1e-9 in the interior-point mode
   // Default mode, KKT phase: the largest violation of first-order optimality (gradient plus
   // multipliers times the constraint gradients, on free bars; its negative part on bars at
