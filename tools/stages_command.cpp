@@ -11,7 +11,8 @@ namespace {
 
 nlohmann::json stage_json(const StageInfo& info) {
   nlohmann::json j{{"name", info.name}, {"summary", info.summary}, {"section", info.section},
-                   {"needs", info.needs}, {"provides", info.provides}, {"options", nlohmann::json::array()}};
+                   {"needs", info.needs}, {"provides", info.provides}, {"costly", info.costly},
+                   {"options", nlohmann::json::array()}};
   for (const auto& o : info.options) {
     nlohmann::json opt{{"name", o.name}, {"type", to_string(o.type)}, {"default", o.default_value}, {"unit", o.unit}, {"help", o.help}};
     if (o.min) opt["min"] = *o.min;

@@ -2,6 +2,8 @@
 // reports.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "pattern/error.h"
 #include "pattern/io/output_dir.h"
 #include "pattern/mesh/generate.h"
@@ -47,6 +49,60 @@ TEST(FlattenStage, a_closed_piece_is_refused_as_a_bad_mesh_with_a_cut_hint) {
     EXPECT_NE(e.message().find("closed"), std::string::npos) << e.message();
     EXPECT_NE(e.hint().find("seams.cut"), std::string::npos) << e.hint();
   }
+}
+
+// A torus (n x n quads, each split in two) with one triangle taken out: one boundary loop,
+// genus 1.
+TriangleMesh torus_with_a_hole(int n) {
+  TriangleMesh m;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double u = 2 * M_PI * i / n, v = 2 * M_PI * j / n;
+      m.positions.emplace_back((30 + 10 * std::cos(v)) * std::cos(u), (30 + 10 * std::cos(v)) * std::sin(u), 10 * std::sin(v));
+    }
+  auto id = [n](int i, int j) { return (i % n) * n + (j % n); };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  m.triangles.pop_back();
+  return m;
+}
+
+// A piece with a handle is not a plane region: no lengths lay it out without overlap. The
+// stage says so before the solve (refuse_early) with the same error as when it runs.
+TEST(FlattenStage, a_piece_with_a_handle_is_refused_before_the_solve_unless_an_invalid_pattern_is_allowed) {
+  Garment g;
+  g.pieces.push_back(piece_of(torus_with_a_hole(12), true));
+  ASSERT_EQ(g.pieces[0].topology.boundary_loops.size(), 1u);
+  const Stage* stage = builtin_registry().find("flatten.lengths");
+  const Options strict = Options::parse(stage->info().options, nlohmann::json::object(), "flatten");
+  std::string early;
+  try {
+    stage->refuse_early(g, strict);
+    FAIL() << "a piece with a handle passed";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::bad_mesh);
+    EXPECT_NE(e.message().find("genus 1"), std::string::npos) << e.message();
+    EXPECT_NE(e.hint().find("seams.cut"), std::string::npos) << e.hint();
+    early = e.message();
+  }
+  try {
+    run_flatten(g);
+    FAIL() << "a piece with a handle was flattened";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.message(), early);
+  }
+  const Options lenient = Options::parse(stage->info().options, {{"require_valid", false}}, "flatten");
+  EXPECT_NO_THROW(stage->refuse_early(g, lenient));
+  const auto figures = run_flatten(g, {{"require_valid", false}});
+  EXPECT_EQ(figures["validity"]["valid"], false) << "a valid layout of a handle would be a bug in the check";
+  // A disk and a tube have no handle: not refused early (the tube is refused only once laid out).
+  Garment disk_and_tube;
+  disk_and_tube.pieces.push_back(piece_of(make_cylinder_cut_open({}), true));
+  disk_and_tube.pieces.push_back(piece_of(make_cylinder_tube({}), true));
+  EXPECT_NO_THROW(stage->refuse_early(disk_and_tube, strict));
 }
 
 TEST(FlattenStage, a_tube_cannot_be_laid_flat_validly_and_fails_unless_allowed) {

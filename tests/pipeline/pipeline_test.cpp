@@ -30,6 +30,12 @@ class FakeStage final : public Stage {
   }
   const StageInfo& info() const override { return info_; }
   std::optional<std::string> not_needed(const Scene&, const Options&) const override { return not_needed_; }
+  void refuse_early(const Garment&, const Options&) const override {
+    log_->push_back(info_.name + " checked");
+    if (refuses_early) throw Error(ErrorCode::bad_mesh, "the piece has a handle", "cut it");
+  }
+  bool refuses_early = false;
+  StageInfo& info_to_change() { return info_; }
   void run(StageContext& ctx) const override {
     log_->push_back(info_.name);
     if (!info_.section.empty()) ctx.record.figures["level"] = ctx.options.integer("level");
@@ -166,6 +172,43 @@ TEST(pipeline, a_failed_run_leaves_no_output_folder_and_keeps_the_previous_one) 
   Fixture fresh(true);
   EXPECT_THROW(run_scene(fresh.registry, fresh.scene, {}), Error);
   EXPECT_FALSE(fs::exists(fresh.dir / "out"));
+}
+
+// A costly stage first asks every later stage that will run whether it must refuse the
+// garment anyway; one that does fails the run before the costly stage starts, under its own name.
+TEST(pipeline, a_later_stage_that_must_refuse_fails_the_run_before_a_costly_stage_runs) {
+  std::vector<std::string> log;
+  Registry registry;
+  registry.add(std::make_unique<FakeStage>("a.read", std::vector<std::string>{}, std::vector<std::string>{"mesh"}, &log));
+  auto solve = std::make_unique<FakeStage>("c.solve", std::vector<std::string>{"mesh"}, std::vector<std::string>{"lengths"}, &log);
+  solve->info_to_change().costly = true;
+  registry.add(std::move(solve));
+  auto flat = std::make_unique<FakeStage>("d.flat", std::vector<std::string>{"lengths"}, std::vector<std::string>{"pattern"}, &log);
+  flat->refuses_early = true;
+  registry.add(std::move(flat));
+  registry.add(std::make_unique<FakeStage>("e.write", std::vector<std::string>{"mesh"}, std::vector<std::string>{"files"}, &log,
+                                           "", "the scene does not ask for it"));
+  testing::TempDir dir;
+  Scene scene;
+  scene.output = dir / "out";
+  try {
+    run_scene(registry, scene, {});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::bad_mesh);
+    EXPECT_EQ(e.message(), "d.flat: the piece has a handle (found before c.solve ran)");
+    EXPECT_EQ(e.hint(), "cut it");
+  }
+  // The stage before ran, the costly one did not, and a skipped stage was not asked.
+  EXPECT_EQ(log, (std::vector<std::string>{"a.read", "d.flat checked"}));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+
+  // With --only c.solve the refusing stage does not run, so it is not asked.
+  log.clear();
+  RunOptions only;
+  only.only = {"c.solve"};
+  run_scene(registry, scene, only);
+  EXPECT_EQ(log, (std::vector<std::string>{"a.read", "c.solve"}));
 }
 
 TEST(registry, builtin_stages_form_a_valid_chain_with_documented_options) {

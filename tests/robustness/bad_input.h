@@ -58,15 +58,10 @@ inline std::string listing(const fs::path& dir) {
   return out;
 }
 
-// How long the tool may take before it counts as hung. Under ASan + UBSan (scripts/ci_sanitize)
-// it runs several times slower: the elephant with 106 holes, which the solver takes to its 500
-// iterations before the flattening refuses it (21 s in Release since the eighth session),
-// went over 60 s there.
-#if defined(__SANITIZE_ADDRESS__)
-inline constexpr std::chrono::seconds hang_limit{240};
-#else
+// How long the tool may take before it counts as hung. Every input here is refused within a
+// few seconds in Release (the elephant with 106 holes since the flattening refuses its handles
+// before the solve; its 500 solver iterations took 62 s under ASan + UBSan before that).
 inline constexpr std::chrono::seconds hang_limit{60};
-#endif
 
 // Runs the tool on `scene_file` as `input` says and checks the four properties. The output
 // folder is `dir/out` (given with --output for `run`; the scene's own "output" is `out` too).

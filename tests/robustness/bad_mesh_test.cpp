@@ -127,8 +127,9 @@ const SharedCase shared_cases[] = {
     {"spider_fbx_degenerate_faces", "assimp/spider.fbx", "repeats a vertex"},
     {"sphere_with_hole_stl_pinched_vertices", "assimp/sphereWithHole.stl", "is non-manifold"},
     {"mask_cone_off_two_parts", "cgal/mask_cone.off", "2 separate parts"},
-    // Valid as indexed (holes touch at duplicated vertices); a later stage must refuse it.
-    {"elephant_with_106_holes", "cgal/elephant-with-holes.off", "pattern: error", {1, 2}},
+    // Valid as indexed (holes touch at duplicated vertices), but with 3 handles: the flattening
+    // refuses it before the solve runs.
+    {"elephant_with_106_holes", "cgal/elephant-with-holes.off", "the piece has genus 3"},
 };
 
 void PrintTo(const SharedCase& c, std::ostream* os) { *os << c.name; }

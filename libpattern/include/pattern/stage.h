@@ -36,6 +36,9 @@ struct StageInfo {
   std::vector<OptionSpec> options;
   std::vector<std::string> needs;
   std::vector<std::string> provides;
+  // Takes long enough (minutes on a scan) that a run which a later stage will refuse anyway
+  // should fail before it: the runner first asks every later stage to `refuse_early`.
+  bool costly = false;
 };
 
 // Progress of a long stage: fraction in [0, 1] and a short message. The tool decides whether
@@ -67,6 +70,11 @@ class Stage {
   virtual std::optional<std::string> not_needed(const Scene& /*scene*/, const Options& /*options*/) const {
     return std::nullopt;
   }
+  // Throws the Error this stage would throw when it ran, for what no stage between here and
+  // there changes (a piece's topology), so that a doomed run fails in a second, not after the
+  // solve. The runner calls it on every later stage that will run, before each costly stage,
+  // with the garment as it stands then. Its checks must be ones `run` makes too.
+  virtual void refuse_early(const Garment& /*garment*/, const Options& /*options*/) const {}
   // Throws Error on failure; the runner prefixes the stage's name.
   virtual void run(StageContext& context) const = 0;
 };

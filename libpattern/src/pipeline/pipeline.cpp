@@ -22,6 +22,23 @@ void check_stage_names(const Registry& registry, const std::vector<std::string>&
     }
 }
 
+// The stages after `costly` that will run, asked whether they must refuse the garment as it
+// stands; their error names them, not the costly stage that was about to run.
+void refuse_early_for_later_stages(const Plan& plan, const PlannedStage* costly, const Garment& garment) {
+  bool later = false;
+  for (const auto& planned : plan.stages) {
+    if (&planned == costly) later = true;
+    else if (later && planned.runs) {
+      try {
+        planned.stage->refuse_early(garment, planned.options);
+      } catch (const Error& e) {
+        throw Error(e.code(), e.message() + " (found before " + costly->stage->info().name + " ran)", e.hint())
+            .with_context(planned.stage->info().name);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Plan plan_run(const Registry& registry, const Scene& scene, const RunOptions& options) {
@@ -125,6 +142,7 @@ void run_planned_stages(const Plan& plan, const Scene& scene, Garment& garment, 
       continue;
     }
     StageContext context{scene, planned.options, garment, output, report, record, progress, std::nullopt};
+    if (planned.stage->info().costly) refuse_early_for_later_stages(plan, &planned, garment);
     const auto start = std::chrono::steady_clock::now();
     try {
       if (progress) progress(record.name, 0.0, "");

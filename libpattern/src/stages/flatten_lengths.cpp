@@ -10,6 +10,34 @@
 namespace pattern::stages {
 namespace {
 
+// Handles: the sum over components of (2 - chi - loops) / 2, isolated vertices not counted.
+int genus(const Topology& topo) {
+  int referenced = 0;
+  for (int v = 0; v + 1 < static_cast<int>(topo.vertex_faces.offsets.size()); ++v) referenced += topo.vertex_faces.size(v) > 0;
+  return (2 * topo.component_count - topo.euler_characteristic(referenced) -
+          static_cast<int>(topo.boundary_loops.size())) / 2;
+}
+
+// What no flattening can lay out as one valid pattern, whatever the lengths: a closed piece
+// has no outline to cut along (the least squares would give a folded sheet), and a piece with
+// handles is not a plane region at all, so its layout must overlap itself (the elephant with
+// 106 holes has genus 3; before this check its solve took 20 s and then the layout was refused).
+void refuse_what_cannot_be_flat(const Piece& piece, bool require_valid) {
+  if (piece.topology.boundary_loops.empty())
+    throw Error(ErrorCode::bad_mesh,
+                piece.name + ": the piece is closed (it has no boundary edge), so it cannot be laid flat as one pattern",
+                "cut it open along seam curves (a \"cut\" section, seams.cut) or give the mesh its openings");
+  const int handles = genus(piece.topology);
+  if (require_valid && handles > 0)
+    throw Error(ErrorCode::bad_mesh,
+                piece.name + ": the piece has genus " + std::to_string(handles) + " (" +
+                    std::to_string(piece.topology.boundary_loops.size()) +
+                    " boundary loops): a surface with handles is not a region of the plane, so its pattern would "
+                    "overlap itself",
+                "cut it along seams through every handle (seams.cut) until each piece is a disk, or check the mesh "
+                "for holes that touch; \"flatten\": {\"require_valid\": false} writes it anyway");
+}
+
 class FlattenLengthsStage final : public Stage {
  public:
   FlattenLengthsStage() {
@@ -35,6 +63,10 @@ class FlattenLengthsStage final : public Stage {
   }
   const StageInfo& info() const override { return info_; }
 
+  void refuse_early(const Garment& garment, const Options& options) const override {
+    for (const auto& piece : garment.pieces) refuse_what_cannot_be_flat(piece, options.boolean("require_valid"));
+  }
+
   void run(StageContext& ctx) const override {
     FlattenOptions options;
     options.refine_enabled = ctx.options.boolean("refine");
@@ -42,11 +74,7 @@ class FlattenLengthsStage final : public Stage {
     options.refine.residual_tolerance = ctx.options.number("tolerance");
     int flattened = 0;
     for (auto& piece : ctx.garment.pieces) {
-      // A closed piece has no outline to cut along: the least squares would give a folded sheet.
-      if (piece.topology.boundary_loops.empty())
-        throw Error(ErrorCode::bad_mesh,
-                    piece.name + ": the piece is closed (it has no boundary edge), so it cannot be laid flat as one pattern",
-                    "cut it open along seam curves (a \"cut\" section, seams.cut) or give the mesh its openings");
+      refuse_what_cannot_be_flat(piece, ctx.options.boolean("require_valid"));
       const bool geometric = piece.rest_lengths.size() != piece.topology.edges.size();
       if (geometric)
         ctx.warn(piece.name + ": no rest lengths (solve.relax did not run): the pattern is geometric, laid out "

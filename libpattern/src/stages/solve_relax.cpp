@@ -16,6 +16,7 @@ class SolveRelaxStage final : public Stage {
     info_.summary = "compute relaxed bar lengths giving the prescribed pressures and strains (truss-bar model)";
     info_.section = "solver";
     info_.needs = {std::string(facts::valid_mesh), std::string(facts::edge_kinds), std::string(facts::anchors)};
+    info_.costly = true;
     info_.provides = {std::string(facts::rest_lengths)};
     info_.options = {
         {"mode", OptionType::choice, "default", std::nullopt, std::nullopt, {"default", "paper"}, "",
