@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <iostream>
 #include <set>
 
 #include "pattern/error.h"
@@ -295,6 +296,15 @@ TEST(scenes, tights_chain_converges_to_valid_flat_pieces_whose_sewn_sides_match_
       // Lengths that do not embed: the exact layout realised them, but crossed its boundary.
       EXPECT_LE(report["flatten"]["E_L_layout"].get<double>(), 1e-9);
       EXPECT_EQ(report["flatten"]["refine_start"].get<std::string>(), "tutte");
+      // And the report says where a cut would part what lies on itself, checked by laying out
+      // both parts (measured on right_back: 33.8 mm, parting 6 of 6 overlapping face pairs).
+      const auto& cut = report["flatten"]["overlap_cut"];
+      ASSERT_TRUE(cut.is_object()) << report["flatten"].dump(1);
+      EXPECT_GT(cut["crossings"].get<int>(), 0);
+      EXPECT_TRUE(cut["parts_valid"].get<bool>());
+      std::cout << piece.name << ": overlap cut " << cut["length_mm"] << " mm, " << cut["points"].size() << " points, separates "
+                << cut["separated"] << " of " << cut["overlaps"] << " overlaps (" << cut["crossings"]
+                << " crossings), parts valid " << cut["parts_valid"] << std::endl;
       not_embedded.insert(piece.name);
     }
   }

@@ -47,6 +47,9 @@ FlattenResult flatten_from_lengths(const TriangleMesh& mesh, const Topology& top
                                    const FlattenOptions& options) {
   FlattenResult result;
   result.layout = layout_from_lengths(mesh, topo, rest_lengths, options.layout);
+  if (options.propose_cut && topo.component_count == 1 && topo.boundary_loops.size() == 1 &&
+      check_pattern(mesh, topo, result.layout.positions).boundary_crossings > 0)
+    result.overlap_cut = propose_overlap_cut(mesh, topo, rest_lengths, result.layout.positions);
   if (options.refine_enabled) {
     std::vector<Vec2> start = result.layout.positions;
     if (options.tutte_fallback && topo.component_count == 1 && topo.boundary_loops.size() == 1 &&

@@ -45,7 +45,12 @@ PatternValidity check_pattern(const TriangleMesh& mesh, const Topology& topo, co
   for (const auto& t : mesh.triangles)
     if (!(flat_signed_area(flat, t) > 0)) ++result.flipped_triangles;
   if (result.non_finite_positions > 0) return result;
+  result.boundary_crossings = static_cast<int>(boundary_crossing_pairs(topo, flat).size());
+  return result;
+}
 
+std::vector<BoundaryCrossing> boundary_crossing_pairs(const Topology& topo, const std::vector<Vec2>& flat) {
+  std::vector<BoundaryCrossing> crossings;
   // Sweep over x: segments sorted by their left end; only pairs whose x ranges overlap are tested.
   struct Segment {
     int a, b;
@@ -67,10 +72,10 @@ PatternValidity check_pattern(const TriangleMesh& mesh, const Topology& topo, co
     for (size_t j = i + 1; j < order.size() && segments[order[j]].lo <= s.hi; ++j) {
       const Segment& t = segments[order[j]];
       if (s.a == t.a || s.a == t.b || s.b == t.a || s.b == t.b) continue;
-      if (segments_meet(flat[s.a], flat[s.b], flat[t.a], flat[t.b])) ++result.boundary_crossings;
+      if (segments_meet(flat[s.a], flat[s.b], flat[t.a], flat[t.b])) crossings.push_back({{{s.a, s.b}}, {{t.a, t.b}}});
     }
   }
-  return result;
+  return crossings;
 }
 
 std::vector<SeamLengthCheck> check_seam_lengths(const Garment& garment, const std::vector<const std::vector<Vec2>*>& layouts,

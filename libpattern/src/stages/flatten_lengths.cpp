@@ -2,6 +2,8 @@
 #include <chrono>
 
 #include "pattern/error.h"
+#include "pattern/format.h"
+#include "pattern/units.h"
 #include "pattern/flatten/from_lengths.h"
 #include "pattern/io/export_report.h"
 #include "pattern/mesh/geometry.h"
@@ -36,6 +38,31 @@ void refuse_what_cannot_be_flat(const Piece& piece, bool require_valid) {
                     "overlap itself",
                 "cut it along seams through every handle (seams.cut) until each piece is a disk, or check the mesh "
                 "for holes that touch; \"flatten\": {\"require_valid\": false} writes it anyway");
+}
+
+// The exact layout of the lengths lies on itself: the cut that would separate the overlapping
+// parts goes into the report as points the scene's "cut" section takes (its units), and a
+// warning says so. The pattern itself is still laid out as before (from Tutte's embedding).
+void report_overlap_cut(StageContext& ctx, const Piece& piece, const OverlapCut& cut, nlohmann::json& figures) {
+  const double per_unit = millimetres_per(ctx.scene.units);
+  nlohmann::json points = nlohmann::json::array();
+  for (const int v : cut.path) {
+    const Vec3& p = piece.mesh.positions[v];
+    points.push_back({p.x() / per_unit, p.y() / per_unit, p.z() / per_unit});
+  }
+  figures["overlap_cut"] = {{"crossings", cut.crossings},   {"overlaps", cut.overlaps},
+                            {"separated", cut.separated},   {"length_mm", cut.length},
+                            {"parts_valid", cut.parts_valid}, {"units", std::string(to_string(ctx.scene.units))},
+                            {"points", points}};
+  std::string advice = "no cut from boundary to boundary separates the parts that lie on each other";
+  if (!cut.path.empty())
+    advice = "a cut of " + format_number(cut.length) + " mm along the " + std::to_string(cut.path.size()) +
+             " points in report.json (pieces." + piece.name + ".flatten.overlap_cut) separates " +
+             std::to_string(cut.separated) + " of the " + std::to_string(cut.overlaps) + " overlaps" +
+             (cut.parts_valid ? ", and both parts then lay out exactly without overlap: add it to the scene's \"cut\" curves"
+                              : ", but its parts do not both lay out without overlap");
+  ctx.warn(piece.name + ": its relaxed lengths are exactly flat but lay out overlapping themselves (" +
+           std::to_string(cut.crossings) + " boundary crossings), so the pattern misses them; " + advice);
 }
 
 class FlattenLengthsStage final : public Stage {
@@ -90,6 +117,7 @@ class FlattenLengthsStage final : public Stage {
       piece.flat_positions = result.positions;
       nlohmann::json figures = to_json(result);
       figures["geometric"] = geometric;
+      if (result.overlap_cut.crossings > 0) report_overlap_cut(ctx, piece, result.overlap_cut, figures);
       figures["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       ctx.piece_report(piece.name)["flatten"] = figures;
       if (!result.validity.valid() && ctx.options.boolean("require_valid"))

@@ -2,6 +2,7 @@
 // does not overlap itself, a pattern in z = 0, and sewn boundaries of equal length on both sides.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,14 @@ struct PatternValidity {
 // `flat` is #V. Boundary segments are those of topo.boundary_loops (every loop, so a hole that
 // crosses the outline counts too).
 PatternValidity check_pattern(const TriangleMesh& mesh, const Topology& topo, const std::vector<Vec2>& flat);
+
+// Two boundary segments (vertex pairs, in their loop's direction) that share no vertex and
+// touch or cross in `flat`.
+struct BoundaryCrossing {
+  std::array<int, 2> first, second;
+};
+// Every such pair, in a fixed order (the sweep's); check_pattern counts them.
+std::vector<BoundaryCrossing> boundary_crossing_pairs(const Topology& topo, const std::vector<Vec2>& flat);
 
 // The pattern as the 3D points it is written as (z = 0): what pattern.obj holds.
 std::vector<Vec3> pattern_points(const std::vector<Vec2>& flat);

@@ -1,0 +1,114 @@
+// Cuts proposed where exact flat lengths lay out on themselves (overlap_cut.h).
+#include "pattern/flatten/overlap_cut.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "pattern/flatten/layout_from_lengths.h"
+#include "pattern/flatten/pattern_validity.h"
+#include "pattern/io/output_dir.h"
+#include "pattern/mesh/generate.h"
+#include "pattern/mesh/geometry.h"
+#include "pattern/pipeline/registry.h"
+#include "support/run_tool.h"
+
+namespace pattern {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+// A strip of 3 rings (radii 50, 60, 70 mm) and `columns` + 1 spokes 10 degrees apart, rising
+// 8 mm per spoke so that it does not meet itself in 3D, with the lengths of the same strip laid
+// flat: exactly flat lengths whose only layout turns `columns` x 10 degrees, over 360 of which
+// it lies on itself.
+struct Spiral {
+  TriangleMesh mesh;
+  Topology topo;
+  std::vector<double> lengths;
+};
+
+Spiral flat_spiral_strip(int columns) {
+  Spiral s;
+  std::vector<Vec2> flat;
+  for (int j = 0; j <= columns; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const double r = 50.0 + 10.0 * i, phi = j * pi / 18;
+      flat.emplace_back(r * std::cos(phi), r * std::sin(phi));
+      s.mesh.positions.emplace_back(r * std::cos(phi), r * std::sin(phi), 8.0 * j);
+    }
+  const auto id = [](int i, int j) { return 3 * j + i; };
+  for (int j = 0; j < columns; ++j)
+    for (int i = 0; i < 2; ++i) {
+      s.mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      s.mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  s.topo = build_topology(s.mesh);
+  for (const auto& e : s.topo.edges) s.lengths.push_back((flat[e[0]] - flat[e[1]]).norm());
+  return s;
+}
+
+TEST(overlap_cut, a_strip_turning_400_degrees_is_cut_across_into_parts_that_lay_out_without_overlap) {
+  const Spiral s = flat_spiral_strip(40);
+  const LayoutResult layout = layout_from_lengths(s.mesh, s.topo, s.lengths);
+  ASSERT_LT(layout.length_error, 1e-9) << "the lengths are exactly flat";
+  ASSERT_GT(check_pattern(s.mesh, s.topo, layout.positions).boundary_crossings, 0);
+  const OverlapCut cut = propose_overlap_cut(s.mesh, s.topo, s.lengths, layout.positions);
+  ASSERT_GE(cut.path.size(), 2u);
+  EXPECT_TRUE(s.topo.is_boundary_vertex[cut.path.front()]);
+  EXPECT_TRUE(s.topo.is_boundary_vertex[cut.path.back()]);
+  for (size_t k = 1; k + 1 < cut.path.size(); ++k) EXPECT_FALSE(s.topo.is_boundary_vertex[cut.path[k]]) << k;
+  EXPECT_EQ(cut.separated, cut.overlaps);
+  EXPECT_TRUE(cut.parts_valid);
+  // Across the strip (its width, 20 mm), not along it.
+  EXPECT_LE(cut.length, 20.0 + 1e-9);
+}
+
+TEST(overlap_cut, lengths_that_lay_out_without_overlap_get_no_cut) {
+  const Spiral s = flat_spiral_strip(30);  // 300 degrees
+  const LayoutResult layout = layout_from_lengths(s.mesh, s.topo, s.lengths);
+  ASSERT_TRUE(check_pattern(s.mesh, s.topo, layout.positions).valid());
+  const OverlapCut cut = propose_overlap_cut(s.mesh, s.topo, s.lengths, layout.positions);
+  EXPECT_TRUE(cut.path.empty());
+  EXPECT_EQ(cut.crossings, 0);
+}
+
+// The stage reports the cut as points the scene's "cut" section takes, in the scene's units,
+// and warns; the pattern is still written (valid, from Tutte's embedding).
+TEST(overlap_cut, the_flattening_stage_reports_the_cut_in_scene_units_and_warns) {
+  Spiral s = flat_spiral_strip(40);
+  Garment garment;
+  garment.pieces.push_back(make_piece("p", s.mesh));
+  garment.pieces[0].rest_lengths = s.lengths;
+  testing::TempDir dir;
+  OutputDir output(dir / "out");
+  const Stage* stage = builtin_registry().find("flatten.lengths");
+  const Options options = Options::parse(stage->info().options, nlohmann::json::object(), "flatten");
+  Scene scene;
+  scene.units = LengthUnit::cm;
+  RunReport report;
+  StageRecord record;
+  StageContext ctx{scene, options, garment, output, report, record, {}};
+  stage->run(ctx);
+  const nlohmann::json& cut = report.pieces["p"]["flatten"]["overlap_cut"];
+  ASSERT_TRUE(cut.is_object()) << report.pieces["p"]["flatten"].dump(1);
+  EXPECT_TRUE(cut["parts_valid"].get<bool>());
+  EXPECT_EQ(cut["units"], "cm");
+  ASSERT_GE(cut["points"].size(), 2u);
+  const Vec3 first = garment.pieces[0].mesh.positions[0];
+  const auto& p = cut["points"][0];
+  // Every point is a mesh vertex, given in cm.
+  bool on_a_vertex = false;
+  for (const Vec3& v : garment.pieces[0].mesh.positions)
+    on_a_vertex |= std::abs(v.x() / 10 - p[0].get<double>()) < 1e-12 && std::abs(v.y() / 10 - p[1].get<double>()) < 1e-12 &&
+                   std::abs(v.z() / 10 - p[2].get<double>()) < 1e-12;
+  EXPECT_TRUE(on_a_vertex) << first.transpose();
+  bool warned = false;
+  for (const auto& w : record.warnings) warned |= w.find("lay out overlapping themselves") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_TRUE(report.pieces["p"]["flatten"]["validity"]["valid"].get<bool>());
+}
+
+}  // namespace
+}  // namespace pattern
