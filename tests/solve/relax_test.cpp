@@ -84,10 +84,11 @@ TEST(relax_fea, one_tube_cut_along_one_seam_matches_all_six_fea_rows_at_8_mm) {
 }
 
 TEST(relax_fea, pattern_circumference_strain_matches_all_six_fea_rows_at_4_and_2_mm) {
-  // Measured (fifth session): passes in 25 minutes; worst row 0.18 % at 4 mm (22 to 43
-  // iterations) and 0.097 % at 2 mm (103 to 407 iterations).
+  // Measured (ninth session): passes in 8.5 minutes; worst row 0.18 % at 4 mm (17 to 53
+  // iterations) and 0.071 % at 2 mm (21 to 48 iterations; 101 to 147 before the lower damping
+  // floor of docs/solver.md item 14).
   if (!std::getenv("PATTERN_SLOW_TESTS"))
-    GTEST_SKIP() << "slow (about 25 minutes on 2 cores); set PATTERN_SLOW_TESTS=1 to run it";
+    GTEST_SKIP() << "slow (about 9 minutes on 2 cores); set PATTERN_SLOW_TESTS=1 to run it";
   check_fea_table({4.0, 2.0});
 }
 
@@ -108,6 +109,30 @@ TEST(relax_default, half_shell_cylinder_is_exactly_flat_tensile_and_converges_in
   for (size_t p = 0; p < g.pieces.size(); ++p)
     for (int e = 0; e < g.pieces[p].topology.edge_count(); ++e)
       if (g.pieces[p].edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[p].strains[e], 0.0);
+}
+
+// The FEA cylinder's optimum meets every row exactly (its objective goes to zero), so near it
+// Gauss-Newton converges faster than linearly, unless the Levenberg-Marquardt damping holds it
+// back: with the damping kept at 1e-7, the 5 mm cylinder kept 0.04 of its residual
+// per iteration to the end (and the 2 mm one 0.77, 147 iterations). Its last steps must cut the
+// residual by at least 1000 at once, and the answer must be what it was.
+TEST(relax_default, zero_residual_cylinder_converges_faster_than_linearly_near_its_optimum) {
+  Garment g = half_shell_cylinder(64.75, 5.0, 50.0);
+  g.material.stiffness = calibrate_membrane_stiffness({paper_fea_table()[2]}).value;
+  const RelaxResult r = relax_lengths(g, {});
+  ASSERT_TRUE(r.converged);
+  EXPECT_LE(r.final_delta_norm2, 1e-12);
+  const double start = r.history.front().residual_norm2;
+  double best_ratio = 1;
+  for (size_t i = 1; i < r.history.size(); ++i) {
+    const double before = r.history[i - 1].residual_norm2, after = r.history[i].residual_norm2;
+    if (before < 1e-9 * start && before > 0 && r.history[i - 1].delta_norm2 > 0)
+      best_ratio = std::min(best_ratio, after / before);
+  }
+  EXPECT_LT(best_ratio, 1e-3) << "linear convergence near the optimum";
+  EXPECT_LT(r.history.back().residual_norm2, 1e-20 * start);
+  const double strain = 2 * pi * 64.75 / anchor_ring_circumference(g, r) - 1;
+  EXPECT_NEAR(strain / paper_fea_table()[2].strain, 1.0, 0.005);
 }
 
 TEST(relax_default, anchor_ring_hoop_strain_follows_laplace) {
@@ -268,20 +293,14 @@ TEST(relax_default, unconverged_hemisphere_with_sewn_rim_still_ends_exactly_flat
   EXPECT_TRUE(warns(r, "conformally nearest flat tensile")) << "the replacement must be reported";
 }
 
-// A saddle and its mirror image (x -> -x), sewn where their boundaries meet, with a strain
-// anchor, stopped after 3 iterations 6.9e-3 rad from flat. The conformal flattening of a
-// saddle under sewn bars would lengthen bars by 6.9 %, so it cannot keep the lengths in
-// tension; Gauss-Newton steps on flatness alone must make them flat instead, keeping eps >= 0,
-// the sewn bars unstretched and the strain anchor at its value, and say so.
+// The sewn saddle (sewn_saddle_with_strain_anchor) stopped after 3 iterations 6.8e-3 rad from
+// flat. The conformal flattening of a saddle under sewn bars would lengthen bars by 6.9 %, so
+// it cannot keep the lengths in tension; Gauss-Newton steps on flatness alone must make them
+// flat instead, keeping eps >= 0, the sewn bars unstretched and the strain anchor at its
+// value, and say so. (restore_flatness_test.cpp stops it earlier.)
 TEST(relax_default, unconverged_sewn_saddle_is_made_flat_by_gauss_newton_on_flatness_alone) {
-  SaddleSpec spec;
-  const TriangleMesh top = make_saddle(spec);
-  TriangleMesh bottom = top;
-  for (auto& p : bottom.positions) p.x() = -p.x();
-  for (auto& t : bottom.triangles) std::swap(t[1], t[2]);
-  Garment g = make_garment({top, bottom});
+  const Garment g = pattern::testing::sewn_saddle_with_strain_anchor();
   ASSERT_FALSE(g.seams.empty());
-  add_anchor(g, 0, Vec3(-25, 0, 0), 0.1, AnchorTarget::strain);
   const RelaxResult r = stopped_yet_flat_and_tensile(g, 3);
   EXPECT_FALSE(r.projected_flat);
   EXPECT_TRUE(r.restored_flat);

@@ -118,8 +118,8 @@ double flatness_violation(const RelaxModel& model, const Vec& eps) {
 // iteration, not one stopped on its way), those of the 3D surface. Both must keep the strain
 // anchors. Failing both, Gauss-Newton on flatness alone from the last iterate
 // (restore_flatness). Returns whether it replaced `eps`.
-bool make_flat_tensile(const RelaxModel& model, const RelaxOptions& options, RelaxResult& result, Vec& eps,
-                             double violation_before) {
+bool make_flat_tensile(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline,
+                       RelaxResult& result, Vec& eps, double violation_before) {
   // Measured on the 10k-face FEA cylinder stopped at 40 iterations: nearly flat, its own
   // projection lengthened sewn-side bars, and the 3D surface (zero strain, flat because the
   // cylinder is developable) would have thrown the whole answer away.
@@ -165,7 +165,11 @@ bool make_flat_tensile(const RelaxModel& model, const RelaxOptions& options, Rel
   // Gauss-Newton on flatness alone from the last iterate: measured on the tights chain at 16 mm,
   // stopped at 150 iterations 3.2e-3 rad from flat, where every piece is sewn all round and the
   // conformal flattening would lengthen bars by up to 6.6 %.
-  const relax_detail::FlatnessRestoration restored = relax_detail::restore_flatness(model, eps, options.flatness_tolerance);
+  relax_detail::FlatnessRestorationOptions restoration;
+  restoration.tolerance = options.flatness_tolerance;
+  restoration.deadline = deadline;
+  const relax_detail::FlatnessRestoration restored = relax_detail::restore_flatness(model, eps, restoration);
+  result.time_limited |= restored.time_limited;
   if (restored.flat) {
     result.restored_flat = true;
     result.warnings.push_back(
@@ -178,7 +182,9 @@ bool make_flat_tensile(const RelaxModel& model, const RelaxOptions& options, Rel
   }
   result.warnings.push_back("default mode: the relaxed lengths are not flat (largest violation " +
                             format_number(violation_before) + " rad) and could not be made flat in tension (" + failure +
-                            "; Gauss-Newton on flatness alone ended " + format_number(restored.violation) +
+                            "; Gauss-Newton on flatness alone " +
+                            (restored.time_limited ? "was stopped by the time limit (max_seconds) " : "ended ") +
+                            format_number(restored.violation) +
                             " rad from flat); the pattern will not lie flat exactly");
   return false;
 }
@@ -231,7 +237,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
     }
     if (!result.converged && !result.stalled) {
       const double violation = flatness_violation(model, eps);
-      if (violation > options.flatness_tolerance) make_flat_tensile(model, options, result, eps, violation);
+      if (violation > options.flatness_tolerance) make_flat_tensile(model, options, deadline, result, eps, violation);
     }
   }
   if (!eps.allFinite())

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "pattern/solve/relax_model.h"
 
@@ -17,6 +19,15 @@ struct Deadline {
   std::optional<Clock::time_point> at;
   bool passed() const { return at && Clock::now() >= *at; }
 };
+
+// The bars no step may move: sewn bars (unstretched, Assumption 5) and strain-anchored ones,
+// whose strain is given. One entry per bar.
+inline std::vector<std::uint8_t> held_bars(const RelaxModel& model) {
+  std::vector<std::uint8_t> held(model.sewn.begin(), model.sewn.end());
+  for (const auto& row : model.linear_rows)
+    if (row.kind == RowKind::strain_anchor) held[static_cast<size_t>(row.coeffs[0].first)] = 1;
+  return held;
+}
 
 // A bar below this strain counts as slack: paper mode's x^2 and the interior-point method's
 // barrier only approach zero (the barrier leaves slack bars small but positive).

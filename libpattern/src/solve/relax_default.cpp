@@ -157,6 +157,8 @@ class DefaultSolve {
   double merit_objective(const Vec& e) const;
   Constraints constraints_at(const Vec& e, bool with_gradient = true) const;
   bool flat_enough(const Constraints& con) const;
+  double damping_floor(bool pen, double objective_now) const;
+  bool objective_fell(double before) const;
   bool held(int b) const { return fixed[b] || at_bound[b]; }
   bool project_flat(Vec& e, Constraints& c);
   void enter_interior_point(int it, double lift, double theta);
@@ -311,19 +313,15 @@ void DefaultSolve::run(bool cap_start) {
 // `cap_start` would not lower the start.
 bool DefaultSolve::set_start(bool cap_start) {
   // Fixed bars and their values.
+  fixed = held_bars(model);
   eps = Vec::Zero(nb);
   for (const auto& row : model.linear_rows)
-    if (row.kind == RowKind::strain_anchor) {
-      const int b = row.coeffs[0].first;
-      fixed[b] = 1;
-      eps[b] = std::max(0.0, row.target);
-    }
+    if (row.kind == RowKind::strain_anchor) eps[row.coeffs[0].first] = std::max(0.0, row.target);
   for (int b = 0; b < nb; ++b)
     if (model.sewn[b]) {
-      if (fixed[b] && eps[b] != 0)
+      if (eps[b] != 0)
         result.warnings.push_back("a strain anchor asks strain " + format_number(eps[b]) +
                                   " of a sewn bar; sewn bars stay unstretched (Assumption 5)");
-      fixed[b] = 1;
       eps[b] = 0;
     }
   // Start: the uniform strain that meets the pressure anchors on average (0 without anchors).
@@ -965,7 +963,8 @@ void DefaultSolve::take_step(Step& s, LineSearch& ls) {
   }
   con = ct;
   rejections_in_a_row = 0;
-  damping = ls.first_trial ? std::max(damping / 4.0, options.regularization) : std::min(damping * 4.0, 1e8);
+  damping = ls.first_trial ? std::max(damping / 4.0, damping_floor(pen, rec.residual_norm2)) : std::min(damping * 4.0, 1e8);
+  if (damping < options.regularization && !objective_fell(rec.residual_norm2)) damping = options.regularization;
   // The barrier is lowered once its own problem is nearly solved (first-order optimal to
   // ten times the barrier parameter, and nearly flat), or once the steps have died out.
   if (barrier && !pen && barrier_theta > barrier_theta_min &&
@@ -997,6 +996,35 @@ void DefaultSolve::update_bound_dual(const Step& s, const Vec& trial) {
       const double central = barrier_mu() / trial[b];
       bound_dual[b] = std::clamp(z, central / 1e10, central * 1e10);
     }
+}
+
+// The Levenberg-Marquardt damping falls by 4 with every full step and rises with every cut
+// or rejected one, down to options.regularization, which holds the directions the rows
+// determine only weakly where the iteration put them. Where the optimum meets every row (the
+// objective below 1e-6 of the first iteration's, as on the FEA cylinders) that floor only
+// slowed the end, the finer the mesh the more: R 64.75 mm, 150 Pa, at 2 mm kept 0.77 of its
+// residual per iteration (147 iterations); allowed down to a thousandth of the floor, 48.
+// Elsewhere the floor stays: lowered on the liner scene, it moved the weakly determined
+// directions until the front's flat lengths no longer laid out inside its outline (E_L 0.038),
+// for the same objective to 15 digits. The penalty and interior-point phases keep it too.
+double DefaultSolve::damping_floor(bool pen, double objective_now) const {
+  const double start = result.history.empty() ? objective_now : result.history.front().residual_norm2;
+  const bool meets_every_row = objective_now <= 1e-6 * start;
+  return pen || barrier || !meets_every_row ? options.regularization : 1e-3 * options.regularization;
+}
+
+// Whether the step just taken lowered the least-squares objective by more than its rounding
+// (1e-12 of it, or 1e-20 of where the iteration began, for problems whose minimum is zero).
+// Where it did not, the damping goes back up to options.regularization before the step test
+// reads the next step: below it, the vanishing ridge's pull on the directions no row
+// determines (mu / damping, 1e-4 of their distance from the start at 1e-10) made steps the
+// test never saw below its tolerance (the 4 mm cylinder stepped 8e-12 for 480 iterations at
+// its objective's floor, 4e-14).
+bool DefaultSolve::objective_fell(double before) const {
+  const Vec r = a * eps - t;
+  const double after = r.dot(w2.asDiagonal() * r);
+  const double start = result.history.empty() ? before : result.history.front().residual_norm2;
+  return before - after > 1e-12 * before + 1e-20 * start;
 }
 
 void DefaultSolve::reject_step(Step& s) {

@@ -36,8 +36,9 @@ class SolveRelaxStage final : public Stage {
         {"backend", OptionType::choice, "auto", std::nullopt, std::nullopt, {"auto", "cholmod", "eigen"}, "",
          "sparse Cholesky: CHOLMOD with Eigen's SimplicialLDLT as fallback, or one of them only"},
         {"damping_floor", OptionType::number, 1e-7, 1e-14, 1.0, {}, "",
-         "default mode: smallest Levenberg-Marquardt damping, relative to the mean diagonal of the normal "
-         "matrix; it holds the directions no row determines"},
+         "default mode: smallest Levenberg-Marquardt damping, relative to the mean diagonal of the normal matrix; it "
+         "holds the directions no row determines (where the optimum meets every row, 1e-3 of it until the "
+         "objective stops falling)"},
         {"smoothing", OptionType::number, 0.1, 0.0, 1e3, {}, "",
          "default mode: weight of the rows asking neighbouring vertices for the same pressure, relative to "
          "equilibrium; it picks the most even pressure where balance and flatness leave the strain open (0: off)"},

@@ -43,7 +43,9 @@ struct RelaxOptions {
   CholeskyBackend backend = CholeskyBackend::automatic;
   // Default mode: the floor of the Levenberg-Marquardt damping, relative to the mean diagonal
   // of the least-squares normal matrix. It holds the directions no row determines (bars that
-  // carry no force and no flatness condition) where the iteration put them.
+  // carry no force and no flatness condition) where the iteration put them. Where the objective
+  // has fallen below 1e-6 of its start (an optimum that meets every row), the active-set phase
+  // lets the damping fall to a thousandth of it until the objective stops falling.
   double regularization = 1e-7;
   // Default mode: weight of the smoothing rows, which ask neighbouring vertices for the same
   // normal load (relative to the equilibrium rows, whose weight is 1). Tangent equilibrium and
@@ -132,7 +134,9 @@ struct RelaxResult {
   // over 15 iterations, every step below the tolerance): the best tensile compromise the
   // iteration finds. The history's last stationarity says how far from optimal it is.
   bool stalled = false;
-  bool time_limited = false;  // stopped by options.max_seconds
+  // Stopped by options.max_seconds: the iteration, or default mode's Gauss-Newton on flatness
+  // alone after it (restored_flat), which then leaves the lengths as the iteration left them.
+  bool time_limited = false;
   // Default mode: the iteration ended neither converged nor stalled, and not flat, so the
   // relaxed lengths were replaced by the nearest conformally flat tensile ones
   // (tensile_conformal_flatten): a pattern that can be cut, whose balance and pressures are
