@@ -91,7 +91,6 @@ struct Step {
   int it = 0;
   bool pen = false;  // a penalty-phase iteration
   Vec grad;
-  Vec barrier_diag;
   Vec lambda;  // the multipliers of the working set's rows
   SpMat hl;    // the Lagrangian's Hessian, damped
   double gscale = 0;
@@ -201,7 +200,7 @@ class DefaultSolve {
 
   // Fixed bars (their values are in eps).
   std::vector<std::uint8_t> fixed;
-  // The objective 1/2 |A eps - t|^2_W2 + mu/2 |eps - start_eps|^2 and its Hessian h.
+  // The objective 1/2 |A eps - t|^2_W2 + ridge/2 |eps - start_eps|^2 and its Hessian h.
   SpMat a;
   SpMat a_t;
   Vec t;
@@ -209,13 +208,13 @@ class DefaultSolve {
   SpMat h;
   Vec hdiag;
   double scale = 0;
-  double mu = 0;
+  double ridge = 0;
   Vec start_eps;
   bool has_pressure_rows = false;
 
   // Interior-point mode (switched on where the bound active set breaks down,
   // enter_interior_point_on_breakdowns, or stalls, handle_stall): the bounds eps >= 0 become the
-  // barrier -mu sum log eps over the free bars (mu = barrier_mu(), not the ridge `mu` above),
+  // barrier -mu sum log eps over the free bars (mu = barrier_mu()),
   // in primal-dual form (the bounds' multipliers z with z eps -> mu). No bar is then on the
   // bound, so no flatness row is left without a free bar. mu = theta * |gradient| * mean
   // strain, theta from 0.01 (1e-6 after a stall) down to 1e-10 (from 0.1, the 8 mm cylinder with one strain anchor did not become flat in 500
@@ -377,12 +376,12 @@ void DefaultSolve::set_objective() {
   // directions that no row determines are held by the Levenberg-Marquardt damping, whose floor
   // is options.regularization, so the iteration stops moving in them (as the paper's damping
   // rows do) instead of drifting.
-  mu = 1e-14 * scale;
+  ridge = 1e-14 * scale;
   SpMat identity(nb, nb);
   identity.setIdentity();
-  // + mu/2 ||eps - eps_start||^2 with that vanishing mu, around the start (start_from_flat may
+  // + ridge/2 ||eps - eps_start||^2 with that vanishing ridge, around the start (start_from_flat may
   // move the start to its conformal projection).
-  h += mu * identity;
+  h += ridge * identity;
   start_eps = eps;
   h.makeCompressed();
   hdiag = h.diagonal();
@@ -403,7 +402,7 @@ void DefaultSolve::start_from_flat() {
 
 double DefaultSolve::objective(const Vec& e) const {
   const Vec r = a * e - t;
-  return 0.5 * r.dot(w2.asDiagonal() * r) + 0.5 * mu * (e - start_eps).squaredNorm();
+  return 0.5 * r.dot(w2.asDiagonal() * r) + 0.5 * ridge * (e - start_eps).squaredNorm();
 }
 
 void DefaultSolve::lower_barrier() {
@@ -534,10 +533,9 @@ Step DefaultSolve::linearise(int it) {
   s.pen = penalty_phase;
   const bool pen = s.pen;
   // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
-  s.grad = a_t * (w2.asDiagonal() * (a * eps - t)) + mu * (eps - start_eps);
+  s.grad = a_t * (w2.asDiagonal() * (a * eps - t)) + ridge * (eps - start_eps);
   Vec& grad = s.grad;
-  s.barrier_diag = Vec::Zero(nb);
-  Vec& barrier_diag = s.barrier_diag;
+  Vec barrier_diag = Vec::Zero(nb);
   if (barrier)
     for (int b = 0; b < nb; ++b)
       if (!fixed[b]) {
@@ -1017,7 +1015,7 @@ double DefaultSolve::damping_floor(bool pen, double objective_now) const {
 // (1e-12 of it, or 1e-20 of where the iteration began, for problems whose minimum is zero).
 // Where it did not, the damping goes back up to options.regularization before the step test
 // reads the next step: below it, the vanishing ridge's pull on the directions no row
-// determines (mu / damping, 1e-4 of their distance from the start at 1e-10) made steps the
+// determines (ridge / damping, 1e-4 of their distance from the start at 1e-10) made steps the
 // test never saw below its tolerance (the 4 mm cylinder stepped 8e-12 for 480 iterations at
 // its objective's floor, 4e-14).
 bool DefaultSolve::objective_fell(double before) const {
