@@ -74,7 +74,7 @@ TEST(overlap_cut, lengths_that_lay_out_without_overlap_get_no_cut) {
   EXPECT_EQ(cut.crossings, 0);
 }
 
-// The stage reports the cut as points the scene's "cut" section takes, in the scene's units,
+// The stage reports the cut as points in the scene's units (those of its "cut" curves)
 // and warns; the pattern is still written (valid, from Tutte's embedding).
 TEST(overlap_cut, the_flattening_stage_reports_the_cut_in_scene_units_and_warns) {
   Spiral s = flat_spiral_strip(40);

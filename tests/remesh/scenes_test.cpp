@@ -306,6 +306,10 @@ TEST(scenes, tights_chain_converges_to_valid_flat_pieces_whose_sewn_sides_match_
                 << cut["separated"] << " of " << cut["overlaps"] << " overlaps (" << cut["crossings"]
                 << " crossings), parts valid " << cut["parts_valid"] << std::endl;
       not_embedded.insert(piece.name);
+    } else {
+      // No cut is proposed for a pattern that gives its lengths, even where their least-squares
+      // layout only touched its own boundary (measured: three pieces, 1e-11 from valid).
+      EXPECT_FALSE(report["flatten"].contains("overlap_cut")) << report["flatten"]["overlap_cut"];
     }
   }
   EXPECT_LE(not_embedded.size(), 2u) << "most pieces must embed";

@@ -47,9 +47,6 @@ FlattenResult flatten_from_lengths(const TriangleMesh& mesh, const Topology& top
                                    const FlattenOptions& options) {
   FlattenResult result;
   result.layout = layout_from_lengths(mesh, topo, rest_lengths, options.layout);
-  if (options.propose_cut && topo.component_count == 1 && topo.boundary_loops.size() == 1 &&
-      check_pattern(mesh, topo, result.layout.positions).boundary_crossings > 0)
-    result.overlap_cut = propose_overlap_cut(mesh, topo, rest_lengths, result.layout.positions);
   if (options.refine_enabled) {
     std::vector<Vec2> start = result.layout.positions;
     if (options.tutte_fallback && topo.component_count == 1 && topo.boundary_loops.size() == 1 &&
@@ -71,6 +68,11 @@ FlattenResult flatten_from_lengths(const TriangleMesh& mesh, const Topology& top
   }
   result.validity = check_pattern(mesh, topo, result.positions);
   result.length_error = length_error(topo, result.positions, rest_lengths);
+  // Only where the pattern misses its lengths: a layout whose boundary only touches itself
+  // (1e-11 from valid) is refined into an exact valid one (three tights pieces at 16 mm).
+  if (options.propose_cut && result.length_error > 1e-9 && topo.component_count == 1 &&
+      topo.boundary_loops.size() == 1 && check_pattern(mesh, topo, result.layout.positions).boundary_crossings > 0)
+    result.overlap_cut = propose_overlap_cut(mesh, topo, rest_lengths, result.layout.positions);
   return result;
 }
 

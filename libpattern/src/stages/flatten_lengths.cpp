@@ -41,8 +41,8 @@ void refuse_what_cannot_be_flat(const Piece& piece, bool require_valid) {
 }
 
 // The exact layout of the lengths lies on itself: the cut that would separate the overlapping
-// parts goes into the report as points the scene's "cut" section takes (its units), and a
-// warning says so. The pattern itself is still laid out as before (from Tutte's embedding).
+// parts goes into the report as points in the scene's units (those of its "cut" curves), and
+// a warning says so. The pattern itself is still laid out as before (from Tutte's embedding).
 void report_overlap_cut(StageContext& ctx, const Piece& piece, const OverlapCut& cut, nlohmann::json& figures) {
   const double per_unit = millimetres_per(ctx.scene.units);
   nlohmann::json points = nlohmann::json::array();
@@ -59,7 +59,7 @@ void report_overlap_cut(StageContext& ctx, const Piece& piece, const OverlapCut&
     advice = "a cut of " + format_number(cut.length) + " mm along the " + std::to_string(cut.path.size()) +
              " points in report.json (pieces." + piece.name + ".flatten.overlap_cut) separates " +
              std::to_string(cut.separated) + " of the " + std::to_string(cut.overlaps) + " overlaps" +
-             (cut.parts_valid ? ", and both parts then lay out exactly without overlap: add it to the scene's \"cut\" curves"
+             (cut.parts_valid ? ", and both parts then lay out exactly without overlap: the piece needs a further seam there"
                               : ", but its parts do not both lay out without overlap");
   ctx.warn(piece.name + ": its relaxed lengths are exactly flat but lay out overlapping themselves (" +
            std::to_string(cut.crossings) + " boundary crossings), so the pattern misses them; " + advice);

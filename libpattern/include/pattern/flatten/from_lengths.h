@@ -23,8 +23,8 @@ struct FlattenOptions {
   // boundary), start the refinement from Tutte's embedding instead, which cannot fold, so the
   // pattern comes out valid. Only for a piece that is one disk.
   bool tutte_fallback = true;
-  // Where the exact layout crosses its own boundary, look for a cut that separates the parts
-  // lying on each other (overlap_cut.h).
+  // Where the pattern misses its lengths (E_L > 1e-9) because their exact layout crosses its
+  // own boundary, look for a cut that separates the parts lying on each other (overlap_cut.h).
   bool propose_cut = true;
 };
 
@@ -35,8 +35,9 @@ struct FlattenResult {
   RefineResult refine;          // empty (iterations 0) when refinement is disabled
   PatternValidity validity;     // of `positions`
   double length_error = 0.0;    // E_L of `positions`
-  // Where the first layout, exact to the lengths, crosses its own boundary: a cut that would
-  // separate the overlapping parts (its path is empty where none was looked for or found).
+  // Where the pattern misses its lengths and the first layout, exact to them, crosses its own
+  // boundary: a cut that would separate the overlapping parts (its path is empty where none
+  // was looked for or found).
   OverlapCut overlap_cut;
 };
 
