@@ -9,6 +9,7 @@
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/geometry.h"
 #include "pattern/pipeline/registry.h"
+#include "support/mesh_fixtures.h"
 #include "support/run_tool.h"
 
 namespace pattern {
@@ -51,30 +52,11 @@ TEST(FlattenStage, a_closed_piece_is_refused_as_a_bad_mesh_with_a_cut_hint) {
   }
 }
 
-// A torus (n x n quads, each split in two) with one triangle taken out: one boundary loop,
-// genus 1.
-TriangleMesh torus_with_a_hole(int n) {
-  TriangleMesh m;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double u = 2 * M_PI * i / n, v = 2 * M_PI * j / n;
-      m.positions.emplace_back((30 + 10 * std::cos(v)) * std::cos(u), (30 + 10 * std::cos(v)) * std::sin(u), 10 * std::sin(v));
-    }
-  auto id = [n](int i, int j) { return (i % n) * n + (j % n); };
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      m.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      m.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  m.triangles.pop_back();
-  return m;
-}
-
 // A piece with a handle is not a plane region: no lengths lay it out without overlap. The
 // stage says so before the solve (refuse_early) with the same error as when it runs.
 TEST(FlattenStage, a_piece_with_a_handle_is_refused_before_the_solve_unless_an_invalid_pattern_is_allowed) {
   Garment g;
-  g.pieces.push_back(piece_of(torus_with_a_hole(12), true));
+  g.pieces.push_back(piece_of(testing::torus_with_a_hole(12), true));
   ASSERT_EQ(g.pieces[0].topology.boundary_loops.size(), 1u);
   const Stage* stage = builtin_registry().find("flatten.lengths");
   const Options strict = Options::parse(stage->info().options, nlohmann::json::object(), "flatten");

@@ -96,14 +96,14 @@ TEST(overlap_cut, the_flattening_stage_reports_the_cut_in_scene_units_and_warns)
   EXPECT_TRUE(cut["parts_valid"].get<bool>());
   EXPECT_EQ(cut["units"], "cm");
   ASSERT_GE(cut["points"].size(), 2u);
-  const Vec3 first = garment.pieces[0].mesh.positions[0];
-  const auto& p = cut["points"][0];
   // Every point is a mesh vertex, given in cm.
-  bool on_a_vertex = false;
-  for (const Vec3& v : garment.pieces[0].mesh.positions)
-    on_a_vertex |= std::abs(v.x() / 10 - p[0].get<double>()) < 1e-12 && std::abs(v.y() / 10 - p[1].get<double>()) < 1e-12 &&
-                   std::abs(v.z() / 10 - p[2].get<double>()) < 1e-12;
-  EXPECT_TRUE(on_a_vertex) << first.transpose();
+  for (const auto& p : cut["points"]) {
+    bool on_a_vertex = false;
+    for (const Vec3& v : garment.pieces[0].mesh.positions)
+      on_a_vertex |= std::abs(v.x() / 10 - p[0].get<double>()) < 1e-12 && std::abs(v.y() / 10 - p[1].get<double>()) < 1e-12 &&
+                     std::abs(v.z() / 10 - p[2].get<double>()) < 1e-12;
+    EXPECT_TRUE(on_a_vertex) << p.dump();
+  }
   bool warned = false;
   for (const auto& w : record.warnings) warned |= w.find("lay out overlapping themselves") != std::string::npos;
   EXPECT_TRUE(warned);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "pattern/error.h"
 #include "pattern/mesh/generate.h"
@@ -12,6 +13,7 @@ namespace pattern {
 namespace {
 
 using testing::octahedron;
+using testing::torus_with_a_hole;
 
 std::string thrown_message(const TriangleMesh& m) {
   try {
@@ -21,6 +23,35 @@ std::string thrown_message(const TriangleMesh& m) {
     return e.message();
   }
   return "";
+}
+
+// Appends `b` to `a` as a separate component, with an unused vertex between them.
+TriangleMesh side_by_side(TriangleMesh a, const TriangleMesh& b) {
+  a.positions.emplace_back(1e3, 1e3, 1e3);
+  const int offset = static_cast<int>(a.positions.size());
+  for (const auto& p : b.positions) a.positions.push_back(p + Vec3(500, 0, 0));
+  for (const auto& t : b.triangles) a.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  return a;
+}
+
+// Genus sums over components and ignores unused vertices; a disk is one component, one loop,
+// no handle.
+TEST(topology, genus_sums_handles_over_components_and_only_a_disk_is_a_disk) {
+  const TriangleMesh torus = torus_with_a_hole(8), disk = make_cylinder_cut_open({});
+  const Topology t1 = build_topology(torus), t2 = build_topology(disk);
+  EXPECT_EQ(t1.genus(), 1);
+  EXPECT_FALSE(t1.is_disk());
+  EXPECT_EQ(t2.genus(), 0);
+  EXPECT_TRUE(t2.is_disk());
+  const Topology both = build_topology(side_by_side(torus, disk));
+  EXPECT_EQ(both.component_count, 2);
+  EXPECT_EQ(both.genus(), 1);
+  EXPECT_FALSE(both.is_disk());
+  const Topology two_tori = build_topology(side_by_side(torus, torus));
+  EXPECT_EQ(two_tori.genus(), 2);
+  EXPECT_EQ(build_topology(side_by_side(disk, disk)).genus(), 0);
+  EXPECT_EQ(build_topology(make_cylinder_tube({})).genus(), 0);
+  EXPECT_FALSE(build_topology(make_cylinder_tube({})).is_disk());
 }
 
 TEST(build_topology, octahedron_edges_are_sorted_and_every_edge_has_two_faces) {

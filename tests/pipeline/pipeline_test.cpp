@@ -226,6 +226,8 @@ TEST(registry, builtin_stages_form_a_valid_chain_with_documented_options) {
   for (const char* expected : {"io.import", "mesh.validate", "mesh.remesh", "seams.cut", "seams.tag", "solve.relax",
                                "flatten.lengths", "baseline.lscm", "baseline.arap", "baseline.shrink", "io.export"})
     EXPECT_TRUE(names.count(expected)) << expected;
+  // The solve is what a doomed run must not wait for (refuse_early).
+  EXPECT_TRUE(registry.find("solve.relax")->info().costly);
 }
 
 TEST(options, defaults_fill_in_and_values_are_checked) {

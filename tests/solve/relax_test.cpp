@@ -505,6 +505,60 @@ TEST(relax_default, slack_cylinder_with_one_strain_anchor_converges_flat_and_ten
   }
 }
 
+// The switch on breakdowns (docs/solver.md item 12) on a small generated garment: the sewn
+// saddle pair with 10 mm edges (640 bars) and curvature 0.0025, held by one strain anchor of
+// 0.05. Its active set breaks down in three KKT iterations in a row (measured: stationarity
+// 1.8e266, 5.4e78 and 1.9e50 at iterations 11 to 13, bound pivoting at its cap of 20 solves in
+// each), so the solve goes on by the interior-point method from iteration 14; it converged in
+// 36. Found by a search over generated garments (cylinders, cones, caps, disks, saddles, sewn
+// or not, with strain and pressure anchors): every one found that switched and then converged
+// was such a sewn saddle pair, and which curvature, strain and anchor vertex break down is not
+// smooth in them, so should this garment stop breaking down, the test says so rather than
+// checking nothing.
+TEST(relax_default, three_breakdowns_in_a_row_switch_to_the_interior_point_method_and_end_flat_and_tensile) {
+  SaddleSpec spec;
+  spec.curvature = 0.0025;
+  spec.edge_length = 10;
+  Garment g = pattern::testing::sewn_saddle_pair(spec);
+  ASSERT_FALSE(g.seams.empty());
+  const double anchor_strain = 0.05;
+  // On the vertex (-20, 0) of the 11 x 11 grid.
+  add_anchor(g, 0, Vec3(-20, 0, 0.5 * spec.curvature * 400), anchor_strain, AnchorTarget::strain);
+  const RelaxResult r = relax_lengths(g, {});
+  const int from = r.interior_point_from;
+  ASSERT_GE(from, 3) << "the active set did not break down three times in a row: this garment no longer covers the switch";
+  ASSERT_LT(from, static_cast<int>(r.history.size()));
+  // The three iterations up to the switch broke down in the active set, and the last of them
+  // took no step.
+  for (int i = from - 3; i < from; ++i) {
+    EXPECT_GT(r.history[i].stationarity, 1e6) << "iteration " << i;
+    EXPECT_EQ(r.history[i].barrier, 0.0) << "iteration " << i;
+  }
+  EXPECT_EQ(r.history[from - 1].delta_norm2, 0.0);
+  // The barrier starts at theta = 0.01 (the continuation after a stall starts at 1e-6) and only
+  // falls; there was no stall.
+  EXPECT_EQ(r.history[from].barrier, 0.01);
+  for (size_t i = from + 1; i < r.history.size(); ++i) {
+    EXPECT_GT(r.history[i].barrier, 0.0) << "iteration " << i;
+    EXPECT_LE(r.history[i].barrier, r.history[i - 1].barrier) << "iteration " << i;
+  }
+  EXPECT_FALSE(r.stalled);
+  EXPECT_FALSE(warns(r, "after the stall"));
+  // Whatever the interior-point phase did: finite, exactly flat, tensile, the seams unstretched,
+  // the anchor's strain kept, and converged or said why not.
+  expect_all_finite(r);
+  EXPECT_TRUE(r.converged || warns(r, "default mode: ")) << "an unconverged solve must say so";
+  for (size_t p = 0; p < g.pieces.size(); ++p) {
+    EXPECT_LE(r.pieces[p].metrics.E_theta_max, 1e-9) << g.pieces[p].name;
+    EXPECT_GE(r.pieces[p].metrics.strain_min, 0.0) << g.pieces[p].name;
+    for (int e = 0; e < g.pieces[p].topology.edge_count(); ++e)
+      if (g.pieces[p].edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(r.pieces[p].strains[e], 0.0) << "sewn bar " << e;
+  }
+  ASSERT_EQ(r.pieces[0].anchors.size(), 1u);
+  ASSERT_TRUE(r.pieces[0].anchors[0].achieved.has_value());
+  EXPECT_NEAR(*r.pieces[0].anchors[0].achieved, anchor_strain, 1e-12);
+}
+
 TEST(relax_paper, strain_anchor_fixes_the_strain_of_its_bars) {
   Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
   g.pieces[0].anchors[0].target = AnchorTarget::strain;

@@ -35,15 +35,20 @@ inline Garment cut_tube_cylinder(double radius, double edge, double pressure) {
   return g;
 }
 
-// A saddle and its mirror image (x -> -x), sewn where their boundaries meet, with a strain
-// anchor of 0.1: every piece is sewn all round and curved negatively, so the conformal
-// flattening would lengthen bars (by 6.9 %) and cannot keep the lengths in tension.
-inline Garment sewn_saddle_with_strain_anchor() {
-  const TriangleMesh top = make_saddle(SaddleSpec{});
+// A saddle and its mirror image (x -> -x), sewn where their boundaries meet.
+inline Garment sewn_saddle_pair(const SaddleSpec& spec) {
+  const TriangleMesh top = make_saddle(spec);
   TriangleMesh bottom = top;
   for (auto& p : bottom.positions) p.x() = -p.x();
   for (auto& t : bottom.triangles) std::swap(t[1], t[2]);
-  Garment g = make_garment({top, bottom});
+  return make_garment({top, bottom});
+}
+
+// The sewn saddle pair with a strain anchor of 0.1: every piece is sewn all round and curved
+// negatively, so the conformal flattening would lengthen bars (by 6.9 %) and cannot keep the
+// lengths in tension.
+inline Garment sewn_saddle_with_strain_anchor() {
+  Garment g = sewn_saddle_pair(SaddleSpec{});
   add_anchor(g, 0, Vec3(-25, 0, 0), 0.1, AnchorTarget::strain);
   return g;
 }

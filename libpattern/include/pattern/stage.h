@@ -70,10 +70,11 @@ class Stage {
   virtual std::optional<std::string> not_needed(const Scene& /*scene*/, const Options& /*options*/) const {
     return std::nullopt;
   }
-  // Throws the Error this stage would throw when it ran, for what no stage between here and
-  // there changes (a piece's topology), so that a doomed run fails in a second, not after the
-  // solve. The runner calls it on every later stage that will run, before each costly stage,
-  // with the garment as it stands then. Its checks must be ones `run` makes too.
+  // Throws an Error this stage would throw when it ran, for what no stage between here and
+  // there changes (a piece's topology after mesh.remesh), so that a doomed run fails in a
+  // second, not after the solve. The runner calls it on every later stage that will run,
+  // before each costly stage, with the garment as it stands then. Its checks must be ones `run`
+  // makes too; `run` may still fail first on another piece, with another error.
   virtual void refuse_early(const Garment& /*garment*/, const Options& /*options*/) const {}
   // Throws Error on failure; the runner prefixes the stage's name.
   virtual void run(StageContext& context) const = 0;

@@ -70,8 +70,8 @@ FlattenResult flatten_from_lengths(const TriangleMesh& mesh, const Topology& top
   result.length_error = length_error(topo, result.positions, rest_lengths);
   // Only where the pattern misses its lengths: a layout whose boundary only touches itself
   // (1e-11 from valid) is refined into an exact valid one (three tights pieces at 16 mm).
-  if (options.propose_cut && result.length_error > 1e-9 && topo.component_count == 1 &&
-      topo.boundary_loops.size() == 1 && check_pattern(mesh, topo, result.layout.positions).boundary_crossings > 0)
+  if (options.propose_cut && result.length_error > 1e-9 && result.layout.length_error <= 1e-9 && topo.is_disk() &&
+      check_pattern(mesh, topo, result.layout.positions).boundary_crossings > 0)
     result.overlap_cut = propose_overlap_cut(mesh, topo, rest_lengths, result.layout.positions);
   return result;
 }

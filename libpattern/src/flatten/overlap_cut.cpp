@@ -81,7 +81,7 @@ std::vector<int> separating_path(const TriangleMesh& mesh, const Topology& topo,
     if (d > dist[node]) continue;
     const int v = static_cast<int>(node / states);
     const std::uint32_t mask = static_cast<std::uint32_t>(node % states);
-    if (d > 0 && topo.is_boundary_vertex[v]) {
+    if (from[node] >= 0 && topo.is_boundary_vertex[v]) {  // reached, not a source
       if (mask == all && source[node] != v) {
         std::vector<int> path;
         for (long long n = static_cast<long long>(node); n >= 0; n = from[static_cast<size_t>(n)])
@@ -163,36 +163,51 @@ bool interiors_meet(const std::vector<Vec2>& flat, const std::array<int, 3>& t, 
 
 // Pairs of faces (f < g, sharing no vertex) that lie on each other in `flat`, in (f, g) order:
 // the two sheets of every place where the layout covers the plane twice. Faces are bucketed by
-// their boxes on a grid of the mean box size, so only near pairs are tested.
+// their boxes on a grid of the median box size, so only near pairs are tested.
 std::vector<std::pair<int, int>> overlapping_faces(const TriangleMesh& mesh, const std::vector<Vec2>& flat) {
   const int nf = static_cast<int>(mesh.triangles.size());
   std::vector<Eigen::AlignedBox2d> boxes(nf);
-  double size = 0, largest = 0;
+  std::vector<double> sizes(nf);
   for (int f = 0; f < nf; ++f) {
     for (const int v : mesh.triangles[f]) boxes[f].extend(flat[v]);
-    size += boxes[f].sizes().maxCoeff();
-    largest = std::max(largest, boxes[f].sizes().maxCoeff());
+    sizes[f] = boxes[f].sizes().maxCoeff();
   }
-  // No face spans more than 64 cells a side, whatever its slivers.
-  size = std::max(nf > 0 && size > 0 ? size / nf : 1.0, largest / 64);
+  if (nf == 0) return {};
+  // Cells of the median face's size; a face wider than 8 cells (a spike of a bad layout) is
+  // tested against every face instead, so that it cannot put every face in one cell (the mean
+  // size let one vertex at 1e6 mm put 115k faces in a few cells: 36 s, a reviewer measured).
+  std::vector<double> sorted = sizes;
+  std::nth_element(sorted.begin(), sorted.begin() + nf / 2, sorted.end());
+  const double size = sorted[static_cast<size_t>(nf / 2)] > 0 ? sorted[static_cast<size_t>(nf / 2)] : 1.0;
   std::map<std::pair<long, long>, std::vector<int>> grid;
+  std::vector<int> wide;
   for (int f = 0; f < nf; ++f) {
+    if (sizes[f] > 8 * size) {
+      wide.push_back(f);
+      continue;
+    }
     const long x0 = std::lround(std::floor(boxes[f].min().x() / size)), x1 = std::lround(std::floor(boxes[f].max().x() / size));
     const long y0 = std::lround(std::floor(boxes[f].min().y() / size)), y1 = std::lround(std::floor(boxes[f].max().y() / size));
     for (long x = x0; x <= x1; ++x)
       for (long y = y0; y <= y1; ++y) grid[{x, y}].push_back(f);
   }
   std::set<std::pair<int, int>> pairs;
+  const auto test = [&](int f, int g) {
+    const auto& t = mesh.triangles[f];
+    const auto& u = mesh.triangles[g];
+    bool shared = false;
+    for (const int a : t) shared |= a == u[0] || a == u[1] || a == u[2];
+    if (!shared && boxes[f].intersects(boxes[g]) && interiors_meet(flat, t, u)) pairs.insert(std::minmax(f, g));
+  };
   for (const auto& [cell, faces] : grid)
     for (size_t i = 0; i < faces.size(); ++i)
-      for (size_t j = i + 1; j < faces.size(); ++j) {
-        const int f = faces[i], g = faces[j];
-        const auto& t = mesh.triangles[f];
-        const auto& u = mesh.triangles[g];
-        bool shared = false;
-        for (const int a : t) shared |= a == u[0] || a == u[1] || a == u[2];
-        if (!shared && boxes[f].intersects(boxes[g]) && interiors_meet(flat, t, u)) pairs.insert(std::minmax(f, g));
-      }
+      for (size_t j = i + 1; j < faces.size(); ++j) test(faces[i], faces[j]);
+  // At most 256 of them (the cost stays below 256 times the faces); a layout with more is
+  // too broken for its overlaps to say where to cut.
+  if (wide.size() <= 256)
+    for (const int f : wide)
+      for (int g = 0; g < nf; ++g)
+        if (g != f) test(f, g);
   return {pairs.begin(), pairs.end()};
 }
 
@@ -201,15 +216,17 @@ std::vector<std::pair<int, int>> overlapping_faces(const TriangleMesh& mesh, con
 OverlapCut propose_overlap_cut(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& rest_lengths,
                                const std::vector<Vec2>& layout, const OverlapCutOptions& options) {
   OverlapCut result;
-  if (topo.component_count != 1 || topo.boundary_loops.size() != 1) return result;
-  const std::vector<BoundaryCrossing> crossings = boundary_crossing_pairs(topo, layout);
-  result.crossings = static_cast<int>(crossings.size());
+  if (!topo.is_disk()) return result;  // elsewhere a cut from boundary to boundary need not part anything
+  for (const Vec2& p : layout)
+    if (!p.allFinite()) return result;
+  result.crossings = static_cast<int>(boundary_crossing_pairs(topo, layout).size());
+  if (result.crossings == 0) return result;
   // The faces that lie on each other, as pairs. Measured on the tights' right_back: the two
   // faces of its crossing boundary segments alone were parted by a snip of 26 mm across a
   // corner that left the rest of the overlap in one part.
   const std::vector<std::pair<int, int>> overlaps = overlapping_faces(mesh, layout);
   // Spread over the list (ordered by face), so that they come from all over the overlap.
-  const int k = std::min<int>(std::clamp(options.max_overlaps, 1, 16), static_cast<int>(overlaps.size()));
+  const int k = std::min<int>(std::clamp(options.max_overlaps, 1, 10), static_cast<int>(overlaps.size()));
   std::vector<std::pair<int, int>> chosen;
   for (int i = 0; i < k; ++i) chosen.push_back(overlaps[static_cast<size_t>(i) * overlaps.size() / static_cast<size_t>(k)]);
   result.overlaps = k;
@@ -220,6 +237,11 @@ OverlapCut propose_overlap_cut(const TriangleMesh& mesh, const Topology& topo, c
       for (const int e : dual_path_edges(topo, chosen[static_cast<size_t>(i)].first, chosen[static_cast<size_t>(i)].second))
         flips[static_cast<size_t>(e)] ^= 1u << i;
     result.path = separating_path(mesh, topo, flips, (1u << used) - 1);
+    // The parity search may come back through a vertex with other parities: such a path
+    // would cut the piece into more than two parts.
+    std::vector<int> visited = result.path;
+    std::sort(visited.begin(), visited.end());
+    if (std::adjacent_find(visited.begin(), visited.end()) != visited.end()) result.path.clear();
     if (!result.path.empty()) result.separated = used;
   }
   if (result.path.empty()) return result;

@@ -51,6 +51,8 @@ PatternValidity check_pattern(const TriangleMesh& mesh, const Topology& topo, co
 
 std::vector<BoundaryCrossing> boundary_crossing_pairs(const Topology& topo, const std::vector<Vec2>& flat) {
   std::vector<BoundaryCrossing> crossings;
+  for (const Vec2& p : flat)
+    if (!p.allFinite()) return crossings;  // no order to sweep in (check_pattern counts them apart)
   // Sweep over x: segments sorted by their left end; only pairs whose x ranges overlap are tested.
   struct Segment {
     int a, b;

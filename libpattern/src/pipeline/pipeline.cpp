@@ -29,11 +29,16 @@ void refuse_early_for_later_stages(const Plan& plan, const PlannedStage* costly,
   for (const auto& planned : plan.stages) {
     if (&planned == costly) later = true;
     else if (later && planned.runs) {
+      const std::string& name = planned.stage->info().name;
+      const std::string before = " (found before " + costly->stage->info().name + " ran)";
       try {
         planned.stage->refuse_early(garment, planned.options);
       } catch (const Error& e) {
-        throw Error(e.code(), e.message() + " (found before " + costly->stage->info().name + " ran)", e.hint())
-            .with_context(planned.stage->info().name);
+        throw Error(e.code(), e.message() + before, e.hint()).with_context(name);
+      } catch (const std::bad_alloc&) {
+        throw Error(ErrorCode::solver_failed, name + ": out of memory" + before, "try a coarser mesh (a larger edge length)");
+      } catch (const std::exception& e) {
+        throw Error(ErrorCode::internal, name + ": " + e.what() + before, "this is a bug; please report it with the scene");
       }
     }
   }

@@ -136,11 +136,14 @@ FlatnessRestoration restore_flatness(const RelaxModel& model, Eigen::VectorXd& e
     Vec d, trial = e;
     bool decreased = false;
     for (const double damping : dampings) {
-      if (!least_change_step(g, c, e, held, damping * mean_diagonal + 1e-300, options.deadline, cholesky, d)) {
-        out.time_limited = options.deadline.passed();
-        return out;
+      if (!least_change_step(g, c, e, held, damping * mean_diagonal + 1e-300, options.deadline, cholesky, d) ||
+          !d.allFinite()) {
+        if (options.deadline.passed()) {
+          out.time_limited = true;
+          return out;
+        }
+        continue;  // a ridge too small to factorise: the next, larger one
       }
-      if (!d.allFinite()) return out;
       for (double t = 1.0; t >= 0x1p-10 && !decreased; t *= 0.5) {
         for (int b = 0; b < nb; ++b)
           if (!held[static_cast<size_t>(b)]) trial[b] = std::max(0.0, e[b] + t * d[b]);

@@ -12,24 +12,16 @@
 namespace pattern::stages {
 namespace {
 
-// Handles: the sum over components of (2 - chi - loops) / 2, isolated vertices not counted.
-int genus(const Topology& topo) {
-  int referenced = 0;
-  for (int v = 0; v + 1 < static_cast<int>(topo.vertex_faces.offsets.size()); ++v) referenced += topo.vertex_faces.size(v) > 0;
-  return (2 * topo.component_count - topo.euler_characteristic(referenced) -
-          static_cast<int>(topo.boundary_loops.size())) / 2;
-}
-
 // What no flattening can lay out as one valid pattern, whatever the lengths: a closed piece
 // has no outline to cut along (the least squares would give a folded sheet), and a piece with
 // handles is not a plane region at all, so its layout must overlap itself (the elephant with
-// 106 holes has genus 3; before this check its solve took 20 s and then the layout was refused).
+// 106 holes has genus 3; before this check its solve took 21 s and then the layout was refused).
 void refuse_what_cannot_be_flat(const Piece& piece, bool require_valid) {
   if (piece.topology.boundary_loops.empty())
     throw Error(ErrorCode::bad_mesh,
                 piece.name + ": the piece is closed (it has no boundary edge), so it cannot be laid flat as one pattern",
                 "cut it open along seam curves (a \"cut\" section, seams.cut) or give the mesh its openings");
-  const int handles = genus(piece.topology);
+  const int handles = piece.topology.genus();
   if (require_valid && handles > 0)
     throw Error(ErrorCode::bad_mesh,
                 piece.name + ": the piece has genus " + std::to_string(handles) + " (" +
@@ -83,6 +75,9 @@ class FlattenLengthsStage final : public Stage {
          "stop when every relative length error |l - l0| / l0 is below this"},
         {"seam_tolerance", OptionType::number, 1e-6, 0.0, 1.0, {}, "",
          "relative difference allowed between the flat lengths of a seam's two sides"},
+        {"propose_cut", OptionType::boolean, true, {}, {}, {}, "",
+         "where a pattern misses its lengths because their exact layout lies on itself, report a cut that would "
+         "part the overlapping faces (pieces.<piece>.flatten.overlap_cut)"},
         {"require_valid", OptionType::boolean, true, {}, {}, {}, "",
          "fail the run when a pattern has flipped triangles or a self-overlapping boundary (false: write it, with a "
          "warning)"},
@@ -99,6 +94,7 @@ class FlattenLengthsStage final : public Stage {
     options.refine_enabled = ctx.options.boolean("refine");
     options.refine.max_iterations = ctx.options.integer("max_iterations");
     options.refine.residual_tolerance = ctx.options.number("tolerance");
+    options.propose_cut = ctx.options.boolean("propose_cut");
     int flattened = 0;
     for (auto& piece : ctx.garment.pieces) {
       refuse_what_cannot_be_flat(piece, ctx.options.boolean("require_valid"));

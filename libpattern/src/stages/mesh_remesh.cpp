@@ -67,7 +67,6 @@ class MeshRemeshStage final : public Stage {
          .choices = {}, .unit = "", .help = "leave the meshes alone when every piece already meets the target"},
     };
     info_.needs = {std::string(facts::valid_mesh)};
-    info_.costly = true;
     info_.provides = {std::string(facts::valid_mesh)};
   }
   const StageInfo& info() const override { return info_; }

@@ -23,8 +23,9 @@ struct FlattenOptions {
   // boundary), start the refinement from Tutte's embedding instead, which cannot fold, so the
   // pattern comes out valid. Only for a piece that is one disk.
   bool tutte_fallback = true;
-  // Where the pattern misses its lengths (E_L > 1e-9) because their exact layout crosses its
-  // own boundary, look for a cut that separates the parts lying on each other (overlap_cut.h).
+  // Where the pattern of a disk misses its lengths (E_L > 1e-9) because their layout, exact to
+  // them (E_L <= 1e-9), crosses its own boundary, look for a cut that separates the parts lying
+  // on each other (overlap_cut.h).
   bool propose_cut = true;
 };
 

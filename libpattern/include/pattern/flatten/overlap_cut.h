@@ -12,7 +12,7 @@ namespace pattern {
 
 struct OverlapCutOptions {
   // Pairs of faces lying on each other that the cut must part, at most (spread over all such
-  // pairs); the search's state grows as 2 to this power.
+  // pairs; at most 10): the search's state grows as 2 to this power.
   int max_overlaps = 6;
 };
 
@@ -27,8 +27,10 @@ struct OverlapCut {
   bool parts_valid = false;
 };
 
-// `layout` is the exact layout of `rest_lengths` (layout_from_lengths). Only for a piece that
-// is one disk (one component, one boundary loop); otherwise, or without crossings, no path.
+// `layout` is the exact layout of `rest_lengths` (layout_from_lengths). Only for a disk
+// (Topology::is_disk) whose layout is finite and crosses its boundary; otherwise no path. One
+// cut, found by a heuristic: it parts the sampled pairs, which need not part the whole overlap
+// (parts_valid says whether it did); a strip turning more than 720 degrees needs two.
 OverlapCut propose_overlap_cut(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& rest_lengths,
                                const std::vector<Vec2>& layout, const OverlapCutOptions& options = {});
 

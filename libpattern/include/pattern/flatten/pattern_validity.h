@@ -30,7 +30,8 @@ PatternValidity check_pattern(const TriangleMesh& mesh, const Topology& topo, co
 struct BoundaryCrossing {
   std::array<int, 2> first, second;
 };
-// Every such pair, in a fixed order (the sweep's); check_pattern counts them.
+// Every such pair, in a fixed order (the sweep's); check_pattern counts them. None where a
+// position is not finite.
 std::vector<BoundaryCrossing> boundary_crossing_pairs(const Topology& topo, const std::vector<Vec2>& flat);
 
 // The pattern as the 3D points it is written as (z = 0): what pattern.obj holds.

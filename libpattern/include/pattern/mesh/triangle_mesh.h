@@ -62,6 +62,14 @@ struct Topology {
   int euler_characteristic(int referenced_vertex_count) const {
     return referenced_vertex_count - edge_count() + static_cast<int>(face_edges.size());
   }
+  // Handles over all components, (2 C - chi - loops) / 2, isolated vertices not counted.
+  int genus() const {
+    int referenced = 0;
+    for (int v = 0; v + 1 < static_cast<int>(vertex_faces.offsets.size()); ++v) referenced += vertex_faces.size(v) > 0;
+    return (2 * component_count - euler_characteristic(referenced) - static_cast<int>(boundary_loops.size())) / 2;
+  }
+  // One component with one boundary loop and no handle: what can be laid flat as one pattern.
+  bool is_disk() const { return component_count == 1 && boundary_loops.size() == 1 && genus() == 0; }
 };
 
 // Builds the connectivity. Throws Error(bad_mesh) naming the element when the mesh has an
