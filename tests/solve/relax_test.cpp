@@ -135,6 +135,49 @@ TEST(relax_default, zero_residual_cylinder_converges_faster_than_linearly_near_i
   EXPECT_NEAR(strain / paper_fea_table()[2].strain, 1.0, 0.005);
 }
 
+// A free piece whose mesh is nearly developable (a cut-open cylinder, its vertices moved by
+// 1e-4 of the edge) starts at eps = 0 with a zero objective and gradient. Measured against a
+// zero gradient, its stationarity read 1e303, three such "breakdowns" switched it to the
+// interior-point method, and it ran to 500 iterations; it must converge flat in tens.
+TEST(relax_default, free_nearly_developable_piece_converges_without_switching_on_a_zero_start_gradient) {
+  CylinderSpec spec;
+  TriangleMesh m = make_cylinder_cut_open(spec);
+  for (size_t v = 0; v < m.positions.size(); ++v) {
+    const double k = static_cast<double>(v);
+    m.positions[v] += 8e-4 * Vec3(std::sin(1.3 * k), std::cos(2.1 * k), std::sin(0.7 * k + 1));
+  }
+  const RelaxResult r = relax_lengths(make_garment({m}), {});
+  expect_all_finite(r);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.interior_point_from, -1);
+  EXPECT_LE(r.iterations, 60);
+  EXPECT_FALSE(r.projected_flat);
+  EXPECT_LE(r.pieces[0].metrics.E_theta_max, 1e-9);
+  EXPECT_GE(r.pieces[0].metrics.strain_min, 0.0);
+}
+
+// A valid garment whose multiplier solve breaks down again and again: a sewn saddle pair
+// (50 mm, 6 mm edges) with no anchor, which flatness under its seams would need compression
+// for. Its 21st step that was not finite threw "step is not finite" (at iteration 136, found
+// by a helper's search); the last finite iterate must be the answer instead, flat and tensile,
+// with a warning.
+TEST(relax_default, sewn_saddle_whose_steps_keep_breaking_down_gets_a_flat_tensile_answer_not_an_error) {
+  SaddleSpec spec;
+  spec.size = 50;
+  spec.edge_length = 6;
+  spec.curvature = 0.005;
+  const Garment g = pattern::testing::sewn_saddle_pair(spec);
+  RelaxResult r;
+  ASSERT_NO_THROW(r = relax_lengths(g, {}));
+  expect_all_finite(r);
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(warns(r, "steps were not finite")) << "the breakdown must be reported";
+  for (size_t p = 0; p < g.pieces.size(); ++p) {
+    EXPECT_LE(r.pieces[p].metrics.E_theta_max, 1e-9) << g.pieces[p].name;
+    EXPECT_GE(r.pieces[p].metrics.strain_min, 0.0) << g.pieces[p].name;
+  }
+}
+
 TEST(relax_default, anchor_ring_hoop_strain_follows_laplace) {
   Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
   const RelaxResult r = relax_lengths(g, {});

@@ -680,7 +680,15 @@ void DefaultSolve::solve_step(Step& s) {
 // too.
 void DefaultSolve::measure_stationarity(Step& s) {
   const Vec& grad = s.grad;
-  if (grad_scale < 0 && !s.pen) grad_scale = std::max(grad.lpNorm<Eigen::Infinity>(), 1e-300);
+  // Where the first KKT gradient is exactly zero (a free, nearly developable piece starts at
+  // eps = 0 with a zero objective), the normal matrix's mean diagonal stands in for it, as for
+  // the interior-point start: measured against 1e-300, a free cut cylinder with 1e-4 of its
+  // edge as noise read stationarity 1e303, switched to the interior-point method on those
+  // "breakdowns" at iteration 8 and ran to 500 iterations.
+  if (grad_scale < 0 && !s.pen) {
+    const double g0 = grad.lpNorm<Eigen::Infinity>();
+    grad_scale = g0 > 0 ? g0 : scale;
+  }
   if (!s.pen && s.factorised && s.delta.allFinite() && s.lambda.allFinite()) {
     const Vec stat = grad + s.gt * s.lambda;
     double worst = 0;
@@ -763,9 +771,15 @@ Next DefaultSolve::recover_non_finite(Step& s) {
       steps_not_finite = true;
       return Next::stop;  // back to the saved iterate, restore_saved
     }
-    if (non_finite_steps > 20)
-      throw Error(ErrorCode::solver_failed, "default-mode step is not finite at iteration " + std::to_string(it + 1),
-                  "the mesh may have degenerate triangles; validate it first");
+    if (non_finite_steps > 20) {
+      // Not an error: a valid garment can break the multiplier solve down this often (a sewn
+      // saddle pair, 50 mm, 6 mm edges, no anchor, where flatness under the seams would need
+      // compression: it threw at iteration 136). The last finite iterate is the answer, made
+      // flat and tensile after the solve where it is not.
+      result.warnings.push_back("default mode: 21 steps were not finite (the multiplier solve broke down); stopped at "
+                                "iteration " + std::to_string(it + 1) + " with the last finite iterate");
+      return Next::stop;
+    }
     for (int b = 0; b < nb; ++b)
       if (at_bound[b] && eps[b] > 0) at_bound[b] = 0;
     multipliers.clear();
