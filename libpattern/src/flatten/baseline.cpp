@@ -24,18 +24,9 @@ void require_disk(const TriangleMesh& mesh, const Topology& topo, std::string_vi
                 head + "has " + std::to_string(topo.boundary_loops.size()) +
                     " boundary loops (a tube, or a sheet with holes)",
                 "cut it along a seam that joins its boundary loops (seams.cut) so that one loop remains");
-  const int referenced = [&] {
-    std::vector<char> used(mesh.positions.size(), 0);
-    for (const auto& t : mesh.triangles)
-      for (int v : t) used[v] = 1;
-    int n = 0;
-    for (char u : used) n += u;
-    return n;
-  }();
-  const int chi = topo.euler_characteristic(referenced);
-  if (chi != 1)
+  if (const int handles = topo.genus(); handles != 0)
     throw Error(ErrorCode::bad_mesh,
-                head + "has Euler characteristic " + std::to_string(chi) + " (a disk has 1): it has handles",
+                head + "has Euler characteristic " + std::to_string(1 - 2 * handles) + " (a disk has 1): it has handles",
                 "cut it along seams until it is a disk (seams.cut)");
 }
 

@@ -47,10 +47,11 @@ FlattenResult flatten_from_lengths(const TriangleMesh& mesh, const Topology& top
                                    const FlattenOptions& options) {
   FlattenResult result;
   result.layout = layout_from_lengths(mesh, topo, rest_lengths, options.layout);
+  const PatternValidity layout_validity = check_pattern(mesh, topo, result.layout.positions);
   if (options.refine_enabled) {
     std::vector<Vec2> start = result.layout.positions;
     if (options.tutte_fallback && topo.component_count == 1 && topo.boundary_loops.size() == 1 &&
-        !check_pattern(mesh, topo, start).valid()) {
+        !layout_validity.valid()) {
       tutte_layout(mesh, topo, rest_lengths, start);
       result.started_from_tutte = true;
     }
@@ -71,7 +72,7 @@ FlattenResult flatten_from_lengths(const TriangleMesh& mesh, const Topology& top
   // Only where the pattern misses its lengths: a layout whose boundary only touches itself
   // (1e-11 from valid) is refined into an exact valid one (three tights pieces at 16 mm).
   if (options.propose_cut && result.length_error > 1e-9 && result.layout.length_error <= 1e-9 && topo.is_disk() &&
-      check_pattern(mesh, topo, result.layout.positions).boundary_crossings > 0)
+      layout_validity.boundary_crossings > 0)
     result.overlap_cut = propose_overlap_cut(mesh, topo, rest_lengths, result.layout.positions);
   return result;
 }

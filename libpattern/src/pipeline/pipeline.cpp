@@ -22,25 +22,30 @@ void check_stage_names(const Registry& registry, const std::vector<std::string>&
     }
 }
 
+// Runs `work` for stage `name`; whatever it throws comes out as an Error that names the stage
+// (its message ends with `suffix`), with the tool's exit codes.
+template <class Work>
+void as_stage(const std::string& name, const std::string& suffix, Work&& work) {
+  try {
+    work();
+  } catch (const Error& e) {
+    throw Error(e.code(), e.message() + suffix, e.hint()).with_context(name);
+  } catch (const std::bad_alloc&) {
+    throw Error(ErrorCode::solver_failed, name + ": out of memory" + suffix, "try a coarser mesh (a larger edge length)");
+  } catch (const std::exception& e) {
+    throw Error(ErrorCode::internal, name + ": " + e.what() + suffix, "this is a bug; please report it with the scene");
+  }
+}
+
 // The stages after `costly` that will run, asked whether they must refuse the garment as it
 // stands; their error names them, not the costly stage that was about to run.
 void refuse_early_for_later_stages(const Plan& plan, const PlannedStage* costly, const Garment& garment) {
   bool later = false;
   for (const auto& planned : plan.stages) {
     if (&planned == costly) later = true;
-    else if (later && planned.runs) {
-      const std::string& name = planned.stage->info().name;
-      const std::string before = " (found before " + costly->stage->info().name + " ran)";
-      try {
-        planned.stage->refuse_early(garment, planned.options);
-      } catch (const Error& e) {
-        throw Error(e.code(), e.message() + before, e.hint()).with_context(name);
-      } catch (const std::bad_alloc&) {
-        throw Error(ErrorCode::solver_failed, name + ": out of memory" + before, "try a coarser mesh (a larger edge length)");
-      } catch (const std::exception& e) {
-        throw Error(ErrorCode::internal, name + ": " + e.what() + before, "this is a bug; please report it with the scene");
-      }
-    }
+    else if (later && planned.runs)
+      as_stage(planned.stage->info().name, " (found before " + costly->stage->info().name + " ran)",
+               [&] { planned.stage->refuse_early(garment, planned.options); });
   }
 }
 
@@ -149,17 +154,11 @@ void run_planned_stages(const Plan& plan, const Scene& scene, Garment& garment, 
     StageContext context{scene, planned.options, garment, output, report, record, progress, std::nullopt};
     if (planned.stage->info().costly) refuse_early_for_later_stages(plan, &planned, garment);
     const auto start = std::chrono::steady_clock::now();
-    try {
+    as_stage(record.name, "", [&] {
       if (progress) progress(record.name, 0.0, "");
       planned.stage->run(context);
       if (progress) progress(record.name, 1.0, "");
-    } catch (const Error& e) {
-      throw e.with_context(record.name);
-    } catch (const std::bad_alloc&) {
-      throw Error(ErrorCode::solver_failed, record.name + ": out of memory", "try a coarser mesh (a larger edge length)");
-    } catch (const std::exception& e) {
-      throw Error(ErrorCode::internal, record.name + ": " + e.what(), "this is a bug; please report it with the scene");
-    }
+    });
     StageRecord& done = report.stages.back();
     done.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (context.skipped_because) {

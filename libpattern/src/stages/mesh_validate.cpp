@@ -65,7 +65,7 @@ class MeshValidateStage final : public Stage {
           {"coincident_vertices", result.inspection.coincident_vertices},
           {"repairs", repairs},
       };
-      if (topo.component_count == 1) f["genus"] = (2 - chi - loops) / 2;
+      if (topo.component_count == 1) f["genus"] = topo.genus();
       figures[piece.name] = f;
       ctx.piece_report(piece.name)["validate"] = f;
     }
