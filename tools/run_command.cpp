@@ -77,6 +77,8 @@ void print_summary(const RunResult& result) {
       // The imported mesh; remeshing and cutting change it, so the solve says how many bars it had.
       if (im.contains("vertices")) std::cout << ": imported " << im["vertices"] << " vertices, " << im["faces"] << " faces";
     }
+    if (piece.contains("split_from"))
+      std::cout << ": a part of " << piece["split_from"].get<std::string>() << ", split where its lengths lay out on themselves";
     if (piece.contains("solve")) {
       const auto& s = piece["solve"];
       if (s.contains("converged"))
@@ -89,6 +91,10 @@ void print_summary(const RunResult& result) {
       if (s.contains("strain_min"))
         std::cout << "; strain min " << s["strain_min"].get<double>() << " mean " << s["strain_mean"].get<double>()
                   << " max " << s["strain_max"].get<double>();
+    }
+    if (piece.contains("split")) {
+      const auto& into = piece["split"]["into"];
+      std::cout << "; split into " << into[0].get<std::string>() << " and " << into[1].get<std::string>();
     }
     std::cout << "\n";
   }

@@ -74,23 +74,44 @@ TEST(overlap_cut, lengths_that_lay_out_without_overlap_get_no_cut) {
   EXPECT_EQ(cut.crossings, 0);
 }
 
-// The stage reports the cut as points in the scene's units (those of its "cut" curves)
-// and warns; the pattern is still written (valid, from Tutte's embedding).
-TEST(overlap_cut, the_flattening_stage_reports_the_cut_in_scene_units_and_warns) {
-  Spiral s = flat_spiral_strip(40);
+// The flattening stage run on the strip, as one piece "p" whose bar e is stretched by 0.1 + e / 1000.
+struct SpiralRun {
   Garment garment;
-  garment.pieces.push_back(make_piece("p", s.mesh));
-  garment.pieces[0].rest_lengths = s.lengths;
+  RunReport report;
+  StageRecord record;
+};
+
+SpiralRun flatten_spiral(const nlohmann::json& flatten_options, LengthUnit units) {
+  Spiral s = flat_spiral_strip(40);
+  SpiralRun run;
+  run.garment.pieces.push_back(make_piece("p", s.mesh));
+  run.garment.pieces[0].rest_lengths = s.lengths;
+  for (size_t e = 0; e < s.lengths.size(); ++e) run.garment.pieces[0].strains.push_back(0.1 + 1e-3 * static_cast<double>(e));
   testing::TempDir dir;
   OutputDir output(dir / "out");
   const Stage* stage = builtin_registry().find("flatten.lengths");
-  const Options options = Options::parse(stage->info().options, nlohmann::json::object(), "flatten");
+  const Options options = Options::parse(stage->info().options, flatten_options, "flatten");
   Scene scene;
-  scene.units = LengthUnit::cm;
-  RunReport report;
-  StageRecord record;
-  StageContext ctx{scene, options, garment, output, report, record, {}};
+  scene.units = units;
+  StageContext ctx{scene, options, run.garment, output, run.report, run.record, {}};
   stage->run(ctx);
+  return run;
+}
+
+bool warned(const StageRecord& record, const std::string& text) {
+  for (const auto& w : record.warnings)
+    if (w.find(text) != std::string::npos) return true;
+  return false;
+}
+
+// With the split off, the stage reports the cut as points in the scene's units (those of its
+// "cut" curves) and warns; the pattern is still written (valid, from Tutte's embedding).
+TEST(overlap_cut, the_flattening_stage_reports_the_cut_in_scene_units_and_warns) {
+  SpiralRun run = flatten_spiral({{"split_overlap", false}}, LengthUnit::cm);
+  const Garment& garment = run.garment;
+  RunReport& report = run.report;
+  StageRecord& record = run.record;
+  ASSERT_EQ(garment.pieces.size(), 1u);
   const nlohmann::json& cut = report.pieces["p"]["flatten"]["overlap_cut"];
   ASSERT_TRUE(cut.is_object()) << report.pieces["p"]["flatten"].dump(1);
   EXPECT_TRUE(cut["parts_valid"].get<bool>());
@@ -104,10 +125,54 @@ TEST(overlap_cut, the_flattening_stage_reports_the_cut_in_scene_units_and_warns)
                      std::abs(v.z() / 10 - p[2].get<double>()) < 1e-12;
     EXPECT_TRUE(on_a_vertex) << p.dump();
   }
-  bool warned = false;
-  for (const auto& w : record.warnings) warned |= w.find("lay out overlapping themselves") != std::string::npos;
-  EXPECT_TRUE(warned);
-  EXPECT_TRUE(report.pieces["p"]["flatten"]["validity"]["valid"].get<bool>());
+  EXPECT_TRUE(warned(record, "lay out overlapping themselves"));
+  EXPECT_TRUE(warned(record, "split_overlap"));
+  EXPECT_TRUE(report.pieces.at("p")["flatten"]["validity"]["valid"].get<bool>());
+  EXPECT_GT(report.pieces.at("p")["flatten"]["E_L"].get<double>(), 1e-3) << "one pattern misses the lengths";
+}
+
+// By default the stage splits the strip along the cut: two patterns that each give their
+// lengths exactly, sewn by a new seam whose sides come out of the flattening equally long.
+TEST(overlap_cut, the_flattening_stage_splits_the_piece_into_two_exact_patterns_sewn_by_a_new_seam) {
+  SpiralRun run = flatten_spiral(nlohmann::json::object(), LengthUnit::mm);
+  const Garment& garment = run.garment;
+  ASSERT_EQ(garment.pieces.size(), 2u);
+  EXPECT_EQ(garment.pieces[0].name, "p_1");
+  EXPECT_EQ(garment.pieces[1].name, "p_2");
+  for (const Piece& piece : garment.pieces) {
+    const nlohmann::json& entry = run.report.pieces.at(piece.name);
+    EXPECT_EQ(entry["split_from"], "p");
+    const nlohmann::json& flatten = entry["flatten"];
+    EXPECT_TRUE(flatten["validity"]["valid"].get<bool>()) << piece.name;
+    EXPECT_LE(flatten["E_L"].get<double>(), 1e-9) << piece.name;
+    EXPECT_FALSE(flatten.contains("overlap_cut")) << piece.name << ": no further cut";
+    ASSERT_EQ(piece.flat_positions.size(), piece.mesh.positions.size());
+  }
+  ASSERT_EQ(garment.seams.size(), 1u);
+  EXPECT_EQ(garment.seams[0].name, "p_1+p_2");
+  const nlohmann::json& seams = run.record.figures["seams"];
+  ASSERT_EQ(seams.size(), 1u);
+  EXPECT_TRUE(seams[0]["equal"].get<bool>()) << seams.dump();
+  // The piece's own entry keeps its flattening as one, with the cut, and the split.
+  const nlohmann::json& whole = run.report.pieces.at("p");
+  EXPECT_GT(whole["flatten"]["E_L"].get<double>(), 1e-3);
+  const nlohmann::json& cut = whole["flatten"]["overlap_cut"];
+  EXPECT_TRUE(cut["parts_valid"].get<bool>());
+  EXPECT_EQ(whole["split"]["into"], (nlohmann::json{"p_1", "p_2"}));
+  EXPECT_EQ(whole["split"]["seam"], "p_1+p_2");
+  // The new seam's mean strain is that of the bars along the cut.
+  const Spiral s = flat_spiral_strip(40);
+  std::vector<int> path;
+  for (const auto& point : cut["points"])
+    for (int v = 0; v < s.mesh.vertex_count(); ++v)
+      if ((s.mesh.positions[v] - Vec3(point[0].get<double>(), point[1].get<double>(), point[2].get<double>())).norm() < 1e-9)
+        path.push_back(v);
+  ASSERT_GE(path.size(), 2u);
+  double sum = 0.0;
+  for (size_t k = 0; k + 1 < path.size(); ++k) sum += 0.1 + 1e-3 * s.topo.edge_between(path[k], path[k + 1]);
+  EXPECT_NEAR(whole["split"]["seam_mean_strain"].get<double>(), sum / static_cast<double>(path.size() - 1), 1e-15);
+  EXPECT_TRUE(warned(run.record, "sewn by the new seam 'p_1+p_2'"));
+  EXPECT_TRUE(warned(run.record, "no one pattern of it gives them"));
 }
 
 }  // namespace

@@ -106,6 +106,7 @@ const std::vector<std::string> to_flat = {"io.import", "mesh.validate", "seams.c
 void expect_remesh_quality(const Chain& chain) {
   for (const auto& piece : chain.garment.pieces) {
     SCOPED_TRACE(piece.name);
+    if (chain.report.pieces[piece.name].contains("split_from")) continue;  // a part made after remeshing
     const auto& after = chain.report.pieces[piece.name]["remesh"]["after"];
     ASSERT_TRUE(after.is_object());
     EXPECT_GE(after["min_angle_deg"].get<double>(), 20.0);
@@ -263,12 +264,13 @@ TEST(scenes, tights_scene_cuts_sixteen_disks_sewn_on_thirty_four_seams_with_qual
 // The whole chain on the tights at 16 mm (15.3k faces, every piece sewn all round): the solve
 // takes about 3 minutes on two cores, so it runs only when PATTERN_SLOW_TESTS is set. Since the
 // eighth session's bound pivoting and ratio test it converges first-order optimal (346
-// iterations; before, it stalled flat after about 25, short of optimality), and every piece
-// lays flat without a flip or a crossing. Where a piece's exactly flat lengths do not embed
-// (its exact layout crosses its own boundary: right_back at this resolution), its pattern
-// cannot give them, and the seams along it differ; the stage must then say so for each such
-// seam. Every other seam has one flat length on both sides. (docs/remesh_and_cut.md)
-TEST(scenes, tights_chain_converges_to_valid_flat_pieces_whose_sewn_sides_match_or_are_reported) {
+// iterations; before, it stalled flat after about 25, short of optimality). One piece,
+// right_back at this resolution, has exactly flat lengths whose exact layout crosses its own
+// boundary, so no one pattern of it gives them; the flattening splits it along the cut it
+// finds (flatten.split_overlap) into two patterns that do, sewn by a new seam. So every pattern
+// gives its lengths exactly, without a flip or a crossing, and every seam, the new one and the
+// two it divides included, has one flat length on both sides. (docs/remesh_and_cut.md)
+TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_splitting_what_does_not_embed) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
   if (!std::getenv("PATTERN_SLOW_TESTS")) GTEST_SKIP() << "slow (solves 15k faces for minutes): set PATTERN_SLOW_TESTS=1";
   testing::TempDir dir;
@@ -277,54 +279,48 @@ TEST(scenes, tights_chain_converges_to_valid_flat_pieces_whose_sewn_sides_match_
     // So that an invalid pattern is reported below for every piece, not as the first one's error.
     scene.sections["flatten"]["require_valid"] = false;
   });
-  ASSERT_EQ(chain.garment.pieces.size(), 16u);
   expect_remesh_quality(chain);
-  ASSERT_EQ(chain.garment.seams.size(), 34u);
   const auto& solve = record_of(chain, "solve.relax").figures;
   EXPECT_TRUE(solve["converged"].get<bool>()) << solve["iterations"];
   EXPECT_LE(solve["history"]["stationarity"].back().get<double>(), 1e-5);
-  std::set<std::string> not_embedded;
   for (const auto& piece : chain.garment.pieces) {
     SCOPED_TRACE(piece.name);
     const auto& report = chain.report.pieces[piece.name];
-    EXPECT_LT(report["solve"]["E_theta_max"].get<double>(), 1e-9);  // measured: at most 2.1e-13
+    if (report.contains("solve")) EXPECT_LT(report["solve"]["E_theta_max"].get<double>(), 1e-9);  // at most 2.1e-13
     const auto& validity = report["flatten"]["validity"];
     EXPECT_EQ(validity["flipped_triangles"].get<int>(), 0);
     EXPECT_EQ(validity["boundary_crossings"].get<int>(), 0);
     EXPECT_EQ(validity["non_finite_positions"].get<int>(), 0);
-    if (report["flatten"]["E_L"].get<double>() > 1e-9) {
-      // Lengths that do not embed: the exact layout realised them, but crossed its boundary.
-      EXPECT_LE(report["flatten"]["E_L_layout"].get<double>(), 1e-9);
-      EXPECT_EQ(report["flatten"]["refine_start"].get<std::string>(), "tutte");
-      // And the report says where a cut would part what lies on itself, checked by laying out
-      // both parts (measured on right_back: 33.8 mm, parting 6 of 6 overlapping face pairs).
-      const auto& cut = report["flatten"]["overlap_cut"];
-      ASSERT_TRUE(cut.is_object()) << report["flatten"].dump(1);
-      EXPECT_GT(cut["crossings"].get<int>(), 0);
-      EXPECT_TRUE(cut["parts_valid"].get<bool>());
-      std::cout << piece.name << ": overlap cut " << cut["length_mm"] << " mm, " << cut["points"].size() << " points, separates "
-                << cut["separated"] << " of " << cut["overlaps"] << " overlaps (" << cut["crossings"]
-                << " crossings), parts valid " << cut["parts_valid"] << std::endl;
-      not_embedded.insert(piece.name);
-    } else {
-      // No cut is proposed for a pattern that gives its lengths, even where their least-squares
-      // layout only touched its own boundary (measured: three pieces, 1e-11 from valid).
-      EXPECT_FALSE(report["flatten"].contains("overlap_cut")) << report["flatten"]["overlap_cut"];
-    }
+    EXPECT_LE(report["flatten"]["E_L"].get<double>(), 1e-9);
+    // No cut is proposed for a pattern that gives its lengths, even where their least-squares
+    // layout only touched its own boundary (measured: three pieces, 1e-11 from valid).
+    EXPECT_FALSE(report["flatten"].contains("overlap_cut")) << report["flatten"]["overlap_cut"];
   }
-  EXPECT_LE(not_embedded.size(), 2u) << "most pieces must embed";
-  const auto& flatten = record_of(chain, "flatten.lengths");
+  // The pieces that were split: as one, the exact layout realised their lengths but crossed its
+  // boundary, and the cut parts what lies on itself, checked by laying out both parts.
+  size_t splits = 0, divided_runs = 0;
+  for (const auto& [name, report] : chain.report.pieces.items()) {
+    if (!report.contains("split")) continue;
+    SCOPED_TRACE(name);
+    ++splits;
+    EXPECT_GT(report["flatten"]["E_L"].get<double>(), 1e-9);
+    EXPECT_LE(report["flatten"]["E_L_layout"].get<double>(), 1e-9);
+    const auto& cut = report["flatten"]["overlap_cut"];
+    EXPECT_GT(cut["crossings"].get<int>(), 0);
+    EXPECT_TRUE(cut["parts_valid"].get<bool>());
+    for (const auto& divided : report["split"]["divided_seams"]) divided_runs += divided["into"].size() - 1;
+    std::cout << name << ": split along a cut of " << cut["length_mm"] << " mm, " << cut["points"].size()
+              << " points, separating " << cut["separated"] << " of " << cut["overlaps"] << " overlaps (" << cut["crossings"]
+              << " crossings), as one piece E_L " << report["flatten"]["E_L"] << "; " << report["split"].dump() << std::endl;
+  }
+  EXPECT_GE(splits, 1u) << "right_back's lengths do not embed at 16 mm";
+  EXPECT_LE(splits, 2u) << "most pieces must embed";
+  EXPECT_EQ(chain.garment.pieces.size(), 16u + splits);
+  // 34 seams of the scene; per split the new one, and a run more per seam its cut divided.
+  EXPECT_EQ(chain.garment.seams.size(), 34u + splits + divided_runs);
   for (const auto& seam : chain.garment.seams) {
     SCOPED_TRACE(seam.name);
-    const Piece &a = chain.garment.pieces[seam.side_a.piece], &b = chain.garment.pieces[seam.side_b.piece];
-    const double difference = sewn_length_difference(chain.garment, seam);
-    if (!not_embedded.count(a.name) && !not_embedded.count(b.name)) {
-      EXPECT_LT(difference, 1e-6);  // measured: 1.7e-15
-    } else if (difference > 1e-6) {
-      bool warned = false;
-      for (const std::string& w : flatten.warnings) warned |= w.find("seam " + seam.name + ":") != std::string::npos;
-      EXPECT_TRUE(warned) << "no warning for a seam whose sides differ by " << difference;
-    }
+    EXPECT_LT(sewn_length_difference(chain.garment, seam), 1e-6);  // measured: 1.7e-15 before the splits
   }
 }
 

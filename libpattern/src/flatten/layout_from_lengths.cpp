@@ -132,12 +132,6 @@ int tutte_layout(const TriangleMesh& mesh, const Topology& topo, const std::vect
   std::vector<int> component_of(mesh.positions.size(), -1);
   for (int f = 0; f < mesh.face_count(); ++f)
     for (int v : mesh.triangles[f]) component_of[v] = topo.face_component[f];
-  // Edge ids by vertex pair, for the loop's rest lengths.
-  auto edge_between = [&](int a, int b) {
-    for (const int* e = topo.vertex_edges.begin(a); e != topo.vertex_edges.end(a); ++e)
-      if (topo.other_vertex(*e, a) == b) return *e;
-    return -1;
-  };
   int done = 0;
   std::vector<char> fixed(mesh.positions.size(), 0);
   std::vector<int> unknown(mesh.positions.size(), -1);
@@ -147,7 +141,7 @@ int tutte_layout(const TriangleMesh& mesh, const Topology& topo, const std::vect
     const int n = static_cast<int>(loop.size());
     std::vector<double> run(n + 1, 0.0);
     for (int k = 0; k < n; ++k) {
-      const int e = edge_between(loop[k], loop[(k + 1) % n]);
+      const int e = topo.edge_between(loop[k], loop[(k + 1) % n]);
       run[k + 1] = run[k] + (e >= 0 ? rest_lengths[e] : 1.0);
     }
     const double radius = run[n] / (2.0 * std::acos(-1.0));

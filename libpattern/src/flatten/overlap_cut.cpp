@@ -18,12 +18,6 @@
 namespace pattern {
 namespace {
 
-int edge_between(const Topology& topo, int a, int b) {
-  for (const int* e = topo.vertex_edges.begin(a); e != topo.vertex_edges.end(a); ++e)
-    if (topo.other_vertex(*e, a) == b) return *e;
-  return -1;
-}
-
 // The interior edges a shortest path of faces from `from` to `to` crosses (breadth first over
 // interior edges, neighbours in face-edge order, so the path is the same every run).
 std::vector<int> dual_path_edges(const Topology& topo, int from, int to) {
@@ -125,7 +119,7 @@ bool parts_lay_out_validly(const TriangleMesh& mesh, const Topology& topo, const
     for (size_t e = 0; e < lengths.size(); ++e) {
       const int a = split.source_vertex[piece.source_vertex[piece_topo.edges[e][0]]];
       const int b = split.source_vertex[piece.source_vertex[piece_topo.edges[e][1]]];
-      const int original = edge_between(topo, a, b);
+      const int original = topo.edge_between(a, b);
       if (original < 0) return false;
       lengths[e] = rest_lengths[original];
     }

@@ -46,12 +46,6 @@ int nearest_vertex_of_face(const TriangleMesh& mesh, int face, const Vec3& p) {
   return best;
 }
 
-int edge_between(const Topology& topo, int a, int b) {
-  for (const int* pe = topo.vertex_edges.begin(a); pe != topo.vertex_edges.end(a); ++pe)
-    if (topo.other_vertex(*pe, a) == b) return *pe;
-  return -1;
-}
-
 std::string point_label(const SeamCurve& curve, size_t i) {
   return "curve '" + curve.name + "' point " + std::to_string(i + 1) + " of " + std::to_string(curve.points.size()) +
          " " + format_point(curve.points[i]);
@@ -200,7 +194,7 @@ CutResult cut_into_pieces(const TriangleMesh& mesh, const CutOptions& options, s
     for (size_t i = 0; i + 1 < n; ++i) {
       const int a = paths[c][i], b = paths[c][i + 1];
       info.length += (region.positions[a] - region.positions[b]).norm();
-      const int e = edge_between(region_topo, a, b);
+      const int e = region_topo.edge_between(a, b);
       if (e >= 0 && !region_topo.is_boundary_edge(e)) {
         ++info.cut_edges;
         cuts.push_back({a, b});
@@ -249,7 +243,7 @@ CutResult cut_into_pieces(const TriangleMesh& mesh, const CutOptions& options, s
     const Topology topo = build_topology(piece.mesh, what + " piece '" + piece.name + "'");
     for (int e = 0; e < topo.edge_count(); ++e) {
       if (!topo.is_boundary_edge(e)) continue;
-      const int re = edge_between(region_topo, piece.region_vertex[topo.edges[e][0]],
+      const int re = region_topo.edge_between(piece.region_vertex[topo.edges[e][0]],
                                   piece.region_vertex[topo.edges[e][1]]);
       if (re >= 0 && !region_topo.is_boundary_edge(re)) ++piece.cut_boundary_edges;
     }

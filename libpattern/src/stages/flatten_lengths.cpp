@@ -1,5 +1,7 @@
 // flatten.lengths: lays every piece's relaxed lengths flat (flatten/from_lengths.h).
+#include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include "pattern/error.h"
 #include "pattern/format.h"
@@ -7,6 +9,7 @@
 #include "pattern/flatten/from_lengths.h"
 #include "pattern/io/export_report.h"
 #include "pattern/mesh/geometry.h"
+#include "pattern/mesh/split_piece.h"
 #include "stages/stages.h"
 
 namespace pattern::stages {
@@ -34,8 +37,9 @@ void refuse_what_cannot_be_flat(const Piece& piece, bool require_valid) {
 
 // The exact layout of the lengths lies on itself: the cut that would separate the overlapping
 // parts goes into the report as points in the scene's units (those of its "cut" curves), and
-// a warning says so. The pattern itself is still laid out as before (from Tutte's embedding).
-void report_overlap_cut(StageContext& ctx, const Piece& piece, const OverlapCut& cut, nlohmann::json& figures) {
+// a warning says so, and whether the piece is split there (`not_split`: why not, or empty).
+void report_overlap_cut(StageContext& ctx, const Piece& piece, const OverlapCut& cut, const std::string& not_split,
+                        nlohmann::json& figures) {
   const double per_unit = millimetres_per(ctx.scene.units);
   nlohmann::json points = nlohmann::json::array();
   for (const int v : cut.path) {
@@ -46,15 +50,64 @@ void report_overlap_cut(StageContext& ctx, const Piece& piece, const OverlapCut&
                             {"separated", cut.separated},   {"length_mm", cut.length},
                             {"parts_valid", cut.parts_valid}, {"units", std::string(to_string(ctx.scene.units))},
                             {"points", points}};
+  const bool split = cut.parts_valid && not_split.empty();
   std::string advice = "no cut from boundary to boundary separates the parts that lie on each other";
   if (!cut.path.empty())
     advice = "a cut of " + format_number(cut.length) + " mm along the " + std::to_string(cut.path.size()) +
              " points in report.json (pieces." + piece.name + ".flatten.overlap_cut) separates " +
              std::to_string(cut.separated) + " of the " + std::to_string(cut.overlaps) + " overlaps" +
-             (cut.parts_valid ? ", and both parts then lay out exactly without overlap: the piece needs a further seam there"
-                              : ", but its parts do not both lay out without overlap");
+             (!cut.parts_valid ? ", but its parts do not both lay out without overlap"
+              : split          ? ", and both parts lay out exactly without overlap: the piece is split there"
+                               : ", and both parts then lay out exactly without overlap: the piece needs a further seam "
+                                 "there (" + not_split + ")");
   ctx.warn(piece.name + ": its relaxed lengths are exactly flat but lay out overlapping themselves (" +
-           std::to_string(cut.crossings) + " boundary crossings), so the pattern misses them; " + advice);
+           std::to_string(cut.crossings) + " boundary crossings), so " +
+           (split ? "no one pattern of it gives them; " : "the pattern misses them; ") + advice);
+}
+
+// Splits a run cannot chain without end: each needs a cut that parts both parts exactly.
+constexpr int max_splits = 16;
+
+// Splits the piece along the cut into two patterns sewn by a new seam (split_piece.h), named
+// "<piece>_1" and "<piece>_2", so that the piece's report entry (remesh, solve, the flattening
+// as one) keeps describing the piece as the solve saw it. The solve took it as one, so the new
+// seam's bars keep their strain, where a seam's would be unstrained (the paper's assumption 5):
+// the warning says how much, and how to solve it as a seam.
+void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut) {
+  const Piece& before = ctx.garment.pieces[p];
+  const std::string name = before.name;
+  std::optional<double> mean_strain;
+  if (before.strains.size() == before.topology.edges.size()) {
+    double sum = 0.0;
+    for (size_t k = 0; k + 1 < cut.path.size(); ++k) sum += before.strains[before.topology.edge_between(cut.path[k], cut.path[k + 1])];
+    mean_strain = sum / static_cast<double>(cut.path.size() - 1);
+  }
+  std::vector<int> anchors_on_cut;
+  for (const Anchor& a : before.anchors)
+    if (std::find(cut.path.begin(), cut.path.end(), a.vertex) != cut.path.end()) anchors_on_cut.push_back(a.vertex);
+  const std::string first = unused_piece_name(ctx.garment, name + "_1");
+  const std::string second = unused_piece_name(ctx.garment, name + "_2");
+  const std::string seam_name = unused_seam_name(ctx.garment, first + "+" + second);
+  const PieceSplit split = split_piece_along_path(ctx.garment, p, cut.path, first, second, seam_name);
+
+  nlohmann::json record = {{"into", {first, second}}, {"seam", seam_name}, {"divided_seams", nlohmann::json::array()}};
+  if (mean_strain) record["seam_mean_strain"] = *mean_strain;
+  for (const DividedSeam& d : split.divided_seams) {
+    nlohmann::json runs = nlohmann::json::array();
+    for (const int s : d.runs) runs.push_back(ctx.garment.seams[s].name);
+    record["divided_seams"].push_back({{"seam", d.name}, {"into", runs}});
+  }
+  ctx.piece_report(name)["split"] = record;
+  for (const std::string& part : {first, second}) ctx.piece_report(part)["split_from"] = name;
+  ctx.warn(name + ": split along the cut into '" + first + "' and '" + second + "', sewn by the new seam '" + seam_name +
+           "'" +
+           (mean_strain ? ", whose bars the solve stretched by " + format_number(100.0 * *mean_strain) + " % on average"
+                        : std::string()) +
+           " (the solve took the piece as one; a seam it knows of would have unstrained bars): sew it with a stretch "
+           "stitch, or add the cut to the scene's \"cut\" curves and run again");
+  for (const int v : anchors_on_cut)
+    ctx.warn(name + ": the anchor at vertex " + std::to_string(v) + " lies on the cut, now on the boundary of '" + first +
+             "': the pressure its pattern gives there counts the bars of that side only");
 }
 
 class FlattenLengthsStage final : public Stage {
@@ -78,6 +131,9 @@ class FlattenLengthsStage final : public Stage {
         {"propose_cut", OptionType::boolean, true, {}, {}, {}, "",
          "where a pattern misses its lengths because their exact layout lies on itself, report a cut that would "
          "part the overlapping faces (pieces.<piece>.flatten.overlap_cut)"},
+        {"split_overlap", OptionType::boolean, true, {}, {}, {}, "",
+         "where that cut parts the overlap (both parts lay out exactly), split the piece along it into two patterns "
+         "sewn by a new seam (off: keep one pattern that misses its lengths)"},
         {"require_valid", OptionType::boolean, true, {}, {}, {}, "",
          "fail the run when a pattern has flipped triangles or a self-overlapping boundary (false: write it, with a "
          "warning)"},
@@ -95,8 +151,12 @@ class FlattenLengthsStage final : public Stage {
     options.refine.max_iterations = ctx.options.integer("max_iterations");
     options.refine.residual_tolerance = ctx.options.number("tolerance");
     options.propose_cut = ctx.options.boolean("propose_cut");
-    int flattened = 0;
-    for (auto& piece : ctx.garment.pieces) {
+    const bool split_overlap = options.propose_cut && ctx.options.boolean("split_overlap");
+    int flattened = 0, splits = 0;
+    // Indexed: a split replaces this piece by its larger part, flattened again at once, and
+    // appends the other part, flattened when the loop reaches it.
+    for (size_t p = 0; p < ctx.garment.pieces.size(); ++p) {
+      Piece& piece = ctx.garment.pieces[p];
       refuse_what_cannot_be_flat(piece, ctx.options.boolean("require_valid"));
       const bool geometric = piece.rest_lengths.size() != piece.topology.edges.size();
       if (geometric)
@@ -113,7 +173,20 @@ class FlattenLengthsStage final : public Stage {
       piece.flat_positions = result.positions;
       nlohmann::json figures = to_json(result);
       figures["geometric"] = geometric;
-      if (result.overlap_cut.crossings > 0) report_overlap_cut(ctx, piece, result.overlap_cut, figures);
+      const std::string not_split = !split_overlap ? "\"flatten\": {\"split_overlap\": true} splits it"
+                                    : geometric     ? "not split: the pattern is geometric, without rest lengths"
+                                    : splits >= max_splits ? "not split: this run split " + std::to_string(max_splits) +
+                                                                 " pieces already"
+                                                           : "";
+      if (result.overlap_cut.crossings > 0) report_overlap_cut(ctx, piece, result.overlap_cut, not_split, figures);
+      if (result.overlap_cut.parts_valid && not_split.empty()) {
+        figures["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        ctx.piece_report(piece.name)["flatten"] = figures;  // the piece as one
+        split_at_overlap_cut(ctx, static_cast<int>(p), result.overlap_cut);
+        ++splits;
+        --p;  // lay out the part that took its place (size_t wraps, and ++p brings it back)
+        continue;
+      }
       figures["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       ctx.piece_report(piece.name)["flatten"] = figures;
       if (!result.validity.valid() && ctx.options.boolean("require_valid"))

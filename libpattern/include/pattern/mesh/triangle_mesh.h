@@ -58,6 +58,12 @@ struct Topology {
   int edge_count() const { return static_cast<int>(edges.size()); }
   bool is_boundary_edge(int e) const { return edge_faces[e][1] < 0; }
   int other_vertex(int e, int v) const { return edges[e][0] == v ? edges[e][1] : edges[e][0]; }
+  // The edge joining vertices a and b, or -1.
+  int edge_between(int a, int b) const {
+    for (const int* e = vertex_edges.begin(a); e != vertex_edges.end(a); ++e)
+      if (other_vertex(*e, a) == b) return *e;
+    return -1;
+  }
   // Euler characteristic V - E + F of the whole mesh (isolated vertices not counted).
   int euler_characteristic(int referenced_vertex_count) const {
     return referenced_vertex_count - edge_count() + static_cast<int>(face_edges.size());
