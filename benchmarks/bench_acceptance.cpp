@@ -276,7 +276,9 @@ json garment_metrics(const RelaxResult& r) {
   json m = {{"E_theta_max", number(theta_max)}, {"E_theta_mean", number(interior ? theta_sum / interior : 0.0)},
             {"E_F", number(r.E_F)}, {"E_F_relative", number(e_f_relative)}, {"strain_min", number(bars ? strain_min : 0.0)},
             {"strain_mean", number(bars ? strain_sum / bars : 0.0)}, {"strain_max", number(bars ? strain_max : 0.0)},
-            {"bars_at_zero", at_zero}, {"bars", bars}, {"interior_vertices", interior}};
+            {"bars_at_zero", at_zero}, {"bars", bars}, {"interior_vertices", interior},
+            {"equilibrium_nodes", r.equilibrium_nodes},
+            {"E_F_per_node", number(r.equilibrium_nodes ? r.E_F / r.equilibrium_nodes : 0.0)}};
   if (ep_count) {
     m["E_P"] = number(ep_sum / ep_count);
     if (p0_sum > 0) m["E_P_relative"] = number(ep_sum / p0_sum);
@@ -285,8 +287,9 @@ json garment_metrics(const RelaxResult& r) {
 }
 
 // Table 1 of the paper (paper mode) or the default mode's own criterion; `failed` lists what
-// missed, with the figure.
-json criterion(const std::string& mode, const json& m) {
+// missed, with the figure. `e_f` is the key Table 1's E_F is read as: "E_F", eq. 22's sum over
+// nodes as printed, or "E_F_per_node", its mean (docs/solver.md, "Why paper mode misses E_F").
+json criterion(const std::string& mode, const json& m, const char* e_f = "E_F") {
   json failed = json::array();
   auto check = [&](const char* key, double limit, bool at_most) {
     if (!m.contains(key)) return;
@@ -303,9 +306,10 @@ json criterion(const std::string& mode, const json& m) {
   if (mode == "paper") {
     check("E_theta_max", 0.038, true);
     check("E_theta_mean", 2.8e-3, true);
-    check("E_F", 3.2e-3, true);
+    check(e_f, 3.2e-3, true);
     check("E_P", 1.6e-4, true);  // only with pressure anchors
-    return {{"name", "Table 1: E_theta_max <= 0.038, E_theta_mean <= 2.8e-3, E_F <= 3.2e-3, E_P <= 1.6e-4"},
+    return {{"name", std::string("Table 1: E_theta_max <= 0.038, E_theta_mean <= 2.8e-3, ") + e_f +
+                         " <= 3.2e-3, E_P <= 1.6e-4"},
             {"met", failed.empty()}, {"failed", failed}};
   }
   check("E_theta_max", 1e-9, true);
@@ -345,6 +349,7 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
           row["final_stationarity"] = number(r.history.back().stationarity);
         row["metrics"] = garment_metrics(r);
         row["criterion"] = criterion(mode_name, row["metrics"]);
+        if (mode_name == "paper") row["criterion_per_node"] = criterion(mode_name, row["metrics"], "E_F_per_node");
         json pieces = json::object();
         for (const PieceRelaxResult& p : r.pieces) {
           const RelaxMetrics& m = p.metrics;
@@ -428,10 +433,11 @@ void print_tables(const json& results, const Args& args) {
     std::printf("%-18s %-7s %2s %4s %4s %5s %4s %9s %9s %9s %9s %7s %9s %9s %9s %9s %9s %5s %6s %4s\n", "mesh", "mode", "an", "it",
                 "conv", "stall", "ip", "stat", "Eth_max", "Eth_mean", "E_F", "E_F_rel", "E_P", "E_P_rel", "eps_min", "eps_mean", "eps_max", "zero", "cpu_s",
                 "met");
+    std::printf("(paper mode: met = Table 1 with E_F as eq. 22's sum over nodes; met/node, after it, with E_F per node)\n");
     for (const json& r : results["real_meshes"]["runs"]) {
       const json m = r.value("metrics", json::object());
       const int ip = r.value("interior_point_from", -1);
-      std::printf("%-18s %-7s %2d %4s %4s %5s %4s %9s %9s %9s %9s %7s %9s %9s %9s %9s %9s %5s %6s %4s%s\n",
+      std::printf("%-18s %-7s %2d %4s %4s %5s %4s %9s %9s %9s %9s %7s %9s %9s %9s %9s %9s %5s %6s %4s%s%s\n",
                   r["mesh"].get<std::string>().c_str(), r["mode"].get<std::string>().c_str(), r["anchors"].get<int>(),
                   fmt(r.value("iterations", json()), "%.0f").c_str(), yes_no(r, "converged").c_str(), yes_no(r, "stalled").c_str(),
                   ip > 0 ? std::to_string(ip).c_str() : "-", fmt(r.value("final_stationarity", json())).c_str(),
@@ -442,6 +448,11 @@ void print_tables(const json& results, const Args& args) {
                   fmt(m.value("strain_mean", json())).c_str(), fmt(m.value("strain_max", json())).c_str(),
                   fmt(m.value("bars_at_zero", json()), "%.0f").c_str(), fmt(r.value("cpu_seconds", json()), "%.1f").c_str(),
                   r.contains("criterion") ? (r["criterion"]["met"].get<bool>() ? "yes" : "no") : "-",
+                  (r.contains("criterion_per_node")
+                       ? std::string(" E_F/node ") + fmt(m.value("E_F_per_node", json())) + ", met/node " +
+                             (r["criterion_per_node"]["met"].get<bool>() ? "yes" : "no")
+                       : std::string())
+                      .c_str(),
                   r.contains("error") ? ("  " + r["error"].get<std::string>()).c_str() : "");
     }
   }

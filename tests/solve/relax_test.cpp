@@ -392,7 +392,13 @@ TEST(relax_paper, garment_E_F_counts_sewn_nodes_once_and_E_F_relative_is_rms_per
     const RelaxMetrics& m = r.pieces[p].metrics;
     const double expected = std::sqrt(m.E_F / piece.mesh.vertex_count()) / (free_sum / free_bars);
     EXPECT_NEAR(m.E_F_relative, expected, 1e-12 * expected) << piece.name;
+    EXPECT_EQ(m.equilibrium_nodes, piece.mesh.vertex_count()) << piece.name;
   }
+  // The garment's nodes: every vertex, each group of sewn vertices once.
+  int sewn_members = 0;
+  for (const auto& node : g.sewn_nodes) sewn_members += static_cast<int>(node.size());
+  EXPECT_EQ(r.equilibrium_nodes, g.pieces[0].mesh.vertex_count() + g.pieces[1].mesh.vertex_count() - sewn_members +
+                                     static_cast<int>(g.sewn_nodes.size()));
 }
 
 Garment scaled_cylinder(double k, double pressure) {

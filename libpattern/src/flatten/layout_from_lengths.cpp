@@ -123,12 +123,7 @@ void layout_component(const TriangleMesh& mesh, const Topology& topo, const std:
 
 int tutte_layout(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& rest_lengths,
                  std::vector<Vec2>& positions) {
-  std::vector<std::vector<int>> loops_of(topo.component_count);
-  for (size_t l = 0; l < topo.boundary_loops.size(); ++l) {
-    const int v = topo.boundary_loops[l][0];
-    const int f = *topo.vertex_faces.begin(v);
-    loops_of[topo.face_component[f]].push_back(static_cast<int>(l));
-  }
+  const std::vector<std::vector<int>> loops_of = topo.component_loops();
   std::vector<int> component_of(mesh.positions.size(), -1);
   for (int f = 0; f < mesh.face_count(); ++f)
     for (int v : mesh.triangles[f]) component_of[v] = topo.face_component[f];

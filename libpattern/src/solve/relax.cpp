@@ -291,6 +291,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
     mt.E_theta_max = std::max(mt.E_theta_max, d);
     ++mt.interior_vertices;
   }
+  result.equilibrium_nodes = static_cast<int>(model.nodes.size());
   std::vector<double> eq_sum(np, 0.0);
   std::vector<int> eq_rows(np, 0), eq_nodes(np, 0);
   for (size_t i = 0; i < model.nodes.size(); ++i) {
@@ -330,6 +331,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       }
     free_strain = free_bars ? free_strain / free_bars : 0.0;
     if (eq_nodes[p] && free_strain > 0) mt.E_F_relative = std::sqrt(mt.E_F / eq_nodes[p]) / free_strain;
+    mt.equilibrium_nodes = eq_nodes[p];
   }
   // Anchors.
   std::vector<double> ep_sum(np, 0.0), p0_sum(np, 0.0);

@@ -24,6 +24,18 @@ void refuse_what_cannot_be_flat(const Piece& piece, bool require_valid) {
     throw Error(ErrorCode::bad_mesh,
                 piece.name + ": the piece is closed (it has no boundary edge), so it cannot be laid flat as one pattern",
                 "cut it open along seam curves (a \"cut\" section, seams.cut) or give the mesh its openings");
+  // A closed part of a piece with several parts (a sphere beside a disk) is no better.
+  const std::vector<std::vector<int>> loops = piece.topology.component_loops();
+  for (size_t c = 0; c < loops.size(); ++c)
+    if (loops[c].empty()) {
+      const auto& fc = piece.topology.face_component;
+      throw Error(ErrorCode::bad_mesh,
+                  piece.name + ": part " + std::to_string(c + 1) + " of its " + std::to_string(loops.size()) +
+                      " connected parts (" + std::to_string(std::count(fc.begin(), fc.end(), static_cast<int>(c))) +
+                      " faces, from face " + std::to_string(std::find(fc.begin(), fc.end(), static_cast<int>(c)) - fc.begin()) +
+                      ") is closed (it has no boundary edge), so it cannot be laid flat",
+                  "remove that part from the mesh, or cut it open along seam curves (seams.cut)");
+    }
   const int handles = piece.topology.genus();
   if (require_valid && handles > 0)
     throw Error(ErrorCode::bad_mesh,

@@ -90,6 +90,7 @@ class SolveRelaxStage final : public Stage {
           {"E_P_relative", optional_number(m.E_P_relative)},
           {"E_F", m.E_F},
           {"E_F_relative", m.E_F_relative},
+          {"equilibrium_nodes", m.equilibrium_nodes},
           {"equilibrium_rms", m.equilibrium_rms},
           {"E_theta_mean", m.E_theta_mean},
           {"E_theta_max", m.E_theta_max},

@@ -74,6 +74,13 @@ struct Topology {
     for (int v = 0; v + 1 < static_cast<int>(vertex_faces.offsets.size()); ++v) referenced += vertex_faces.size(v) > 0;
     return (2 * component_count - euler_characteristic(referenced) - static_cast<int>(boundary_loops.size())) / 2;
   }
+  // The boundary loops of each component (indices into boundary_loops), #components rows.
+  std::vector<std::vector<int>> component_loops() const {
+    std::vector<std::vector<int>> loops(component_count);
+    for (size_t l = 0; l < boundary_loops.size(); ++l)
+      loops[face_component[*vertex_faces.begin(boundary_loops[l][0])]].push_back(static_cast<int>(l));
+    return loops;
+  }
   // One component with one boundary loop and no handle: what can be laid flat as one pattern.
   bool is_disk() const { return component_count == 1 && boundary_loops.size() == 1 && genus() == 0; }
 };

@@ -87,6 +87,7 @@ struct RelaxMetrics {
   // size-free form, sqrt(E_F / nodes) / mean strain of the piece's non-sewn bars: the RMS
   // tangent residual per node relative to the strain level (0 where there is no strain).
   double E_F_relative = 0;
+  int equilibrium_nodes = 0;  // the nodes E_F sums over: E_F / this is its mean per node
   double equilibrium_rms = 0;  // RMS of the mode's equilibrium rows (Pa for membrane forces)
   double E_theta_mean = 0;  // eq. 23, rad, over interior vertices
   double E_theta_max = 0;   // eq. 24, rad
@@ -158,6 +159,7 @@ struct RelaxResult {
   double initial_strain = 0;  // paper mode: the start
   double seconds = 0;
   double E_F = 0;       // eq. 22 over the whole garment, each sewn node counted once
+  int equilibrium_nodes = 0;  // the garment's nodes, each sewn node once
   std::string backend;  // which sparse Cholesky ran
   std::vector<std::string> warnings;
   std::vector<RelaxDiagnosis> diagnoses;
