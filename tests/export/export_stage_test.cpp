@@ -15,6 +15,7 @@
 #include "pattern/mesh/sew.h"
 #include "pattern/pipeline/registry.h"
 #include "support/garment_fixtures.h"
+#include "support/mesh_fixtures.h"
 #include "support/run_tool.h"
 
 namespace pattern {
@@ -201,6 +202,45 @@ TEST_F(ExportStage, seams_keep_equal_flat_lengths_on_both_sides) {
   const auto checks = check_seam_lengths(garment, layouts);
   ASSERT_EQ(checks.size(), 2u);
   for (const auto& c : checks) EXPECT_TRUE(c.equal) << c.seam << " " << c.relative_difference;
+}
+
+// A piece that flatten.lengths splits (a strip of exactly flat lengths turning 400 degrees,
+// overlap_cut.h) is exported as its two parts, like any pieces: their folders, one DXF block
+// each, and edges.csv with every part's bars at their rest lengths.
+TEST(ExportStageSplit, the_two_parts_of_a_split_piece_are_exported_as_pieces_with_their_seam) {
+  const testing::Spiral s = testing::flat_spiral_strip(40);
+  Garment garment;
+  garment.pieces.push_back(make_piece("strip", s.mesh));
+  garment.pieces[0].rest_lengths = s.lengths;
+  garment.pieces[0].strains.assign(s.lengths.size(), 0.1);
+  TempDir dir;
+  OutputDir output(dir / "out");
+  RunReport report;
+  Scene scene;
+  run_stage("flatten.lengths", garment, output, report, scene);
+  ASSERT_EQ(garment.pieces.size(), 2u);
+  run_stage("io.export", garment, output, report, scene);
+  output.commit();
+  const auto out = dir / "out";
+  for (const Piece& piece : garment.pieces) {
+    SCOPED_TRACE(piece.name);
+    EXPECT_TRUE(std::filesystem::exists(out / piece.name / "pattern.obj"));
+    EXPECT_TRUE(std::filesystem::exists(out / piece.name / "pattern.svg"));
+    const auto lines = lines_of(out / piece.name / "edges.csv");
+    ASSERT_EQ(lines.size(), static_cast<size_t>(piece.topology.edge_count()) + 1) << "a header and one row per bar";
+  }
+  EXPECT_FALSE(std::filesystem::exists(out / "strip")) << "the piece as one is not written";
+  const std::string script = R"(
+import sys, ezdxf
+doc = ezdxf.readfile(sys.argv[1])
+blocks = sorted(b.name for b in doc.blocks if not b.name.startswith('*'))
+assert blocks == ['strip_1', 'strip_2'], blocks
+print('ok')
+)";
+  const auto [status, text] = python(dir, script, (out / "pattern.dxf").string());
+  EXPECT_EQ(status, 0) << text;
+  const std::string svg = testing::read_file(out / "strip_1" / "pattern.svg");
+  EXPECT_NE(svg.find("strip_1+strip_2"), std::string::npos) << "the new seam is labelled";
 }
 
 TEST(ExportStageGeometric, without_rest_lengths_edges_csv_has_rest_equal_length_and_no_pattern_files) {

@@ -55,17 +55,20 @@ TEST(FlattenStage, a_closed_piece_is_refused_as_a_bad_mesh_with_a_cut_hint) {
 // A closed part beside an open one (an octahedron in the same piece as a disk) cannot be laid
 // flat either: refused before the solve and when the stage runs, with the part named.
 TEST(FlattenStage, a_closed_part_of_a_piece_with_several_parts_is_refused_with_the_part_named) {
-  TriangleMesh mesh = make_flat_disk({.radius = 30, .edge_length = 8});
-  const int disk_faces = mesh.face_count(), offset = mesh.vertex_count();
-  for (const Vec3& p : testing::octahedron().positions) mesh.positions.push_back(10 * p + Vec3(100, 0, 0));
-  for (const auto& t : testing::octahedron().triangles) mesh.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  // The octahedron first, so that the closed part is part 1 (and a check of part 1 alone, or
+  // of the last part alone, misses nothing).
+  TriangleMesh mesh = testing::octahedron();
+  for (Vec3& p : mesh.positions) p = 10 * p + Vec3(100, 0, 0);
+  const TriangleMesh disk = make_flat_disk({.radius = 30, .edge_length = 8});
+  const int offset = mesh.vertex_count();
+  for (const Vec3& p : disk.positions) mesh.positions.push_back(p);
+  for (const auto& t : disk.triangles) mesh.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
   Garment g;
   g.pieces.push_back(piece_of(mesh, true));
   ASSERT_EQ(g.pieces[0].topology.component_count, 2);
   ASSERT_EQ(g.pieces[0].topology.boundary_loops.size(), 1u);
   const Stage* stage = builtin_registry().find("flatten.lengths");
-  const std::string expected =
-      "part 2 of its 2 connected parts (8 faces, from face " + std::to_string(disk_faces) + ") is closed";
+  const std::string expected = "part 1 of its 2 connected parts (8 faces, from face 0) is closed";
   for (const bool early : {true, false}) {
     try {
       if (early)

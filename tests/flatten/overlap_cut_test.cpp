@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <set>
 
 #include "pattern/flatten/layout_from_lengths.h"
 #include "pattern/flatten/pattern_validity.h"
@@ -12,45 +13,15 @@
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/geometry.h"
 #include "pattern/pipeline/registry.h"
+#include "support/mesh_fixtures.h"
 #include "support/run_tool.h"
 
 namespace pattern {
 namespace {
 
-constexpr double pi = std::numbers::pi;
-
-// A strip of 3 rings (radii 50, 60, 70 mm) and `columns` + 1 spokes 10 degrees apart, rising
-// 8 mm per spoke so that it does not meet itself in 3D, with the lengths of the same strip laid
-// flat: exactly flat lengths whose only layout turns `columns` x 10 degrees, over 360 of which
-// it lies on itself.
-struct Spiral {
-  TriangleMesh mesh;
-  Topology topo;
-  std::vector<double> lengths;
-};
-
-Spiral flat_spiral_strip(int columns) {
-  Spiral s;
-  std::vector<Vec2> flat;
-  for (int j = 0; j <= columns; ++j)
-    for (int i = 0; i < 3; ++i) {
-      const double r = 50.0 + 10.0 * i, phi = j * pi / 18;
-      flat.emplace_back(r * std::cos(phi), r * std::sin(phi));
-      s.mesh.positions.emplace_back(r * std::cos(phi), r * std::sin(phi), 8.0 * j);
-    }
-  const auto id = [](int i, int j) { return 3 * j + i; };
-  for (int j = 0; j < columns; ++j)
-    for (int i = 0; i < 2; ++i) {
-      s.mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      s.mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
-  s.topo = build_topology(s.mesh);
-  for (const auto& e : s.topo.edges) s.lengths.push_back((flat[e[0]] - flat[e[1]]).norm());
-  return s;
-}
 
 TEST(overlap_cut, a_strip_turning_400_degrees_is_cut_across_into_parts_that_lay_out_without_overlap) {
-  const Spiral s = flat_spiral_strip(40);
+  const testing::Spiral s = testing::flat_spiral_strip(40);
   const LayoutResult layout = layout_from_lengths(s.mesh, s.topo, s.lengths);
   ASSERT_LT(layout.length_error, 1e-9) << "the lengths are exactly flat";
   ASSERT_GT(check_pattern(s.mesh, s.topo, layout.positions).boundary_crossings, 0);
@@ -66,7 +37,7 @@ TEST(overlap_cut, a_strip_turning_400_degrees_is_cut_across_into_parts_that_lay_
 }
 
 TEST(overlap_cut, lengths_that_lay_out_without_overlap_get_no_cut) {
-  const Spiral s = flat_spiral_strip(30);  // 300 degrees
+  const testing::Spiral s = testing::flat_spiral_strip(30);  // 300 degrees
   const LayoutResult layout = layout_from_lengths(s.mesh, s.topo, s.lengths);
   ASSERT_TRUE(check_pattern(s.mesh, s.topo, layout.positions).valid());
   const OverlapCut cut = propose_overlap_cut(s.mesh, s.topo, s.lengths, layout.positions);
@@ -81,8 +52,8 @@ struct SpiralRun {
   StageRecord record;
 };
 
-SpiralRun flatten_spiral(const nlohmann::json& flatten_options, LengthUnit units) {
-  Spiral s = flat_spiral_strip(40);
+SpiralRun flatten_spiral(const nlohmann::json& flatten_options, LengthUnit units, int columns = 40) {
+  const testing::Spiral s = testing::flat_spiral_strip(columns);
   SpiralRun run;
   run.garment.pieces.push_back(make_piece("p", s.mesh));
   run.garment.pieces[0].rest_lengths = s.lengths;
@@ -161,7 +132,7 @@ TEST(overlap_cut, the_flattening_stage_splits_the_piece_into_two_exact_patterns_
   EXPECT_EQ(whole["split"]["into"], (nlohmann::json{"p_1", "p_2"}));
   EXPECT_EQ(whole["split"]["seam"], "p_1+p_2");
   // The new seam's mean strain is that of the bars along the cut.
-  const Spiral s = flat_spiral_strip(40);
+  const testing::Spiral s = testing::flat_spiral_strip(40);
   std::vector<int> path;
   for (const auto& point : cut["points"])
     for (int v = 0; v < s.mesh.vertex_count(); ++v)
@@ -173,6 +144,45 @@ TEST(overlap_cut, the_flattening_stage_splits_the_piece_into_two_exact_patterns_
   EXPECT_NEAR(whole["split"]["seam_mean_strain"].get<double>(), sum / static_cast<double>(path.size() - 1), 1e-15);
   EXPECT_TRUE(warned(run.record, "sewn by the new seam 'p_1+p_2'"));
   EXPECT_TRUE(warned(run.record, "no one pattern of it gives them"));
+}
+
+// One cut cannot part a strip turning 600 degrees or more (a reviewer's runs): its parts still
+// lie on themselves. The split goes on where the cut parts some sampled overlap, and the part
+// that still lies on itself gets a cut of its own, until every part gives its lengths: at 800
+// degrees 3 parts, at 2000 degrees 11 (10 of the 16 splits a run may make).
+TEST(overlap_cut, a_strip_turning_800_or_2000_degrees_is_split_until_every_part_gives_its_lengths) {
+  for (const auto& [columns, parts] : {std::pair{80, 3}, std::pair{200, 11}}) {
+    SCOPED_TRACE(columns * 10);
+    SpiralRun run = flatten_spiral(nlohmann::json::object(), LengthUnit::mm, columns);
+    EXPECT_EQ(run.garment.pieces.size(), static_cast<size_t>(parts));
+    std::set<std::string> names;
+    for (const Piece& piece : run.garment.pieces) {
+      const nlohmann::json& flatten = run.report.pieces.at(piece.name)["flatten"];
+      EXPECT_TRUE(flatten["validity"]["valid"].get<bool>()) << piece.name;
+      EXPECT_LE(flatten["E_L"].get<double>(), 1e-9) << piece.name;
+      EXPECT_EQ(piece.name.rfind("p_", 0), 0u) << piece.name << ": parts of parts are numbered on from p";
+      names.insert(piece.name);
+    }
+    EXPECT_EQ(names.size(), run.garment.pieces.size());
+    EXPECT_GE(run.garment.seams.size(), run.garment.pieces.size() - 1);
+    for (const auto& seam : run.record.figures["seams"]) EXPECT_TRUE(seam["equal"].get<bool>()) << seam.dump();
+  }
+}
+
+// A run splits at most 16 times: a strip turning 4000 degrees ends with 17 pieces, the one
+// left lying on itself keeps one pattern (from Tutte's embedding, valid, missing its lengths),
+// and a warning says why it was not split.
+TEST(overlap_cut, splits_stop_at_sixteen_a_run_and_say_so) {
+  SpiralRun run = flatten_spiral(nlohmann::json::object(), LengthUnit::mm, 400);
+  EXPECT_EQ(run.garment.pieces.size(), 17u);
+  int missing = 0;
+  for (const Piece& piece : run.garment.pieces) {
+    const nlohmann::json& flatten = run.report.pieces.at(piece.name)["flatten"];
+    EXPECT_TRUE(flatten["validity"]["valid"].get<bool>()) << piece.name;
+    missing += flatten["E_L"].get<double>() > 1e-9;
+  }
+  EXPECT_GE(missing, 1);
+  EXPECT_TRUE(warned(run.record, "not split: this run split 16 pieces already"));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include "pattern/mesh/cut.h"
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/sew.h"
+#include "support/garment_fixtures.h"
 
 namespace pattern {
 namespace {
@@ -22,13 +23,8 @@ double by_place(const Piece& piece, int e) {
 }
 
 // Two half-shells sewn on two seams, with rest lengths and strains that say where each bar is.
-Garment sewn_half_shells() {
-  const CylinderSpec spec{.radius = 50, .height = 80, .edge_length = 8};
-  auto shells = make_cylinder_half_shells(spec);
-  Garment garment;
-  garment.pieces.push_back(make_piece("front", shells[0]));
-  garment.pieces.push_back(make_piece("back", shells[1]));
-  sew_coincident_boundaries(garment, {});
+Garment half_shells_with_bars_that_say_where_they_are() {
+  Garment garment = testing::sewn_half_shells({.radius = 50, .height = 80, .edge_length = 8});
   for (Piece& piece : garment.pieces)
     for (int e = 0; e < piece.topology.edge_count(); ++e) {
       piece.rest_lengths.push_back(by_place(piece, e));
@@ -101,13 +97,14 @@ void expect_consistent_seams(const Garment& garment) {
 }
 
 TEST(split_piece, a_hoop_path_across_a_half_shell_gives_two_pieces_sewn_by_a_seam_whose_sides_match) {
-  Garment garment = sewn_half_shells();
+  Garment garment = half_shells_with_bars_that_say_where_they_are();
   // From one seam to the other at 24 mm of 80: it divides both seams, 3 rows below it, 7 above.
   const int from = boundary_vertex_near(garment.pieces[0], {50, 0, 24}),
             to = boundary_vertex_near(garment.pieces[0], {-50, 0, 24});
   const std::vector<int> path = shortest_edge_path(garment.pieces[0].mesh, garment.pieces[0].topology, from, to);
   ASSERT_GE(path.size(), 3u);
   garment.pieces[0].anchors.push_back({.vertex = path[1]});  // on the path
+  garment.pieces[0].anchors.push_back({.value = 7, .vertex = -1});  // on no vertex
   const Piece before = garment.pieces[0];
   const size_t seams_before = garment.seams.size(), nodes_before = garment.sewn_nodes.size();
 
@@ -177,10 +174,41 @@ TEST(split_piece, a_hoop_path_across_a_half_shell_gives_two_pieces_sewn_by_a_sea
   }
   // Anchors go with the part that has their vertex, once, at the same place; one on the path
   // with the larger part.
-  ASSERT_EQ(garment.pieces[0].anchors.size(), 1u);
+  ASSERT_EQ(garment.pieces[0].anchors.size(), 2u);
   EXPECT_EQ(garment.pieces[0].mesh.positions[garment.pieces[0].anchors[0].vertex], before.mesh.positions[path[1]]);
+  EXPECT_EQ(garment.pieces[0].anchors[1].vertex, -1);
+  EXPECT_EQ(garment.pieces[0].anchors[1].value, 7);
   ASSERT_EQ(garment.pieces[2].anchors.size(), 1u);
   EXPECT_EQ(garment.pieces[2].mesh.positions[garment.pieces[2].anchors[0].vertex], before.mesh.positions[0]);
+}
+
+// A path that leaves a seam and comes back to it (a U into the half-shell) divides that seam in
+// three: above, along and below the tongue it cuts out; the two runs that join the same pieces
+// get distinct names, and the other seam, which the path does not meet, keeps its own.
+TEST(split_piece, a_seam_both_ends_of_the_path_lie_on_is_divided_in_three_with_distinct_names) {
+  Garment garment = half_shells_with_bars_that_say_where_they_are();
+  const Piece& front = garment.pieces[0];
+  const auto mid = [&](double angle, double z) {
+    return testing::nearest_vertex(front.mesh, {50 * std::cos(angle), 50 * std::sin(angle), z});
+  };
+  const std::vector<int> waypoints{boundary_vertex_near(front, {50, 0, 16}), mid(1.2, 16), mid(1.2, 56),
+                                   boundary_vertex_near(front, {50, 0, 56})};
+  std::vector<int> path{waypoints[0]};
+  for (size_t k = 0; k + 1 < waypoints.size(); ++k) {
+    const std::vector<int> leg = shortest_edge_path(front.mesh, front.topology, waypoints[k], waypoints[k + 1]);
+    ASSERT_GE(leg.size(), 2u);
+    path.insert(path.end(), leg.begin() + 1, leg.end());
+  }
+  const PieceSplit split = split_piece_along_path(garment, 0, path, "front", "tongue", "front+tongue");
+  ASSERT_EQ(split.divided_seams.size(), 1u);
+  ASSERT_EQ(split.divided_seams[0].runs.size(), 3u);
+  EXPECT_EQ(split.divided_seams[0].name, "front+back/2");  // the seam at angle 0
+  std::vector<std::string> runs;
+  for (const int r : split.divided_seams[0].runs) runs.push_back(garment.seams[r].name);
+  // The third run joins front and back again: not "front+back", which the first took.
+  EXPECT_EQ(runs, (std::vector<std::string>{"front+back", "back+tongue", "front+back/2"}));
+  EXPECT_EQ(garment.seams[0].name, "front+back/1") << "the seam the path does not meet keeps its name";
+  expect_consistent_seams(garment);
 }
 
 // A cut-open tube sewn to itself along the cut, split by a path around it from one side of
@@ -280,7 +308,7 @@ TEST(split_piece, a_path_that_does_not_part_the_piece_is_refused_with_the_piece_
 }
 
 TEST(split_piece, paths_that_are_not_boundary_to_boundary_along_interior_edges_are_refused) {
-  Garment garment = sewn_half_shells();
+  Garment garment = half_shells_with_bars_that_say_where_they_are();
   const Piece& front = garment.pieces[0];
   const int from = boundary_vertex_near(front, {50, 0, 40}), to = boundary_vertex_near(front, {-50, 0, 40});
   const std::vector<int> path = shortest_edge_path(front.mesh, front.topology, from, to);

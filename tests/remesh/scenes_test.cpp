@@ -308,7 +308,13 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
     const auto& cut = report["flatten"]["overlap_cut"];
     EXPECT_GT(cut["crossings"].get<int>(), 0);
     EXPECT_TRUE(cut["parts_valid"].get<bool>());
-    for (const auto& divided : report["split"]["divided_seams"]) divided_runs += divided["into"].size() - 1;
+    for (const auto& divided : report["split"]["divided_seams"]) {
+      divided_runs += divided["into"].size() - 1;
+      for (const auto& run : divided["into"])
+        EXPECT_TRUE(std::any_of(chain.garment.seams.begin(), chain.garment.seams.end(),
+                                [&](const Seam& s) { return s.name == run.get<std::string>(); }))
+            << run;
+    }
     std::cout << name << ": split along a cut of " << cut["length_mm"] << " mm, " << cut["points"].size()
               << " points, separating " << cut["separated"] << " of " << cut["overlaps"] << " overlaps (" << cut["crossings"]
               << " crossings), as one piece E_L " << report["flatten"]["E_L"] << "; " << report["split"].dump() << std::endl;
@@ -318,8 +324,10 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
   EXPECT_EQ(chain.garment.pieces.size(), 16u + splits);
   // 34 seams of the scene; per split the new one, and a run more per seam its cut divided.
   EXPECT_EQ(chain.garment.seams.size(), 34u + splits + divided_runs);
+  std::set<std::string> seam_names;
   for (const auto& seam : chain.garment.seams) {
     SCOPED_TRACE(seam.name);
+    EXPECT_TRUE(seam_names.insert(seam.name).second) << "two seams of one name";
     EXPECT_LT(sewn_length_difference(chain.garment, seam), 1e-6);  // measured: 1.7e-15 before the splits
   }
 }

@@ -46,6 +46,8 @@ TEST(solve_stage, default_mode_run_reports_flat_tensile_strains_and_the_anchor_p
   ASSERT_EQ(front["anchors"].size(), 1u);
   EXPECT_NEAR(front["anchors"][0]["achieved"].get<double>(), 50.0, 1e-6);
   EXPECT_LE(report["pieces"]["back"]["solve"]["E_theta_max"].get<double>(), 1e-9);
+  // E_F's node count, so that a reader can take its mean: every vertex of the piece.
+  EXPECT_EQ(front["equilibrium_nodes"].get<int>(), report["pieces"]["front"]["import"]["vertices"].get<int>());
 }
 
 TEST(solve_stage, paper_mode_run_records_the_convergence_history) {

@@ -125,7 +125,7 @@ bool parts_lay_out_validly(const TriangleMesh& mesh, const Topology& topo, const
     }
     try {
       const LayoutResult layout = layout_from_lengths(piece.mesh, piece_topo, lengths);
-      if (!check_pattern(piece.mesh, piece_topo, layout.positions).valid()) return false;
+      if (layout.length_error > 1e-9 || !check_pattern(piece.mesh, piece_topo, layout.positions).valid()) return false;
     } catch (const Error&) {
       return false;  // a part the least squares cannot lay out is not a valid part
     }

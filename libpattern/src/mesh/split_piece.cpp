@@ -207,8 +207,10 @@ std::vector<DividedSeam> divide_seams(Garment& garment, int piece, int second, s
       run.name = seam.name;
       if (is_divided) {
         const int a = run.side_a.piece, b = run.side_b.piece;
-        // Seam s itself is being replaced: its old name does not count.
-        run.name = unused_seam_name(garment, piece_name(std::min(a, b)) + "+" + piece_name(std::max(a, b)), seam_name, s);
+        // Seam s's old name does not count for its first run, which replaces it; later runs
+        // must not take the first run's new name, which slot s holds by then.
+        run.name = unused_seam_name(garment, piece_name(std::min(a, b)) + "+" + piece_name(std::max(a, b)), seam_name,
+                                    r == 0 ? s : -1);
         divided.back().runs.push_back(index);
       }
       if (r == 0)
@@ -266,14 +268,6 @@ void renumber_sewn_nodes(Garment& garment, int piece, int second, const std::arr
 
 std::string unused_seam_name(const Garment& garment, const std::string& base) {
   return unused_seam_name(garment, base, std::string(), -1);
-}
-
-std::string unused_piece_name(const Garment& garment, const std::string& base) {
-  if (garment.piece_index(base) < 0) return base;
-  for (int k = 2;; ++k) {
-    std::string name = base + "_" + std::to_string(k);
-    if (garment.piece_index(name) < 0) return name;
-  }
 }
 
 PieceSplit split_piece_along_path(Garment& garment, int piece, const std::vector<int>& path,

@@ -47,6 +47,13 @@ void refuse_what_cannot_be_flat(const Piece& piece, bool require_valid) {
                 "for holes that touch; \"flatten\": {\"require_valid\": false} writes it anyway");
 }
 
+// A cut parts the piece for good where both parts lay out exactly without overlap; where it
+// parts every sampled overlap but a part still lies on itself (a strip turning more than 540
+// degrees), the split is still progress: that part gets a cut of its own.
+bool worth_splitting(const OverlapCut& cut) {
+  return !cut.path.empty() && (cut.parts_valid || cut.separated > 0);
+}
+
 // The exact layout of the lengths lies on itself: the cut that would separate the overlapping
 // parts goes into the report as points in the scene's units (those of its "cut" curves), and
 // a warning says so, and whether the piece is split there (`not_split`: why not, or empty).
@@ -62,16 +69,17 @@ void report_overlap_cut(StageContext& ctx, const Piece& piece, const OverlapCut&
                             {"separated", cut.separated},   {"length_mm", cut.length},
                             {"parts_valid", cut.parts_valid}, {"units", std::string(to_string(ctx.scene.units))},
                             {"points", points}};
-  const bool split = cut.parts_valid && not_split.empty();
+  const bool split = worth_splitting(cut) && not_split.empty();
   std::string advice = "no cut from boundary to boundary separates the parts that lie on each other";
   if (!cut.path.empty())
     advice = "a cut of " + format_number(cut.length) + " mm along the " + std::to_string(cut.path.size()) +
              " points in report.json (pieces." + piece.name + ".flatten.overlap_cut) separates " +
              std::to_string(cut.separated) + " of the " + std::to_string(cut.overlaps) + " overlaps" +
-             (!cut.parts_valid ? ", but its parts do not both lay out without overlap"
-              : split          ? ", and both parts lay out exactly without overlap: the piece is split there"
-                               : ", and both parts then lay out exactly without overlap: the piece needs a further seam "
-                                 "there (" + not_split + ")");
+             (cut.parts_valid ? (split ? ", and both parts lay out exactly without overlap: the piece is split there"
+                                       : ", and both parts then lay out exactly without overlap: the piece needs a "
+                                         "further seam there (" + not_split + ")")
+              : split         ? ", but a part still lies on itself: the piece is split there, and that part cut again"
+                              : ", but its parts do not both lay out without overlap");
   ctx.warn(piece.name + ": its relaxed lengths are exactly flat but lay out overlapping themselves (" +
            std::to_string(cut.crossings) + " boundary crossings), so " +
            (split ? "no one pattern of it gives them; " : "the pattern misses them; ") + advice);
@@ -81,7 +89,7 @@ void report_overlap_cut(StageContext& ctx, const Piece& piece, const OverlapCut&
 constexpr int max_splits = 16;
 
 // Splits the piece along the cut into two patterns sewn by a new seam (split_piece.h), named
-// "<piece>_1" and "<piece>_2", so that the piece's report entry (remesh, solve, the flattening
+// "<piece>_1" and "<piece>_2" (the parts of a part numbered on), so that the piece's report entry (remesh, solve, the flattening
 // as one) keeps describing the piece as the solve saw it. The solve took it as one, so the new
 // seam's bars keep their strain, where a seam's would be unstrained (the paper's assumption 5):
 // the warning says how much, and how to solve it as a seam.
@@ -97,8 +105,19 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut) {
   std::vector<int> anchors_on_cut;
   for (const Anchor& a : before.anchors)
     if (std::find(cut.path.begin(), cut.path.end(), a.vertex) != cut.path.end()) anchors_on_cut.push_back(a.vertex);
-  const std::string first = unused_piece_name(ctx.garment, name + "_1");
-  const std::string second = unused_piece_name(ctx.garment, name + "_2");
+  // Parts of parts are numbered on from the piece the scene named (p_1, p_2, then p_3, ...),
+  // past every name a piece or a report entry has.
+  std::string root = name;
+  while (ctx.report.pieces.contains(root) && ctx.report.pieces[root].contains("split_from"))
+    root = ctx.report.pieces[root]["split_from"].get<std::string>();
+  const auto next_name = [&](int& k) {
+    while (ctx.garment.piece_index(root + "_" + std::to_string(k)) >= 0 || ctx.report.pieces.contains(root + "_" + std::to_string(k)))
+      ++k;
+    return root + "_" + std::to_string(k++);
+  };
+  int k = 1;
+  const std::string first = next_name(k);
+  const std::string second = next_name(k);
   const std::string seam_name = unused_seam_name(ctx.garment, first + "+" + second);
   const PieceSplit split = split_piece_along_path(ctx.garment, p, cut.path, first, second, seam_name);
 
@@ -144,8 +163,9 @@ class FlattenLengthsStage final : public Stage {
          "where a pattern misses its lengths because their exact layout lies on itself, report a cut that would "
          "part the overlapping faces (pieces.<piece>.flatten.overlap_cut)"},
         {"split_overlap", OptionType::boolean, true, {}, {}, {}, "",
-         "where that cut parts the overlap (both parts lay out exactly), split the piece along it into two patterns "
-         "sewn by a new seam (off: keep one pattern that misses its lengths)"},
+         "where that cut parts some of the overlap, split the piece along it into two patterns sewn by a new seam, "
+         "and cut a part that still lies on itself again (off: keep one pattern that misses its lengths; needs "
+         "propose_cut)"},
         {"require_valid", OptionType::boolean, true, {}, {}, {}, "",
          "fail the run when a pattern has flipped triangles or a self-overlapping boundary (false: write it, with a "
          "warning)"},
@@ -191,7 +211,7 @@ class FlattenLengthsStage final : public Stage {
                                                                  " pieces already"
                                                            : "";
       if (result.overlap_cut.crossings > 0) report_overlap_cut(ctx, piece, result.overlap_cut, not_split, figures);
-      if (result.overlap_cut.parts_valid && not_split.empty()) {
+      if (worth_splitting(result.overlap_cut) && not_split.empty()) {
         figures["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         ctx.piece_report(piece.name)["flatten"] = figures;  // the piece as one
         split_at_overlap_cut(ctx, static_cast<int>(p), result.overlap_cut);
@@ -201,12 +221,18 @@ class FlattenLengthsStage final : public Stage {
       }
       figures["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       ctx.piece_report(piece.name)["flatten"] = figures;
+      const nlohmann::json& entry = ctx.piece_report(piece.name);
+      const std::string part_of =
+          entry.contains("split_from") ? ", a part of '" + entry["split_from"].get<std::string>() +
+                                             "' split along a cut where its lengths lay out on themselves; "
+                                             "\"split_overlap\": false keeps it whole"
+                                       : "";
       if (!result.validity.valid() && ctx.options.boolean("require_valid"))
         throw Error(ErrorCode::infeasible,
                     piece.name + ": the flat pattern is not valid: " + std::to_string(result.validity.flipped_triangles) +
                         " flipped triangles, " + std::to_string(result.validity.boundary_crossings) +
                         " boundary crossings (a piece with " + std::to_string(piece.topology.boundary_loops.size()) +
-                        " boundary loops, E_L " + std::to_string(result.length_error) + ")",
+                        " boundary loops, E_L " + std::to_string(result.length_error) + part_of + ")",
                     "cut the piece into disks along seams (seams.cut) or remesh it; \"flatten\": {\"require_valid\": "
                     "false} writes it anyway");
       if (!result.validity.valid())

@@ -30,7 +30,8 @@ struct OverlapCut {
 // `layout` is the exact layout of `rest_lengths` (layout_from_lengths). Only for a disk
 // (Topology::is_disk) whose layout is finite and crosses its boundary; otherwise no path. One
 // cut, found by a heuristic: it parts the sampled pairs, which need not part the whole overlap
-// (parts_valid says whether it did); a strip turning more than 720 degrees needs two.
+// (parts_valid says whether it did); a strip turning more than 720 degrees needs two, which
+// flatten.lengths finds by cutting the part that still lies on itself again.
 OverlapCut propose_overlap_cut(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& rest_lengths,
                                const std::vector<Vec2>& layout, const OverlapCutOptions& options = {});
 

@@ -31,9 +31,6 @@ struct PieceSplit {
 
 // `base`, or "<base>/2", "<base>/3", ... if a seam has that name already.
 std::string unused_seam_name(const Garment& garment, const std::string& base);
-// `base`, or "<base>_2", "<base>_3", ... if a piece has that name already (piece names become
-// file names, so no '/').
-std::string unused_piece_name(const Garment& garment, const std::string& base);
 
 // Splits garment.pieces[piece] along `path`: its vertices, from a boundary vertex along interior
 // edges through interior vertices to another boundary vertex, which must part the piece into two
