@@ -131,6 +131,9 @@ TEST(overlap_cut, the_flattening_stage_splits_the_piece_into_two_exact_patterns_
   EXPECT_TRUE(cut["parts_valid"].get<bool>());
   EXPECT_EQ(whole["split"]["into"], (nlohmann::json{"p_1", "p_2"}));
   EXPECT_EQ(whole["split"]["seam"], "p_1+p_2");
+  EXPECT_EQ(whole["split"]["faces"],
+            (nlohmann::json{garment.pieces[0].mesh.face_count(), garment.pieces[1].mesh.face_count()}));
+  EXPECT_EQ(garment.pieces[0].mesh.face_count() + garment.pieces[1].mesh.face_count(), 160) << "the strip's 2 x 2 x 40";
   // The new seam's mean strain is that of the bars along the cut.
   const testing::Spiral s = testing::flat_spiral_strip(40);
   std::vector<int> path;

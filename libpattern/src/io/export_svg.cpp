@@ -136,9 +136,12 @@ std::string pattern_svg(const Garment& garment, int piece_index, const std::vect
            "\" y2=\"" + fp(page.y(n.to)) + "\"/>\n";
   out += "</g>\n";
 
-  // Name at the centroid.
+  // Name at the centroid, 8 mm high, smaller on a piece too narrow for it (a split-off flap of
+  // three triangles is 24 mm wide): a glyph is about 0.6 of the font size wide.
+  const double name_size =
+      std::clamp((outline.hi.x() - outline.lo.x()) / (0.6 * std::max<size_t>(piece.name.size(), 1)), 2.0, 8.0);
   out += "<g id=\"name\" font-family=\"sans-serif\" text-anchor=\"middle\" fill=\"black\">\n<text x=\"" +
-         fp(page.x(outline.name_at)) + "\" y=\"" + fp(page.y(outline.name_at)) + "\" font-size=\"8\">" +
+         fp(page.x(outline.name_at)) + "\" y=\"" + fp(page.y(outline.name_at)) + "\" font-size=\"" + fp(name_size) + "\">" +
          xml_escape(piece.name) + "</text>\n";
   if (!options.note.empty())
     out += "<text x=\"" + fp(page.x(outline.name_at)) + "\" y=\"" + fp(page.y(outline.name_at) + 6) +
@@ -158,8 +161,10 @@ std::string pattern_svg(const Garment& garment, int piece_index, const std::vect
   out += "<text x=\"" + fp(lx + lw / 2) + "\" y=\"" + fp(ty) + "\" text-anchor=\"middle\">" + percent(0.5 * (lo + hi)) +
          "</text>\n";
   out += "<text x=\"" + fp(lx + lw) + "\" y=\"" + fp(ty) + "\" text-anchor=\"end\">" + percent(hi) + "</text>\n";
+  // Two lines, so that the key fits the narrowest page (120 mm) at 3.5 mm.
   out += "<text x=\"" + fp(lx) + "\" y=\"" + fp(ty + 5) + "\" text-anchor=\"start\">strain per bar (face mean); " +
-         "dashed blue: sewn; black: cut line; scale 1:1, mm</text>\n</g>\n</svg>\n";
+         "dashed blue: sewn;</text>\n<text x=\"" + fp(lx) + "\" y=\"" + fp(ty + 9.5) +
+         "\" text-anchor=\"start\">black: cut line; scale 1:1, mm</text>\n</g>\n</svg>\n";
   return out;
 }
 

@@ -121,7 +121,12 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut) {
   const std::string seam_name = unused_seam_name(ctx.garment, first + "+" + second);
   const PieceSplit split = split_piece_along_path(ctx.garment, p, cut.path, first, second, seam_name);
 
-  nlohmann::json record = {{"into", {first, second}}, {"seam", seam_name}, {"divided_seams", nlohmann::json::array()}};
+  const int faces_first = ctx.garment.pieces[split.first].mesh.face_count();
+  const int faces_second = ctx.garment.pieces[split.second].mesh.face_count();
+  nlohmann::json record = {{"into", {first, second}},
+                           {"faces", {faces_first, faces_second}},
+                           {"seam", seam_name},
+                           {"divided_seams", nlohmann::json::array()}};
   if (mean_strain) record["seam_mean_strain"] = *mean_strain;
   for (const DividedSeam& d : split.divided_seams) {
     nlohmann::json runs = nlohmann::json::array();
@@ -130,8 +135,8 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut) {
   }
   ctx.piece_report(name)["split"] = record;
   for (const std::string& part : {first, second}) ctx.piece_report(part)["split_from"] = name;
-  ctx.warn(name + ": split along the cut into '" + first + "' and '" + second + "', sewn by the new seam '" + seam_name +
-           "'" +
+  ctx.warn(name + ": split along the cut into '" + first + "' and '" + second + "' (" + std::to_string(faces_first) +
+           " and " + std::to_string(faces_second) + " faces), sewn by the new seam '" + seam_name + "'" +
            (mean_strain ? ", whose bars the solve stretched by " + format_number(100.0 * *mean_strain) + " % on average"
                         : std::string()) +
            " (the solve took the piece as one; a seam it knows of would have unstrained bars): sew it with a stretch "
