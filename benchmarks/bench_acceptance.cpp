@@ -288,7 +288,7 @@ json garment_metrics(const RelaxResult& r) {
 
 // Table 1 of the paper (paper mode) or the default mode's own criterion; `failed` lists what
 // missed, with the figure. `e_f` is the key Table 1's E_F is read as: "E_F", eq. 22's sum over
-// nodes as printed, or "E_F_per_node", its mean (docs/solver.md, "Why paper mode misses E_F").
+// nodes (the reading so far), or "E_F_per_node", its mean (docs/solver.md, "Eq. 22 read as a mean").
 json criterion(const std::string& mode, const json& m, const char* e_f = "E_F") {
   json failed = json::array();
   auto check = [&](const char* key, double limit, bool at_most) {

@@ -228,6 +228,13 @@ TEST(ExportStageSplit, the_two_parts_of_a_split_piece_are_exported_as_pieces_wit
     EXPECT_TRUE(std::filesystem::exists(out / piece.name / "pattern.svg"));
     const auto lines = lines_of(out / piece.name / "edges.csv");
     ASSERT_EQ(lines.size(), static_cast<size_t>(piece.topology.edge_count()) + 1) << "a header and one row per bar";
+    // v0,v1,length,rest_length,strain,kind: the part's own rest lengths, bar for bar.
+    for (int e = 0; e < piece.topology.edge_count(); ++e) {
+      std::istringstream row(lines[static_cast<size_t>(e) + 1]);
+      std::string field;
+      for (int k = 0; k < 4; ++k) std::getline(row, field, ',');
+      EXPECT_EQ(std::stod(field), piece.rest_lengths[e]) << "edge " << e;
+    }
   }
   EXPECT_FALSE(std::filesystem::exists(out / "strip")) << "the piece as one is not written";
   const std::string script = R"(
@@ -240,7 +247,9 @@ print('ok')
   const auto [status, text] = python(dir, script, (out / "pattern.dxf").string());
   EXPECT_EQ(status, 0) << text;
   const std::string svg = testing::read_file(out / "strip_1" / "pattern.svg");
-  EXPECT_NE(svg.find("strip_1+strip_2"), std::string::npos) << "the new seam is labelled";
+  const size_t labels = svg.find("<g id=\"seam-labels\"");
+  ASSERT_NE(labels, std::string::npos);
+  EXPECT_NE(svg.find(">strip_1+strip_2 to strip_2</text>", labels), std::string::npos) << "the new seam is labelled";
 }
 
 TEST(ExportStageGeometric, without_rest_lengths_edges_csv_has_rest_equal_length_and_no_pattern_files) {

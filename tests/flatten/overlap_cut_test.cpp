@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <set>
 
 #include "pattern/flatten/layout_from_lengths.h"
@@ -18,7 +17,6 @@
 
 namespace pattern {
 namespace {
-
 
 TEST(overlap_cut, a_strip_turning_400_degrees_is_cut_across_into_parts_that_lay_out_without_overlap) {
   const testing::Spiral s = testing::flat_spiral_strip(40);
@@ -146,10 +144,12 @@ TEST(overlap_cut, the_flattening_stage_splits_the_piece_into_two_exact_patterns_
   for (size_t k = 0; k + 1 < path.size(); ++k) sum += 0.1 + 1e-3 * s.topo.edge_between(path[k], path[k + 1]);
   EXPECT_NEAR(whole["split"]["seam_mean_strain"].get<double>(), sum / static_cast<double>(path.size() - 1), 1e-15);
   EXPECT_TRUE(warned(run.record, "sewn by the new seam 'p_1+p_2'"));
+  EXPECT_TRUE(warned(run.record, "(" + std::to_string(garment.pieces[0].mesh.face_count()) + " and " +
+                                     std::to_string(garment.pieces[1].mesh.face_count()) + " faces)"));
   EXPECT_TRUE(warned(run.record, "no one pattern of it gives them"));
 }
 
-// One cut cannot part a strip turning 600 degrees or more (a reviewer's runs): its parts still
+// One cut cannot part this strip where it turns 600 degrees or more (measured): its parts still
 // lie on themselves. The split goes on where the cut parts some sampled overlap, and the part
 // that still lies on itself gets a cut of its own, until every part gives its lengths: at 800
 // degrees 3 parts, at 2000 degrees 11 (10 of the 16 splits a run may make).
@@ -185,7 +185,13 @@ TEST(overlap_cut, splits_stop_at_sixteen_a_run_and_say_so) {
     missing += flatten["E_L"].get<double>() > 1e-9;
   }
   EXPECT_GE(missing, 1);
-  EXPECT_TRUE(warned(run.record, "not split: this run split 16 pieces already"));
+  // The warning of a piece left lying on itself gives the cap as the reason.
+  int capped = 0;
+  for (const Piece& piece : run.garment.pieces)
+    if (run.report.pieces.at(piece.name)["flatten"]["E_L"].get<double>() > 1e-9)
+      capped += warned(run.record, piece.name + ": its relaxed lengths are exactly flat") &&
+                warned(run.record, "not split: this run split 16 pieces already");
+  EXPECT_EQ(capped, missing);
 }
 
 }  // namespace

@@ -142,7 +142,8 @@ std::string pattern_dxf(const Garment& garment, const std::vector<DxfPiece>& pie
       w.text("15", run.label_at, 3.5, one_line(run.label), run.label_angle * 57.295779513082323);
     }
     for (const auto& n : o.notches) w.line("4", n.from, n.to);
-    w.text("1", o.name_at, 8.0, "Piece Name: " + one_line(garment.pieces[pieces[i].piece].name));
+    const std::string name = "Piece Name: " + one_line(garment.pieces[pieces[i].piece].name);
+    w.text("1", o.name_at, name_height(o, name), name);
     w.put(0, "ENDBLK");
     w.put(8, "0");
   }

@@ -19,6 +19,16 @@ Vec2 unit(const Vec2& v) {
 
 }  // namespace
 
+double name_height(const PatternOutline& outline, const std::string& text) {
+  const Vec2& c = outline.name_at;
+  const double room_x = 2 * std::min(c.x() - outline.lo.x(), outline.hi.x() - c.x());
+  const double room_y = 2 * std::min(c.y() - outline.lo.y(), outline.hi.y() - c.y());
+  // Characters, not bytes: UTF-8 continuation bytes are 10xxxxxx.
+  const auto chars = std::count_if(text.begin(), text.end(), [](char ch) { return (static_cast<unsigned char>(ch) & 0xC0) != 0x80; });
+  const double fit = std::min(room_x / (0.6 * static_cast<double>(std::max<std::ptrdiff_t>(chars, 1))), room_y);
+  return std::clamp(std::isfinite(fit) ? fit : 8.0, 2.0, 8.0);
+}
+
 PatternOutline pattern_outline(const Garment& garment, int piece_index, const std::vector<Vec2>& flat,
                                const OutlineOptions& options) {
   const Piece& piece = garment.pieces[piece_index];

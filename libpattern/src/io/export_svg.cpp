@@ -136,10 +136,8 @@ std::string pattern_svg(const Garment& garment, int piece_index, const std::vect
            "\" y2=\"" + fp(page.y(n.to)) + "\"/>\n";
   out += "</g>\n";
 
-  // Name at the centroid, 8 mm high, smaller on a piece too narrow for it (a split-off flap of
-  // three triangles is 24 mm wide): a glyph is about 0.6 of the font size wide.
-  const double name_size =
-      std::clamp((outline.hi.x() - outline.lo.x()) / (0.6 * std::max<size_t>(piece.name.size(), 1)), 2.0, 8.0);
+  // Name at the centroid, 8 mm high, less on a piece too small for it.
+  const double name_size = name_height(outline, piece.name);
   out += "<g id=\"name\" font-family=\"sans-serif\" text-anchor=\"middle\" fill=\"black\">\n<text x=\"" +
          fp(page.x(outline.name_at)) + "\" y=\"" + fp(page.y(outline.name_at)) + "\" font-size=\"" + fp(name_size) + "\">" +
          xml_escape(piece.name) + "</text>\n";

@@ -1,6 +1,7 @@
 #include "pattern/mesh/split_piece.h"
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <utility>
 

@@ -47,12 +47,11 @@ void refuse_what_cannot_be_flat(const Piece& piece, bool require_valid) {
                 "for holes that touch; \"flatten\": {\"require_valid\": false} writes it anyway");
 }
 
-// A cut parts the piece for good where both parts lay out exactly without overlap; where it
-// parts every sampled overlap but a part still lies on itself (a strip turning more than 540
-// degrees), the split is still progress: that part gets a cut of its own.
-bool worth_splitting(const OverlapCut& cut) {
-  return !cut.path.empty() && (cut.parts_valid || cut.separated > 0);
-}
+// Any cut found is worth splitting along: it parts at least one sampled overlap (a path is
+// only returned then). Where both parts lay out exactly without overlap it parts the piece for
+// good; where a part still lies on itself (the tests' strip turning 600 degrees or more), the
+// split is still progress: that part gets a cut of its own.
+bool worth_splitting(const OverlapCut& cut) { return !cut.path.empty(); }
 
 // The exact layout of the lengths lies on itself: the cut that would separate the overlapping
 // parts goes into the report as points in the scene's units (those of its "cut" curves), and
@@ -79,13 +78,13 @@ void report_overlap_cut(StageContext& ctx, const Piece& piece, const OverlapCut&
                                        : ", and both parts then lay out exactly without overlap: the piece needs a "
                                          "further seam there (" + not_split + ")")
               : split         ? ", but a part still lies on itself: the piece is split there, and that part cut again"
-                              : ", but its parts do not both lay out without overlap");
+                              : ", but its parts do not both lay out without overlap (" + not_split + ")");
   ctx.warn(piece.name + ": its relaxed lengths are exactly flat but lay out overlapping themselves (" +
            std::to_string(cut.crossings) + " boundary crossings), so " +
            (split ? "no one pattern of it gives them; " : "the pattern misses them; ") + advice);
 }
 
-// Splits a run cannot chain without end: each needs a cut that parts both parts exactly.
+// Parts that still lie on themselves are cut again; this bounds how often a run does it.
 constexpr int max_splits = 16;
 
 // Splits the piece along the cut into two patterns sewn by a new seam (split_piece.h), named

@@ -23,7 +23,8 @@ struct OverlapCut {
   int overlaps = 0;       // pairs of faces lying on each other that it was to part (at most max_overlaps)
   int separated = 0;      // of those, how many the cut separates
   // The exact layouts of the two parts the cut leaves, from the same lengths: whether each
-  // is free of flipped triangles and boundary crossings (checked, not assumed).
+  // gives them (E_L <= 1e-9) free of flipped triangles and boundary crossings (checked, not
+  // assumed).
   bool parts_valid = false;
 };
 

@@ -23,8 +23,7 @@ struct PieceSplit {
   int second = -1;  // the other part, appended to garment.pieces
   int seam = -1;    // the new seam along the path, appended to garment.seams
   // Each divided seam is cut into runs where its edges change part; every run is named by the
-  // pieces it joins, "<a>+<b>" in piece order as sew.h names seams ("/2", "/3", ... where
-  // taken). The first run takes the seam's index, the others are appended. A seam that lies on
+  // pieces it joins, "<a>+<b>" in piece order, then "/2", "/3", ... where taken. The first run takes the seam's index, the others are appended. A seam that lies on
   // one part keeps its name.
   std::vector<DividedSeam> divided_seams;
 };
