@@ -50,10 +50,12 @@ struct SpiralRun {
   StageRecord record;
 };
 
-SpiralRun flatten_spiral(const nlohmann::json& flatten_options, LengthUnit units, int columns = 40) {
+SpiralRun flatten_spiral(const nlohmann::json& flatten_options, LengthUnit units, int columns = 40,
+                         std::vector<Anchor> anchors = {}) {
   const testing::Spiral s = testing::flat_spiral_strip(columns);
   SpiralRun run;
   run.garment.pieces.push_back(make_piece("p", s.mesh));
+  run.garment.pieces[0].anchors = std::move(anchors);
   run.garment.pieces[0].rest_lengths = s.lengths;
   for (size_t e = 0; e < s.lengths.size(); ++e) run.garment.pieces[0].strains.push_back(0.1 + 1e-3 * static_cast<double>(e));
   testing::TempDir dir;
@@ -170,6 +172,28 @@ TEST(overlap_cut, a_strip_turning_800_or_2000_degrees_is_split_until_every_part_
     EXPECT_GE(run.garment.seams.size(), run.garment.pieces.size() - 1);
     for (const auto& seam : run.record.figures["seams"]) EXPECT_TRUE(seam["equal"].get<bool>()) << seam.dump();
   }
+}
+
+// An anchor on the cut goes to the larger part, where its vertex is now on the boundary, and a
+// warning says that the pressure the pattern gives there counts one side's bars.
+TEST(overlap_cut, an_anchor_on_the_cut_is_kept_on_the_larger_part_with_a_warning) {
+  const nlohmann::json points = flatten_spiral(nlohmann::json::object(), LengthUnit::mm)
+                                    .report.pieces.at("p")["flatten"]["overlap_cut"]["points"];
+  ASSERT_GE(points.size(), 3u);
+  const testing::Spiral s = testing::flat_spiral_strip(40);
+  const Vec3 at(points[1][0].get<double>(), points[1][1].get<double>(), points[1][2].get<double>());
+  int vertex = -1;
+  for (int v = 0; v < s.mesh.vertex_count(); ++v)
+    if ((s.mesh.positions[v] - at).norm() < 1e-9) vertex = v;
+  ASSERT_GE(vertex, 0);
+  SpiralRun run = flatten_spiral(nlohmann::json::object(), LengthUnit::mm, 40, {Anchor{.value = 50, .vertex = vertex}});
+  ASSERT_EQ(run.garment.pieces.size(), 2u);
+  ASSERT_EQ(run.garment.pieces[0].anchors.size(), 1u);
+  EXPECT_TRUE(run.garment.pieces[1].anchors.empty());
+  const Piece& first = run.garment.pieces[0];
+  EXPECT_EQ(first.mesh.positions[first.anchors[0].vertex], at);
+  EXPECT_TRUE(first.topology.is_boundary_vertex[first.anchors[0].vertex]);
+  EXPECT_TRUE(warned(run.record, "p: the anchor at vertex " + std::to_string(vertex) + " lies on the cut"));
 }
 
 // A run splits at most 16 times: a strip turning 4000 degrees ends with 17 pieces, the one
