@@ -13,7 +13,7 @@
 #include "pattern/error.h"
 #include "pattern/flatten/layout_from_lengths.h"
 #include "pattern/flatten/pattern_validity.h"
-#include "pattern/mesh/cut.h"
+#include "pattern/mesh/split_piece.h"
 
 namespace pattern {
 namespace {
@@ -104,28 +104,14 @@ std::vector<int> separating_path(const TriangleMesh& mesh, const Topology& topo,
 // Splits the piece along `path` and lays out each part from the same lengths.
 bool parts_lay_out_validly(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& rest_lengths,
                            const std::vector<int>& path) {
-  std::vector<std::array<int, 2>> cut;
-  for (size_t k = 0; k + 1 < path.size(); ++k) cut.push_back({path[k], path[k + 1]});
-  const SplitMesh split = split_along_edges(mesh, cut);
-  const Topology split_topo = build_topology(split.mesh, "the cut piece");
-  if (split_topo.component_count != 2) return false;
-  for (int part = 0; part < 2; ++part) {
-    std::vector<int> faces;
-    for (size_t f = 0; f < split.mesh.triangles.size(); ++f)
-      if (split_topo.face_component[f] == part) faces.push_back(static_cast<int>(f));
-    const SplitMesh piece = extract_faces(split.mesh, faces);
-    const Topology piece_topo = build_topology(piece.mesh, "a part of the cut piece");
-    std::vector<double> lengths(piece_topo.edges.size());
-    for (size_t e = 0; e < lengths.size(); ++e) {
-      const int a = split.source_vertex[piece.source_vertex[piece_topo.edges[e][0]]];
-      const int b = split.source_vertex[piece.source_vertex[piece_topo.edges[e][1]]];
-      const int original = topo.edge_between(a, b);
-      if (original < 0) return false;
-      lengths[e] = rest_lengths[original];
-    }
+  const std::vector<MeshPart> parts = cut_along_path(mesh, topo, path, "the cut piece");
+  if (parts.size() != 2) return false;
+  for (const MeshPart& part : parts) {
+    std::vector<double> lengths;
+    for (const int e : part.source_edge) lengths.push_back(rest_lengths[e]);
     try {
-      const LayoutResult layout = layout_from_lengths(piece.mesh, piece_topo, lengths);
-      if (layout.length_error > 1e-9 || !check_pattern(piece.mesh, piece_topo, layout.positions).valid()) return false;
+      const LayoutResult layout = layout_from_lengths(part.mesh, part.topology, lengths);
+      if (layout.length_error > 1e-9 || !check_pattern(part.mesh, part.topology, layout.positions).valid()) return false;
     } catch (const Error&) {
       return false;  // a part the least squares cannot lay out is not a valid part
     }

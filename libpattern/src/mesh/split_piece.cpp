@@ -19,6 +19,16 @@ struct Part {
   std::vector<int> edge_of;        // #E of the piece: the part's edge on it, or -1
 };
 
+// Per-edge data of the piece, carried to the part's edges; empty where the piece has none.
+template <class T>
+std::vector<T> carried(const std::vector<T>& of_piece, const std::vector<int>& source_edge, size_t piece_edges) {
+  std::vector<T> out;
+  if (of_piece.size() != piece_edges) return out;
+  out.reserve(source_edge.size());
+  for (const int e : source_edge) out.push_back(of_piece[e]);
+  return out;
+}
+
 // The part's copy of `vertex`, taken from the ends of the part's copy of `edge`, which has it.
 int vertex_on_edge(const Part& part, int edge, int vertex) {
   for (const int v : part.piece.topology.edges[part.edge_of[edge]])
@@ -82,55 +92,32 @@ void check_path(const Garment& garment, int piece, const std::vector<int>& path,
 // The two parts, the larger (by faces) first, with every per-edge and per-vertex datum carried.
 std::array<Part, 2> cut_parts(const Piece& piece, const std::vector<int>& path, const std::string& first_name,
                               const std::string& second_name) {
-  std::vector<std::array<int, 2>> cut;
-  for (size_t k = 0; k + 1 < path.size(); ++k) cut.push_back({path[k], path[k + 1]});
-  const SplitMesh split = split_along_edges(piece.mesh, cut);
-  const Topology split_topo = build_topology(split.mesh, piece.name + " (split)");
-  if (split_topo.component_count != 2)
+  std::vector<MeshPart> cut = cut_along_path(piece.mesh, piece.topology, path, piece.name + " (split)");
+  if (cut.size() != 2)
     throw Error(ErrorCode::bad_usage,
-                piece.name + ": cannot split the piece along the path: it leaves " +
-                    std::to_string(split_topo.component_count) + " connected parts, not 2",
+                piece.name + ": cannot split the piece along the path: it leaves " + std::to_string(cut.size()) +
+                    " connected parts, not 2",
                 "give a path that runs from one boundary to another across the piece");
-  std::array<std::vector<int>, 2> faces;
-  for (int f = 0; f < split.mesh.face_count(); ++f) faces[split_topo.face_component[f]].push_back(f);
-  if (faces[1].size() > faces[0].size()) std::swap(faces[0], faces[1]);
-
   std::array<Part, 2> parts;
-  const int ne = piece.topology.edge_count();
-  const bool solved = static_cast<int>(piece.rest_lengths.size()) == ne;
-  const bool strained = static_cast<int>(piece.strains.size()) == ne;
+  const size_t ne = piece.topology.edges.size();
   for (int i = 0; i < 2; ++i) {
     Part& part = parts[i];
-    // split_along_edges and extract_faces keep each face's corners in order, so face k of the
-    // part is face faces[i][k] of the piece, corner for corner.
-    const SplitMesh sub = extract_faces(split.mesh, faces[i]);
+    MeshPart& m = cut[i];
     part.piece.name = i == 0 ? first_name : second_name;
     part.piece.source = piece.source;
-    part.piece.set_mesh(sub.mesh, part.piece.name);
-    const Topology& topo = part.piece.topology;
-    part.source_vertex.resize(sub.mesh.vertex_count());
-    for (size_t v = 0; v < part.source_vertex.size(); ++v) part.source_vertex[v] = split.source_vertex[sub.source_vertex[v]];
-    part.source_edge.assign(topo.edge_count(), -1);
+    part.piece.mesh = std::move(m.mesh);
+    part.piece.topology = std::move(m.topology);
+    part.source_vertex = std::move(m.source_vertex);
+    part.source_edge = std::move(m.source_edge);
     part.edge_of.assign(ne, -1);
-    for (size_t k = 0; k < faces[i].size(); ++k)
-      for (int c = 0; c < 3; ++c) {
-        const int e = topo.face_edges[k][c], source = piece.topology.face_edges[faces[i][k]][c];
-        part.source_edge[e] = source;
-        part.edge_of[source] = e;
-      }
-    for (int e = 0; e < topo.edge_count(); ++e) {
-      const int source = part.source_edge[e];
-      part.piece.edge_kind[e] = piece.edge_kind[source];
-      part.piece.edge_seam[e] = piece.edge_seam[source];
+    for (size_t e = 0; e < part.source_edge.size(); ++e) part.edge_of[part.source_edge[e]] = static_cast<int>(e);
+    part.piece.reset_edge_kinds();  // sized; overwritten by the piece's own below
+    if (piece.edge_kind.size() == ne && piece.edge_seam.size() == ne) {
+      part.piece.edge_kind = carried(piece.edge_kind, part.source_edge, ne);
+      part.piece.edge_seam = carried(piece.edge_seam, part.source_edge, ne);
     }
-    if (solved) {
-      part.piece.rest_lengths.resize(topo.edge_count());
-      for (int e = 0; e < topo.edge_count(); ++e) part.piece.rest_lengths[e] = piece.rest_lengths[part.source_edge[e]];
-    }
-    if (strained) {
-      part.piece.strains.resize(topo.edge_count());
-      for (int e = 0; e < topo.edge_count(); ++e) part.piece.strains[e] = piece.strains[part.source_edge[e]];
-    }
+    part.piece.rest_lengths = carried(piece.rest_lengths, part.source_edge, ne);
+    part.piece.strains = carried(piece.strains, part.source_edge, ne);
   }
   // An anchor on the path goes with the larger part, as does one with no vertex.
   for (const Anchor& anchor : piece.anchors) {
@@ -269,6 +256,33 @@ void renumber_sewn_nodes(Garment& garment, int piece, int second, const std::arr
 
 std::string unused_seam_name(const Garment& garment, const std::string& base) {
   return unused_seam_name(garment, base, std::string(), -1);
+}
+
+std::vector<MeshPart> cut_along_path(const TriangleMesh& mesh, const Topology& topology, const std::vector<int>& path,
+                                     const std::string& what) {
+  std::vector<std::array<int, 2>> cut;
+  for (size_t k = 0; k + 1 < path.size(); ++k) cut.push_back({path[k], path[k + 1]});
+  const SplitMesh split = split_along_edges(mesh, cut);
+  const Topology split_topo = build_topology(split.mesh, what);
+  std::vector<std::vector<int>> faces(split_topo.component_count);
+  for (int f = 0; f < split.mesh.face_count(); ++f) faces[split_topo.face_component[f]].push_back(f);
+  // Larger first; components are numbered by their smallest face, so ties keep that order.
+  std::stable_sort(faces.begin(), faces.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  std::vector<MeshPart> parts(faces.size());
+  for (size_t i = 0; i < faces.size(); ++i) {
+    MeshPart& part = parts[i];
+    // split_along_edges and extract_faces keep each face's corners in order, so face k of the
+    // part is face faces[i][k] of the input, corner for corner.
+    SplitMesh sub = extract_faces(split.mesh, faces[i]);
+    part.topology = build_topology(sub.mesh, what);
+    part.source_vertex.resize(sub.mesh.vertex_count());
+    for (size_t v = 0; v < part.source_vertex.size(); ++v) part.source_vertex[v] = split.source_vertex[sub.source_vertex[v]];
+    part.source_edge.assign(part.topology.edges.size(), -1);
+    for (size_t k = 0; k < faces[i].size(); ++k)
+      for (int c = 0; c < 3; ++c) part.source_edge[part.topology.face_edges[k][c]] = topology.face_edges[faces[i][k]][c];
+    part.mesh = std::move(sub.mesh);
+  }
+  return parts;
 }
 
 PieceSplit split_piece_along_path(Garment& garment, int piece, const std::vector<int>& path,

@@ -12,6 +12,21 @@
 
 namespace pattern {
 
+// A part of a mesh cut along a path, and where its elements come from.
+struct MeshPart {
+  TriangleMesh mesh;
+  Topology topology;
+  std::vector<int> source_vertex;  // #V of the part: the vertex of the input it copies
+  std::vector<int> source_edge;    // #E of the part: the edge of the input it lies on
+};
+
+// Cuts `mesh` open along the edges joining consecutive vertices of `path` and returns the
+// connected parts it falls into, larger (by faces) first, each face keeping its corner order.
+// `what` names the mesh in topology errors. Both splitting a piece and checking a proposed cut
+// (overlap_cut.h) use it; a path from boundary to boundary across a disk leaves two parts.
+std::vector<MeshPart> cut_along_path(const TriangleMesh& mesh, const Topology& topology, const std::vector<int>& path,
+                                     const std::string& what);
+
 // A seam of the piece that an end of the path divided, and the seams it became.
 struct DividedSeam {
   std::string name;       // its name before the split
