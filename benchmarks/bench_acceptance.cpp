@@ -20,7 +20,8 @@
 //                         [--edges 8,4,2] [--meshes leg,liner,socks,forearm_two_piece,knee_sleeve]
 //                         [--modes paper,default] [--anchors 0,1,3,4] [--max-iterations 500]
 //                         [--time-limit 30] [--paper-time-limit 70] [--leg-faces 4000]
-//                         [--leg-scale 1000] [--out acceptance.json] [--shared DIR]
+//                         [--leg-scale 1000] [--anchor-strain-scale 1] [--initial-strain S]
+//                         [--out acceptance.json] [--shared DIR]
 #include <unistd.h>
 
 #include <algorithm>
@@ -87,6 +88,8 @@ struct Args {
   int paper_time_limit = 70;  // CPU seconds per cylinder solve (paper mode at 2 mm needs 57-63 s)
   int leg_faces = 4000;       // the OpenLimb leg remeshed to about this many faces; 0 = as in the file
   double leg_scale = 1000.0;  // mm per unit: the shape is dimensionless, 0.67 units long; as metres it is leg-sized
+  double anchor_strain_scale = 1.0;     // the anchors ask the pressures of this times their uniform strains
+  std::optional<double> initial_strain;  // paper mode's start (RelaxOptions::initial_strain); unset: its own
   fs::path out = "acceptance.json";
   fs::path shared = PATTERN_SHARED_MESHES;
   fs::path scenes = PATTERN_SOURCE_DIR "/meshes/scenes";
@@ -236,9 +239,9 @@ RealCase prepare_scene(const std::string& name, const Args& args) {
 // `count` pressure anchors by axis_anchors (pattern/solve/axis_anchors.h), under the mode's
 // pressure model, so that the targets are about feasible and both modes get the same
 // vertices. Returns what was placed.
-json add_anchors(Garment& g, int count, RelaxMode mode) {
+json add_anchors(Garment& g, int count, RelaxMode mode, double strain_scale) {
   const PressureModel model = mode == RelaxMode::paper ? PressureModel::paper : g.material.pressure_model;
-  const AxisAnchors placed = add_axis_anchors(g, count, model);
+  const AxisAnchors placed = add_axis_anchors(g, count, model, strain_scale);
   json list = json::array();
   for (const AxisAnchor& a : placed.anchors)
     list.push_back({{"piece", g.pieces[placed.piece].name}, {"vertex", a.vertex}, {"point", {a.point.x(), a.point.y(), a.point.z()}},
@@ -327,6 +330,7 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         // what it has; the child's CPU cap below is only the backstop. Paper mode keeps its 500
         // iterations (they took 11 to 13 s here).
         if (o.mode == RelaxMode::standard) o.max_seconds = args.time_limit;
+        if (o.mode == RelaxMode::paper) o.initial_strain = args.initial_strain;
         const double cpu_start = cpu_now();
         const RelaxResult r = relax_lengths(g, o);
         json row = {{"iterations", r.iterations}, {"converged", r.converged}, {"stalled", r.stalled},
@@ -504,7 +508,8 @@ Args parse_args(int argc, char** argv) {
       std::cout << "bench_acceptance [--sections paper_result,real_meshes] [--radii 54.75,64.75] [--edges 8,4,2]\n"
                    "                 [--meshes leg,liner,socks,forearm_two_piece,knee_sleeve] [--modes paper,default]\n"
                    "                 [--anchors 0,1,3,4] [--max-iterations 500] [--time-limit 30] [--paper-time-limit 70]\n"
-                   "                 [--leg-faces 4000] [--leg-scale 1000] [--out acceptance.json] [--shared DIR]\n"
+                   "                 [--leg-faces 4000] [--leg-scale 1000] [--anchor-strain-scale 1] [--initial-strain S]\n"
+                   "                 [--out acceptance.json] [--shared DIR]\n"
                    "docs/performance.md explains the sections, the caps and the fields.\n";
       std::exit(0);
     } else if (a == "--sections") {
@@ -532,6 +537,12 @@ Args parse_args(int argc, char** argv) {
       args.leg_faces = integer(value());
     } else if (a == "--leg-scale") {
       args.leg_scale = real(value());
+    } else if (a == "--anchor-strain-scale") {
+      args.anchor_strain_scale = real(value());
+      if (!(args.anchor_strain_scale > 0)) usage_error("--anchor-strain-scale: give a positive number");
+    } else if (a == "--initial-strain") {
+      args.initial_strain = real(value());
+      if (!(*args.initial_strain > 0)) usage_error("--initial-strain: give a positive number");
     } else if (a == "--out") {
       args.out = value();
     } else if (a == "--shared") {
@@ -553,6 +564,8 @@ int main(int argc, char** argv) {
                          {"modes", args.modes}, {"anchors", args.anchors}, {"max_iterations", args.max_iterations},
                          {"time_limit_seconds", args.time_limit}, {"paper_time_limit_seconds", args.paper_time_limit},
                          {"leg_faces", args.leg_faces}, {"leg_scale_mm_per_unit", args.leg_scale},
+                         {"anchor_strain_scale", args.anchor_strain_scale},
+                         {"initial_strain", args.initial_strain ? json(*args.initial_strain) : json()},
                          {"caps", caps(args)}};
   auto save = [&] { std::ofstream(args.out) << results.dump(1) << "\n"; };
   try {
@@ -585,7 +598,7 @@ int main(int argc, char** argv) {
             json row;
             try {
               // Placed here, not in the child, so that a row stopped at the limit still says where.
-              json anchors = add_anchors(g, count, mode_of(mode));
+              json anchors = add_anchors(g, count, mode_of(mode), args.anchor_strain_scale);
               row = real_case(g, mode, args);
               row["anchor_list"] = anchors;
             } catch (const Error& e) {

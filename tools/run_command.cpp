@@ -66,6 +66,7 @@ void print_summary(const RunResult& result) {
       std::cout << std::fixed << std::setprecision(3) << s.seconds << " s";
     else
       std::cout << "skipped: " << s.reason;
+    if (s.pass > 1) std::cout << " (again: " << s.again_because << ")";
     std::cout << "\n";
     for (const auto& w : s.warnings) std::cout << "    warning: " << w << "\n";
   }

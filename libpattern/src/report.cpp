@@ -26,6 +26,10 @@ nlohmann::json RunReport::to_json() const {
     j["name"] = s.name;
     j["status"] = to_string(s.status);
     if (!s.reason.empty()) j["reason"] = s.reason;
+    if (s.pass > 1) {
+      j["pass"] = s.pass;
+      j["again_because"] = s.again_because;
+    }
     j["seconds"] = s.seconds;
     if (!s.figures.empty()) j["figures"] = s.figures;
     if (!s.warnings.empty()) j["warnings"] = s.warnings;

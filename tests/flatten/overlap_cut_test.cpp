@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "pattern/flatten/layout_from_lengths.h"
@@ -11,6 +13,7 @@
 #include "pattern/io/output_dir.h"
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/geometry.h"
+#include "pattern/pipeline/pipeline.h"
 #include "pattern/pipeline/registry.h"
 #include "support/mesh_fixtures.h"
 #include "support/run_tool.h"
@@ -48,24 +51,33 @@ struct SpiralRun {
   Garment garment;
   RunReport report;
   StageRecord record;
+  std::optional<StageContext::RunAgain> run_again;  // what the stage asked of the runner
 };
 
-SpiralRun flatten_spiral(const nlohmann::json& flatten_options, LengthUnit units, int columns = 40,
-                         std::vector<Anchor> anchors = {}) {
-  const testing::Spiral s = testing::flat_spiral_strip(columns);
-  SpiralRun run;
-  run.garment.pieces.push_back(make_piece("p", s.mesh));
-  run.garment.pieces[0].anchors = std::move(anchors);
-  run.garment.pieces[0].rest_lengths = s.lengths;
-  for (size_t e = 0; e < s.lengths.size(); ++e) run.garment.pieces[0].strains.push_back(0.1 + 1e-3 * static_cast<double>(e));
+// Runs the stage on the run's garment as the runner's pass `pass`, into a fresh record.
+void flatten_again(SpiralRun& run, const nlohmann::json& flatten_options, LengthUnit units, int pass) {
   testing::TempDir dir;
   OutputDir output(dir / "out");
   const Stage* stage = builtin_registry().find("flatten.lengths");
   const Options options = Options::parse(stage->info().options, flatten_options, "flatten");
   Scene scene;
   scene.units = units;
+  run.record = StageRecord{};
   StageContext ctx{scene, options, run.garment, output, run.report, run.record, {}};
+  ctx.pass = pass;
   stage->run(ctx);
+  run.run_again = ctx.run_again;
+}
+
+SpiralRun flatten_spiral(const nlohmann::json& flatten_options, LengthUnit units, int columns = 40,
+                         std::vector<Anchor> anchors = {}, int pass = 1) {
+  const testing::Spiral s = testing::flat_spiral_strip(columns);
+  SpiralRun run;
+  run.garment.pieces.push_back(make_piece("p", s.mesh));
+  run.garment.pieces[0].anchors = std::move(anchors);
+  run.garment.pieces[0].rest_lengths = s.lengths;
+  for (size_t e = 0; e < s.lengths.size(); ++e) run.garment.pieces[0].strains.push_back(0.1 + 1e-3 * static_cast<double>(e));
+  flatten_again(run, flatten_options, units, pass);
   return run;
 }
 
@@ -151,6 +163,86 @@ TEST(overlap_cut, the_flattening_stage_splits_the_piece_into_two_exact_patterns_
   EXPECT_TRUE(warned(run.record, "no one pattern of it gives them"));
 }
 
+// After a split the stage asks the runner to solve again, so that the new seam's bars are
+// solved as a seam's (unstrained); on the runner's second pass, or with "solve_again" off, it
+// does not, and the warning says the bars keep the strain of the piece solved as one. The
+// split's `solved_again` turns true on the second pass.
+TEST(overlap_cut, a_split_asks_to_solve_again_once_unless_told_not_to) {
+  SpiralRun first = flatten_spiral(nlohmann::json::object(), LengthUnit::mm);
+  ASSERT_TRUE(first.run_again.has_value());
+  EXPECT_EQ(first.run_again->from, "solve.relax");
+  EXPECT_EQ(first.run_again->reason,
+            "1 piece was split along cuts where their lengths lay out on themselves: solve with the new seams as seams");
+  EXPECT_FALSE(first.report.pieces.at("p")["split"]["solved_again"].get<bool>());
+  EXPECT_EQ(first.record.figures["pieces_split"], 1);
+  EXPECT_TRUE(warned(first.record, "sewn by the new seam 'p_1+p_2', whose bars the solve stretched by"));
+  EXPECT_TRUE(warned(first.record, "asks solve.relax to run again with it as a seam"));
+  EXPECT_FALSE(warned(first.record, "stretch stitch"));
+
+  for (const auto& [options, pass] : {std::pair{nlohmann::json{{"solve_again", false}}, 1}, std::pair{nlohmann::json::object(), 2}}) {
+    SCOPED_TRACE(pass);
+    const SpiralRun run = flatten_spiral(options, LengthUnit::mm, 40, {}, pass);
+    EXPECT_EQ(run.garment.pieces.size(), 2u);
+    EXPECT_FALSE(run.run_again.has_value());
+    EXPECT_FALSE(run.report.pieces.at("p")["split"]["solved_again"].get<bool>());
+    EXPECT_TRUE(warned(run.record, "stretch stitch"));
+    EXPECT_FALSE(warned(run.record, "run again with it"));
+  }
+
+  // The runner's second pass over the parts: nothing left to split, and the split is marked.
+  flatten_again(first, nlohmann::json::object(), LengthUnit::mm, 2);
+  EXPECT_FALSE(first.run_again.has_value());
+  EXPECT_EQ(first.record.figures["pieces_split"], 0);
+  EXPECT_TRUE(first.report.pieces.at("p")["split"]["solved_again"].get<bool>());
+}
+
+// Through the runner with the real solve: the strip's 3D mesh is a helical ramp, whose solved
+// flat lengths turn past a full circle, so the first flattening splits it; the runner then
+// solves again with the new seam as a seam and flattens the parts. The second solve holds the
+// new seam's bars unstrained (the first gave them strain) and balances each pair of the path's
+// copies as one node: the garment has as many nodes as the strip had vertices.
+TEST(overlap_cut, a_split_strip_is_solved_again_with_its_new_seam_as_a_seam) {
+  const testing::Spiral s = testing::flat_spiral_strip(60);
+  Garment garment;
+  garment.pieces.push_back(make_piece("p", s.mesh));
+  Plan plan;
+  for (const std::string name : {"solve.relax", "flatten.lengths"}) {
+    PlannedStage& planned = plan.stages.emplace_back();
+    planned.stage = builtin_registry().find(name);
+    planned.runs = true;
+    planned.options = Options::parse(planned.stage->info().options, nlohmann::json::object(), name);
+  }
+  testing::TempDir dir;
+  OutputDir output(dir / "out");
+  RunReport report;
+  run_planned_stages(plan, Scene{}, garment, output, report);
+  ASSERT_EQ(report.stages.size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(report.stages[i].pass, i < 2 ? 1 : 2) << i;
+  EXPECT_GE(report.stages[1].figures["pieces_split"].get<int>(), 1);
+  EXPECT_EQ(report.stages[3].figures["pieces_split"], 0);
+  EXPECT_EQ(report.stages[0].figures["equilibrium_nodes"], s.mesh.vertex_count());
+  EXPECT_EQ(report.stages[2].figures["equilibrium_nodes"], s.mesh.vertex_count());
+  EXPECT_TRUE(report.stages[2].figures["converged"].get<bool>());
+  const nlohmann::json& split = report.pieces.at("p")["split"];
+  EXPECT_TRUE(split["solved_again"].get<bool>());
+  EXPECT_GT(split["seam_mean_strain"].get<double>(), 0.0);
+  int vertices = 0;
+  for (const Piece& piece : garment.pieces) {
+    SCOPED_TRACE(piece.name);
+    vertices += piece.mesh.vertex_count();
+    EXPECT_EQ(report.pieces.at(piece.name)["split_from"], "p");
+    EXPECT_LE(report.pieces.at(piece.name)["flatten"]["E_L"].get<double>(), 1e-9);
+    EXPECT_TRUE(report.pieces.at(piece.name)["flatten"]["validity"]["valid"].get<bool>());
+    EXPECT_TRUE(report.pieces.at(piece.name).contains("solve"));
+  }
+  const Seam& seam = garment.seams.at(0);
+  ASSERT_EQ(seam.name, split["seam"]);
+  EXPECT_EQ(vertices, s.mesh.vertex_count() + static_cast<int>(seam.side_a.vertices.size()));
+  for (const Seam::Side* side : {&seam.side_a, &seam.side_b})
+    for (const int e : side->edges) EXPECT_EQ(garment.pieces[side->piece].strains[e], 0.0);
+  for (const auto& check : report.stages[3].figures["seams"]) EXPECT_TRUE(check["equal"].get<bool>()) << check.dump();
+}
+
 // One cut cannot part this strip where it turns 600 degrees or more (measured): its parts still
 // lie on themselves. The split goes on where the cut parts some sampled overlap, and the part
 // that still lies on itself gets a cut of its own, until every part gives its lengths: at 800
@@ -174,8 +266,9 @@ TEST(overlap_cut, a_strip_turning_800_or_2000_degrees_is_split_until_every_part_
   }
 }
 
-// An anchor on the cut goes to the larger part, where its vertex is now on the boundary, and a
-// warning says that the pressure the pattern gives there counts one side's bars.
+// An anchor on the cut goes to the larger part, where its vertex is now on the boundary. Solved
+// again, it is on a node of the new seam, whose pressure sums both sides; without the second
+// solve a warning says that the pressure the pattern gives there counts one side's bars.
 TEST(overlap_cut, an_anchor_on_the_cut_is_kept_on_the_larger_part_with_a_warning) {
   const nlohmann::json points = flatten_spiral(nlohmann::json::object(), LengthUnit::mm)
                                     .report.pieces.at("p")["flatten"]["overlap_cut"]["points"];
@@ -186,14 +279,17 @@ TEST(overlap_cut, an_anchor_on_the_cut_is_kept_on_the_larger_part_with_a_warning
   for (int v = 0; v < s.mesh.vertex_count(); ++v)
     if ((s.mesh.positions[v] - at).norm() < 1e-9) vertex = v;
   ASSERT_GE(vertex, 0);
-  SpiralRun run = flatten_spiral(nlohmann::json::object(), LengthUnit::mm, 40, {Anchor{.value = 50, .vertex = vertex}});
-  ASSERT_EQ(run.garment.pieces.size(), 2u);
-  ASSERT_EQ(run.garment.pieces[0].anchors.size(), 1u);
-  EXPECT_TRUE(run.garment.pieces[1].anchors.empty());
-  const Piece& first = run.garment.pieces[0];
-  EXPECT_EQ(first.mesh.positions[first.anchors[0].vertex], at);
-  EXPECT_TRUE(first.topology.is_boundary_vertex[first.anchors[0].vertex]);
-  EXPECT_TRUE(warned(run.record, "p: the anchor at vertex " + std::to_string(vertex) + " lies on the cut"));
+  for (const bool solve_again : {true, false}) {
+    SCOPED_TRACE(solve_again);
+    SpiralRun run = flatten_spiral({{"solve_again", solve_again}}, LengthUnit::mm, 40, {Anchor{.value = 50, .vertex = vertex}});
+    ASSERT_EQ(run.garment.pieces.size(), 2u);
+    ASSERT_EQ(run.garment.pieces[0].anchors.size(), 1u);
+    EXPECT_TRUE(run.garment.pieces[1].anchors.empty());
+    const Piece& first = run.garment.pieces[0];
+    EXPECT_EQ(first.mesh.positions[first.anchors[0].vertex], at);
+    EXPECT_TRUE(first.topology.is_boundary_vertex[first.anchors[0].vertex]);
+    EXPECT_EQ(warned(run.record, "p: the anchor at vertex " + std::to_string(vertex) + " lies on the cut"), !solve_again);
+  }
 }
 
 // A run splits at most 16 times: a strip turning 4000 degrees ends with 17 pieces, the one
@@ -216,6 +312,23 @@ TEST(overlap_cut, splits_stop_at_sixteen_a_run_and_say_so) {
       capped += warned(run.record, piece.name + ": its relaxed lengths are exactly flat") &&
                 warned(run.record, "not split: this run split 16 pieces already");
   EXPECT_EQ(capped, missing);
+}
+
+// The cap is per run: splits the first pass made count on the second.
+TEST(overlap_cut, the_split_cap_counts_the_splits_of_the_first_pass) {
+  const testing::Spiral s = testing::flat_spiral_strip(40);
+  SpiralRun run;
+  run.garment.pieces.push_back(make_piece("p", s.mesh));
+  run.garment.pieces[0].rest_lengths = s.lengths;
+  run.garment.pieces[0].strains.assign(s.lengths.size(), 0.1);
+  StageRecord first_pass;
+  first_pass.name = "flatten.lengths";
+  first_pass.figures["pieces_split"] = 16;
+  run.report.stages.push_back(first_pass);
+  flatten_again(run, nlohmann::json::object(), LengthUnit::mm, 2);
+  EXPECT_EQ(run.garment.pieces.size(), 1u);
+  EXPECT_EQ(run.record.figures["pieces_split"], 0);
+  EXPECT_TRUE(warned(run.record, "not split: this run split 16 pieces already"));
 }
 
 }  // namespace

@@ -35,9 +35,11 @@ class FakeStage final : public Stage {
     if (refuses_early) throw Error(ErrorCode::bad_mesh, "the piece has a handle", "cut it");
   }
   bool refuses_early = false;
+  std::optional<std::string> asks_again_from;  // on every pass
   StageInfo& info_to_change() { return info_; }
   void run(StageContext& ctx) const override {
-    log_->push_back(info_.name);
+    log_->push_back(info_.name + (ctx.pass == 2 ? " again" : ""));
+    if (asks_again_from) ctx.run_again_from(*asks_again_from, "its lengths changed");
     if (!info_.section.empty()) ctx.record.figures["level"] = ctx.options.integer("level");
     write_text_file(ctx.output.file(info_.name + ".txt"), "ran\n");
     if (fails_) throw Error(ErrorCode::solver_failed, "it broke", "fix it");
@@ -209,6 +211,67 @@ TEST(pipeline, a_later_stage_that_must_refuse_fails_the_run_before_a_costly_stag
   only.only = {"c.solve"};
   run_scene(registry, scene, only);
   EXPECT_EQ(log, (std::vector<std::string>{"a.read", "c.solve"}));
+}
+
+// The chain of Fixture with d.flat asking to run again from `from`.
+RunResult run_asking_again_from(std::vector<std::string>& log, const std::string& from, const fs::path& out) {
+  Registry registry;
+  registry.add(std::make_unique<FakeStage>("a.read", std::vector<std::string>{}, std::vector<std::string>{"mesh"}, &log));
+  registry.add(std::make_unique<FakeStage>("b.optional", std::vector<std::string>{"mesh"}, std::vector<std::string>{"mesh"},
+                                           &log, "optional", "the scene does not ask for it"));
+  registry.add(std::make_unique<FakeStage>("c.solve", std::vector<std::string>{"mesh"}, std::vector<std::string>{"lengths"}, &log));
+  auto flat = std::make_unique<FakeStage>("d.flat", std::vector<std::string>{"lengths"}, std::vector<std::string>{"pattern"}, &log);
+  flat->asks_again_from = from;
+  registry.add(std::move(flat));
+  registry.add(std::make_unique<FakeStage>("e.write", std::vector<std::string>{"mesh"}, std::vector<std::string>{"files"}, &log));
+  Scene scene;
+  scene.output = out;
+  return run_scene(registry, scene, {});
+}
+
+TEST(pipeline, a_stage_sends_the_run_back_to_an_earlier_stage_once_and_the_report_says_why) {
+  std::vector<std::string> log;
+  testing::TempDir dir;
+  const RunResult result = run_asking_again_from(log, "c.solve", dir / "out");
+  // d.flat asks on both passes; the second request is not granted, and the run goes on.
+  EXPECT_EQ(log, (std::vector<std::string>{"a.read", "c.solve", "d.flat", "c.solve again", "d.flat again", "e.write"}));
+  const auto report = nlohmann::json::parse(testing::read_file(dir / "out" / "report.json"));
+  std::vector<std::string> names;
+  for (const auto& s : report["stages"]) names.push_back(s["name"].get<std::string>() + (s.contains("pass") ? " 2" : ""));
+  EXPECT_EQ(names, (std::vector<std::string>{"a.read", "b.optional", "c.solve", "d.flat", "c.solve 2", "d.flat 2", "e.write"}));
+  for (const int i : {4, 5}) {
+    EXPECT_EQ(report["stages"][i]["status"], "ran");
+    EXPECT_EQ(report["stages"][i]["again_because"], "its lengths changed (asked by d.flat)");
+  }
+  EXPECT_FALSE(report["stages"][3].contains("warnings"));
+  ASSERT_EQ(report["stages"][5]["warnings"].size(), 1u);
+  EXPECT_EQ(report["stages"][5]["warnings"][0], "asked to run c.solve again, but this run did so already: its lengths changed");
+}
+
+// Back to the first stage: the run goes round once more from the start, and the stage the plan
+// skips on the way is not recorded again.
+TEST(pipeline, a_stage_can_send_the_run_back_to_the_first_stage) {
+  std::vector<std::string> log;
+  testing::TempDir dir;
+  const RunResult result = run_asking_again_from(log, "a.read", dir / "out");
+  EXPECT_EQ(log, (std::vector<std::string>{"a.read", "c.solve", "d.flat", "a.read again", "c.solve again", "d.flat again", "e.write"}));
+  std::vector<std::string> names;
+  for (const auto& s : result.report.stages) names.push_back(s.name + (s.pass == 2 ? " 2" : ""));
+  EXPECT_EQ(names, (std::vector<std::string>{"a.read", "b.optional", "c.solve", "d.flat", "a.read 2", "c.solve 2", "d.flat 2", "e.write"}));
+}
+
+TEST(pipeline, a_request_to_run_a_skipped_or_later_stage_again_is_refused_with_a_warning) {
+  for (const auto& [from, why] : std::vector<std::pair<std::string, std::string>>{
+           {"b.optional", "which this run skips"}, {"e.write", "which is not a stage before it"}, {"z.none", "which is not a stage before it"}}) {
+    SCOPED_TRACE(from);
+    std::vector<std::string> log;
+    testing::TempDir dir;
+    const RunResult result = run_asking_again_from(log, from, dir / "out");
+    EXPECT_EQ(log, (std::vector<std::string>{"a.read", "c.solve", "d.flat", "e.write"}));
+    ASSERT_EQ(result.report.stages.size(), 5u);
+    ASSERT_EQ(result.report.stages[3].warnings.size(), 1u);
+    EXPECT_EQ(result.report.stages[3].warnings[0], "asked to run " + from + " again, " + why + ": its lengths changed");
+  }
 }
 
 TEST(registry, builtin_stages_form_a_valid_chain_with_documented_options) {

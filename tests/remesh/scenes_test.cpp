@@ -13,6 +13,8 @@
 #include "pattern/error.h"
 #include "pattern/io/output_dir.h"
 #include "pattern/io/scene.h"
+#include "pattern/mesh/geometry.h"
+#include "pattern/pipeline/pipeline.h"
 #include "pattern/pipeline/registry.h"
 #include "pattern/solve/axis_anchors.h"
 #include "pattern/solve/relax.h"
@@ -31,33 +33,27 @@ struct Chain {
   RunReport report;
 };
 
-// Runs `stages` in order on the scene, as the pipeline would.
+// Runs `stages` in order on the scene, as the pipeline does (run_planned_stages: a stage may
+// send the run back once, as flatten.lengths does after a split).
 Chain run_chain(const fs::path& scene_file, const std::vector<std::string>& stages, const fs::path& output,
                 std::function<void(Scene&)> edit = {}) {
   Scene scene = load_scene(scene_file);
   if (edit) edit(scene);
   scene.output = output;
   OutputDir out(output);
-  Chain chain;
+  Plan plan;
   for (const auto& name : stages) {
-    const Stage* stage = builtin_registry().find(name);
-    if (!stage) throw Error(ErrorCode::internal, "no stage " + name);
-    const StageInfo& info = stage->info();
+    PlannedStage& planned = plan.stages.emplace_back();
+    planned.stage = builtin_registry().find(name);
+    if (!planned.stage) throw Error(ErrorCode::internal, "no stage " + name);
+    planned.runs = true;
+    const StageInfo& info = planned.stage->info();
     nlohmann::json section;
     if (!info.section.empty() && scene.sections.contains(info.section)) section = scene.sections[info.section];
-    const Options options = Options::parse(info.options, section, info.section.empty() ? info.name : info.section);
-    StageRecord record;
-    record.name = name;
-    StageContext ctx{scene, options, chain.garment, out, chain.report, record, {}};
-    try {
-      stage->run(ctx);
-    } catch (const Error& e) {
-      throw e.with_context(name);
-    }
-    record.status = ctx.skipped_because ? StageStatus::skipped : StageStatus::ran;
-    if (ctx.skipped_because) record.reason = *ctx.skipped_because;
-    chain.report.stages.push_back(record);
+    planned.options = Options::parse(info.options, section, info.section.empty() ? info.name : info.section);
   }
+  Chain chain;
+  run_planned_stages(plan, scene, chain.garment, out, chain.report);
   return chain;
 }
 
@@ -69,9 +65,10 @@ int count_kind(const Piece& piece, EdgeKind kind) {
   return static_cast<int>(std::count(piece.edge_kind.begin(), piece.edge_kind.end(), kind));
 }
 
+// The stage's last record (its second pass, where the run went back to it).
 const StageRecord& record_of(const Chain& chain, const std::string& name) {
-  for (const auto& r : chain.report.stages)
-    if (r.name == name) return r;
+  for (auto r = chain.report.stages.rbegin(); r != chain.report.stages.rend(); ++r)
+    if (r->name == name) return *r;
   throw Error(ErrorCode::internal, "stage did not run: " + name);
 }
 
@@ -261,15 +258,17 @@ TEST(scenes, tights_scene_cuts_sixteen_disks_sewn_on_thirty_four_seams_with_qual
   EXPECT_EQ(record_of(chain, "seams.cut").figures["region_faces"], 5300);
 }
 
-// The whole chain on the tights at 16 mm (15.3k faces, every piece sewn all round): the solve
-// takes about 3 minutes on two cores, so it runs only when PATTERN_SLOW_TESTS is set. Since the
-// eighth session's bound pivoting and ratio test it converges first-order optimal (346
-// iterations; before, it stalled flat after about 25, short of optimality). One piece,
-// right_back at this resolution, has exactly flat lengths whose exact layout crosses its own
-// boundary, so no one pattern of it gives them; the flattening splits it along the cut it
-// finds (flatten.split_overlap) into two patterns that do, sewn by a new seam. So every pattern
-// gives its lengths exactly, without a flip or a crossing, and every seam, the new one and the
-// two it divides included, has one flat length on both sides. (docs/remesh_and_cut.md)
+// The whole chain on the tights at 16 mm (15.3k faces, every piece sewn all round): each solve
+// takes about 3 minutes on two cores, and there are two, so it runs only when PATTERN_SLOW_TESTS
+// is set. Since the eighth session's bound pivoting and ratio test the solve converges
+// first-order optimal (346 iterations; before, it stalled flat after about 25, short of
+// optimality). One piece, right_back at this resolution, has exactly flat lengths whose exact
+// layout crosses its own boundary, so no one pattern of it gives them; the flattening splits it
+// along the cut it finds (flatten.split_overlap) into two patterns that do, sewn by a new seam,
+// and the run solves again with that seam as a seam (flatten.solve_again; 392 iterations) and
+// flattens again. So every pattern gives its lengths exactly, without a flip or a crossing,
+// every seam, the new one and the two it divides included, has one flat length on both sides,
+// and the new seam's bars are unstrained like every seam's. (docs/remesh_and_cut.md)
 TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_splitting_what_does_not_embed) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
   if (!std::getenv("PATTERN_SLOW_TESTS")) GTEST_SKIP() << "slow (solves 15k faces for minutes): set PATTERN_SLOW_TESTS=1";
@@ -280,9 +279,16 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
     scene.sections["flatten"]["require_valid"] = false;
   });
   expect_remesh_quality(chain);
-  const auto& solve = record_of(chain, "solve.relax").figures;
-  EXPECT_TRUE(solve["converged"].get<bool>()) << solve["iterations"];
-  EXPECT_LE(solve["history"]["stationarity"].back().get<double>(), 1e-5);
+  // Both solves, the piece as one and its parts with the new seam, converge optimal.
+  int solves = 0;
+  for (const StageRecord& record : chain.report.stages) {
+    if (record.name != "solve.relax") continue;
+    SCOPED_TRACE(record.pass);
+    EXPECT_EQ(record.pass, ++solves);
+    EXPECT_TRUE(record.figures["converged"].get<bool>()) << record.figures["iterations"];
+    EXPECT_LE(record.figures["history"]["stationarity"].back().get<double>(), 1e-5);
+  }
+  EXPECT_EQ(solves, 2);
   for (const auto& piece : chain.garment.pieces) {
     SCOPED_TRACE(piece.name);
     const auto& report = chain.report.pieces[piece.name];
@@ -315,11 +321,30 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
                                 [&](const Seam& s) { return s.name == run.get<std::string>(); }))
             << run;
     }
+    // The run solved again with the new seam as a seam: its bars, stretched as the piece solved
+    // as one (by 41 % on right_back), are unstrained now, as every seam's, and their rest
+    // lengths are their 3D lengths.
+    EXPECT_TRUE(report["split"]["solved_again"].get<bool>());
+    EXPECT_GT(report["split"]["seam_mean_strain"].get<double>(), 0.1);
+    const auto seam = std::find_if(chain.garment.seams.begin(), chain.garment.seams.end(),
+                                   [&](const Seam& s) { return s.name == report["split"]["seam"].get<std::string>(); });
+    ASSERT_NE(seam, chain.garment.seams.end());
+    for (const Seam::Side* side : {&seam->side_a, &seam->side_b}) {
+      const Piece& part = chain.garment.pieces[side->piece];
+      const std::vector<double> lengths = edge_lengths(part.mesh, part.topology);
+      for (const int e : side->edges) {
+        EXPECT_EQ(part.strains[e], 0.0);
+        EXPECT_NEAR(part.rest_lengths[e], lengths[e], 1e-12 * lengths[e]);
+      }
+    }
     std::cout << name << ": split along a cut of " << cut["length_mm"] << " mm, " << cut["points"].size()
               << " points, separating " << cut["separated"] << " of " << cut["overlaps"] << " overlaps (" << cut["crossings"]
               << " crossings), as one piece E_L " << report["flatten"]["E_L"] << "; " << report["split"].dump() << std::endl;
   }
   EXPECT_GE(splits, 1u) << "right_back's lengths do not embed at 16 mm";
+  // Flattened twice: the second pass, checked above, splits nothing more.
+  EXPECT_EQ(record_of(chain, "flatten.lengths").pass, 2);
+  EXPECT_EQ(record_of(chain, "flatten.lengths").figures["pieces_split"], 0);
   EXPECT_LE(splits, 2u) << "most pieces must embed";
   EXPECT_EQ(chain.garment.pieces.size(), 16u + splits);
   // 34 seams of the scene; per split the new one, and a run more per seam its cut divided.

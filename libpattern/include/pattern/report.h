@@ -14,6 +14,8 @@ struct StageRecord {
   std::string name;
   StageStatus status = StageStatus::skipped;
   std::string reason;  // why it was skipped; empty when it ran
+  int pass = 1;        // 2 where a later stage had it run again (StageContext::run_again_from)
+  std::string again_because;  // on the second pass: why it runs again
   double seconds = 0.0;
   nlohmann::json figures = nlohmann::json::object();  // the stage's own numbers
   std::vector<std::string> warnings;

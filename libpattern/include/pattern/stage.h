@@ -60,6 +60,18 @@ struct StageContext {
   // Called by a stage that found at run time that it has nothing to do.
   void skip(std::string reason) { skipped_because = std::move(reason); }
   std::optional<std::string> skipped_because;
+
+  // Called by a stage whose change to the garment leaves an earlier stage's result out of date
+  // (flatten.lengths after it split a piece: the solve took the piece as one). The runner then
+  // runs the stages from `stage` up to this one again, once per run: `pass` is 2 there, and a
+  // request on the second pass is not granted (the stage should say what that leaves).
+  void run_again_from(std::string stage, std::string reason) { run_again = RunAgain{std::move(stage), std::move(reason)}; }
+  struct RunAgain {
+    std::string from;    // the stage to run again from
+    std::string reason;  // why, for the report
+  };
+  std::optional<RunAgain> run_again = std::nullopt;
+  int pass = 1;
 };
 
 class Stage {

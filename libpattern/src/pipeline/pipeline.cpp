@@ -143,29 +143,61 @@ Plan plan_run(const Registry& registry, const Scene& scene, const RunOptions& op
 
 void run_planned_stages(const Plan& plan, const Scene& scene, Garment& garment, OutputDir& output, RunReport& report,
                         const ProgressFn& progress) {
-  for (const auto& planned : plan.stages) {
-    StageRecord& record = report.stages.emplace_back();
-    record.name = planned.stage->info().name;
+  // Indexed, since a stage may send the run back to an earlier one (once): `again_until` is
+  // the last stage of that second pass, and `again_because` why it runs.
+  int pass = 1;
+  size_t again_until = 0;
+  std::string again_because;
+  for (size_t i = 0; i < plan.stages.size(); ++i) {
+    const PlannedStage& planned = plan.stages[i];
+    const bool second = pass == 2 && i <= again_until;
+    if (second && !planned.runs) continue;  // its skip is on record from the first pass
+    const size_t at = report.stages.size();  // this stage's record; an index, as stages may add records
+    report.stages.emplace_back();
+    report.stages[at].name = planned.stage->info().name;
+    if (second) {
+      report.stages[at].pass = 2;
+      report.stages[at].again_because = again_because;
+    }
     if (!planned.runs) {
-      record.status = StageStatus::skipped;
-      record.reason = planned.reason;
+      report.stages[at].status = StageStatus::skipped;
+      report.stages[at].reason = planned.reason;
       continue;
     }
-    StageContext context{scene, planned.options, garment, output, report, record, progress, std::nullopt};
+    const std::string name = report.stages[at].name;
+    StageContext context{scene, planned.options, garment, output, report, report.stages[at], progress, std::nullopt};
+    context.pass = second ? 2 : 1;
     if (planned.stage->info().costly) refuse_early_for_later_stages(plan, &planned, garment);
     const auto start = std::chrono::steady_clock::now();
-    as_stage(record.name, "", [&] {
-      if (progress) progress(record.name, 0.0, "");
+    as_stage(name, second ? " (on its second pass)" : "", [&] {
+      if (progress) progress(name, 0.0, second ? "again" : "");
       planned.stage->run(context);
-      if (progress) progress(record.name, 1.0, "");
+      if (progress) progress(name, 1.0, "");
     });
-    StageRecord& done = report.stages.back();
+    StageRecord& done = report.stages[at];
     done.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (context.skipped_because) {
       done.status = StageStatus::skipped;
       done.reason = *context.skipped_because;
     } else {
       done.status = StageStatus::ran;
+    }
+    if (!context.run_again) continue;
+    // Granted once per run, back to a stage before this one that runs in the plan.
+    size_t from = i;
+    for (size_t j = 0; j < i; ++j)
+      if (plan.stages[j].stage->info().name == context.run_again->from) from = j;
+    const std::string& asked = context.run_again->from;
+    if (pass == 2)
+      done.warnings.push_back("asked to run " + asked + " again, but this run did so already: " + context.run_again->reason);
+    else if (from == i || !plan.stages[from].runs)
+      done.warnings.push_back("asked to run " + asked + " again, which " +
+                              (from == i ? "is not a stage before it" : "this run skips") + ": " + context.run_again->reason);
+    else {
+      pass = 2;
+      again_until = i;
+      again_because = context.run_again->reason + " (asked by " + name + ")";
+      i = from - 1;  // size_t wraps at from = 0, and ++i brings it back
     }
   }
 }

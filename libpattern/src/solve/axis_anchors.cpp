@@ -11,12 +11,15 @@
 
 namespace pattern {
 
-AxisAnchors axis_anchors(const Garment& garment, int count, PressureModel model) {
+AxisAnchors axis_anchors(const Garment& garment, int count, PressureModel model, double strain_scale) {
   AxisAnchors out;
   if (count == 0 || garment.pieces.empty()) return out;
   if (count < 0 || count > 4)
     throw Error(ErrorCode::bad_usage, "axis anchors: " + std::to_string(count) + " asked",
                 "ask for 0 to 4 (the paper's Fig. 6 has 1, 3 and 4)");
+  if (!(strain_scale > 0) || !std::isfinite(strain_scale))
+    throw Error(ErrorCode::bad_usage, "axis anchors: strain scale " + std::to_string(strain_scale),
+                "give a positive, finite scale (1 asks the strains 0.10, 0.15, 0.08 and 0.12)");
   int pi = 0;
   for (int p = 1; p < static_cast<int>(garment.pieces.size()); ++p)
     if (garment.pieces[p].mesh.face_count() > garment.pieces[pi].mesh.face_count()) pi = p;
@@ -31,7 +34,8 @@ AxisAnchors axis_anchors(const Garment& garment, int count, PressureModel model)
   const std::vector<double> fractions = count == 1   ? std::vector<double>{0.5}
                                         : count == 3 ? std::vector<double>{0.3, 0.5, 0.7}
                                                      : std::vector<double>{0.25, 0.4, 0.55, 0.7};
-  const std::vector<double> strains = {0.10, 0.15, 0.08, 0.12};
+  std::vector<double> strains = {0.10, 0.15, 0.08, 0.12};
+  for (double& strain : strains) strain *= strain_scale;
   const Material& material = garment.material;
   for (int i = 0; i < count; ++i) {
     const std::vector<double> uniform(piece.topology.edge_count(), strains[i]);
@@ -62,8 +66,8 @@ AxisAnchors axis_anchors(const Garment& garment, int count, PressureModel model)
   return out;
 }
 
-AxisAnchors add_axis_anchors(Garment& garment, int count, PressureModel model) {
-  AxisAnchors placed = axis_anchors(garment, count, model);
+AxisAnchors add_axis_anchors(Garment& garment, int count, PressureModel model, double strain_scale) {
+  AxisAnchors placed = axis_anchors(garment, count, model, strain_scale);
   for (const AxisAnchor& a : placed.anchors) {
     Anchor anchor;
     anchor.target = AnchorTarget::pressure;

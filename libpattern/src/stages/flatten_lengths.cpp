@@ -90,9 +90,10 @@ constexpr int max_splits = 16;
 // Splits the piece along the cut into two patterns sewn by a new seam (split_piece.h), named
 // "<piece>_1" and "<piece>_2" (the parts of a part numbered on), so that the piece's report entry (remesh, solve, the flattening
 // as one) keeps describing the piece as the solve saw it. The solve took it as one, so the new
-// seam's bars keep their strain, where a seam's would be unstrained (the paper's assumption 5):
-// the warning says how much, and how to solve it as a seam.
-void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut) {
+// seam's bars carry strain, where a seam's would be unstrained (the paper's assumption 5): the
+// warning says how much, and whether the stage asks for a solve with the seam (`solve_again`;
+// the split's `solved_again` turns true on the second pass that did it).
+void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut, bool solve_again) {
   const Piece& before = ctx.garment.pieces[p];
   const std::string name = before.name;
   std::optional<double> mean_strain;
@@ -125,6 +126,8 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut) {
   nlohmann::json record = {{"into", {first, second}},
                            {"faces", {faces_first, faces_second}},
                            {"seam", seam_name},
+                           {"pass", ctx.pass},
+                           {"solved_again", false},
                            {"divided_seams", nlohmann::json::array()}};
   if (mean_strain) record["seam_mean_strain"] = *mean_strain;
   for (const DividedSeam& d : split.divided_seams) {
@@ -138,11 +141,32 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut) {
            " and " + std::to_string(faces_second) + " faces), sewn by the new seam '" + seam_name + "'" +
            (mean_strain ? ", whose bars the solve stretched by " + format_number(100.0 * *mean_strain) + " % on average"
                         : std::string()) +
-           " (the solve took the piece as one; a seam it knows of would have unstrained bars): sew it with a stretch "
-           "stitch, or add the cut to the scene's \"cut\" curves and run again");
-  for (const int v : anchors_on_cut)
-    ctx.warn(name + ": the anchor at vertex " + std::to_string(v) + " lies on the cut, now on the boundary of '" + first +
-             "': the pressure its pattern gives there counts the bars of that side only");
+           (solve_again ? std::string(": the stage asks solve.relax to run again with it as a seam, whose bars a solve "
+                                      "leaves unstrained")
+                         : std::string(" (the solve took the piece as one; a seam it knows of would have unstrained "
+                                       "bars, and this run solved again already or \"solve_again\" is off): sew it "
+                                       "with a stretch stitch, or add the cut to the scene's \"cut\" curves and run "
+                                       "again")));
+  // Solved again, an anchor on the cut is on a node of the new seam, balanced over both sides.
+  if (!solve_again)
+    for (const int v : anchors_on_cut)
+      ctx.warn(name + ": the anchor at vertex " + std::to_string(v) + " lies on the cut, now on the boundary of '" + first +
+               "': the pressure its pattern gives there counts the bars of that side only");
+}
+
+// On the second pass, after the solve took the first pass's new seams as seams: their splits
+// say so.
+void mark_solved_again(StageContext& ctx) {
+  for (auto& [name, entry] : ctx.report.pieces.items())
+    if (entry.contains("split") && entry["split"]["pass"] == 1) entry["split"]["solved_again"] = true;
+}
+
+// The pieces the earlier passes of this stage split, so that the cap holds per run.
+int splits_before(const StageContext& ctx, const std::string& stage) {
+  int splits = 0;
+  for (const StageRecord& r : ctx.report.stages)
+    if (&r != &ctx.record && r.name == stage) splits += r.figures.value("pieces_split", 0);
+  return splits;
 }
 
 class FlattenLengthsStage final : public Stage {
@@ -170,6 +194,10 @@ class FlattenLengthsStage final : public Stage {
          "where that cut parts some of the overlap, split the piece along it into two patterns sewn by a new seam, "
          "and cut a part that still lies on itself again (off: keep one pattern that misses its lengths; needs "
          "propose_cut)"},
+        {"solve_again", OptionType::boolean, true, {}, {}, {}, "",
+         "after a split, run solve.relax and this stage again, once, so that the new seams are solved as seams: "
+         "their bars unstrained and their nodes balanced together, as every seam's (off: the new seams' bars keep "
+         "the strain of the piece solved as one)"},
         {"require_valid", OptionType::boolean, true, {}, {}, {}, "",
          "fail the run when a pattern has flipped triangles or a self-overlapping boundary (false: write it, with a "
          "warning)"},
@@ -188,7 +216,9 @@ class FlattenLengthsStage final : public Stage {
     options.refine.residual_tolerance = ctx.options.number("tolerance");
     options.propose_cut = ctx.options.boolean("propose_cut");
     const bool split_overlap = options.propose_cut && ctx.options.boolean("split_overlap");
+    const bool solve_again = ctx.options.boolean("solve_again") && ctx.pass == 1;
     int flattened = 0, splits = 0;
+    const int split_earlier = splits_before(ctx, info_.name);
     // Indexed: a split replaces this piece by its larger part, flattened again at once, and
     // appends the other part, flattened when the loop reaches it.
     for (size_t p = 0; p < ctx.garment.pieces.size(); ++p) {
@@ -211,14 +241,14 @@ class FlattenLengthsStage final : public Stage {
       figures["geometric"] = geometric;
       const std::string not_split = !split_overlap ? "\"flatten\": {\"split_overlap\": true} splits it"
                                     : geometric     ? "not split: the pattern is geometric, without rest lengths"
-                                    : splits >= max_splits ? "not split: this run split " + std::to_string(max_splits) +
+                                    : split_earlier + splits >= max_splits ? "not split: this run split " + std::to_string(max_splits) +
                                                                  " pieces already"
                                                            : "";
       if (result.overlap_cut.crossings > 0) report_overlap_cut(ctx, piece, result.overlap_cut, not_split, figures);
       if (worth_splitting(result.overlap_cut) && not_split.empty()) {
         figures["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         ctx.piece_report(piece.name)["flatten"] = figures;  // the piece as one
-        split_at_overlap_cut(ctx, static_cast<int>(p), result.overlap_cut);
+        split_at_overlap_cut(ctx, static_cast<int>(p), result.overlap_cut, solve_again);
         ++splits;
         --p;  // lay out the part that took its place (size_t wraps, and ++p brings it back)
         continue;
@@ -257,7 +287,13 @@ class FlattenLengthsStage final : public Stage {
                  std::to_string(check.relative_difference * 100) + "%");
     }
     ctx.record.figures["pieces_flattened"] = flattened;
+    ctx.record.figures["pieces_split"] = splits;
     ctx.record.figures["seams"] = seams;
+    if (splits > 0 && solve_again)
+      ctx.run_again_from("solve.relax", std::to_string(splits) + (splits == 1 ? " piece was" : " pieces were") +
+                                            " split along cuts where their lengths lay out on themselves: solve "
+                                            "with the new seams as seams");
+    if (ctx.pass == 2) mark_solved_again(ctx);
   }
 
  private:

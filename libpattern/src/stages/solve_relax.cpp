@@ -145,6 +145,7 @@ class SolveRelaxStage final : public Stage {
         {"projected_flat", r.projected_flat},
         {"restored_flat", r.restored_flat},
         {"interior_point_from", r.interior_point_from},
+        {"equilibrium_nodes", r.equilibrium_nodes},
         {"tolerance", r.tolerance},
         {"initial_strain", r.initial_strain},
         {"final_delta_norm2", r.final_delta_norm2},

@@ -37,8 +37,12 @@ struct Plan {
 Plan plan_run(const Registry& registry, const Scene& scene, const RunOptions& options);
 
 // Runs the plan's stages in order on `garment`, recording each (ran, or skipped and why) in
-// `report.stages`. Errors are rethrown with the stage's name in front; out of memory and other
-// exceptions become Errors. Writes nothing but what the stages write into `output`.
+// `report.stages`. A stage may ask to run again from an earlier stage that runs
+// (StageContext::run_again_from): once per run, the stages from there to it run again, with
+// pass 2, and are recorded again (the plan's skipped stages in between are not); a request
+// not granted is a warning on the asking stage's record. Errors are rethrown with the stage's
+// name in front; out of memory and other exceptions become Errors. Writes nothing but what the
+// stages write into `output`.
 void run_planned_stages(const Plan& plan, const Scene& scene, Garment& garment, OutputDir& output, RunReport& report,
                         const ProgressFn& progress = {});
 

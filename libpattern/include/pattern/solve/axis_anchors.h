@@ -26,12 +26,13 @@ struct AxisAnchors {
 // longest axis: each at the interior vertex nearest that level on the high side of the next
 // axis (distance along the axis times 10 minus the coordinate on the next axis, smallest
 // wins), among those where both pressure models give a positive pressure, each vertex once.
-// Anchor i asks the pressure that a uniform strain of 0.10, 0.15, 0.08 or 0.12 gives there
-// under `model`, with the garment's material. Throws Error(bad_mesh) where no vertex
-// qualifies, Error(bad_usage) for a count outside 0 to 4.
-AxisAnchors axis_anchors(const Garment& garment, int count, PressureModel model);
+// Anchor i asks the pressure that a uniform strain of 0.10, 0.15, 0.08 or 0.12 (times
+// `strain_scale`) gives there under `model`, with the garment's material. Throws
+// Error(bad_mesh) where no vertex qualifies, Error(bad_usage) for a count outside 0 to 4 or a
+// scale that is not positive.
+AxisAnchors axis_anchors(const Garment& garment, int count, PressureModel model, double strain_scale = 1.0);
 
 // The same, added to the piece as pressure anchors.
-AxisAnchors add_axis_anchors(Garment& garment, int count, PressureModel model);
+AxisAnchors add_axis_anchors(Garment& garment, int count, PressureModel model, double strain_scale = 1.0);
 
 }  // namespace pattern
