@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "support/mesh_fixtures.h"
 #include "support/run_tool.h"
 
 namespace pattern {
@@ -184,6 +185,40 @@ TEST(tool, solver_time_limit_stops_the_solve_and_the_report_says_so) {
 
 namespace pattern {
 namespace {
+
+// A scene whose one piece, a helical ramp (tests/support/mesh_fixtures.h), has solved lengths
+// that lay out past a full turn: the run splits it, solves and flattens again, and the summary
+// says which stages ran twice and why, and what became of the piece; the output has the parts'
+// folders, not the piece's.
+TEST(tool, a_run_that_splits_a_piece_says_so_and_solves_it_again) {
+  testing::TempDir dir;
+  const testing::Spiral spiral = testing::flat_spiral_strip(60);
+  {
+    std::ofstream obj(dir / "ramp.obj");
+    obj.precision(17);
+    for (const auto& v : spiral.mesh.positions) obj << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
+    for (const auto& t : spiral.mesh.triangles) obj << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+  }
+  std::ofstream(dir / "scene.json") << R"({"units": "mm", "pieces": [{"name": "ramp", "mesh": "ramp.obj"}], "output": "out"})";
+  const auto r = run_tool({"run", "-q", (dir / "scene.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  int solves = 0, again = 0;
+  bool split_line = false, part_lines = false;
+  for (const std::string& line : lines_of(r.out)) {
+    if (line.rfind("  solve.relax ", 0) == 0) ++solves;
+    again += line.find("(again: 1 piece was split along cuts where their lengths lay out on themselves: solve with "
+                       "the new seams as seams (asked by flatten.lengths))") != std::string::npos;
+    split_line |= line.rfind("  ramp: imported 183 vertices, 240 faces; solve converged", 0) == 0 &&
+                  line.find("; split into ramp_1 and ramp_2") != std::string::npos;
+    part_lines |= line.rfind("  ramp_2: a part of ramp, split where its lengths lay out on themselves; solve converged", 0) == 0;
+  }
+  EXPECT_EQ(solves, 2) << r.out;
+  EXPECT_EQ(again, 2) << r.out;  // solve.relax and flatten.lengths
+  EXPECT_TRUE(split_line) << r.out;
+  EXPECT_TRUE(part_lines) << r.out;
+  for (const char* part : {"ramp_1", "ramp_2"}) EXPECT_TRUE(fs::exists(dir / "out" / part / "pattern.svg")) << part;
+  EXPECT_FALSE(fs::exists(dir / "out" / "ramp"));
+}
 
 TEST(tool, stage_lists_accept_repeats_and_commas) {
   for (const std::vector<std::string>& flags :
