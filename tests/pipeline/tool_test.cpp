@@ -189,7 +189,7 @@ namespace {
 // A scene whose one piece, a helical ramp (tests/support/mesh_fixtures.h), has solved lengths
 // that lay out past a full turn: the run splits it, solves and flattens again, and the summary
 // says which stages ran twice and why, and what became of the piece; the output has the parts'
-// folders, not the piece's.
+// folders, not the piece's, and a second run writes the same files.
 TEST(tool, a_run_that_splits_a_piece_says_so_and_solves_it_again) {
   testing::TempDir dir;
   const testing::Spiral spiral = testing::flat_spiral_strip(60);
@@ -218,6 +218,14 @@ TEST(tool, a_run_that_splits_a_piece_says_so_and_solves_it_again) {
   EXPECT_TRUE(part_lines) << r.out;
   for (const char* part : {"ramp_1", "ramp_2"}) EXPECT_TRUE(fs::exists(dir / "out" / part / "pattern.svg")) << part;
   EXPECT_FALSE(fs::exists(dir / "out" / "ramp"));
+  // Two passes, the same output bit for bit.
+  ASSERT_EQ(run_tool({"run", "-q", (dir / "scene.json").string(), "-o", (dir / "again").string()}).exit_code, 0);
+  for (const char* part : {"ramp_1", "ramp_2"})
+    for (const char* file : {"mesh.obj", "pattern.obj", "edges.csv", "pattern.svg"}) {
+      EXPECT_FALSE(read_file(dir / "out" / part / file).empty()) << part << "/" << file;
+      EXPECT_EQ(read_file(dir / "out" / part / file), read_file(dir / "again" / part / file)) << part << "/" << file;
+    }
+  EXPECT_EQ(read_file(dir / "out" / "pattern.dxf"), read_file(dir / "again" / "pattern.dxf"));
 }
 
 TEST(tool, stage_lists_accept_repeats_and_commas) {
