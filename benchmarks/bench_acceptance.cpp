@@ -539,10 +539,10 @@ Args parse_args(int argc, char** argv) {
       args.leg_scale = real(value());
     } else if (a == "--anchor-strain-scale") {
       args.anchor_strain_scale = real(value());
-      if (!(args.anchor_strain_scale > 0)) usage_error("--anchor-strain-scale: give a positive number");
+      if (!std::isfinite(args.anchor_strain_scale)) usage_error("--anchor-strain-scale: give a finite number");
     } else if (a == "--initial-strain") {
       args.initial_strain = real(value());
-      if (!(*args.initial_strain > 0)) usage_error("--initial-strain: give a positive number");
+      if (*args.initial_strain > 10) usage_error("--initial-strain: at most 10, as solver.initial_strain");
     } else if (a == "--out") {
       args.out = value();
     } else if (a == "--shared") {

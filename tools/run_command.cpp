@@ -96,6 +96,7 @@ void print_summary(const RunResult& result) {
     if (piece.contains("split")) {
       const auto& into = piece["split"]["into"];
       std::cout << "; split into " << into[0].get<std::string>() << " and " << into[1].get<std::string>();
+      if (piece["split"].value("solved_again", false)) std::cout << ", solved again with the new seam";
     }
     std::cout << "\n";
   }

@@ -189,10 +189,18 @@ TEST(overlap_cut, a_split_asks_to_solve_again_once_unless_told_not_to) {
     EXPECT_FALSE(warned(run.record, "run again with it"));
   }
 
-  // The runner's second pass over the parts: nothing left to split, and the split is marked.
+  // The runner's second pass over the parts: nothing left to split, and the split is marked
+  // solved again where the solve ran again before it (not otherwise).
   flatten_again(first, nlohmann::json::object(), LengthUnit::mm, 2);
   EXPECT_FALSE(first.run_again.has_value());
   EXPECT_EQ(first.record.figures["pieces_split"], 0);
+  EXPECT_FALSE(first.report.pieces.at("p")["split"]["solved_again"].get<bool>());
+  StageRecord solve;
+  solve.name = "solve.relax";
+  solve.status = StageStatus::ran;
+  solve.pass = 2;
+  first.report.stages.push_back(solve);
+  flatten_again(first, nlohmann::json::object(), LengthUnit::mm, 2);
   EXPECT_TRUE(first.report.pieces.at("p")["split"]["solved_again"].get<bool>());
 }
 
@@ -218,7 +226,7 @@ TEST(overlap_cut, a_split_strip_is_solved_again_with_its_new_seam_as_a_seam) {
   run_planned_stages(plan, Scene{}, garment, output, report);
   ASSERT_EQ(report.stages.size(), 4u);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(report.stages[i].pass, i < 2 ? 1 : 2) << i;
-  EXPECT_GE(report.stages[1].figures["pieces_split"].get<int>(), 1);
+  EXPECT_EQ(report.stages[1].figures["pieces_split"], 1);
   EXPECT_EQ(report.stages[3].figures["pieces_split"], 0);
   EXPECT_EQ(report.stages[0].figures["equilibrium_nodes"], s.mesh.vertex_count());
   EXPECT_EQ(report.stages[2].figures["equilibrium_nodes"], s.mesh.vertex_count());
@@ -266,9 +274,10 @@ TEST(overlap_cut, a_strip_turning_800_or_2000_degrees_is_split_until_every_part_
   }
 }
 
-// An anchor on the cut goes to the larger part, where its vertex is now on the boundary. Solved
-// again, it is on a node of the new seam, whose pressure sums both sides; without the second
-// solve a warning says that the pressure the pattern gives there counts one side's bars.
+// An anchor on the cut goes to the larger part, where its vertex is now on the boundary, and a
+// warning says so: solved again, it is on a node of the new seam, whose pressure the solve sums
+// over both sides, but the pattern's check counts one side; without the second solve the
+// pattern's pressure there counts one side too.
 TEST(overlap_cut, an_anchor_on_the_cut_is_kept_on_the_larger_part_with_a_warning) {
   const nlohmann::json points = flatten_spiral(nlohmann::json::object(), LengthUnit::mm)
                                     .report.pieces.at("p")["flatten"]["overlap_cut"]["points"];
@@ -288,7 +297,9 @@ TEST(overlap_cut, an_anchor_on_the_cut_is_kept_on_the_larger_part_with_a_warning
     const Piece& first = run.garment.pieces[0];
     EXPECT_EQ(first.mesh.positions[first.anchors[0].vertex], at);
     EXPECT_TRUE(first.topology.is_boundary_vertex[first.anchors[0].vertex]);
-    EXPECT_EQ(warned(run.record, "p: the anchor at vertex " + std::to_string(vertex) + " lies on the cut"), !solve_again);
+    EXPECT_TRUE(warned(run.record, "p: the anchor at vertex " + std::to_string(vertex) + " lies on the cut"));
+    EXPECT_EQ(warned(run.record, "the second solve balances it over both sides of the new seam"), solve_again);
+    EXPECT_TRUE(warned(run.record, "counts the bars of that side only"));
   }
 }
 

@@ -209,7 +209,7 @@ TEST(tool, a_run_that_splits_a_piece_says_so_and_solves_it_again) {
     again += line.find("(again: 1 piece was split along cuts where their lengths lay out on themselves: solve with "
                        "the new seams as seams (asked by flatten.lengths))") != std::string::npos;
     split_line |= line.rfind("  ramp: imported 183 vertices, 240 faces; solve converged", 0) == 0 &&
-                  line.find("; split into ramp_1 and ramp_2") != std::string::npos;
+                  line.find("; split into ramp_1 and ramp_2, solved again with the new seam") != std::string::npos;
     part_lines |= line.rfind("  ramp_2: a part of ramp, split where its lengths lay out on themselves; solve converged", 0) == 0;
   }
   EXPECT_EQ(solves, 2) << r.out;
@@ -218,6 +218,12 @@ TEST(tool, a_run_that_splits_a_piece_says_so_and_solves_it_again) {
   EXPECT_TRUE(part_lines) << r.out;
   for (const char* part : {"ramp_1", "ramp_2"}) EXPECT_TRUE(fs::exists(dir / "out" / part / "pattern.svg")) << part;
   EXPECT_FALSE(fs::exists(dir / "out" / "ramp"));
+  const auto report = nlohmann::json::parse(read_file(dir / "out" / "report.json"));
+  EXPECT_TRUE(report["pieces"]["ramp"]["split"]["solved_again"].get<bool>());
+  std::vector<std::string> passes;
+  for (const auto& s : report["stages"])
+    if (s.contains("pass")) passes.push_back(s["name"].get<std::string>() + " " + s["again_because"].get<std::string>().substr(0, 20));
+  EXPECT_EQ(passes, (std::vector<std::string>{"solve.relax 1 piece was split al", "flatten.lengths 1 piece was split al"}));
   // Two passes, the same output bit for bit.
   ASSERT_EQ(run_tool({"run", "-q", (dir / "scene.json").string(), "-o", (dir / "again").string()}).exit_code, 0);
   for (const char* part : {"ramp_1", "ramp_2"})

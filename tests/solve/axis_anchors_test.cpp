@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "pattern/error.h"
@@ -57,6 +58,30 @@ TEST(axis_anchors, no_anchor_for_zero_and_a_usage_error_beyond_four) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::bad_usage);
   }
+}
+
+// The benchmark's --anchor-strain-scale: the same vertices, asking the pressures of the scaled
+// strains; a scale that is not positive and finite is a usage error.
+TEST(axis_anchors, a_strain_scale_keeps_the_vertices_and_scales_the_strains_asked) {
+  const Garment g = long_tube();
+  const AxisAnchors base = axis_anchors(g, 4, PressureModel::membrane);
+  const AxisAnchors scaled = axis_anchors(g, 4, PressureModel::membrane, 0.05);
+  ASSERT_EQ(scaled.anchors.size(), 4u);
+  const Piece& piece = g.pieces[0];
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(scaled.anchors[i].vertex, base.anchors[i].vertex) << i;
+    EXPECT_EQ(scaled.anchors[i].uniform_strain, 0.05 * base.anchors[i].uniform_strain) << i;
+    const std::vector<double> uniform(piece.topology.edge_count(), scaled.anchors[i].uniform_strain);
+    EXPECT_EQ(scaled.anchors[i].pressure,
+              membrane_pressures(piece.mesh, piece.topology, uniform, g.material.stiffness)[scaled.anchors[i].vertex]);
+  }
+  for (const double bad : {0.0, -1.0, std::numeric_limits<double>::infinity(), std::nan("")})
+    try {
+      axis_anchors(g, 1, PressureModel::membrane, bad);
+      FAIL() << bad << ": no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::bad_usage) << bad;
+    }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <random>
 
@@ -33,6 +34,12 @@ RowSelection every_row() {
   s.boundary_angle_rows = InequalityRows::all;
   s.triangle_rows = InequalityRows::all;
   return s;
+}
+
+RelaxModel model_in_mode(const Garment& g, RelaxMode mode) {
+  RelaxModelOptions o;
+  o.mode = mode;
+  return build_relax_model(g, o);
 }
 
 Eigen::VectorXd random_values(int n, unsigned seed) {
@@ -78,9 +85,7 @@ std::pair<double, int> jacobian_error(const RelaxModel& model, const Eigen::Vect
 TEST(relax_model, residual_only_evaluation_gives_the_same_rows_and_residuals_without_a_jacobian) {
   const Garment g = small_garment(PressureModel::membrane);
   for (const RelaxMode mode : {RelaxMode::paper, RelaxMode::standard}) {
-    RelaxModelOptions o;
-    o.mode = mode;
-    const RelaxModel model = build_relax_model(g, o);
+    const RelaxModel model = model_in_mode(g, mode);
     Eigen::VectorXd x = random_values(model.bar_count, 5);
     const auto& fb = model.face_bars[3];  // one violated triangle, as in the Jacobian test
     x[fb[0]] = 0.01;
@@ -111,6 +116,32 @@ TEST(relax_model, residual_only_evaluation_gives_the_same_rows_and_residuals_wit
         const RowEvaluation c = evaluate_rows(model, x, vars, no_linear);
         EXPECT_EQ(c.kinds.size() + model.linear_rows.size(), a.kinds.size());
       }
+  }
+}
+
+// Eq. 9's margin: a face whose relaxed lengths keep 0.5 % of slack (l_i + l_j = 1.005 l_k) gets
+// its triangle row in paper mode, whose margin is 1 %, and not in default mode (0.1 %).
+TEST(relax_model, paper_mode_keeps_one_percent_of_slack_in_the_triangle_inequality) {
+  const Garment g = small_garment(PressureModel::membrane);
+  for (const RelaxMode mode : {RelaxMode::paper, RelaxMode::standard}) {
+    const RelaxModel model = model_in_mode(g, mode);
+    EXPECT_EQ(model.triangle_margin, mode == RelaxMode::paper ? 1e-2 : 1e-3);
+    const int f = 3;
+    const auto& fb = model.face_bars[f];
+    int k = 0;
+    for (int c = 1; c < 3; ++c)
+      if (model.lengths[fb[c]] > model.lengths[fb[k]]) k = c;
+    const int i = fb[(k + 1) % 3], j = fb[(k + 2) % 3];
+    // Unstrained longest side; the two others shortened by t (x^2 = 1/t - 1), so that the slack is 0.5 %.
+    const double t = 1.005 * model.lengths[fb[k]] / (model.lengths[i] + model.lengths[j]);
+    ASSERT_LT(t, 1.0);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(model.bar_count);
+    x[i] = x[j] = std::sqrt(1.0 / t - 1.0);
+    RowSelection violated;
+    const RowEvaluation rows = evaluate_rows(model, x, RelaxVariables::root, violated);
+    bool found = false;
+    for (size_t r = 0; r < rows.kinds.size(); ++r) found |= rows.kinds[r] == RowKind::triangle && rows.where[r] == f;
+    EXPECT_EQ(found, mode == RelaxMode::paper) << to_string(mode);
   }
 }
 

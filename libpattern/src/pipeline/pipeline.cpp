@@ -152,7 +152,8 @@ void run_planned_stages(const Plan& plan, const Scene& scene, Garment& garment, 
     const PlannedStage& planned = plan.stages[i];
     const bool second = pass == 2 && i <= again_until;
     if (second && !planned.runs) continue;  // its skip is on record from the first pass
-    const size_t at = report.stages.size();  // this stage's record; an index, as stages may add records
+    // This stage's record. StageContext::record refers to it, so a stage must not add records.
+    const size_t at = report.stages.size();
     report.stages.emplace_back();
     report.stages[at].name = planned.stage->info().name;
     if (second) {

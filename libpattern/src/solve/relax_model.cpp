@@ -135,7 +135,7 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
   m.mode = options.mode;
   m.pressure_model = options.mode == RelaxMode::paper ? PressureModel::paper : garment.material.pressure_model;
   m.developability_weight = options.developability_weight;
-  m.triangle_margin = options.triangle_margin;
+  m.triangle_margin = options.triangle_margin.value_or(options.mode == RelaxMode::paper ? 1e-2 : 1e-3);
   const int np = static_cast<int>(garment.pieces.size());
   m.bar_offset.assign(np + 1, 0);
   m.face_offset.assign(np + 1, 0);

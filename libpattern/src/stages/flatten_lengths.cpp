@@ -147,16 +147,23 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut, bool 
                                        "bars, and this run solved again already or \"solve_again\" is off): sew it "
                                        "with a stretch stitch, or add the cut to the scene's \"cut\" curves and run "
                                        "again")));
-  // Solved again, an anchor on the cut is on a node of the new seam, balanced over both sides.
-  if (!solve_again)
-    for (const int v : anchors_on_cut)
-      ctx.warn(name + ": the anchor at vertex " + std::to_string(v) + " lies on the cut, now on the boundary of '" + first +
-               "': the pressure its pattern gives there counts the bars of that side only");
+  // Solved again, an anchor on the cut is on a node of the new seam, balanced over both sides;
+  // the pattern's own check of it (pieces.<part>.pattern, io.export) still sees one part.
+  for (const int v : anchors_on_cut)
+    ctx.warn(name + ": the anchor at vertex " + std::to_string(v) + " lies on the cut, now on the boundary of '" + first +
+             "': " +
+             (solve_again ? "the second solve balances it over both sides of the new seam, but the pressure its pattern "
+                            "is checked for (pieces." + first + ".pattern) counts the bars of that side only"
+                          : "the pressure its pattern gives there counts the bars of that side only"));
 }
 
 // On the second pass, after the solve took the first pass's new seams as seams: their splits
 // say so.
 void mark_solved_again(StageContext& ctx) {
+  const bool solved = std::any_of(ctx.report.stages.begin(), ctx.report.stages.end(), [](const StageRecord& r) {
+    return r.name == "solve.relax" && r.pass == 2 && r.status == StageStatus::ran;
+  });
+  if (!solved) return;
   for (auto& [name, entry] : ctx.report.pieces.items())
     if (entry.contains("split") && entry["split"]["pass"] == 1) entry["split"]["solved_again"] = true;
 }
