@@ -10,6 +10,7 @@
 #include "pattern/flatten/pattern_metrics.h"
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/geometry.h"
+#include "support/mesh_fixtures.h"
 
 namespace pattern {
 namespace {
@@ -227,6 +228,18 @@ TEST(FlattenUpright, body_up_is_pattern_up_on_a_standing_cylinder) {
   const FlattenResult r = flatten_from_lengths(mesh, topo, edge_lengths(mesh, topo));
   // Every vertex's flat y is its height z (the rectangle stands upright, bottom at y = 0).
   for (int v = 0; v < mesh.vertex_count(); ++v) EXPECT_NEAR(r.positions[v].y(), mesh.positions[v].z(), 1e-7) << v;
+}
+
+// Tutte's embedding needs a disk: a torus with one hole (one boundary loop, genus 1) lays out
+// folded, and the refinement starts from that layout, not from Tutte's, and says so.
+TEST(FlattenTutte, a_piece_with_a_handle_is_not_started_from_tutte) {
+  const TriangleMesh mesh = testing::torus_with_a_hole(12);
+  const Topology topo = build_topology(mesh);
+  ASSERT_EQ(topo.boundary_loops.size(), 1u);
+  ASSERT_EQ(topo.genus(), 1);
+  const FlattenResult r = flatten_from_lengths(mesh, topo, edge_lengths(mesh, topo));
+  EXPECT_FALSE(check_pattern(mesh, topo, r.layout.positions).valid());
+  EXPECT_FALSE(r.started_from_tutte);
 }
 
 TEST(FlattenTutte, a_folded_least_squares_layout_is_replaced_by_a_valid_one) {

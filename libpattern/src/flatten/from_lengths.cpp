@@ -50,11 +50,8 @@ FlattenResult flatten_from_lengths(const TriangleMesh& mesh, const Topology& top
   const PatternValidity layout_validity = check_pattern(mesh, topo, result.layout.positions);
   if (options.refine_enabled) {
     std::vector<Vec2> start = result.layout.positions;
-    if (options.tutte_fallback && topo.component_count == 1 && topo.boundary_loops.size() == 1 &&
-        !layout_validity.valid()) {
-      tutte_layout(mesh, topo, rest_lengths, start);
-      result.started_from_tutte = true;
-    }
+    if (options.tutte_fallback && topo.is_disk() && !layout_validity.valid())
+      result.started_from_tutte = tutte_layout(mesh, topo, rest_lengths, start) == 1;
     result.refine = refine_layout(mesh, topo, rest_lengths, start, options.refine);
     result.positions = result.refine.positions;
   } else {
