@@ -50,6 +50,40 @@ TEST(solve_stage, default_mode_run_reports_flat_tensile_strains_and_the_anchor_p
   EXPECT_EQ(front["equilibrium_nodes"].get<int>(), report["pieces"]["front"]["import"]["vertices"].get<int>());
 }
 
+// An anchor on a seam: anchors.place says which seam, and warns that the pattern's own check of
+// the pressure there counts one piece's bars, while the solve balances the sewn node.
+TEST(solve_stage, an_anchor_snapped_onto_a_seam_is_reported_with_a_warning) {
+  const TempDir dir;
+  const auto gen = run_tool({"generate", "cylinder-halves", "-o", (dir / "cyl.obj").string(), "--radius", "54.75",
+                             "--height", "100", "--edge-length", "8"});
+  ASSERT_EQ(gen.exit_code, 0) << gen.err;
+  for (const double x : {0.0, 54.75}) {
+    SCOPED_TRACE(x);
+    const nlohmann::json scene = {
+        {"units", "mm"},
+        {"pieces", {{{"name", "front"}, {"mesh", "cyl_front.obj"}}, {{"name", "back"}, {"mesh", "cyl_back.obj"}}}},
+        {"seams", "auto"},
+        {"anchors", {{{"point", {x, x == 0 ? 54.75 : 0.0, 50}}, {"pressure", 50}, {"unit", "Pa"}}}},
+        {"solver", false},
+        {"flatten", false},
+        {"export", false},
+        {"output", "out"}};
+    std::ofstream(dir / "scene.json") << scene.dump(1);
+    const auto run = run_tool({"run", (dir / "scene.json").string(), "--json", "--quiet"});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const nlohmann::json report = nlohmann::json::parse(run.out);
+    nlohmann::json place;
+    for (const auto& s : report["stages"])
+      if (s["name"] == "anchors.place") place = s;
+    ASSERT_TRUE(place.is_object());
+    const bool on_seam = x != 0;
+    EXPECT_EQ(place["figures"]["anchors"][0].contains("seam"), on_seam);
+    EXPECT_EQ(place.contains("warnings") && place["warnings"][0].get<std::string>().find("on the seam '") != std::string::npos,
+              on_seam)
+        << place.dump();
+  }
+}
+
 TEST(solve_stage, paper_mode_run_records_the_convergence_history) {
   const TempDir dir;
   const nlohmann::json report = run_cylinder_scene(dir, "paper");

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -8,6 +9,15 @@
 
 namespace pattern::stages {
 namespace {
+
+// The seam a vertex of a piece is sewn along, or nullptr.
+const Seam* seam_at(const Garment& garment, int piece, int vertex) {
+  for (const Seam& seam : garment.seams)
+    for (const Seam::Side* side : {&seam.side_a, &seam.side_b})
+      if (side->piece == piece && std::find(side->vertices.begin(), side->vertices.end(), vertex) != side->vertices.end())
+        return &seam;
+  return nullptr;
+}
 
 class AnchorsPlaceStage final : public Stage {
  public:
@@ -86,6 +96,15 @@ class AnchorsPlaceStage final : public Stage {
       piece.anchors.push_back(anchor);
       placed.push_back({{"piece", piece.name}, {"vertex", best_vertex}, {"distance_mm", distance},
                         {spec.target == AnchorTarget::pressure ? "pressure_pa" : "strain", spec.value}});
+      // On a seam the solve balances the sewn node over every piece it joins, but the check of
+      // each pattern against the anchor (io.export's wear figures) sees one piece's bars.
+      if (const Seam* seam = seam_at(garment, best_piece, best_vertex); seam && spec.target == AnchorTarget::pressure) {
+        placed.back()["seam"] = seam->name;
+        ctx.warn(where + ": snaps to vertex " + std::to_string(best_vertex) + " of piece " + piece.name +
+                 ", on the seam '" + seam->name + "': the solve balances the pressure there over the sewn node, but "
+                 "the pattern's own check of it (pieces." + piece.name + ".pattern, compare.md) counts this piece's "
+                 "bars only; move the anchor off the seam to compare like with like");
+      }
     }
     ctx.record.figures["anchors"] = placed;
   }
