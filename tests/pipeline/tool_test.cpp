@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "pattern/io/export_mesh.h"
 #include "support/mesh_fixtures.h"
 #include "support/run_tool.h"
 
@@ -193,12 +194,7 @@ namespace {
 TEST(tool, a_run_that_splits_a_piece_says_so_and_solves_it_again) {
   testing::TempDir dir;
   const testing::Spiral spiral = testing::flat_spiral_strip(60);
-  {
-    std::ofstream obj(dir / "ramp.obj");
-    obj.precision(17);
-    for (const auto& v : spiral.mesh.positions) obj << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
-    for (const auto& t : spiral.mesh.triangles) obj << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
-  }
+  std::ofstream(dir / "ramp.obj") << mesh_obj(spiral.mesh);
   std::ofstream(dir / "scene.json") << R"({"units": "mm", "pieces": [{"name": "ramp", "mesh": "ramp.obj"}], "output": "out"})";
   const auto r = run_tool({"run", "-q", (dir / "scene.json").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;

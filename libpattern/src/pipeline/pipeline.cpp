@@ -150,13 +150,13 @@ void run_planned_stages(const Plan& plan, const Scene& scene, Garment& garment, 
   std::string again_because;
   for (size_t i = 0; i < plan.stages.size(); ++i) {
     const PlannedStage& planned = plan.stages[i];
-    const bool second = pass == 2 && i <= again_until;
-    if (second && !planned.runs) continue;  // its skip is on record from the first pass
+    const bool on_second_pass = pass == 2 && i <= again_until;
+    if (on_second_pass && !planned.runs) continue;  // its skip is on record from the first pass
     // This stage's record. StageContext::record refers to it, so a stage must not add records.
     const size_t at = report.stages.size();
     report.stages.emplace_back();
     report.stages[at].name = planned.stage->info().name;
-    if (second) {
+    if (on_second_pass) {
       report.stages[at].pass = 2;
       report.stages[at].again_because = again_because;
     }
@@ -167,11 +167,11 @@ void run_planned_stages(const Plan& plan, const Scene& scene, Garment& garment, 
     }
     const std::string name = report.stages[at].name;
     StageContext context{scene, planned.options, garment, output, report, report.stages[at], progress, std::nullopt};
-    context.pass = second ? 2 : 1;
+    context.pass = on_second_pass ? 2 : 1;
     if (planned.stage->info().costly) refuse_early_for_later_stages(plan, &planned, garment);
     const auto start = std::chrono::steady_clock::now();
-    as_stage(name, second ? " (on its second pass)" : "", [&] {
-      if (progress) progress(name, 0.0, second ? "again" : "");
+    as_stage(name, on_second_pass ? " (on its second pass)" : "", [&] {
+      if (progress) progress(name, 0.0, on_second_pass ? "again" : "");
       planned.stage->run(context);
       if (progress) progress(name, 1.0, "");
     });

@@ -1,4 +1,3 @@
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -10,12 +9,13 @@
 namespace pattern::stages {
 namespace {
 
-// The seam a vertex of a piece is sewn along, or nullptr.
-const Seam* seam_at(const Garment& garment, int piece, int vertex) {
-  for (const Seam& seam : garment.seams)
-    for (const Seam::Side* side : {&seam.side_a, &seam.side_b})
-      if (side->piece == piece && std::find(side->vertices.begin(), side->vertices.end(), vertex) != side->vertices.end())
-        return &seam;
+// A seam through the vertex (the first of its edges' seams), or nullptr: an anchor there is on a
+// sewn node, which the solve balances over every piece it joins.
+const Seam* seam_at(const Garment& garment, const Piece& piece, int vertex) {
+  if (piece.edge_seam.size() != piece.topology.edges.size()) return nullptr;
+  const auto& edges = piece.topology.vertex_edges;
+  for (const int* e = edges.begin(vertex); e != edges.end(vertex); ++e)
+    if (piece.edge_seam[*e] >= 0) return &garment.seams[piece.edge_seam[*e]];
   return nullptr;
 }
 
@@ -98,12 +98,12 @@ class AnchorsPlaceStage final : public Stage {
                         {spec.target == AnchorTarget::pressure ? "pressure_pa" : "strain", spec.value}});
       // On a seam the solve balances the sewn node over every piece it joins, but the check of
       // each pattern against the anchor (io.export's wear figures) sees one piece's bars.
-      if (const Seam* seam = seam_at(garment, best_piece, best_vertex); seam && spec.target == AnchorTarget::pressure) {
+      if (const Seam* seam = seam_at(garment, piece, best_vertex); seam && spec.target == AnchorTarget::pressure) {
         placed.back()["seam"] = seam->name;
         ctx.warn(where + ": snaps to vertex " + std::to_string(best_vertex) + " of piece " + piece.name +
-                 ", on the seam '" + seam->name + "': the solve balances the pressure there over the sewn node, but "
-                 "the pattern's own check of it (pieces." + piece.name + ".pattern, compare.md) counts this piece's "
-                 "bars only; move the anchor off the seam to compare like with like");
+                 ", on the seam '" + seam->name + "': solve.relax balances the pressure there over the sewn node, but "
+                 "the pattern's own check of it (pieces." + piece.name + ".pattern) counts this piece's bars only; move "
+                 "the anchor off the seam to compare like with like");
       }
     }
     ctx.record.figures["anchors"] = placed;

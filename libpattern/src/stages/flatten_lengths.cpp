@@ -225,7 +225,7 @@ class FlattenLengthsStage final : public Stage {
     const bool split_overlap = options.propose_cut && ctx.options.boolean("split_overlap");
     const bool solve_again = ctx.options.boolean("solve_again") && ctx.pass == 1;
     int flattened = 0, splits = 0;
-    const int split_earlier = splits_before(ctx, info_.name);
+    const int splits_earlier_passes = splits_before(ctx, info_.name);
     // Indexed: a split replaces this piece by its larger part, flattened again at once, and
     // appends the other part, flattened when the loop reaches it.
     for (size_t p = 0; p < ctx.garment.pieces.size(); ++p) {
@@ -248,7 +248,7 @@ class FlattenLengthsStage final : public Stage {
       figures["geometric"] = geometric;
       const std::string not_split = !split_overlap ? "\"flatten\": {\"split_overlap\": true} splits it"
                                     : geometric     ? "not split: the pattern is geometric, without rest lengths"
-                                    : split_earlier + splits >= max_splits ? "not split: this run split " + std::to_string(max_splits) +
+                                    : splits_earlier_passes + splits >= max_splits ? "not split: this run split " + std::to_string(max_splits) +
                                                                  " pieces already"
                                                            : "";
       if (result.overlap_cut.crossings > 0) report_overlap_cut(ctx, piece, result.overlap_cut, not_split, figures);

@@ -45,11 +45,10 @@ struct RelaxModelOptions {
   RelaxMode mode = RelaxMode::standard;
   double developability_weight = 5.0;  // paper: 5.0 on eq. 15 rows (and on active eq. 8 rows)
   // Relative slack kept in the triangle inequality (eq. 9, whose strict "> 0" needs one). Unset:
-  // 1e-2 in paper mode, whose triangle rows join only once violated (an active set), so a relaxed
-  // triangle can come as close to degenerate as the margin lets it, and there the linearised
-  // angles of eq. 15 go wrong (the socks with 4 anchors: a triangle at 0.12 % slack, its angle
-  // 3.3 degrees where the mesh has 34.9, left an angle defect of 0.058 at 1e-3); 1e-3 in
-  // default mode, whose working set holds triangle rows as constraints.
+  // 1e-2 in paper mode, whose triangle rows join only once violated, so a relaxed triangle can
+  // come as close to degenerate as the margin lets it, where the linearised angles of eq. 15
+  // (derivatives of order 1 / sin) go wrong (docs/solver.md, "The triangle margin"); 1e-3 in
+  // default mode, whose working set keeps a triangle row while its multiplier binds.
   std::optional<double> triangle_margin;
   // Default mode: weight of the smoothing rows (0: none). See RelaxOptions::smoothing.
   double smoothing_weight = 0.0;
