@@ -14,8 +14,9 @@ PatternOutline box(double width, double height) {
   return o;
 }
 
-// 8 mm on a piece that has room, less on one that has not (the tights' flap right_back_2 is 24
-// by 14 mm), never below 2 mm; counted in characters, not UTF-8 bytes.
+// 8 mm on a piece that has room, less on one that has not (24 by 14 mm, the tights' flap
+// right_back_2 in the tenth session; 29 by 16 mm since its second solve), never below 2 mm;
+// counted in characters, not UTF-8 bytes.
 TEST(export_outline, a_name_is_8_mm_high_where_it_fits_and_shrinks_to_fit_a_small_piece) {
   EXPECT_EQ(name_height(box(300, 200), "right_back_1"), 8.0);
   EXPECT_NEAR(name_height(box(24, 14), "right_back_2"), 24 / (0.6 * 12), 1e-12);

@@ -325,17 +325,15 @@ TEST(overlap_cut, splits_stop_at_sixteen_a_run_and_say_so) {
   EXPECT_EQ(capped, missing);
 }
 
-// The cap is per run: splits the first pass made count on the second.
+// The cap is per run: splits the first pass made (each piece split has its record) count on the
+// second.
 TEST(overlap_cut, the_split_cap_counts_the_splits_of_the_first_pass) {
   const testing::Spiral s = testing::flat_spiral_strip(40);
   SpiralRun run;
   run.garment.pieces.push_back(make_piece("p", s.mesh));
   run.garment.pieces[0].rest_lengths = s.lengths;
   run.garment.pieces[0].strains.assign(s.lengths.size(), 0.1);
-  StageRecord first_pass;
-  first_pass.name = "flatten.lengths";
-  first_pass.figures["pieces_split"] = 16;
-  run.report.stages.push_back(first_pass);
+  for (int i = 0; i < 16; ++i) run.report.pieces["q" + std::to_string(i)]["split"] = {{"pass", 1}, {"solved_again", false}};
   flatten_again(run, nlohmann::json::object(), LengthUnit::mm, 2);
   EXPECT_EQ(run.garment.pieces.size(), 1u);
   EXPECT_EQ(run.record.figures["pieces_split"], 0);

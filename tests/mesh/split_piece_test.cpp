@@ -110,7 +110,6 @@ TEST(split_piece, a_hoop_path_across_a_half_shell_gives_two_pieces_sewn_by_a_sea
 
   const PieceSplit split = split_piece_along_path(garment, 0, path, "front", "front_2", "front+front_2");
   ASSERT_EQ(garment.pieces.size(), 3u);
-  EXPECT_EQ(split.first, 0);
   EXPECT_EQ(split.second, 2);
   EXPECT_EQ(garment.pieces[0].name, "front");
   EXPECT_EQ(garment.pieces[2].name, "front_2");

@@ -18,9 +18,8 @@ int root(std::vector<int>& parent, int i) {
 }
 
 int boundary_edge_between(const Topology& topo, int a, int b) {
-  for (const int* pe = topo.vertex_edges.begin(a); pe != topo.vertex_edges.end(a); ++pe)
-    if (topo.other_vertex(*pe, a) == b && topo.is_boundary_edge(*pe)) return *pe;
-  return -1;
+  const int e = topo.edge_between(a, b);  // a manifold mesh has at most one
+  return e >= 0 && topo.is_boundary_edge(e) ? e : -1;
 }
 
 }  // namespace

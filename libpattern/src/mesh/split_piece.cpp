@@ -291,7 +291,6 @@ PieceSplit split_piece_along_path(Garment& garment, int piece, const std::vector
   check_path(garment, piece, path, first_name, second_name, seam_name);
   std::array<Part, 2> parts = cut_parts(garment.pieces[piece], path, first_name, second_name);
   PieceSplit result;
-  result.first = piece;
   result.second = static_cast<int>(garment.pieces.size());
   result.divided_seams = divide_seams(garment, piece, result.second, parts, seam_name);
 
@@ -302,7 +301,7 @@ PieceSplit split_piece_along_path(Garment& garment, int piece, const std::vector
   const Topology& topo = garment.pieces[piece].topology;
   for (int i = 0; i < 2; ++i) {
     Seam::Side& side = i == 0 ? seam.side_a : seam.side_b;
-    side.piece = i == 0 ? result.first : result.second;
+    side.piece = i == 0 ? piece : result.second;
     for (size_t k = 0; k + 1 < path.size(); ++k) {
       const int edge = topo.edge_between(path[k], path[k + 1]);
       const int e = parts[i].edge_of[edge];

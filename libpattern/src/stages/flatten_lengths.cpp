@@ -121,7 +121,7 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut, bool 
   const std::string seam_name = unused_seam_name(ctx.garment, first + "+" + second);
   const PieceSplit split = split_piece_along_path(ctx.garment, p, cut.path, first, second, seam_name);
 
-  const int faces_first = ctx.garment.pieces[split.first].mesh.face_count();
+  const int faces_first = ctx.garment.pieces[p].mesh.face_count();
   const int faces_second = ctx.garment.pieces[split.second].mesh.face_count();
   nlohmann::json record = {{"into", {first, second}},
                            {"faces", {faces_first, faces_second}},
@@ -168,11 +168,10 @@ void mark_solved_again(StageContext& ctx) {
     if (entry.contains("split") && entry["split"]["pass"] == 1) entry["split"]["solved_again"] = true;
 }
 
-// The pieces the earlier passes of this stage split, so that the cap holds per run.
-int splits_before(const StageContext& ctx, const std::string& stage) {
+// The pieces this run has split so far, on either pass: each has its split record.
+int splits_in_run(const StageContext& ctx) {
   int splits = 0;
-  for (const StageRecord& r : ctx.report.stages)
-    if (&r != &ctx.record && r.name == stage) splits += r.figures.value("pieces_split", 0);
+  for (const auto& [name, entry] : ctx.report.pieces.items()) splits += entry.contains("split");
   return splits;
 }
 
@@ -225,7 +224,6 @@ class FlattenLengthsStage final : public Stage {
     const bool split_overlap = options.propose_cut && ctx.options.boolean("split_overlap");
     const bool solve_again = ctx.options.boolean("solve_again") && ctx.pass == 1;
     int flattened = 0, splits = 0;
-    const int splits_earlier_passes = splits_before(ctx, info_.name);
     // Indexed: a split replaces this piece by its larger part, flattened again at once, and
     // appends the other part, flattened when the loop reaches it.
     for (size_t p = 0; p < ctx.garment.pieces.size(); ++p) {
@@ -248,7 +246,7 @@ class FlattenLengthsStage final : public Stage {
       figures["geometric"] = geometric;
       const std::string not_split = !split_overlap ? "\"flatten\": {\"split_overlap\": true} splits it"
                                     : geometric     ? "not split: the pattern is geometric, without rest lengths"
-                                    : splits_earlier_passes + splits >= max_splits ? "not split: this run split " + std::to_string(max_splits) +
+                                    : splits_in_run(ctx) >= max_splits ? "not split: this run split " + std::to_string(max_splits) +
                                                                  " pieces already"
                                                            : "";
       if (result.overlap_cut.crossings > 0) report_overlap_cut(ctx, piece, result.overlap_cut, not_split, figures);

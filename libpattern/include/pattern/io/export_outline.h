@@ -46,7 +46,7 @@ struct PatternOutline {
 // `flat` is #V for garment.pieces[piece]. Seams come from garment.seams.
 // The height (mm) of a text of `text` centred at the outline's name_at: 8 mm, less where the
 // piece is too small for it (a glyph is about 0.6 of the height wide; the split-off flap of the
-// tights is 24 by 14 mm), 2 mm at least.
+// tights is 29 by 16 mm), 2 mm at least.
 double name_height(const PatternOutline& outline, const std::string& text);
 
 PatternOutline pattern_outline(const Garment& garment, int piece, const std::vector<Vec2>& flat,

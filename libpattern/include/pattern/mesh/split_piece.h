@@ -33,8 +33,8 @@ struct DividedSeam {
   std::vector<int> runs;  // indices into garment.seams, in order along it
 };
 
+// The larger part (by faces) takes the split piece's index.
 struct PieceSplit {
-  int first = -1;   // the larger part (by faces): it takes the piece's index
   int second = -1;  // the other part, appended to garment.pieces
   int seam = -1;    // the new seam along the path, appended to garment.seams
   // Each divided seam is cut into runs where its edges change part; every run is named by the
