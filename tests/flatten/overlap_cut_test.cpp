@@ -10,6 +10,7 @@
 
 #include "pattern/flatten/layout_from_lengths.h"
 #include "pattern/flatten/pattern_validity.h"
+#include "pattern/flatten/wear.h"
 #include "pattern/io/output_dir.h"
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/geometry.h"
@@ -274,11 +275,10 @@ TEST(overlap_cut, a_strip_turning_800_or_2000_degrees_is_split_until_every_part_
   }
 }
 
-// An anchor on the cut goes to the larger part, where its vertex is now on the boundary, and a
-// warning says so: solved again, it is on a node of the new seam, whose pressure the solve sums
-// over both sides, but the pattern's check counts one side; without the second solve the
-// pattern's pressure there counts one side too.
-TEST(overlap_cut, an_anchor_on_the_cut_is_kept_on_the_larger_part_with_a_warning) {
+// An anchor on the cut goes to the larger part, where its vertex is now on the boundary, on a
+// node of the new seam: the split's record names it, and the patterns' wear figures take its
+// pressure over both parts' bars.
+TEST(overlap_cut, an_anchor_on_the_cut_is_kept_on_the_larger_part_on_a_node_of_the_new_seam) {
   const nlohmann::json points = flatten_spiral(nlohmann::json::object(), LengthUnit::mm)
                                     .report.pieces.at("p")["flatten"]["overlap_cut"]["points"];
   ASSERT_GE(points.size(), 3u);
@@ -288,19 +288,20 @@ TEST(overlap_cut, an_anchor_on_the_cut_is_kept_on_the_larger_part_with_a_warning
   for (int v = 0; v < s.mesh.vertex_count(); ++v)
     if ((s.mesh.positions[v] - at).norm() < 1e-9) vertex = v;
   ASSERT_GE(vertex, 0);
-  for (const bool solve_again : {true, false}) {
-    SCOPED_TRACE(solve_again);
-    SpiralRun run = flatten_spiral({{"solve_again", solve_again}}, LengthUnit::mm, 40, {Anchor{.value = 50, .vertex = vertex}});
-    ASSERT_EQ(run.garment.pieces.size(), 2u);
-    ASSERT_EQ(run.garment.pieces[0].anchors.size(), 1u);
-    EXPECT_TRUE(run.garment.pieces[1].anchors.empty());
-    const Piece& first = run.garment.pieces[0];
-    EXPECT_EQ(first.mesh.positions[first.anchors[0].vertex], at);
-    EXPECT_TRUE(first.topology.is_boundary_vertex[first.anchors[0].vertex]);
-    EXPECT_TRUE(warned(run.record, "p: the anchor at vertex " + std::to_string(vertex) + " lies on the cut"));
-    EXPECT_EQ(warned(run.record, "the second solve balances it over both sides of the new seam"), solve_again);
-    EXPECT_TRUE(warned(run.record, "counts the bars of that side only"));
-  }
+  SpiralRun run = flatten_spiral(nlohmann::json::object(), LengthUnit::mm, 40, {Anchor{.value = 50, .vertex = vertex}});
+  ASSERT_EQ(run.garment.pieces.size(), 2u);
+  ASSERT_EQ(run.garment.pieces[0].anchors.size(), 1u);
+  EXPECT_TRUE(run.garment.pieces[1].anchors.empty());
+  const Piece& first = run.garment.pieces[0];
+  EXPECT_EQ(first.mesh.positions[first.anchors[0].vertex], at);
+  EXPECT_TRUE(first.topology.is_boundary_vertex[first.anchors[0].vertex]);
+  const nlohmann::json& split = run.report.pieces.at("p")["split"];
+  EXPECT_EQ(split["anchors_on_cut"], nlohmann::json::array({vertex})) << split.dump();
+  const auto worn = garment_wear_figures(run.garment, {&run.garment.pieces[0].flat_positions, &run.garment.pieces[1].flat_positions});
+  ASSERT_TRUE(worn[0]);
+  ASSERT_EQ(worn[0]->anchors.size(), 1u);
+  EXPECT_EQ(worn[0]->anchors[0].sewn_vertices, 2);
+  EXPECT_TRUE(worn[0]->anchors[0].pressure.has_value());
 }
 
 // A run splits at most 16 times: a strip turning 4000 degrees ends with 17 pieces, the one

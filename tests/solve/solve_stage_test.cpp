@@ -50,9 +50,11 @@ TEST(solve_stage, default_mode_run_reports_flat_tensile_strains_and_the_anchor_p
   EXPECT_EQ(front["equilibrium_nodes"].get<int>(), report["pieces"]["front"]["import"]["vertices"].get<int>());
 }
 
-// An anchor on a seam: anchors.place says which seam, and warns that the pattern's own check of
-// the pressure there counts one piece's bars, while the solve balances the sewn node.
-TEST(solve_stage, an_anchor_snapped_onto_a_seam_is_reported_with_a_warning) {
+// An anchor on a seam: anchors.place says which seam, and the pattern's own check of the
+// pressure there (pieces.<piece>.pattern) takes it over both pieces' bars, as the solve balances
+// the sewn node: it gives what the solve achieved, as off the seam. The baselines' figures
+// count it alike.
+TEST(solve_stage, a_pattern_gives_the_solved_pressure_at_an_anchor_on_a_seam) {
   const TempDir dir;
   const auto gen = run_tool({"generate", "cylinder-halves", "-o", (dir / "cyl.obj").string(), "--radius", "54.75",
                              "--height", "100", "--edge-length", "8"});
@@ -64,9 +66,7 @@ TEST(solve_stage, an_anchor_snapped_onto_a_seam_is_reported_with_a_warning) {
         {"pieces", {{{"name", "front"}, {"mesh", "cyl_front.obj"}}, {{"name", "back"}, {"mesh", "cyl_back.obj"}}}},
         {"seams", "auto"},
         {"anchors", {{{"point", {x, x == 0 ? 54.75 : 0.0, 50}}, {"pressure", 50}, {"unit", "Pa"}}}},
-        {"solver", false},
-        {"flatten", false},
-        {"export", false},
+        {"baselines", {"lscm"}},
         {"output", "out"}};
     std::ofstream(dir / "scene.json") << scene.dump(1);
     const auto run = run_tool({"run", (dir / "scene.json").string(), "--json", "--quiet"});
@@ -78,9 +78,18 @@ TEST(solve_stage, an_anchor_snapped_onto_a_seam_is_reported_with_a_warning) {
     ASSERT_TRUE(place.is_object());
     const bool on_seam = x != 0;
     EXPECT_EQ(place["figures"]["anchors"][0].contains("seam"), on_seam);
-    EXPECT_EQ(place.contains("warnings") && place["warnings"][0].get<std::string>().find("on the seam '") != std::string::npos,
-              on_seam)
-        << place.dump();
+    EXPECT_FALSE(place.contains("warnings")) << place.dump();
+    const nlohmann::json& piece = report["pieces"]["front"];
+    const double achieved = piece["solve"]["anchors"][0]["achieved"].get<double>();
+    EXPECT_NEAR(achieved, 50.0, 1e-6);
+    const nlohmann::json& worn = piece["pattern"]["anchors"][0];
+    EXPECT_EQ(worn["sewn_vertices"].get<int>(), on_seam ? 2 : 1);
+    EXPECT_NEAR(worn["pressure_pa"].get<double>(), achieved, 1e-6 * achieved) << piece["pattern"].dump();
+    // The baseline's figures, in its stage and in the comparison, count the sewn node alike.
+    const nlohmann::json& lscm = piece["baselines"]["lscm"]["anchors"][0];
+    EXPECT_EQ(lscm["sewn_vertices"].get<int>(), on_seam ? 2 : 1) << piece["baselines"].dump();
+    EXPECT_EQ(piece["compare"]["lscm"]["anchors"][0], lscm);
+    EXPECT_EQ(piece["compare"]["ours"]["anchors"][0], worn);
   }
 }
 

@@ -1,11 +1,31 @@
 #include "pattern/flatten/wear.h"
 
 #include <cmath>
+#include <set>
+#include <utility>
 
+#include "pattern/error.h"
 #include "pattern/mesh/geometry.h"
 #include "pattern/solve/pressure.h"
+#include "pattern/solve/relax_model.h"
 
 namespace pattern {
+namespace {
+
+// E_P (paper eq. 21) over the anchors where the pressure is defined; nullopt where it is nowhere.
+std::optional<double> pressure_error(const std::vector<AnchorPressure>& anchors) {
+  double sum = 0.0;
+  int counted = 0;
+  for (const AnchorPressure& a : anchors)
+    if (a.pressure) {
+      sum += std::abs(*a.pressure - a.target);
+      ++counted;
+    }
+  if (counted == 0) return std::nullopt;
+  return sum / counted;
+}
+
+}  // namespace
 
 WearFigures wear_figures(const Piece& piece, const Material& material, const std::vector<Vec2>& layout) {
   WearFigures w;
@@ -28,21 +48,67 @@ WearFigures wear_figures(const Piece& piece, const Material& material, const std
       pressures = paper_pressures(piece.mesh, topo, w.strains, material.s);
       break;
   }
-  double sum = 0.0;
-  int counted = 0;
-  for (const auto& a : piece.anchors) {
+  for (int i = 0; i < static_cast<int>(piece.anchors.size()); ++i) {
+    const Anchor& a = piece.anchors[i];
     if (a.target != AnchorTarget::pressure || a.vertex < 0 || a.vertex >= piece.mesh.vertex_count()) continue;
-    AnchorPressure ap{a.vertex, a.value, pressures[a.vertex]};
-    if (ap.pressure && std::isfinite(*ap.pressure)) {
-      sum += std::abs(*ap.pressure - a.value);
-      ++counted;
-    } else {
-      ap.pressure.reset();
-    }
+    AnchorPressure ap{a.vertex, a.value, pressures[a.vertex], i};
+    if (ap.pressure && !std::isfinite(*ap.pressure)) ap.pressure.reset();
     w.anchors.push_back(ap);
   }
-  if (counted > 0) w.pressure_error = sum / counted;
+  w.pressure_error = pressure_error(w.anchors);
   return w;
+}
+
+std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garment,
+                                                             const std::vector<const std::vector<Vec2>*>& layouts) {
+  const int np = static_cast<int>(garment.pieces.size());
+  if (static_cast<int>(layouts.size()) != np)
+    throw Error(ErrorCode::internal, "garment_wear_figures: one layout per piece expected", "report this as a bug");
+  std::vector<std::optional<WearFigures>> out(np);
+  for (int p = 0; p < np; ++p)
+    if (layouts[p]) out[p] = wear_figures(garment.pieces[p], garment.material, *layouts[p]);
+
+  // Only a pressure anchor on a sewn node differs from its piece's own figure, and the model
+  // needs every anchor snapped and every piece's edge kinds (which sewn nodes imply).
+  std::set<std::pair<int, int>> sewn;
+  for (const auto& node : garment.sewn_nodes)
+    for (const VertexRef& r : node) sewn.emplace(r.piece, r.vertex);
+  bool any_on_seam = false, model_buildable = true;
+  for (int p = 0; p < np; ++p) {
+    const Piece& piece = garment.pieces[p];
+    model_buildable = model_buildable && piece.edge_kind.size() == piece.topology.edges.size();
+    for (const Anchor& a : piece.anchors) {
+      model_buildable = model_buildable && a.vertex >= 0 && a.vertex < piece.mesh.vertex_count();
+      any_on_seam = any_on_seam || (a.target == AnchorTarget::pressure && sewn.count({p, a.vertex}) > 0);
+    }
+  }
+  if (!any_on_seam || !model_buildable) return out;
+
+  const RelaxModel model = build_relax_model(garment, RelaxModelOptions{});
+  std::vector<double> eps(model.bar_count, 0.0);
+  for (int p = 0; p < np; ++p)
+    if (out[p])
+      for (size_t e = 0; e < out[p]->strains.size(); ++e) eps[model.bar_offset[p] + e] = out[p]->strains[e];
+  std::set<int> changed;
+  for (const RelaxModel::AnchorInfo& info : model.anchors) {
+    const auto& members = model.nodes[info.node];
+    if (info.target != AnchorTarget::pressure || members.size() < 2 || !out[info.piece]) continue;
+    for (AnchorPressure& ap : out[info.piece]->anchors) {
+      if (ap.anchor != info.index) continue;
+      bool every_layout = info.has_row;
+      for (const VertexRef& r : members) every_layout = every_layout && out[r.piece].has_value();
+      ap.sewn_vertices = static_cast<int>(members.size());
+      ap.pressure.reset();
+      if (every_layout) {
+        double p = 0.0;
+        for (const auto& [bar, coeff] : info.pressure_coeffs) p += coeff * eps[bar];
+        if (std::isfinite(p)) ap.pressure = p;
+      }
+      changed.insert(info.piece);
+    }
+  }
+  for (const int p : changed) out[p]->pressure_error = pressure_error(out[p]->anchors);
+  return out;
 }
 
 }  // namespace pattern

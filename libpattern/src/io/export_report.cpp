@@ -52,7 +52,8 @@ nlohmann::json to_json(const WearFigures& w, double seconds) {
   for (const auto& a : w.anchors)
     anchors.push_back({{"vertex", a.vertex},
                        {"target_pa", a.target},
-                       {"pressure_pa", a.pressure ? nlohmann::json(*a.pressure) : nlohmann::json(nullptr)}});
+                       {"pressure_pa", a.pressure ? nlohmann::json(*a.pressure) : nlohmann::json(nullptr)},
+                       {"sewn_vertices", a.sewn_vertices}});
   nlohmann::json j = {{"strain", to_json(w.strain)},
                       {"E_L", w.length_error},
                       {"E_L_against", w.against_rest_lengths ? "rest_lengths" : "3d_lengths"},

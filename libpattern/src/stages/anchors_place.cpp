@@ -9,8 +9,7 @@
 namespace pattern::stages {
 namespace {
 
-// A seam through the vertex (the first of its edges' seams), or nullptr: an anchor there is on a
-// sewn node, which the solve balances over every piece it joins.
+// A seam through the vertex (the first of its edges' seams), or nullptr.
 const Seam* seam_at(const Garment& garment, const Piece& piece, int vertex) {
   if (piece.edge_seam.size() != piece.topology.edges.size()) return nullptr;
   const auto& edges = piece.topology.vertex_edges;
@@ -96,15 +95,10 @@ class AnchorsPlaceStage final : public Stage {
       piece.anchors.push_back(anchor);
       placed.push_back({{"piece", piece.name}, {"vertex", best_vertex}, {"distance_mm", distance},
                         {spec.target == AnchorTarget::pressure ? "pressure_pa" : "strain", spec.value}});
-      // On a seam the solve balances the sewn node over every piece it joins, but the check of
-      // each pattern against the anchor (io.export's wear figures) sees one piece's bars.
-      if (const Seam* seam = seam_at(garment, piece, best_vertex); seam && spec.target == AnchorTarget::pressure) {
+      // On a seam, the pressure is the sewn node's, over every piece it joins (in the solve and
+      // in the patterns' wear figures alike); the figure names the seam.
+      if (const Seam* seam = seam_at(garment, piece, best_vertex); seam && spec.target == AnchorTarget::pressure)
         placed.back()["seam"] = seam->name;
-        ctx.warn(where + ": snaps to vertex " + std::to_string(best_vertex) + " of piece " + piece.name +
-                 ", on the seam '" + seam->name + "': solve.relax balances the pressure there over the sewn node, but "
-                 "the pattern's own check of it (pieces." + piece.name + ".pattern) counts this piece's bars only; move "
-                 "the anchor off the seam to compare like with like");
-      }
     }
     ctx.record.figures["anchors"] = placed;
   }

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <functional>
+#include <optional>
+#include <vector>
 
 #include "pattern/error.h"
 #include "pattern/flatten/baseline.h"
@@ -28,8 +30,10 @@ class BaselineStage final : public Stage {
   }
 
   void run(StageContext& ctx) const override {
-    int done = 0;
-    for (auto& piece : ctx.garment.pieces) {
+    const int np = static_cast<int>(ctx.garment.pieces.size());
+    std::vector<std::optional<BaselineResult>> results(np);
+    for (int p = 0; p < np; ++p) {
+      const Piece& piece = ctx.garment.pieces[p];
       nlohmann::json& entry = ctx.piece_report(piece.name)["baselines"][method_];
       BaselineResult result;
       try {
@@ -43,23 +47,36 @@ class BaselineStage final : public Stage {
         continue;
       }
       bool finite = result.positions.size() == piece.mesh.positions.size();
-      for (const auto& p : result.positions) finite = finite && p.allFinite();
+      for (const auto& q : result.positions) finite = finite && q.allFinite();
       if (!finite) {  // never write "nan" into a file
         ctx.warn(piece.name + ": " + method_ + " gave non-finite positions; not written");
         entry = {{"skipped", method_ + " gave non-finite positions"}, {"hint", "remesh the piece (mesh.remesh)"}};
         continue;
       }
-      const WearFigures wear = wear_figures(piece, ctx.garment.material, result.positions);
-      entry = to_json(wear, result.seconds);
+      results[p] = std::move(result);
+    }
+
+    // Worn all at once: an anchor on a seam feels the bars of every piece sewn there.
+    std::vector<const std::vector<Vec2>*> layouts(np, nullptr);
+    for (int p = 0; p < np; ++p)
+      if (results[p]) layouts[p] = &results[p]->positions;
+    const auto wear = garment_wear_figures(ctx.garment, layouts);
+    int done = 0;
+    for (int p = 0; p < np; ++p) {
+      if (!results[p]) continue;
+      Piece& piece = ctx.garment.pieces[p];
+      BaselineResult& result = *results[p];
+      nlohmann::json& entry = ctx.piece_report(piece.name)["baselines"][method_];
+      entry = to_json(*wear[p], result.seconds);
       entry["scale"] = result.scale;
       if (result.iterations > 0) entry["iterations"] = result.iterations;
       const std::string file = "baselines/" + method_ + "/" + piece.name + "/pattern.obj";
       write_text_file(ctx.output.file(file),
                       pattern_obj(piece.mesh, result.positions, "baseline " + method_ + " of piece " + piece.name));
       entry["file"] = file;
-      if (!wear.validity.valid())
-        ctx.warn(piece.name + ": the " + method_ + " pattern is not valid (" + std::to_string(wear.validity.flipped_triangles) +
-                 " flipped triangles, " + std::to_string(wear.validity.boundary_crossings) + " boundary crossings)");
+      if (!wear[p]->validity.valid())
+        ctx.warn(piece.name + ": the " + method_ + " pattern is not valid (" + std::to_string(wear[p]->validity.flipped_triangles) +
+                 " flipped triangles, " + std::to_string(wear[p]->validity.boundary_crossings) + " boundary crossings)");
       BaselineLayout layout{method_, std::move(result.positions), result.seconds};
       auto it = std::find_if(piece.baselines.begin(), piece.baselines.end(),
                              [&](const BaselineLayout& b) { return b.name == method_; });

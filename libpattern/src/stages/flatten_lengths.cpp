@@ -102,7 +102,9 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut, bool 
     for (size_t k = 0; k + 1 < cut.path.size(); ++k) sum += before.strains[before.topology.edge_between(cut.path[k], cut.path[k + 1])];
     mean_strain = sum / static_cast<double>(cut.path.size() - 1);
   }
-  std::vector<int> anchors_on_cut;
+  // An anchor on the cut ends on the new seam, whose node joins both parts: its pressure counts
+  // both sides' bars, in the second solve and in the patterns' wear figures.
+  nlohmann::json anchors_on_cut = nlohmann::json::array();
   for (const Anchor& a : before.anchors)
     if (std::find(cut.path.begin(), cut.path.end(), a.vertex) != cut.path.end()) anchors_on_cut.push_back(a.vertex);
   // Parts of parts are numbered on from the piece the scene named (p_1, p_2, then p_3, ...),
@@ -128,7 +130,8 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut, bool 
                            {"seam", seam_name},
                            {"pass", ctx.pass},
                            {"solved_again", false},
-                           {"divided_seams", nlohmann::json::array()}};
+                           {"divided_seams", nlohmann::json::array()},
+                           {"anchors_on_cut", anchors_on_cut}};
   if (mean_strain) record["seam_mean_strain"] = *mean_strain;
   for (const DividedSeam& d : split.divided_seams) {
     nlohmann::json runs = nlohmann::json::array();
@@ -147,14 +150,6 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut, bool 
                                        "bars, and this run solved again already or \"solve_again\" is off): sew it "
                                        "with a stretch stitch, or add the cut to the scene's \"cut\" curves and run "
                                        "again")));
-  // Solved again, an anchor on the cut is on a node of the new seam, balanced over both sides;
-  // the pattern's own check of it (pieces.<part>.pattern, io.export) still sees one part.
-  for (const int v : anchors_on_cut)
-    ctx.warn(name + ": the anchor at vertex " + std::to_string(v) + " lies on the cut, now on the boundary of '" + first +
-             "': " +
-             (solve_again ? "the second solve balances it over both sides of the new seam, but the pressure its pattern "
-                            "is checked for (pieces." + first + ".pattern) counts the bars of that side only"
-                          : "the pressure its pattern gives there counts the bars of that side only"));
 }
 
 // On the second pass, after the solve took the first pass's new seams as seams: their splits

@@ -5,6 +5,7 @@
 //   DIR/pattern.dxf                                    one block per flat piece
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "pattern/error.h"
 
@@ -52,7 +53,24 @@ class IoExportStage final : public Stage {
       written.push_back(relative);
     };
 
-    for (int p = 0; p < static_cast<int>(garment.pieces.size()); ++p) {
+    // Worn, per method at once: an anchor on a seam feels the bars of every piece sewn there.
+    const int np = static_cast<int>(garment.pieces.size());
+    std::vector<const std::vector<Vec2>*> our_layouts(np, nullptr);
+    std::map<std::string, std::vector<const std::vector<Vec2>*>> baseline_layouts;
+    for (int p = 0; p < np; ++p) {
+      const Piece& piece = garment.pieces[p];
+      if (piece.flat_positions.size() == piece.mesh.positions.size()) our_layouts[p] = &piece.flat_positions;
+      for (const auto& b : piece.baselines) {
+        auto& layouts = baseline_layouts[b.name];
+        layouts.resize(np, nullptr);
+        layouts[p] = &b.flat_positions;
+      }
+    }
+    const auto our_wear = garment_wear_figures(garment, our_layouts);
+    std::map<std::string, std::vector<std::optional<WearFigures>>> baseline_wear;
+    for (const auto& [name, layouts] : baseline_layouts) baseline_wear[name] = garment_wear_figures(garment, layouts);
+
+    for (int p = 0; p < np; ++p) {
       const Piece& piece = garment.pieces[p];
       const Topology& topo = piece.topology;
       nlohmann::json& entry = ctx.piece_report(piece.name)["export"];
@@ -108,7 +126,7 @@ class IoExportStage final : public Stage {
       ComparePiece cmp{piece.name, {}};
       std::vector<OverlayLayout> overlay;
       if (flat) {
-        const WearFigures ours = wear_figures(piece, garment.material, piece.flat_positions);
+        const WearFigures& ours = *our_wear[p];
         std::optional<double> our_seconds;
         const auto& report_piece = ctx.piece_report(piece.name);
         if (report_piece.contains("flatten") && report_piece["flatten"].contains("seconds"))
@@ -121,7 +139,7 @@ class IoExportStage final : public Stage {
       }
       if (piece.baselines.empty()) continue;
       for (const auto& b : piece.baselines) {
-        cmp.rows.push_back({b.name, wear_figures(piece, garment.material, b.flat_positions), b.seconds, "", false});
+        cmp.rows.push_back({b.name, *baseline_wear.at(b.name)[p], b.seconds, "", false});
         overlay.push_back({b.name, &b.flat_positions});
       }
       const auto& baselines_report = ctx.piece_report(piece.name)["baselines"];

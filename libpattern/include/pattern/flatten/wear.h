@@ -1,6 +1,10 @@
 // What a flat layout gives when it is worn on the piece's 3D mesh: strain per bar = 3D length /
 // flat length - 1, and the pressure at the anchors under the garment's pressure model
 // (solve/pressure.h). This is how our pattern and the baselines are compared.
+//
+// At an anchor on a seam the body feels the bars of every vertex sewn there, which the solve
+// balances as one node (the paper's eq. 6). garment_wear_figures takes that pressure from all
+// the pieces' layouts at once; wear_figures, which sees one piece, counts that piece's bars.
 #pragma once
 
 #include <optional>
@@ -15,7 +19,11 @@ namespace pattern {
 struct AnchorPressure {
   int vertex = -1;
   double target = 0.0;                 // Pa
-  std::optional<double> pressure;      // Pa; nullopt where the model is undefined (eq. 5 on flat parts)
+  // Pa; nullopt where the model is undefined (eq. 5 on flat parts), or where a piece sewn to the
+  // anchor's vertex has no layout.
+  std::optional<double> pressure;
+  int anchor = -1;           // index into the piece's anchors
+  int sewn_vertices = 1;     // the vertices whose bars the pressure counts: more than 1 on a seam
 };
 
 struct WearFigures {
@@ -33,5 +41,12 @@ struct WearFigures {
 };
 
 WearFigures wear_figures(const Piece& piece, const Material& material, const std::vector<Vec2>& layout);
+
+// Every piece of the garment worn from its layout, layouts[p] (nullptr: the piece has none, and
+// its figures are nullopt). As wear_figures, but the pressure at an anchor on a sewn node sums
+// the bars of all the node's vertices, with the node's normal and area, as the solve does
+// (RelaxModel::anchors[i].pressure_coeffs).
+std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garment,
+                                                             const std::vector<const std::vector<Vec2>*>& layouts);
 
 }  // namespace pattern
