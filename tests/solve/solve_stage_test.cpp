@@ -13,7 +13,7 @@ namespace {
 using pattern::testing::run_tool;
 using pattern::testing::TempDir;
 
-nlohmann::json run_cylinder_scene(const TempDir& dir, const std::string& mode) {
+nlohmann::json run_cylinder_scene(const TempDir& dir, const std::string& mode, bool patterns = false) {
   const auto gen = run_tool({"generate", "cylinder-halves", "-o", (dir / "cyl.obj").string(), "--radius", "54.75",
                              "--height", "100", "--edge-length", "8"});
   EXPECT_EQ(gen.exit_code, 0) << gen.err;
@@ -24,9 +24,8 @@ nlohmann::json run_cylinder_scene(const TempDir& dir, const std::string& mode) {
       {"anchors", {{{"point", {0, 54.75, 50}}, {"pressure", 50}, {"unit", "Pa"}}}},
       {"material", {{"pressure_model", "membrane"}, {"stiffness", 10.04}, {"s", 242.56}}},
       {"solver", {{"mode", mode}}},
-      {"flatten", false},
-      {"export", false},
       {"output", "out"}};
+  if (!patterns) scene["flatten"] = scene["export"] = false;
   std::ofstream(dir / "scene.json") << scene.dump(1);
   const auto run = run_tool({"run", (dir / "scene.json").string(), "--json", "--quiet"}, std::chrono::seconds(240));
   EXPECT_EQ(run.exit_code, 0) << run.err;
@@ -91,6 +90,22 @@ TEST(solve_stage, a_pattern_gives_the_solved_pressure_at_an_anchor_on_a_seam) {
     EXPECT_EQ(piece["compare"]["lscm"]["anchors"][0], lscm);
     EXPECT_EQ(piece["compare"]["ours"]["anchors"][0], worn);
   }
+}
+
+// Paper mode solves under eq. 5 whatever the material says (here "membrane"), so its pattern is
+// checked under eq. 5 too: near what the solve achieved (paper mode's lengths are not exactly
+// flat, so the pattern misses them by E_L), where the membrane model would give a fifth of it.
+TEST(solve_stage, a_paper_mode_pattern_is_checked_under_the_papers_pressure_model) {
+  const TempDir dir;
+  const nlohmann::json report = run_cylinder_scene(dir, "paper", true);
+  ASSERT_TRUE(report.is_object());
+  const nlohmann::json& front = report["pieces"]["front"];
+  EXPECT_EQ(front["solve"]["pressure_model"], "paper");
+  EXPECT_EQ(front["pattern"]["pressure_model"], "paper");
+  const double achieved = front["solve"]["anchors"][0]["achieved"].get<double>();
+  EXPECT_NEAR(achieved, 50.0, 1e-3);
+  const double worn = front["pattern"]["anchors"][0]["pressure_pa"].get<double>();
+  EXPECT_NEAR(worn, achieved, 0.1 * achieved) << front["pattern"].dump();
 }
 
 TEST(solve_stage, paper_mode_run_records_the_convergence_history) {

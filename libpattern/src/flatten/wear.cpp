@@ -35,6 +35,7 @@ WearFigures wear_figures(const Piece& piece, const Material& material, const std
   w.against_rest_lengths = piece.rest_lengths.size() == topo.edges.size();
   w.length_error = length_error(topo, layout, w.against_rest_lengths ? piece.rest_lengths : edge_lengths(piece.mesh, topo));
   w.validity = check_pattern(piece.mesh, topo, layout);
+  w.pressure_model = material.pressure_model;
 
   bool any_pressure_anchor = false;
   for (const auto& a : piece.anchors) any_pressure_anchor = any_pressure_anchor || a.target == AnchorTarget::pressure;

@@ -58,6 +58,7 @@ nlohmann::json to_json(const WearFigures& w, double seconds) {
                       {"E_L", w.length_error},
                       {"E_L_against", w.against_rest_lengths ? "rest_lengths" : "3d_lengths"},
                       {"E_P_pa", w.pressure_error ? nlohmann::json(*w.pressure_error) : nlohmann::json(nullptr)},
+                      {"pressure_model", std::string(to_string(w.pressure_model))},
                       {"anchors", anchors},
                       {"validity", to_json(w.validity)}};
   if (seconds >= 0) j["seconds"] = seconds;

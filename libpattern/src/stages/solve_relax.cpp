@@ -69,6 +69,9 @@ class SolveRelaxStage final : public Stage {
     if (o.has("max_seconds")) ro.max_seconds = o.number("max_seconds");
     if (ctx.progress) ctx.progress(info_.name, 0.0, "solving " + std::string(to_string(ro.mode)) + " mode");
     const RelaxResult r = relax_lengths(ctx.garment, ro);
+    // Paper mode solves under eq. 5 whatever the material says; the patterns are then checked
+    // (io.export, the baselines) under the model the solve met.
+    ctx.garment.material.pressure_model = r.pressure_model;
 
     for (size_t p = 0; p < r.pieces.size(); ++p) {
       Piece& piece = ctx.garment.pieces[p];

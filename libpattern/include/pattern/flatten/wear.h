@@ -33,6 +33,7 @@ struct WearFigures {
   // none (then it measures how far the layout is from an isometry).
   double length_error = 0.0;
   bool against_rest_lengths = false;
+  PressureModel pressure_model = PressureModel::membrane;  // the material's, which the anchors use
   std::vector<AnchorPressure> anchors;  // the pressure anchors, in the piece's order
   // E_P = (1 / m_a) sum |p_v - p0_v| over the pressure anchors where p is defined (paper eq. 21),
   // Pa; nullopt without such anchors.
