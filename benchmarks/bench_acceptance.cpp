@@ -19,7 +19,7 @@
 // Usage: bench_acceptance [--help] [--sections paper_result,real_meshes] [--radii 54.75,64.75]
 //                         [--edges 8,4,2] [--meshes leg,liner,socks,forearm_two_piece,knee_sleeve]
 //                         [--modes paper,default] [--anchors 0,1,3,4] [--max-iterations 500]
-//                         [--time-limit 30] [--paper-time-limit 70] [--leg-faces 4000]
+//                         [--time-limit 30] [--paper-time-limit 70] [--leg-faces 0]
 //                         [--leg-scale 1000] [--anchor-strain-scale 1] [--initial-strain S]
 //                         [--out acceptance.json] [--shared DIR]
 #include <unistd.h>
@@ -86,7 +86,10 @@ struct Args {
   int max_iterations = 500;
   int time_limit = 30;        // seconds per real-mesh solve: default mode's max_seconds (wall), 3x + 60 of CPU for the child
   int paper_time_limit = 70;  // CPU seconds per cylinder solve (paper mode at 2 mm needs 57-63 s)
-  int leg_faces = 4000;       // the OpenLimb leg remeshed to about this many faces; 0 = as in the file
+  // The OpenLimb leg remeshed to about this many faces; 0: as in the file (19 161 faces), which
+  // issue 6 asks for ("the leg as it is"). The angle defects a solve leaves scale with the face
+  // size, so the two do not give the same E_theta.
+  int leg_faces = 0;
   double leg_scale = 1000.0;  // mm per unit: the shape is dimensionless, 0.67 units long; as metres it is leg-sized
   double anchor_strain_scale = 1.0;     // the anchors ask the pressures of this times their uniform strains
   std::optional<double> initial_strain;  // paper mode's start (RelaxOptions::initial_strain); unset: its own
@@ -437,7 +440,8 @@ void print_tables(const json& results, const Args& args) {
     std::printf("%-18s %-7s %2s %4s %4s %5s %4s %9s %9s %9s %9s %7s %9s %9s %9s %9s %9s %5s %6s %4s\n", "mesh", "mode", "an", "it",
                 "conv", "stall", "ip", "stat", "Eth_max", "Eth_mean", "E_F", "E_F_rel", "E_P", "E_P_rel", "eps_min", "eps_mean", "eps_max", "zero", "cpu_s",
                 "met");
-    std::printf("(paper mode: met = Table 1 with E_F as eq. 22's sum over nodes; met/node, after it, with E_F per node)\n");
+    std::printf("(paper mode: met = Table 1 with E_F as eq. 22's sum over nodes; met/node, after it, with E_F as the mean over\n"
+                " nodes, the reading issue 6's acceptance is checked in: docs/solver.md)\n");
     for (const json& r : results["real_meshes"]["runs"]) {
       const json m = r.value("metrics", json::object());
       const int ip = r.value("interior_point_from", -1);
@@ -508,7 +512,7 @@ Args parse_args(int argc, char** argv) {
       std::cout << "bench_acceptance [--sections paper_result,real_meshes] [--radii 54.75,64.75] [--edges 8,4,2]\n"
                    "                 [--meshes leg,liner,socks,forearm_two_piece,knee_sleeve] [--modes paper,default]\n"
                    "                 [--anchors 0,1,3,4] [--max-iterations 500] [--time-limit 30] [--paper-time-limit 70]\n"
-                   "                 [--leg-faces 4000] [--leg-scale 1000] [--anchor-strain-scale 1] [--initial-strain S]\n"
+                   "                 [--leg-faces 0] [--leg-scale 1000] [--anchor-strain-scale 1] [--initial-strain S]\n"
                    "                 [--out acceptance.json] [--shared DIR]\n"
                    "docs/performance.md explains the sections, the caps and the fields.\n";
       std::exit(0);

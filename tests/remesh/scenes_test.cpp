@@ -234,6 +234,31 @@ TEST(scenes, free_forearm_sleeve_converges_first_order_optimal_by_the_active_set
     if (h.stationarity >= 0) EXPECT_LT(h.qp_solves, 20) << "a QP that did not settle";
 }
 
+// Issue 6's acceptance 4, paper mode: the forearm sleeve with the benchmark's four anchors
+// (s = 1, as the paper's Table 1 runs) reaches Table 1's errors with eq. 22 read as a mean over
+// nodes (docs/solver.md, "The reading the acceptance is checked in"). The benchmark measured
+// E_theta max 0.0019, E_theta mean 3.7e-4, E_F per node 2.8e-5, E_P 9.2e-8 here.
+TEST(scenes, forearm_sleeve_in_paper_mode_reaches_table_1_with_eq_22_read_per_node) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
+  testing::TempDir dir;
+  Chain chain = run_chain(scene_path("forearm_two_piece"), to_tags, dir / "out");
+  chain.garment.material.s = 1.0;
+  const AxisAnchors placed = add_axis_anchors(chain.garment, 4, PressureModel::paper);
+  ASSERT_EQ(placed.anchors.size(), 4u);
+  RelaxOptions options;
+  options.mode = RelaxMode::paper;
+  const RelaxResult r = relax_lengths(chain.garment, options);
+  EXPECT_EQ(r.iterations, 500) << "the paper's iteration stops at its 500 (it never reached 1e-5 here)";
+  ASSERT_GT(r.equilibrium_nodes, 0);
+  EXPECT_LE(r.E_F / r.equilibrium_nodes, 3.2e-3);
+  for (const auto& piece : r.pieces) {
+    EXPECT_LE(piece.metrics.E_theta_max, 0.038) << piece.name;
+    EXPECT_LE(piece.metrics.E_theta_mean, 2.8e-3) << piece.name;
+    if (piece.metrics.E_P) EXPECT_LE(*piece.metrics.E_P, 1.6e-4) << piece.name;
+    EXPECT_GE(piece.metrics.strain_min, 0.0) << piece.name;
+  }
+}
+
 TEST(scenes, tights_scene_cuts_sixteen_disks_sewn_on_thirty_four_seams_with_quality) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
   testing::TempDir dir;

@@ -118,6 +118,11 @@ TEST(solve_stage, paper_mode_run_records_the_convergence_history) {
   ASSERT_TRUE(figures.is_object());
   EXPECT_EQ(figures["mode"], "paper");
   EXPECT_EQ(figures["pressure_model"], "paper");
+  // E_F and its mean over the piece's nodes, the form Table 1 is checked in.
+  const nlohmann::json& front = report["pieces"]["front"]["solve"];
+  EXPECT_GT(front["E_F"].get<double>(), 0.0);
+  EXPECT_NEAR(front["E_F_per_node"].get<double>() * front["equilibrium_nodes"].get<int>(), front["E_F"].get<double>(),
+              1e-12 * front["E_F"].get<double>());
   const auto& delta = figures["history"]["delta_norm2"];
   ASSERT_EQ(delta.size(), figures["iterations"].get<size_t>());
   EXPECT_EQ(figures["history"]["residual_norm2"].size(), delta.size());

@@ -94,6 +94,9 @@ class SolveRelaxStage final : public Stage {
           {"E_F", m.E_F},
           {"E_F_relative", m.E_F_relative},
           {"equilibrium_nodes", m.equilibrium_nodes},
+          // Eq. 22 as a mean over nodes, like eqs. 21, 23 and 25 (docs/solver.md, "Eq. 22 read
+          // as a mean"): the form issue 6's Table 1 check uses.
+          {"E_F_per_node", m.equilibrium_nodes > 0 ? m.E_F / m.equilibrium_nodes : 0.0},
           {"equilibrium_rms", m.equilibrium_rms},
           {"E_theta_mean", m.E_theta_mean},
           {"E_theta_max", m.E_theta_max},
