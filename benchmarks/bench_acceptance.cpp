@@ -331,7 +331,8 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         o.max_iterations = args.max_iterations;
         // Default mode: the solver's own time limit (wall time), so a slow solve still returns
         // what it has; the child's CPU cap below is only the backstop. Paper mode keeps its 500
-        // iterations (they took 11 to 13 s here).
+        // iterations (11 to 14 s on the 4.5k-face meshes, 78 to 85 s on the leg as in the file),
+        // so its cap does not follow --time-limit.
         if (o.mode == RelaxMode::standard) o.max_seconds = args.time_limit;
         if (o.mode == RelaxMode::paper) o.initial_strain = args.initial_strain;
         const double cpu_start = cpu_now();
@@ -374,7 +375,7 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         row["diagnoses"] = kinds;
         return row;
       },
-      3 * args.time_limit + 60);
+      mode_of(mode_name) == RelaxMode::paper ? std::max(3 * args.time_limit + 60, 600) : 3 * args.time_limit + 60);
 }
 
 json case_entry(const RealCase& c) {
@@ -441,7 +442,7 @@ void print_tables(const json& results, const Args& args) {
                 "conv", "stall", "ip", "stat", "Eth_max", "Eth_mean", "E_F", "E_F_rel", "E_P", "E_P_rel", "eps_min", "eps_mean", "eps_max", "zero", "cpu_s",
                 "met");
     std::printf("(paper mode: met = Table 1 with E_F as eq. 22's sum over nodes; met/node, after it, with E_F as the mean over\n"
-                " nodes, the reading issue 6's acceptance is checked in: docs/solver.md)\n");
+                " nodes, the reading this project reports in, which issue 6 has not confirmed: docs/solver.md)\n");
     for (const json& r : results["real_meshes"]["runs"]) {
       const json m = r.value("metrics", json::object());
       const int ip = r.value("interior_point_from", -1);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "pattern/flatten/from_lengths.h"
@@ -70,6 +71,49 @@ TEST(wear, a_seam_anchor_presses_as_an_anchor_off_the_seam_when_every_sewn_piece
   ASSERT_TRUE(alone.anchors[0].pressure);
   EXPECT_LT(std::abs(*alone.anchors[0].pressure), 1e-9 * off_seam);
   EXPECT_EQ(*alone.anchors[1].pressure, off_seam);  // off the seam both agree, bit for bit
+}
+
+// Under the paper's eq. 5 too: at a uniform strain the seam vertex's node presses as an
+// interior vertex with the same triangulation around it does (two columns on, the alternating
+// diagonals' period; eq. 5 is not Laplace's law, so a vertex of other valence differs), and
+// off the seam the value is the piece's own, bit for bit.
+TEST(wear, under_eq_5_a_seam_anchor_presses_as_one_off_the_seam) {
+  Garment g = testing::sewn_half_shells(spec());
+  g.material.pressure_model = PressureModel::paper;
+  testing::add_anchor(g, 0, {radius, 0, 50}, 50.0);
+  const double z = g.pieces[0].mesh.positions[g.pieces[0].anchors[0].vertex].z();
+  std::vector<double> angles;
+  for (const Vec3& q : g.pieces[0].mesh.positions)
+    if (std::abs(q.z() - z) < 1e-9) angles.push_back(std::atan2(q.y(), q.x()));
+  std::sort(angles.begin(), angles.end());
+  ASSERT_GE(angles.size(), 3u);
+  testing::add_anchor(g, 0, {radius * std::cos(angles[2]), radius * std::sin(angles[2]), z}, 50.0);
+  const auto layouts = uniform_strain_layouts(g);
+  const auto worn = garment_wear_figures(g, pointers(layouts));
+  ASSERT_TRUE(worn[0]);
+  EXPECT_EQ(worn[0]->pressure_model, PressureModel::paper);
+  const auto& anchors = worn[0]->anchors;
+  ASSERT_TRUE(anchors[0].pressure && anchors[1].pressure);
+  EXPECT_GT(*anchors[1].pressure, 0.0);
+  EXPECT_NEAR(*anchors[0].pressure, *anchors[1].pressure, 1e-9 * *anchors[1].pressure);
+  const WearFigures alone = wear_figures(g.pieces[0], g.material, layouts[0]);
+  EXPECT_EQ(*alone.anchors[1].pressure, *anchors[1].pressure);
+}
+
+// A garment the solver's model cannot take (here edge kinds out of date with the topology)
+// leaves a seam anchor's pressure unknown, not the one-sided value.
+TEST(wear, a_seam_anchor_is_unknown_not_one_sided_where_the_model_cannot_be_built) {
+  Garment g = testing::sewn_half_shells(spec());
+  testing::add_anchor(g, 0, {radius, 0, 50}, 50.0);
+  testing::add_anchor(g, 0, {0, radius, 50}, 50.0);
+  const auto layouts = uniform_strain_layouts(g);
+  g.pieces[1].edge_kind.pop_back();
+  const auto worn = garment_wear_figures(g, pointers(layouts));
+  ASSERT_TRUE(worn[0]);
+  EXPECT_EQ(worn[0]->anchors[0].sewn_vertices, 2);
+  EXPECT_FALSE(worn[0]->anchors[0].pressure);
+  ASSERT_TRUE(worn[0]->anchors[1].pressure);
+  EXPECT_EQ(*worn[0]->pressure_error, std::abs(*worn[0]->anchors[1].pressure - 50));
 }
 
 // A tube cut open along one generator is sewn to itself: its anchor there counts both sides too.

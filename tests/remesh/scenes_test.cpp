@@ -236,7 +236,7 @@ TEST(scenes, free_forearm_sleeve_converges_first_order_optimal_by_the_active_set
 
 // Issue 6's acceptance 4, paper mode: the forearm sleeve with the benchmark's four anchors
 // (s = 1, as the paper's Table 1 runs) reaches Table 1's errors with eq. 22 read as a mean over
-// nodes (docs/solver.md, "The reading the acceptance is checked in"). The benchmark measured
+// nodes (docs/solver.md, "The reading this project reports Table 1 in"). The benchmark measured
 // E_theta max 0.0019, E_theta mean 3.7e-4, E_F per node 2.8e-5, E_P 9.2e-8 here.
 TEST(scenes, forearm_sleeve_in_paper_mode_reaches_table_1_with_eq_22_read_per_node) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");

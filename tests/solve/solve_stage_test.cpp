@@ -106,6 +106,12 @@ TEST(solve_stage, a_paper_mode_pattern_is_checked_under_the_papers_pressure_mode
   EXPECT_NEAR(achieved, 50.0, 1e-3);
   const double worn = front["pattern"]["anchors"][0]["pressure_pa"].get<double>();
   EXPECT_NEAR(worn, achieved, 0.1 * achieved) << front["pattern"].dump();
+  // The run says that the material's "membrane" was not used.
+  bool warned = false;
+  for (const auto& stage : report["stages"])
+    if (stage["name"] == "solve.relax" && stage.contains("warnings"))
+      for (const auto& w : stage["warnings"]) warned |= w.get<std::string>().find("not from material.pressure_model 'membrane'") != std::string::npos;
+  EXPECT_TRUE(warned);
 }
 
 TEST(solve_stage, paper_mode_run_records_the_convergence_history) {
@@ -118,7 +124,9 @@ TEST(solve_stage, paper_mode_run_records_the_convergence_history) {
   ASSERT_TRUE(figures.is_object());
   EXPECT_EQ(figures["mode"], "paper");
   EXPECT_EQ(figures["pressure_model"], "paper");
-  // E_F and its mean over the piece's nodes, the form Table 1 is checked in.
+  // E_F and its mean over the nodes, for the garment (each sewn node once) and per piece.
+  EXPECT_NEAR(figures["E_F_per_node"].get<double>() * figures["equilibrium_nodes"].get<int>(), figures["E_F"].get<double>(),
+              1e-12 * figures["E_F"].get<double>());
   const nlohmann::json& front = report["pieces"]["front"]["solve"];
   EXPECT_GT(front["E_F"].get<double>(), 0.0);
   EXPECT_NEAR(front["E_F_per_node"].get<double>() * front["equilibrium_nodes"].get<int>(), front["E_F"].get<double>(),

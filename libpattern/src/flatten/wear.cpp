@@ -1,6 +1,7 @@
 #include "pattern/flatten/wear.h"
 
 #include <cmath>
+#include <map>
 #include <set>
 #include <utility>
 
@@ -69,46 +70,58 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
   for (int p = 0; p < np; ++p)
     if (layouts[p]) out[p] = wear_figures(garment.pieces[p], garment.material, *layouts[p]);
 
-  // Only a pressure anchor on a sewn node differs from its piece's own figure, and the model
-  // needs every anchor snapped and every piece's edge kinds (which sewn nodes imply).
-  std::set<std::pair<int, int>> sewn;
-  for (const auto& node : garment.sewn_nodes)
-    for (const VertexRef& r : node) sewn.emplace(r.piece, r.vertex);
-  bool any_on_seam = false, model_buildable = true;
-  for (int p = 0; p < np; ++p) {
-    const Piece& piece = garment.pieces[p];
-    model_buildable = model_buildable && piece.edge_kind.size() == piece.topology.edges.size();
-    for (const Anchor& a : piece.anchors) {
-      model_buildable = model_buildable && a.vertex >= 0 && a.vertex < piece.mesh.vertex_count();
-      any_on_seam = any_on_seam || (a.target == AnchorTarget::pressure && sewn.count({p, a.vertex}) > 0);
-    }
+  // Only a pressure anchor on a sewn node differs from its piece's own figure.
+  std::map<std::pair<int, int>, int> sewn_vertices;
+  for (const auto& node : garment.sewn_nodes) {
+    const std::set<std::pair<int, int>> members = [&] {
+      std::set<std::pair<int, int>> m;
+      for (const VertexRef& r : node) m.emplace(r.piece, r.vertex);
+      return m;
+    }();
+    for (const auto& member : members) sewn_vertices[member] = static_cast<int>(members.size());
   }
-  if (!any_on_seam || !model_buildable) return out;
+  std::set<int> changed;
+  for (int p = 0; p < np; ++p) {
+    if (!out[p]) continue;
+    for (AnchorPressure& ap : out[p]->anchors)
+      if (const auto it = sewn_vertices.find({p, ap.vertex}); it != sewn_vertices.end() && it->second > 1) {
+        // Unknown until the sewn node's pressure replaces the one-sided value below.
+        ap.sewn_vertices = it->second;
+        ap.pressure.reset();
+        changed.insert(p);
+      }
+  }
+  if (changed.empty()) return out;
+  const auto recompute_errors = [&] {
+    for (const int p : changed) out[p]->pressure_error = pressure_error(out[p]->anchors);
+  };
 
-  const RelaxModel model = build_relax_model(garment, RelaxModelOptions{});
+  // The solver's own node sums. A garment it cannot take (a stale topology, an unsnapped
+  // anchor: nothing the pipeline hands over) leaves those anchors unknown rather than one-sided.
+  std::optional<RelaxModel> built;
+  try {
+    built = build_relax_model(garment, RelaxModelOptions{});
+  } catch (const Error&) {
+    recompute_errors();
+    return out;
+  }
+  const RelaxModel& model = *built;
   std::vector<double> eps(model.bar_count, 0.0);
   for (int p = 0; p < np; ++p)
     if (out[p])
       for (size_t e = 0; e < out[p]->strains.size(); ++e) eps[model.bar_offset[p] + e] = out[p]->strains[e];
-  std::set<int> changed;
   for (const RelaxModel::AnchorInfo& info : model.anchors) {
     const auto& members = model.nodes[info.node];
     if (info.target != AnchorTarget::pressure || members.size() < 2 || !out[info.piece]) continue;
-    for (AnchorPressure& ap : out[info.piece]->anchors) {
-      if (ap.anchor != info.index) continue;
-      bool every_layout = info.has_row;
-      for (const VertexRef& r : members) every_layout = every_layout && out[r.piece].has_value();
-      ap.sewn_vertices = static_cast<int>(members.size());
-      ap.pressure.reset();
-      if (every_layout) {
-        double p = 0.0;
-        for (const auto& [bar, coeff] : info.pressure_coeffs) p += coeff * eps[bar];
-        if (std::isfinite(p)) ap.pressure = p;
-      }
-      changed.insert(info.piece);
-    }
+    bool every_layout = info.has_row;
+    for (const VertexRef& r : members) every_layout = every_layout && out[r.piece].has_value();
+    if (!every_layout) continue;
+    double p = 0.0;
+    for (const auto& [bar, coeff] : info.pressure_coeffs) p += coeff * eps[bar];
+    for (AnchorPressure& ap : out[info.piece]->anchors)
+      if (ap.anchor == info.index && std::isfinite(p)) ap.pressure = p;
   }
-  for (const int p : changed) out[p]->pressure_error = pressure_error(out[p]->anchors);
+  recompute_errors();
   return out;
 }
 

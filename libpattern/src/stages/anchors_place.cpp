@@ -9,7 +9,8 @@
 namespace pattern::stages {
 namespace {
 
-// A seam through the vertex (the first of its edges' seams), or nullptr.
+// A seam through the vertex (the first of its edges' seams), or nullptr: the figures name it,
+// because the pressure asked there is the sewn node's, spread over every piece sewn there.
 const Seam* seam_at(const Garment& garment, const Piece& piece, int vertex) {
   if (piece.edge_seam.size() != piece.topology.edges.size()) return nullptr;
   const auto& edges = piece.topology.vertex_edges;

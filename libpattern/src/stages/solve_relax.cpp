@@ -70,7 +70,11 @@ class SolveRelaxStage final : public Stage {
     if (ctx.progress) ctx.progress(info_.name, 0.0, "solving " + std::string(to_string(ro.mode)) + " mode");
     const RelaxResult r = relax_lengths(ctx.garment, ro);
     // Paper mode solves under eq. 5 whatever the material says; the patterns are then checked
-    // (io.export, the baselines) under the model the solve met.
+    // (io.export, the baselines) under the model the solve met, and the run says so.
+    if (ctx.garment.material.pressure_model != r.pressure_model)
+      ctx.warn("paper mode takes the pressure from the paper's eq. 5, not from material.pressure_model '" +
+               std::string(to_string(ctx.garment.material.pressure_model)) +
+               "': the patterns are checked under eq. 5 too (set \"pressure_model\": \"paper\" to say so)");
     ctx.garment.material.pressure_model = r.pressure_model;
 
     for (size_t p = 0; p < r.pieces.size(); ++p) {
@@ -94,8 +98,8 @@ class SolveRelaxStage final : public Stage {
           {"E_F", m.E_F},
           {"E_F_relative", m.E_F_relative},
           {"equilibrium_nodes", m.equilibrium_nodes},
-          // Eq. 22 as a mean over nodes, like eqs. 21, 23 and 25 (docs/solver.md, "Eq. 22 read
-          // as a mean"): the form issue 6's Table 1 check uses.
+          // Eq. 22 as a mean over nodes, like eqs. 21, 23 and 25: a size-free form, the one
+          // Table 1 is reported in (docs/solver.md, "Eq. 22 read as a mean").
           {"E_F_per_node", m.equilibrium_nodes > 0 ? m.E_F / m.equilibrium_nodes : 0.0},
           {"equilibrium_rms", m.equilibrium_rms},
           {"E_theta_mean", m.E_theta_mean},
@@ -152,6 +156,10 @@ class SolveRelaxStage final : public Stage {
         {"restored_flat", r.restored_flat},
         {"interior_point_from", r.interior_point_from},
         {"equilibrium_nodes", r.equilibrium_nodes},
+        // Over the whole garment, each sewn node once (the pieces' figures count a seam node in
+        // each of its pieces).
+        {"E_F", r.E_F},
+        {"E_F_per_node", r.equilibrium_nodes > 0 ? r.E_F / r.equilibrium_nodes : 0.0},
         {"tolerance", r.tolerance},
         {"initial_strain", r.initial_strain},
         {"final_delta_norm2", r.final_delta_norm2},
