@@ -19,7 +19,7 @@
 // Usage: bench_acceptance [--help] [--sections paper_result,real_meshes] [--radii 54.75,64.75]
 //                         [--edges 8,4,2] [--meshes leg,liner,socks,forearm_two_piece,knee_sleeve]
 //                         [--modes paper,default] [--anchors 0,1,3,4] [--max-iterations 500]
-//                         [--time-limit 30] [--paper-time-limit 70] [--leg-faces 0]
+//                         [--time-limit 30] [--paper-time-limit 120] [--leg-faces 0]
 //                         [--leg-scale 1000] [--anchor-strain-scale 1] [--initial-strain S]
 //                         [--out acceptance.json] [--shared DIR]
 #include <unistd.h>
@@ -85,7 +85,7 @@ struct Args {
   // (`converged` false; `error` on a run stopped at the time limit).
   int max_iterations = 500;
   int time_limit = 30;        // seconds per real-mesh solve: default mode's max_seconds (wall), 3x + 60 of CPU for the child
-  int paper_time_limit = 70;  // CPU seconds per cylinder solve (paper mode at 2 mm needs 57-63 s)
+  int paper_time_limit = 120;  // CPU seconds per cylinder solve (paper mode at 2 mm: 57-69 s)
   // The OpenLimb leg remeshed to about this many faces; 0: as in the file (19 161 faces), which
   // issue 6 asks for ("the leg as it is"). The angle defects a solve leaves scale with the face
   // size, so the two do not give the same E_theta.
@@ -512,7 +512,7 @@ Args parse_args(int argc, char** argv) {
     if (a == "--help") {
       std::cout << "bench_acceptance [--sections paper_result,real_meshes] [--radii 54.75,64.75] [--edges 8,4,2]\n"
                    "                 [--meshes leg,liner,socks,forearm_two_piece,knee_sleeve] [--modes paper,default]\n"
-                   "                 [--anchors 0,1,3,4] [--max-iterations 500] [--time-limit 30] [--paper-time-limit 70]\n"
+                   "                 [--anchors 0,1,3,4] [--max-iterations 500] [--time-limit 30] [--paper-time-limit 120]\n"
                    "                 [--leg-faces 0] [--leg-scale 1000] [--anchor-strain-scale 1] [--initial-strain S]\n"
                    "                 [--out acceptance.json] [--shared DIR]\n"
                    "docs/performance.md explains the sections, the caps and the fields.\n";

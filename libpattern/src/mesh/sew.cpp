@@ -4,6 +4,8 @@
 #include <map>
 #include <numeric>
 
+#include "mesh/disjoint_sets.h"
+
 namespace pattern {
 namespace {
 
@@ -11,11 +13,6 @@ struct Node {
   VertexRef ref;
   Vec3 position;
 };
-
-int root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
 
 int boundary_edge_between(const Topology& topo, int a, int b) {
   const int e = topo.edge_between(a, b);  // a manifold mesh has at most one
@@ -56,8 +53,7 @@ SewResult sew_coincident_boundaries(Garment& garment, const SewOptions& options)
     if (nodes[i].position.x() != nodes[j].position.x()) return nodes[i].position.x() < nodes[j].position.x();
     return nodes[i].ref < nodes[j].ref;
   });
-  std::vector<int> parent(nodes.size());
-  std::iota(parent.begin(), parent.end(), 0);
+  DisjointSets sets(static_cast<int>(nodes.size()));
   const double tol2 = options.tolerance * options.tolerance;
   for (size_t i = 0; i < order.size(); ++i)
     for (size_t j = i + 1; j < order.size(); ++j) {
@@ -65,11 +61,10 @@ SewResult sew_coincident_boundaries(Garment& garment, const SewOptions& options)
       if (b.position.x() - a.position.x() > options.tolerance) break;
       if ((a.position - b.position).squaredNorm() > tol2) continue;
       if (!pair_allowed(a.ref.piece, b.ref.piece)) continue;
-      const int ra = root(parent, order[i]), rb = root(parent, order[j]);
-      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+      sets.unite(order[i], order[j]);
     }
   std::vector<int> group(nodes.size());
-  for (size_t i = 0; i < nodes.size(); ++i) group[i] = root(parent, static_cast<int>(i));
+  for (size_t i = 0; i < nodes.size(); ++i) group[i] = sets.find(static_cast<int>(i));
 
   // 2. Boundary edges keyed by their ends' groups; a key held by two or more edges is sewn.
   struct EdgeRef {

@@ -5,6 +5,7 @@
 #include <map>
 #include <utility>
 
+#include "mesh/disjoint_sets.h"
 #include "pattern/error.h"
 #include "pattern/mesh/cut.h"
 
@@ -233,19 +234,14 @@ void renumber_sewn_nodes(Garment& garment, int piece, int second, const std::arr
   for (const int v : path) groups.push_back(copies[v]);
   // Merge groups that share a vertex (an end of the path already sewn).
   std::map<VertexRef, int> group_of;
-  std::vector<int> parent(groups.size());
-  for (size_t g = 0; g < groups.size(); ++g) parent[g] = static_cast<int>(g);
-  const auto root = [&](int g) {
-    while (parent[g] != g) g = parent[g] = parent[parent[g]];
-    return g;
-  };
+  DisjointSets sets(static_cast<int>(groups.size()));
   for (size_t g = 0; g < groups.size(); ++g)
     for (const VertexRef& ref : groups[g]) {
       const auto [it, fresh] = group_of.emplace(ref, static_cast<int>(g));
-      if (!fresh) parent[root(static_cast<int>(g))] = root(it->second);
+      if (!fresh) sets.unite(static_cast<int>(g), it->second);
     }
   std::map<int, std::vector<VertexRef>> merged;
-  for (const auto& [ref, g] : group_of) merged[root(g)].push_back(ref);
+  for (const auto& [ref, g] : group_of) merged[sets.find(g)].push_back(ref);
   garment.sewn_nodes.clear();
   for (auto& [g, refs] : merged)
     if (refs.size() >= 2) garment.sewn_nodes.push_back(std::move(refs));  // refs come sorted from the map
