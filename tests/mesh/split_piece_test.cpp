@@ -184,9 +184,8 @@ TEST(split_piece, a_hoop_path_across_a_half_shell_gives_two_pieces_sewn_by_a_sea
 // A path that leaves a seam and comes back to it (a U into the half-shell) divides that seam in
 // three: above, along and below the tongue it cuts out; the two runs that join the same pieces
 // get distinct names, and the other seam, which the path does not meet, keeps its own.
-TEST(split_piece, a_seam_both_ends_of_the_path_lie_on_is_divided_in_three_with_distinct_names) {
-  Garment garment = half_shells_with_bars_that_say_where_they_are();
-  const Piece& front = garment.pieces[0];
+// A path that cuts a tongue out of the front half-shell, both its ends on the seam at angle 0.
+std::vector<int> tongue_path(const Piece& front) {
   const auto mid = [&](double angle, double z) {
     return testing::nearest_vertex(front.mesh, {50 * std::cos(angle), 50 * std::sin(angle), z});
   };
@@ -195,9 +194,17 @@ TEST(split_piece, a_seam_both_ends_of_the_path_lie_on_is_divided_in_three_with_d
   std::vector<int> path{waypoints[0]};
   for (size_t k = 0; k + 1 < waypoints.size(); ++k) {
     const std::vector<int> leg = shortest_edge_path(front.mesh, front.topology, waypoints[k], waypoints[k + 1]);
-    ASSERT_GE(leg.size(), 2u);
+    EXPECT_GE(leg.size(), 2u);
+    if (leg.size() < 2) return {};
     path.insert(path.end(), leg.begin() + 1, leg.end());
   }
+  return path;
+}
+
+TEST(split_piece, a_seam_both_ends_of_the_path_lie_on_is_divided_in_three_with_distinct_names) {
+  Garment garment = half_shells_with_bars_that_say_where_they_are();
+  const std::vector<int> path = tongue_path(garment.pieces[0]);
+  ASSERT_FALSE(path.empty());
   const PieceSplit split = split_piece_along_path(garment, 0, path, "front", "tongue", "front+tongue");
   ASSERT_EQ(split.divided_seams.size(), 1u);
   ASSERT_EQ(split.divided_seams[0].runs.size(), 3u);
@@ -208,6 +215,24 @@ TEST(split_piece, a_seam_both_ends_of_the_path_lie_on_is_divided_in_three_with_d
   EXPECT_EQ(runs, (std::vector<std::string>{"front+back", "back+tongue", "front+back/2"}));
   EXPECT_EQ(garment.seams[0].name, "front+back/1") << "the seam the path does not meet keeps its name";
   expect_consistent_seams(garment);
+}
+
+// Where the larger part takes a new name, a seam it keeps whole is named from it, as seams.tag
+// names seams, so that no seam names a piece the garment no longer has; a name the scene gave
+// stays.
+TEST(split_piece, a_seam_on_one_part_is_named_from_the_part_unless_the_scene_named_it) {
+  for (const bool scene_named : {false, true}) {
+    SCOPED_TRACE(scene_named);
+    Garment garment = half_shells_with_bars_that_say_where_they_are();
+    ASSERT_EQ(garment.seams[0].name, "front+back/1");
+    if (scene_named) garment.seams[0].name = "centre back";
+    const std::vector<int> path = tongue_path(garment.pieces[0]);
+    ASSERT_FALSE(path.empty());
+    split_piece_along_path(garment, 0, path, "front_1", "front_2", "front_1+front_2");
+    EXPECT_EQ(garment.seams[0].name, scene_named ? "centre back" : "front_1+back/1");
+    for (const Seam& seam : garment.seams) EXPECT_EQ(seam.name.find("front+"), std::string::npos) << seam.name;
+    expect_consistent_seams(garment);
+  }
 }
 
 // A cut-open tube sewn to itself along the cut, split by a path around it from one side of

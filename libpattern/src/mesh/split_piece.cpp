@@ -194,6 +194,24 @@ std::vector<DividedSeam> divide_seams(Garment& garment, int piece, int second, s
         }
       }
       run.name = seam.name;
+      if (!is_divided) {
+        // A name seams.tag made from the pieces' names ("<a>+<b>", "/k" where the pair has more)
+        // follows them, so that no seam names a piece the garment no longer has; a name the
+        // scene gave is kept.
+        const int old_a = std::min(seam.side_a.piece, seam.side_b.piece), old_b = std::max(seam.side_a.piece, seam.side_b.piece);
+        const std::string old_base = garment.pieces[old_a].name + "+" + garment.pieces[old_b].name;
+        const int a = run.side_a.piece, b = run.side_b.piece;
+        const std::string base = piece_name(std::min(a, b)) + "+" + piece_name(std::max(a, b));
+        const std::string& name = seam.name;
+        const bool plain = name == old_base;
+        const bool numbered = name.size() > old_base.size() + 1 && name.compare(0, old_base.size() + 1, old_base + "/") == 0 &&
+                              name.find_first_not_of("0123456789", old_base.size() + 1) == std::string::npos;
+        if ((plain || numbered) && base != old_base) {
+          const std::string wanted = plain ? base : base + name.substr(old_base.size());
+          run.name = wanted != seam_name && !seam_name_taken(garment, wanted, s) ? wanted
+                                                                                : unused_seam_name(garment, base, seam_name, s);
+        }
+      }
       if (is_divided) {
         const int a = run.side_a.piece, b = run.side_b.piece;
         // Seam s's old name does not count for its first run, which replaces it; later runs

@@ -39,7 +39,8 @@ struct PieceSplit {
   int seam = -1;    // the new seam along the path, appended to garment.seams
   // Each divided seam is cut into runs where its edges change part; every run is named by the
   // pieces it joins, "<a>+<b>" in piece order, then "/2", "/3", ... where taken. The first run takes the seam's index, the others are appended. A seam that lies on
-  // one part keeps its name.
+  // one part keeps its name where the scene gave it; one named from its pieces ("<a>+<b>",
+  // "<a>+<b>/k", as seams.tag names them) is named from the part instead.
   std::vector<DividedSeam> divided_seams;
 };
 
