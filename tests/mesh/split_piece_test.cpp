@@ -181,9 +181,6 @@ TEST(split_piece, a_hoop_path_across_a_half_shell_gives_two_pieces_sewn_by_a_sea
   EXPECT_EQ(garment.pieces[2].mesh.positions[garment.pieces[2].anchors[0].vertex], before.mesh.positions[0]);
 }
 
-// A path that leaves a seam and comes back to it (a U into the half-shell) divides that seam in
-// three: above, along and below the tongue it cuts out; the two runs that join the same pieces
-// get distinct names, and the other seam, which the path does not meet, keeps its own.
 // A path that cuts a tongue out of the front half-shell, both its ends on the seam at angle 0.
 std::vector<int> tongue_path(const Piece& front) {
   const auto mid = [&](double angle, double z) {
@@ -201,6 +198,9 @@ std::vector<int> tongue_path(const Piece& front) {
   return path;
 }
 
+// A path that leaves a seam and comes back to it (a U into the half-shell) divides that seam in
+// three: above, along and below the tongue it cuts out; the two runs that join the same pieces
+// get distinct names, and the other seam, which the path does not meet, keeps its own.
 TEST(split_piece, a_seam_both_ends_of_the_path_lie_on_is_divided_in_three_with_distinct_names) {
   Garment garment = half_shells_with_bars_that_say_where_they_are();
   const std::vector<int> path = tongue_path(garment.pieces[0]);
@@ -228,8 +228,15 @@ TEST(split_piece, a_seam_on_one_part_is_named_from_the_part_unless_the_scene_nam
     if (scene_named) garment.seams[0].name = "centre back";
     const std::vector<int> path = tongue_path(garment.pieces[0]);
     ASSERT_FALSE(path.empty());
-    split_piece_along_path(garment, 0, path, "front_1", "front_2", "front_1+front_2");
-    EXPECT_EQ(garment.seams[0].name, scene_named ? "centre back" : "front_1+back/1");
+    const PieceSplit split = split_piece_along_path(garment, 0, path, "front_1", "front_2", "front_1+front_2");
+    // Named as a run is: the pair's first name is plain, the runs of the divided seam take
+    // "/2" and on.
+    EXPECT_EQ(garment.seams[0].name, scene_named ? "centre back" : "front_1+back");
+    ASSERT_EQ(split.renamed_seams.size(), scene_named ? 0u : 1u);
+    if (!scene_named) {
+      EXPECT_EQ(split.renamed_seams[0].name, "front+back/1");
+      EXPECT_EQ(split.renamed_seams[0].seam, 0);
+    }
     for (const Seam& seam : garment.seams) EXPECT_EQ(seam.name.find("front+"), std::string::npos) << seam.name;
     expect_consistent_seams(garment);
   }

@@ -1,6 +1,7 @@
 // Union-find over 0..n-1, for grouping coincident or sewn vertices (sew.cpp, split_piece.cpp).
 #pragma once
 
+#include <cstddef>
 #include <numeric>
 #include <vector>
 
@@ -8,7 +9,7 @@ namespace pattern {
 
 class DisjointSets {
  public:
-  explicit DisjointSets(int n) : parent_(static_cast<size_t>(n)) { std::iota(parent_.begin(), parent_.end(), 0); }
+  explicit DisjointSets(int n) : parent_(static_cast<std::size_t>(n)) { std::iota(parent_.begin(), parent_.end(), 0); }
 
   int find(int i) {
     while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];

@@ -134,10 +134,21 @@ std::array<Part, 2> cut_parts(const Piece& piece, const std::vector<int>& path, 
   return parts;
 }
 
+// A name seams.tag makes from a seam's pieces' names (`base` = "<a>+<b>" in piece order): `base`
+// itself, or "<base>/k" where the pair has more than one seam. A seam's name of this form follows
+// its pieces when they are renamed, so that no seam names a piece the garment no longer has (a
+// scene's name that happens to have this form follows them too).
+bool named_from_pieces(const std::string& name, const std::string& base) {
+  if (name == base) return true;
+  return name.size() > base.size() + 1 && name.compare(0, base.size() + 1, base + "/") == 0 &&
+         name.find_first_not_of("0123456789", base.size() + 1) == std::string::npos;
+}
+
 // Divides every seam with a side on the split piece where its edges change part, and points
-// each run's sides and edges at the parts. `seam_name` is the new seam's, not yet added.
+// each run's sides and edges at the parts; renames a seam that lies on one part where its name
+// was made from the split piece's (`renamed`). `seam_name` is the new seam's, not yet added.
 std::vector<DividedSeam> divide_seams(Garment& garment, int piece, int second, std::array<Part, 2>& parts,
-                                      const std::string& seam_name) {
+                                      const std::string& seam_name, std::vector<RenamedSeam>& renamed) {
   const auto part_of = [&](int edge) { return parts[0].edge_of[edge] >= 0 ? 0 : 1; };
   const auto piece_name = [&](int p) {
     return p == piece ? parts[0].piece.name : p == second ? parts[1].piece.name : garment.pieces[p].name;
@@ -166,6 +177,8 @@ std::vector<DividedSeam> divide_seams(Garment& garment, int piece, int second, s
       if (label((start + i) % n) != label((start + i - 1) % n)) breaks.push_back(i);
     breaks.push_back(n);
     const bool is_divided = breaks.size() > 2;
+    const std::string old_base = garment.pieces[std::min(seam.side_a.piece, seam.side_b.piece)].name + "+" +
+                                 garment.pieces[std::max(seam.side_a.piece, seam.side_b.piece)].name;
     const bool stays_closed = closed && !is_divided;
     if (is_divided) divided.push_back({seam.name, {}});
     for (size_t r = 0; r + 1 < breaks.size(); ++r) {
@@ -194,22 +207,13 @@ std::vector<DividedSeam> divide_seams(Garment& garment, int piece, int second, s
         }
       }
       run.name = seam.name;
-      if (!is_divided) {
-        // A name seams.tag made from the pieces' names ("<a>+<b>", "/k" where the pair has more)
-        // follows them, so that no seam names a piece the garment no longer has; a name the
-        // scene gave is kept.
-        const int old_a = std::min(seam.side_a.piece, seam.side_b.piece), old_b = std::max(seam.side_a.piece, seam.side_b.piece);
-        const std::string old_base = garment.pieces[old_a].name + "+" + garment.pieces[old_b].name;
+      if (!is_divided && named_from_pieces(seam.name, old_base)) {
         const int a = run.side_a.piece, b = run.side_b.piece;
         const std::string base = piece_name(std::min(a, b)) + "+" + piece_name(std::max(a, b));
-        const std::string& name = seam.name;
-        const bool plain = name == old_base;
-        const bool numbered = name.size() > old_base.size() + 1 && name.compare(0, old_base.size() + 1, old_base + "/") == 0 &&
-                              name.find_first_not_of("0123456789", old_base.size() + 1) == std::string::npos;
-        if ((plain || numbered) && base != old_base) {
-          const std::string wanted = plain ? base : base + name.substr(old_base.size());
-          run.name = wanted != seam_name && !seam_name_taken(garment, wanted, s) ? wanted
-                                                                                : unused_seam_name(garment, base, seam_name, s);
+        if (base != old_base) {
+          // Named as the divided runs are, so that a pair's names follow one scheme.
+          run.name = unused_seam_name(garment, base, seam_name, s);
+          renamed.push_back({seam.name, s});
         }
       }
       if (is_divided) {
@@ -306,7 +310,7 @@ PieceSplit split_piece_along_path(Garment& garment, int piece, const std::vector
   std::array<Part, 2> parts = cut_parts(garment.pieces[piece], path, first_name, second_name);
   PieceSplit result;
   result.second = static_cast<int>(garment.pieces.size());
-  result.divided_seams = divide_seams(garment, piece, result.second, parts, seam_name);
+  result.divided_seams = divide_seams(garment, piece, result.second, parts, seam_name, result.renamed_seams);
 
   // The new seam: the path on both parts, in path order.
   result.seam = static_cast<int>(garment.seams.size());

@@ -131,6 +131,7 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut, bool 
                            {"pass", ctx.pass},
                            {"solved_again", false},
                            {"divided_seams", nlohmann::json::array()},
+                           {"renamed_seams", nlohmann::json::array()},
                            {"anchors_on_cut", anchors_on_cut}};
   if (mean_strain) record["seam_mean_strain"] = *mean_strain;
   for (const DividedSeam& d : split.divided_seams) {
@@ -138,6 +139,8 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut, bool 
     for (const int s : d.runs) runs.push_back(ctx.garment.seams[s].name);
     record["divided_seams"].push_back({{"seam", d.name}, {"into", runs}});
   }
+  for (const RenamedSeam& r : split.renamed_seams)
+    record["renamed_seams"].push_back({{"seam", r.name}, {"now", ctx.garment.seams[r.seam].name}});
   ctx.piece_report(name)["split"] = record;
   for (const std::string& part : {first, second}) ctx.piece_report(part)["split_from"] = name;
   ctx.warn(name + ": split along the cut into '" + first + "' and '" + second + "' (" + std::to_string(faces_first) +

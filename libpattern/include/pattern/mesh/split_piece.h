@@ -33,15 +33,24 @@ struct DividedSeam {
   std::vector<int> runs;  // indices into garment.seams, in order along it
 };
 
+// A seam that lies on one part, renamed because its name was made from the split piece's.
+struct RenamedSeam {
+  std::string name;  // its name before the split
+  int seam = -1;     // its index in garment.seams (unchanged)
+};
+
 // The larger part (by faces) takes the split piece's index.
 struct PieceSplit {
   int second = -1;  // the other part, appended to garment.pieces
   int seam = -1;    // the new seam along the path, appended to garment.seams
   // Each divided seam is cut into runs where its edges change part; every run is named by the
-  // pieces it joins, "<a>+<b>" in piece order, then "/2", "/3", ... where taken. The first run takes the seam's index, the others are appended. A seam that lies on
-  // one part keeps its name where the scene gave it; one named from its pieces ("<a>+<b>",
-  // "<a>+<b>/k", as seams.tag names them) is named from the part instead.
+  // pieces it joins, "<a>+<b>" in piece order, then "/2", "/3", ... where taken. The first run
+  // takes the seam's index, the others are appended.
   std::vector<DividedSeam> divided_seams;
+  // A seam that lies on one part keeps its name, unless seams.tag made that name from its
+  // pieces' ("<a>+<b>" or "<a>+<b>/k"): then it is named from the part as a run is (its "/k"
+  // dropped, "/2", ... where taken), and listed here.
+  std::vector<RenamedSeam> renamed_seams;
 };
 
 // `base`, or "<base>/2", "<base>/3", ... if a seam has that name already.
