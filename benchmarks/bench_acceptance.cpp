@@ -331,7 +331,7 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         o.max_iterations = args.max_iterations;
         // Default mode: the solver's own time limit (wall time), so a slow solve still returns
         // what it has; the child's CPU cap below is only the backstop. Paper mode keeps its 500
-        // iterations (11 to 14 s on the 4.5k-face meshes, 78 to 85 s on the leg as in the file),
+        // iterations (11 to 14 s on the 4.5k-face meshes, 78 to 87 s on the leg as in the file),
         // so its cap does not follow --time-limit.
         if (o.mode == RelaxMode::standard) o.max_seconds = args.time_limit;
         if (o.mode == RelaxMode::paper) o.initial_strain = args.initial_strain;

@@ -72,14 +72,8 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
 
   // Only a pressure anchor on a sewn node differs from its piece's own figure.
   std::map<std::pair<int, int>, int> sewn_vertices;
-  for (const auto& node : garment.sewn_nodes) {
-    const std::set<std::pair<int, int>> members = [&] {
-      std::set<std::pair<int, int>> m;
-      for (const VertexRef& r : node) m.emplace(r.piece, r.vertex);
-      return m;
-    }();
-    for (const auto& member : members) sewn_vertices[member] = static_cast<int>(members.size());
-  }
+  for (const auto& node : garment.sewn_nodes)
+    for (const VertexRef& r : node) sewn_vertices[{r.piece, r.vertex}] = static_cast<int>(node.size());
   std::set<int> changed;
   for (int p = 0; p < np; ++p) {
     if (!out[p]) continue;

@@ -2,19 +2,14 @@
 // run through, tagged sewn.
 #include <algorithm>
 #include <limits>
-#include <numeric>
 
+#include "mesh/disjoint_sets.h"
 #include "pattern/error.h"
 #include "pattern/format.h"
 #include "pattern/mesh/cut.h"
 
 namespace pattern {
 namespace {
-
-int root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
 
 double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
@@ -54,8 +49,7 @@ std::vector<BandRun> sew_openings_to_bands(Garment& garment, const std::vector<B
     for (int e = 0; e < piece.topology.edge_count(); ++e)
       if (piece.edge_kind[e] == EdgeKind::free) free_edges.push_back({p, e});
   }
-  std::vector<int> parent(free_edges.size());
-  std::iota(parent.begin(), parent.end(), 0);
+  DisjointSets sets(static_cast<int>(free_edges.size()));
   std::vector<int> first_edge_at(nodes, -1);
   for (int i = 0; i < static_cast<int>(free_edges.size()); ++i) {
     const Piece& piece = garment.pieces[free_edges[i].piece];
@@ -65,8 +59,7 @@ std::vector<BandRun> sew_openings_to_bands(Garment& garment, const std::vector<B
         first = i;
         continue;
       }
-      const int a = root(parent, first), b = root(parent, i);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      sets.unite(first, i);
     }
   }
 
@@ -88,7 +81,7 @@ std::vector<BandRun> sew_openings_to_bands(Garment& garment, const std::vector<B
                   "band '" + request.name + "' at " + format_point(request.point) +
                       ": there is no free opening to sew it to (every boundary edge is sewn)",
                   "a band goes on an opening that no seam closes (a cuff, a waist); drop the band or the seam");
-    const int opening = root(parent, best);
+    const int opening = sets.find(best);
     if (taken_by[opening] >= 0)
       throw Error(ErrorCode::bad_scene,
                   "bands '" + requests[taken_by[opening]].name + "' and '" + request.name +
@@ -100,7 +93,7 @@ std::vector<BandRun> sew_openings_to_bands(Garment& garment, const std::vector<B
     run.name = request.name;
     run.distance = best_d;
     for (int i = 0; i < static_cast<int>(free_edges.size()); ++i) {
-      if (root(parent, i) != opening) continue;
+      if (sets.find(i) != opening) continue;
       Piece& piece = garment.pieces[free_edges[i].piece];
       const int e = free_edges[i].vertex;
       piece.edge_kind[e] = EdgeKind::sewn;

@@ -1,25 +1,11 @@
 // Splitting vertices along cut edges and extracting sub-meshes: the CGAL-free core of the cut
 // and of splitting a remeshed assembly back into its pieces.
 #include <algorithm>
-#include <numeric>
 
+#include "mesh/disjoint_sets.h"
 #include "pattern/mesh/cut.h"
 
 namespace pattern {
-namespace {
-
-int root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
-void unite(std::vector<int>& parent, int a, int b) {
-  a = root(parent, a);
-  b = root(parent, b);
-  if (a != b) parent[std::max(a, b)] = std::min(a, b);
-}
-
-}  // namespace
 
 SplitMesh split_along_edges(const TriangleMesh& mesh, const std::vector<std::array<int, 2>>& cut_edges) {
   const int nf = mesh.face_count();
@@ -45,8 +31,7 @@ SplitMesh split_along_edges(const TriangleMesh& mesh, const std::vector<std::arr
   std::sort(cuts.begin(), cuts.end());
 
   // Corners 3f + k joined across uncut edges with exactly two faces.
-  std::vector<int> parent(3 * nf);
-  std::iota(parent.begin(), parent.end(), 0);
+  DisjointSets sets(3 * nf);
   for (size_t i = 0; i < sides.size();) {
     size_t j = i;
     while (j < sides.size() && sides[j].a == sides[i].a && sides[j].b == sides[i].b) ++j;
@@ -58,8 +43,8 @@ SplitMesh split_along_edges(const TriangleMesh& mesh, const std::vector<std::arr
         const int k = mesh.triangles[side.face][side.k] == vertex ? side.k : (side.k + 1) % 3;
         return 3 * side.face + k;
       };
-      unite(parent, corner_at(s, s.a), corner_at(t, s.a));
-      unite(parent, corner_at(s, s.b), corner_at(t, s.b));
+      sets.unite(corner_at(s, s.a), corner_at(t, s.a));
+      sets.unite(corner_at(s, s.b), corner_at(t, s.b));
     }
     i = j;
   }
@@ -70,7 +55,7 @@ SplitMesh split_along_edges(const TriangleMesh& mesh, const std::vector<std::arr
   };
   std::vector<Fan> fans;
   for (int c = 0; c < 3 * nf; ++c)
-    if (root(parent, c) == c) fans.push_back({mesh.triangles[c / 3][c % 3], c});
+    if (sets.find(c) == c) fans.push_back({mesh.triangles[c / 3][c % 3], c});
   std::sort(fans.begin(), fans.end(), [](const Fan& x, const Fan& y) {
     return x.vertex != y.vertex ? x.vertex < y.vertex : x.corner < y.corner;
   });
@@ -85,7 +70,7 @@ SplitMesh split_along_edges(const TriangleMesh& mesh, const std::vector<std::arr
   }
   out.mesh.triangles.resize(nf);
   for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) out.mesh.triangles[f][k] = fan_vertex[root(parent, 3 * f + k)];
+    for (int k = 0; k < 3; ++k) out.mesh.triangles[f][k] = fan_vertex[sets.find(3 * f + k)];
   return out;
 }
 

@@ -1,4 +1,5 @@
-// Union-find over 0..n-1, for grouping coincident or sewn vertices (sew.cpp, split_piece.cpp).
+// Union-find over 0..n-1 (path halving; the smaller index is the root), for every grouping in
+// src/mesh: coincident or sewn vertices, face components, the fans around a vertex.
 #pragma once
 
 #include <cstddef>
@@ -9,7 +10,13 @@ namespace pattern {
 
 class DisjointSets {
  public:
-  explicit DisjointSets(int n) : parent_(static_cast<std::size_t>(n)) { std::iota(parent_.begin(), parent_.end(), 0); }
+  explicit DisjointSets(int n = 0) { reset(n); }
+
+  // Every element alone again, reusing the storage (for a union-find per vertex ring).
+  void reset(int n) {
+    parent_.resize(static_cast<std::size_t>(n));
+    std::iota(parent_.begin(), parent_.end(), 0);
+  }
 
   int find(int i) {
     while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];

@@ -11,6 +11,7 @@
 #include <limits>
 #include <numeric>
 
+#include "mesh/disjoint_sets.h"
 #include "pattern/error.h"
 #include "pattern/format.h"
 #include "pattern/mesh/cut.h"
@@ -26,11 +27,6 @@ using VertexIndex = SurfaceMesh::Vertex_index;
 using FaceIndex = SurfaceMesh::Face_index;
 using EdgeIndex = SurfaceMesh::Edge_index;
 namespace PMP = CGAL::Polygon_mesh_processing;
-
-int root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
 
 // The pieces glued into one mesh along coincident boundary vertices.
 struct Assembly {
@@ -56,16 +52,14 @@ Assembly assemble(const std::vector<TriangleMesh>& pieces, const std::vector<Top
     if (nodes[i].position.x() != nodes[j].position.x()) return nodes[i].position.x() < nodes[j].position.x();
     return i < j;
   });
-  std::vector<int> parent(nodes.size());
-  std::iota(parent.begin(), parent.end(), 0);
+  DisjointSets sets(static_cast<int>(nodes.size()));
   const double tol2 = tolerance * tolerance;
   for (size_t i = 0; i < order.size(); ++i)
     for (size_t j = i + 1; j < order.size(); ++j) {
       const Node &a = nodes[order[i]], &b = nodes[order[j]];
       if (b.position.x() - a.position.x() > tolerance) break;
       if ((a.position - b.position).squaredNorm() > tol2) continue;
-      const int ra = root(parent, order[i]), rb = root(parent, order[j]);
-      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+      sets.unite(order[i], order[j]);
     }
 
   Assembly assembly;
@@ -78,7 +72,7 @@ Assembly assemble(const std::vector<TriangleMesh>& pieces, const std::vector<Top
     for (int v = 0; v < pieces[p].vertex_count(); ++v) {
       int& id = assembly.vertex_of[p][v];
       if (topos[p].is_boundary_vertex[v]) {
-        const int r = root(parent, static_cast<int>(next_node++));
+        const int r = sets.find(static_cast<int>(next_node++));
         ++node_members[r];
         if (node_vertex[r] < 0) {
           node_vertex[r] = assembly.mesh.vertex_count();

@@ -4,6 +4,7 @@
 #include <numeric>
 #include <string>
 
+#include "mesh/disjoint_sets.h"
 #include "pattern/error.h"
 
 namespace pattern {
@@ -24,11 +25,6 @@ Adjacency build_rows(int row_count, const std::vector<std::pair<int, int>>& row_
   for (const auto& [row, item] : row_item) adj.items[fill[row]++] = item;
   for (int r = 0; r < row_count; ++r) std::sort(adj.items.begin() + adj.offsets[r], adj.items.begin() + adj.offsets[r + 1]);
   return adj;
-}
-
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
 }
 
 }  // namespace
@@ -115,40 +111,33 @@ Topology build_topology(const TriangleMesh& mesh, const std::string& what) {
   // A vertex is manifold when its faces form one fan: faces joined through the vertex's
   // interior edges are one connected set. Count fans with a union-find over the ring's faces.
   {
-    std::vector<int> parent(nf);
-    std::iota(parent.begin(), parent.end(), 0);
+    DisjointSets sets(nf);
     for (int e = 0; e < ne; ++e)
-      if (!topo.is_boundary_edge(e)) {
-        const int a = find_root(parent, topo.edge_faces[e][0]), b = find_root(parent, topo.edge_faces[e][1]);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-      }
+      if (!topo.is_boundary_edge(e)) sets.unite(topo.edge_faces[e][0], topo.edge_faces[e][1]);
     topo.face_component.resize(nf);
     std::vector<int> label(nf, -1);
     int count = 0;
     for (int f = 0; f < nf; ++f) {
-      const int r = find_root(parent, f);
+      const int r = sets.find(f);
       if (label[r] < 0) label[r] = count++;
       topo.face_component[f] = label[r];
     }
     topo.component_count = count;
 
     // Per-vertex fans: local union-find over the incident faces via incident interior edges.
-    std::vector<int> local_parent;
+    DisjointSets fan_sets;
     for (int v = 0; v < nv; ++v) {
       const int deg = topo.vertex_faces.size(v);
       if (deg <= 1) continue;
       const int* faces = topo.vertex_faces.begin(v);
-      local_parent.resize(deg);
-      std::iota(local_parent.begin(), local_parent.end(), 0);
+      fan_sets.reset(deg);
       auto local = [&](int f) { return static_cast<int>(std::lower_bound(faces, faces + deg, f) - faces); };
       for (const int* pe = topo.vertex_edges.begin(v); pe != topo.vertex_edges.end(v); ++pe) {
         if (topo.is_boundary_edge(*pe)) continue;
-        const int a = find_root(local_parent, local(topo.edge_faces[*pe][0]));
-        const int b = find_root(local_parent, local(topo.edge_faces[*pe][1]));
-        if (a != b) local_parent[std::max(a, b)] = std::min(a, b);
+        fan_sets.unite(local(topo.edge_faces[*pe][0]), local(topo.edge_faces[*pe][1]));
       }
       int fans = 0;
-      for (int i = 0; i < deg; ++i) fans += find_root(local_parent, i) == i;
+      for (int i = 0; i < deg; ++i) fans += fan_sets.find(i) == i;
       if (fans > 1)
         throw Error(ErrorCode::bad_mesh,
                     what + ": vertex " + std::to_string(v) + " is non-manifold: its " + std::to_string(deg) +

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numeric>
 
+#include "mesh/disjoint_sets.h"
 #include "pattern/error.h"
 #include "pattern/format.h"
 
@@ -85,17 +85,6 @@ Vec3 centroid(const TriangleMesh& mesh, int f) {
   return (mesh.positions[t[0]] + mesh.positions[t[1]] + mesh.positions[t[2]]) / 3.0;
 }
 
-int find_root(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
-void unite(std::vector<int>& parent, int a, int b) {
-  a = find_root(parent, a);
-  b = find_root(parent, b);
-  if (a != b) parent[std::max(a, b)] = std::min(a, b);
-}
-
 struct Half {
   int lo, hi, face;
   bool forward;
@@ -123,14 +112,13 @@ std::vector<Half> sorted_halfedges(const TriangleMesh& mesh) {
 
 // Components: faces joined through shared edges. Labels by smallest face id.
 std::vector<int> face_components(const TriangleMesh& mesh, const std::vector<Half>& halves, int& count) {
-  std::vector<int> parent(mesh.face_count());
-  std::iota(parent.begin(), parent.end(), 0);
+  DisjointSets sets(mesh.face_count());
   for (size_t i = 0; i + 1 < halves.size(); ++i)
-    if (halves[i].lo == halves[i + 1].lo && halves[i].hi == halves[i + 1].hi) unite(parent, halves[i].face, halves[i + 1].face);
+    if (halves[i].lo == halves[i + 1].lo && halves[i].hi == halves[i + 1].hi) sets.unite(halves[i].face, halves[i + 1].face);
   std::vector<int> label(mesh.face_count(), -1), component(mesh.face_count());
   count = 0;
   for (int f = 0; f < mesh.face_count(); ++f) {
-    const int r = find_root(parent, f);
+    const int r = sets.find(f);
     if (label[r] < 0) label[r] = count++;
     component[f] = label[r];
   }
@@ -288,17 +276,16 @@ MeshInspection inspect_mesh(const TriangleMesh& mesh, bool expect_single_compone
         for (int v : link_edges[l]) links_of[lfill[v]++] = links[l];
     }
     int count = 0, first = -1, first_fans = 0, first_degree = 0;
-    std::vector<int> parent;
+    DisjointSets sets;
     for (int v = 0; v < nv; ++v) {
       const int* faces = faces_of.data() + face_offset[v];
       const int degree = face_offset[v + 1] - face_offset[v];
       if (degree <= 1 || on_bad_edge[v]) continue;
-      parent.resize(degree);
-      std::iota(parent.begin(), parent.end(), 0);
+      sets.reset(degree);
       auto local = [&](int f) { return static_cast<int>(std::lower_bound(faces, faces + degree, f) - faces); };
-      for (int l = link_offset[v]; l < link_offset[v + 1]; ++l) unite(parent, local(links_of[l].first), local(links_of[l].second));
+      for (int l = link_offset[v]; l < link_offset[v + 1]; ++l) sets.unite(local(links_of[l].first), local(links_of[l].second));
       int fans = 0;
-      for (int i = 0; i < degree; ++i) fans += find_root(parent, i) == i;
+      for (int i = 0; i < degree; ++i) fans += sets.find(i) == i;
       if (fans > 1) {
         if (first < 0) {
           first = v;
@@ -317,8 +304,7 @@ MeshInspection inspect_mesh(const TriangleMesh& mesh, bool expect_single_compone
   {
     // Parts as a user sees them: faces joined through shared vertices (a pinched vertex joins
     // two parts), degenerate faces left out.
-    std::vector<int> parent(nf);
-    std::iota(parent.begin(), parent.end(), 0);
+    DisjointSets sets(nf);
     std::vector<int> first_face(nv, -1);
     std::vector<std::uint8_t> counted(nf, 0);
     for (int f = 0; f < nf; ++f) {
@@ -327,13 +313,13 @@ MeshInspection inspect_mesh(const TriangleMesh& mesh, bool expect_single_compone
       counted[f] = 1;
       for (int v : t) {
         if (first_face[v] < 0) first_face[v] = f;
-        else unite(parent, first_face[v], f);
+        else sets.unite(first_face[v], f);
       }
     }
     std::vector<int> label(nf, -1), component(nf, -1);
     for (int f = 0; f < nf; ++f) {
       if (!counted[f]) continue;
-      const int r = find_root(parent, f);
+      const int r = sets.find(f);
       if (label[r] < 0) label[r] = out.component_count++;
       component[f] = label[r];
     }
