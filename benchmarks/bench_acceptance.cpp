@@ -342,17 +342,25 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
                     {"interior_point_from", r.interior_point_from}, {"final_delta_norm2", number(r.final_delta_norm2)},
                     {"final_residual_norm2", number(r.final_residual_norm2)}, {"solve_seconds", r.seconds},
                     {"solve_cpu_seconds", cpu_now() - cpu_start}, {"backend", r.backend}};
-        // How hard the steps' QPs were: solves of bound pivoting per iteration, and the steps a
-        // blocking inequality row cut short.
-        int qp_max = 0, qp_total = 0, blocked = 0;
+        // How hard the steps were: solves of bound pivoting per iteration, the steps a blocking
+        // inequality row cut short, the steps the line search cut, the steps whose accepted
+        // point needed second-order corrections, and the damping raises of refused
+        // factorisations (docs/solver.md items 5, 10 and 15).
+        int qp_max = 0, qp_total = 0, blocked = 0, cut = 0, corrected = 0, raises = 0;
         for (const RelaxIteration& h : r.history) {
           qp_max = std::max(qp_max, h.qp_solves);
           qp_total += h.qp_solves;
           blocked += h.blocked;
+          cut += h.step_length > 0 && h.step_length < 1;
+          corrected += h.corrections > 0;
+          raises += h.damping_raises;
         }
         row["qp_solves_max"] = qp_max;
         row["qp_solves_total"] = qp_total;
         row["blocked_steps"] = blocked;
+        row["cut_steps"] = cut;
+        row["corrected_steps"] = corrected;
+        row["damping_raises"] = raises;
         if (!r.history.empty() && r.history.back().stationarity >= 0)
           row["final_stationarity"] = number(r.history.back().stationarity);
         row["metrics"] = garment_metrics(r);

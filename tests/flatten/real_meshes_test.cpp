@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "flatten/flatten_fixtures.h"
 #include "pattern/flatten/from_lengths.h"
@@ -163,25 +166,63 @@ TEST(RealMeshes, socks_scene_run_reports_valid_patterns_for_every_method) {
 // The OpenLimb leg cut into a liner's front and back halves, one 50 Pa anchor on each: uncut it
 // needs 6.8 times its area (needs_cut); cut, default mode converges, after a restart from a
 // start that keeps the triangles, to exactly flat, tensile relaxed lengths that give both
-// anchors their pressure, and the pattern is valid. (Before the restart it gave up after 26
-// iterations with E_theta_max 0.024 and 0.029; until the eighth session's bound pivoting and
-// ratio test it then stalled short of first-order optimality after 122 iterations.)
+// anchors their pressure, and every pattern is valid and exact. (Before the restart it gave up
+// after 26 iterations with E_theta_max 0.024 and 0.029; until the eighth session's bound
+// pivoting and ratio test it then stalled short of first-order optimality after 122
+// iterations.) The front's optimum lies at the edge of what embeds: on the fourteenth session's
+// AMD EPYC (another BLAS kernel under CHOLMOD than the machine this was first measured on) its
+// exact layout crossed its boundary at one triangle until the triangle rows' curvature went
+// into the Hessian (docs/solver.md item 16), and the run split that triangle off and solved
+// again (flatten.split_overlap, flatten.solve_again). So a half is either one exact pattern or
+// split into parts that are, and the second solve converges too.
 TEST(RealMeshes, liner_scene_converges_exactly_flat_in_tension_and_meets_its_anchors) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "openlimb/Mean_Skin_Shape.stl");
   const testing::TempDir dir;
-  const nlohmann::json report = run_scene_report("liner", dir);
-  for (const char* piece : {"front", "back"}) {
-    ASSERT_TRUE(report["pieces"].contains(piece)) << piece;
-    const nlohmann::json& entry = report["pieces"][piece];
+  const testing::ToolRun run = testing::run_tool(
+      {"run", testing::cut_scene_path("liner").string(), "--output", (dir / "out").string(), "--quiet"},
+      std::chrono::seconds(280));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(testing::read_file(dir / "out" / "report.json"));
+  for (const char* half : {"front", "back"}) {
+    SCOPED_TRACE(half);
+    ASSERT_TRUE(report["pieces"].contains(half));
+    const nlohmann::json& entry = report["pieces"][half];
+    ASSERT_TRUE(entry.contains("solve"));
     const nlohmann::json& solve = entry["solve"];
-    EXPECT_TRUE(solve["converged"].get<bool>()) << piece;
-    EXPECT_FALSE(solve["stalled"].get<bool>()) << piece;
-    EXPECT_LE(solve["E_theta_max"].get<double>(), 1e-9) << piece;
-    EXPECT_GE(solve["strain_min"].get<double>(), 0.0) << piece;
-    EXPECT_LE(solve["E_P_relative"].get<double>(), 1e-3) << piece;
-    EXPECT_LT(solve["area_stretch_bound"].get<double>(), 1.0) << piece;
-    EXPECT_LE(entry["pattern"]["E_L"].get<double>(), 1e-9) << piece;
-    EXPECT_TRUE(entry["pattern"]["validity"]["valid"].get<bool>()) << piece;
+    EXPECT_TRUE(solve["converged"].get<bool>());
+    EXPECT_FALSE(solve["stalled"].get<bool>());
+    EXPECT_LE(solve["E_theta_max"].get<double>(), 1e-9);
+    EXPECT_GE(solve["strain_min"].get<double>(), 0.0);
+    EXPECT_LE(solve["E_P_relative"].get<double>(), 1e-3);
+    EXPECT_LT(solve["area_stretch_bound"].get<double>(), 1.0);
+    // The patterns cut: the half itself, or the parts it was split into.
+    std::vector<std::string> patterns;
+    if (entry.contains("split")) {
+      for (const auto& [name, part] : report["pieces"].items()) {
+        if (!part.contains("pattern")) continue;  // a part split again
+        std::string root = name;
+        while (report["pieces"][root].contains("split_from")) root = report["pieces"][root]["split_from"].get<std::string>();
+        if (root == half && name != half) patterns.push_back(name);
+      }
+      EXPECT_GE(patterns.size(), 2u);
+      EXPECT_TRUE(entry["split"].value("solved_again", false));
+    } else {
+      ASSERT_TRUE(entry.contains("pattern"));
+      patterns.push_back(half);
+    }
+    for (const std::string& name : patterns) {
+      SCOPED_TRACE(name);
+      const nlohmann::json& part = report["pieces"][name];
+      // A part split again on the second pass is not solved a third time (its new seam keeps
+      // its strain): not an answer this scene may give.
+      ASSERT_TRUE(part.contains("solve")) << "split again after the second solve";
+      ASSERT_TRUE(part.contains("pattern"));
+      EXPECT_TRUE(part["solve"]["converged"].get<bool>());
+      EXPECT_LE(part["solve"]["E_theta_max"].get<double>(), 1e-9);
+      EXPECT_GE(part["solve"]["strain_min"].get<double>(), 0.0);
+      EXPECT_LE(part["pattern"]["E_L"].get<double>(), 1e-9);
+      EXPECT_TRUE(part["pattern"]["validity"]["valid"].get<bool>());
+    }
   }
 }
 

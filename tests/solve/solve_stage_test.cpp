@@ -114,13 +114,19 @@ TEST(solve_stage, a_paper_mode_pattern_is_checked_under_the_papers_pressure_mode
   EXPECT_TRUE(warned);
 }
 
+// The figures of the report's solve.relax stage (null where it has none).
+nlohmann::json solve_figures(const nlohmann::json& report) {
+  nlohmann::json figures;
+  for (const auto& s : report["stages"])
+    if (s["name"] == "solve.relax") figures = s["figures"];
+  return figures;
+}
+
 TEST(solve_stage, paper_mode_run_records_the_convergence_history) {
   const TempDir dir;
   const nlohmann::json report = run_cylinder_scene(dir, "paper");
   ASSERT_TRUE(report.is_object());
-  nlohmann::json figures;
-  for (const auto& s : report["stages"])
-    if (s["name"] == "solve.relax") figures = s["figures"];
+  const nlohmann::json figures = solve_figures(report);
   ASSERT_TRUE(figures.is_object());
   EXPECT_EQ(figures["mode"], "paper");
   EXPECT_EQ(figures["pressure_model"], "paper");
@@ -135,6 +141,39 @@ TEST(solve_stage, paper_mode_run_records_the_convergence_history) {
   ASSERT_EQ(delta.size(), figures["iterations"].get<size_t>());
   EXPECT_EQ(figures["history"]["residual_norm2"].size(), delta.size());
   EXPECT_LT(delta.back().get<double>(), 1e-5);
+}
+
+// Default mode's history says per iteration what limited the step (docs/solver.md item 6):
+// every series has one entry per iteration, step lengths lie in [0, 1] and are 0 exactly where
+// no step was taken, and the converged cylinder ends on whole steps.
+TEST(solve_stage, default_mode_history_says_what_limited_each_step) {
+  const TempDir dir;
+  const nlohmann::json report = run_cylinder_scene(dir, "default");
+  ASSERT_TRUE(report.is_object());
+  const nlohmann::json figures = solve_figures(report);
+  ASSERT_TRUE(figures.is_object());
+  ASSERT_TRUE(figures["converged"].get<bool>());
+  const nlohmann::json& history = figures["history"];
+  const size_t n = figures["iterations"].get<size_t>();
+  ASSERT_GT(n, 0u);
+  for (const char* series : {"delta_norm2", "residual_norm2", "stationarity", "damping", "step_length", "bars_at_zero",
+                             "working_rows", "corrections", "damping_raises", "qp_solves", "blocked"})
+    EXPECT_EQ(history[series].size(), n) << series;
+  for (size_t i = 0; i < n; ++i) {
+    SCOPED_TRACE(i);
+    const double alpha = history["step_length"][i].get<double>();
+    EXPECT_GE(alpha, 0.0);
+    EXPECT_LE(alpha, 1.0);
+    if (alpha == 0) EXPECT_EQ(history["delta_norm2"][i].get<double>(), 0.0);
+    if (history["delta_norm2"][i].get<double>() > 0) EXPECT_GT(alpha, 0.0);
+    EXPECT_GT(history["damping"][i].get<double>(), 0.0);
+    EXPECT_GE(history["bars_at_zero"][i].get<int>(), 0);
+    EXPECT_GT(history["working_rows"][i].get<int>(), 0);  // the cylinder's flatness rows
+    EXPECT_GE(history["corrections"][i].get<int>(), 0);
+    EXPECT_LE(history["corrections"][i].get<int>(), 6);
+    EXPECT_GE(history["damping_raises"][i].get<int>(), 0);
+  }
+  EXPECT_EQ(history["step_length"][n - 1].get<double>(), 1.0);
 }
 
 }  // namespace

@@ -57,7 +57,7 @@ double largest_start_keeping_triangles(const RelaxModel& model, const std::vecto
 // Interior-point mode: the smallest barrier parameter theta (see DefaultSolve::barrier).
 constexpr double barrier_theta_min = 1e-10;
 constexpr int stall_window = 15;
-// Second-order corrections of a rejected full step, at most (IPOPT's max_soc is 4; each must
+// Second-order corrections of a rejected first trial, at most (IPOPT's max_soc is 4; each must
 // lower the violation by 1 %, as its kappa_soc asks).
 constexpr int max_corrections = 6;
 
@@ -124,6 +124,7 @@ struct LineSearch {
   // whether it met it at once, so that no step is taken.
   std::optional<ConstraintKey> blocking;
   bool blocked_at_start = false;
+  int corrections = 0;  // second-order corrections of the accepted point
 };
 
 class DefaultSolve {
@@ -177,7 +178,7 @@ class DefaultSolve {
   double merit(const Step& s, double f, const Vec& c) const;
   double ratio_test(const Step& s, LineSearch& ls) const;
   bool acceptable(const Step& s, const MeritStart& start, double f, const Vec& c, bool full_step) const;
-  bool correct(const Step& s, LineSearch& ls, const MeritStart& start);
+  bool correct(const Step& s, LineSearch& ls, const MeritStart& start, bool full_step);
   LineSearch line_search(const Step& s);
   void add_to_working_set(const ConstraintKey& key);
   void take_step(Step& s, LineSearch& ls);
@@ -274,6 +275,21 @@ void DefaultSolve::run(bool cap_start) {
     if (saved && it > saved->give_up_at) break;
     Step s = linearise(it);
     solve_step(s);
+    // Where the damped matrix (the Lagrangian's Hessian plus the flatness rows' penalty, held
+    // bars removed) is not positive definite, the damping rises within the iteration (IPOPT's
+    // inertia correction), not over wasted ones. The retry's bound pivoting goes on from the
+    // set the refused attempt reached: started again from the iteration's set, the
+    // benchmark's 16 real-mesh cases took 442 iterations instead of 453 but 129 s of CPU
+    // instead of 111, the knee sleeve with one anchor 21.7 s instead of 10.1.
+    int qp_solves = s.rec.qp_solves;
+    for (int raises = 1; !s.factorised && damping < 1e8 && !deadline.passed(); ++raises) {
+      damping = std::min(std::max(damping * 10.0, 1e-10), 1e8);
+      s = linearise(it);
+      solve_step(s);
+      qp_solves += s.rec.qp_solves;
+      s.rec.damping_raises = raises;
+    }
+    s.rec.qp_solves = qp_solves;
     measure_stationarity(s);
     describe_iterate(s);
     Next next = enter_interior_point_on_breakdowns(s);
@@ -555,7 +571,26 @@ Step DefaultSolve::linearise(int it) {
     if (con.keys[i].kind != RowKind::triangle) row_multiplier[con.keys[i].where] = lambda[i];
   s.hl = pen ? SpMat(h) : SpMat(h + angle_sum_hessian(model, eps, row_multiplier));
   SpMat& hl = s.hl;
-  for (int b = 0; b < nb; ++b) hl.coeffRef(b, b) += damping * (hdiag[b] + scale) + barrier_diag[b];
+  Vec diag = Vec::Zero(nb);
+  for (int b = 0; b < nb; ++b) diag[b] = damping * (hdiag[b] + scale) + barrier_diag[b];
+  // The triangle rows' curvature: each side's rest length l / (1 + eps) has second derivative
+  // 2 l / (1 + eps)^3, so a binding triangle row's Hessian is diagonal.
+  if (!pen)
+    for (int i = 0; i < con.c.size(); ++i) {
+      if (con.keys[i].kind != RowKind::triangle || lambda[i] == 0) continue;
+      const auto& fb = model.face_bars[static_cast<size_t>(con.keys[i].where)];
+      const auto rest = [&](int b) { return model.lengths[b] / (1.0 + eps[b]); };
+      int longest = 0;
+      for (int k = 1; k < 3; ++k)
+        if (rest(fb[k]) > rest(fb[longest])) longest = k;
+      for (int k = 0; k < 3; ++k) {
+        const int b = fb[k];
+        if (fixed[b]) continue;
+        const double coeff = k == longest ? -(1.0 + model.triangle_margin) : 1.0;
+        diag[b] += lambda[i] * coeff * 2.0 * model.lengths[b] / std::pow(1.0 + eps[b], 3);
+      }
+    }
+  for (int b = 0; b < nb; ++b) hl.coeffRef(b, b) += diag[b];
   hl.makeCompressed();
   const SpMat gtg = SpMat(con.g.transpose()) * con.g;
   double gscale = 0;
@@ -704,6 +739,7 @@ void DefaultSolve::describe_iterate(Step& s) {
   s.rec.max_angle_defect = con.max_defect;
   s.rec.step = damping;
   s.rec.barrier = barrier_theta;
+  s.rec.working_rows = static_cast<int>(con.c.size());
 }
 
 // The bound active set breaks down where the optimum has most bars slack (the free knee
@@ -836,13 +872,15 @@ bool DefaultSolve::acceptable(const Step& s, const MeritStart& start, double f, 
          c_inf <= std::max(10.0 * start.c, 1e-7);
 }
 
-// Second-order corrections of a rejected full step (Nocedal and Wright, 18.3): the step left
+// Second-order corrections of a rejected first trial (Nocedal and Wright, 18.3), whole or cut
+// short by the ratio test or the fraction to the boundary, for which only a lower merit will
+// do (`full_step` false: no Maratos exception): the step left
 // the curved flat manifold by O(|delta|^2); pull it back with the least-change step that
 // cancels the constraint values at the trial point, judge the corrected point, and correct
 // again from there while each correction lowers the violation by 1 %. One correction was
 // all there was until the eighth session: on the free socks it left 0.0042 rad of a full
 // step's 0.021, the step was cut to 1/32, and the active set crept on for 150 iterations.
-bool DefaultSolve::correct(const Step& s, LineSearch& ls, const MeritStart& start) {
+bool DefaultSolve::correct(const Step& s, LineSearch& ls, const MeritStart& start, bool full_step) {
   Vec point = ls.trial;
   Constraints at_point = ls.ct;
   double c_last = at_point.c.size() ? at_point.c.lpNorm<Eigen::Infinity>() : 0.0;
@@ -861,14 +899,16 @@ bool DefaultSolve::correct(const Step& s, LineSearch& ls, const MeritStart& star
     if (barrier)
       for (int b = 0; b < nb && inside; ++b) inside = fixed[b] || corrected[b] > 0;
     if (!inside) return false;
+    // As the trial itself: held bars reach the bound only with the full step.
     for (int b = 0; b < nb; ++b)
-      if (corrected[b] < 0 || at_bound[b]) corrected[b] = 0;
+      if (corrected[b] < 0 || (full_step && at_bound[b])) corrected[b] = 0;
     Constraints cc = constraints_at(corrected, false);
     const double f2 = merit_objective(corrected);
     const double c2 = cc.c.size() ? cc.c.lpNorm<Eigen::Infinity>() : 0.0;
-    if (acceptable(s, start, f2, cc.c, true)) {
+    if (acceptable(s, start, f2, cc.c, full_step)) {
       ls.trial = corrected;
       ls.ct = cc;
+      ls.corrections = k + 1;
       return true;
     }
     if (!(c2 < 0.99 * c_last)) return false;
@@ -922,7 +962,9 @@ LineSearch DefaultSolve::line_search(const Step& s) {
     // The first trial, usually the one taken, with its gradient; the others values only.
     ct = constraints_at(trial, ls == 0);
     accept = acceptable(s, start, merit_objective(trial), ct.c, alpha == 1.0);
-    if (!accept && !pen && alpha == 1.0 && con.c.size() > 0) accept = correct(s, out, start);
+    // Cut steps too: one the ratio test cut near a nearly degenerate triangle left that
+    // vertex's flatness row 0.14 rad off and was halved 4 to 6 times (the liner scene).
+    if (!accept && !pen && ls == 0 && con.c.size() > 0) accept = correct(s, out, start, alpha == 1.0);
   }
   alpha *= 2.0;
   out.alpha = alpha;
@@ -964,6 +1006,8 @@ void DefaultSolve::take_step(Step& s, LineSearch& ls) {
   // projected back (with anchors this was measured to slow the FEA cylinders down).
   if (!pen && !barrier && !has_pressure_rows && ct.max_defect > 1e-5) project_flat(trial, ct);
   rec.delta_norm2 = (trial - eps).squaredNorm();
+  rec.step_length = ls.alpha;
+  rec.corrections = ls.corrections;
   if (barrier) update_bound_dual(s, trial);
   eps = trial;
   if (pen) {

@@ -128,8 +128,17 @@ class SolveRelaxStage final : public Stage {
     nlohmann::json delta = nlohmann::json::array(), residual = nlohmann::json::array();
     nlohmann::json stationarity = nlohmann::json::array(), defect = nlohmann::json::array();
     nlohmann::json barrier = nlohmann::json::array(), qp_solves = nlohmann::json::array();
-    nlohmann::json blocked = nlohmann::json::array();
+    nlohmann::json blocked = nlohmann::json::array(), damping = nlohmann::json::array();
+    nlohmann::json step_length = nlohmann::json::array(), bars_at_zero = nlohmann::json::array();
+    nlohmann::json working_rows = nlohmann::json::array(), corrections = nlohmann::json::array();
+    nlohmann::json damping_raises = nlohmann::json::array();
     for (const RelaxIteration& it : r.history) {
+      damping.push_back(it.step);
+      step_length.push_back(it.step_length);
+      bars_at_zero.push_back(it.bars_at_zero);
+      working_rows.push_back(it.working_rows);
+      corrections.push_back(it.corrections);
+      damping_raises.push_back(it.damping_raises);
       qp_solves.push_back(it.qp_solves);
       blocked.push_back(it.blocked);
       delta.push_back(it.delta_norm2);
@@ -167,7 +176,9 @@ class SolveRelaxStage final : public Stage {
         {"seconds", r.seconds},
         {"history",
          {{"delta_norm2", delta}, {"residual_norm2", residual}, {"max_angle_defect", defect}, {"stationarity", stationarity},
-          {"barrier", barrier}, {"qp_solves", qp_solves}, {"blocked", blocked}}},
+          {"barrier", barrier}, {"qp_solves", qp_solves}, {"blocked", blocked}, {"damping", damping},
+          {"step_length", step_length}, {"bars_at_zero", bars_at_zero}, {"working_rows", working_rows},
+          {"corrections", corrections}, {"damping_raises", damping_raises}}},
         {"diagnoses", diagnoses},
     };
     for (const std::string& w : r.warnings) ctx.warn(w);

@@ -77,6 +77,14 @@ struct RelaxIteration {
   // inequality row outside the working set, which then joined it (the ratio test).
   int qp_solves = 0;
   bool blocked = false;
+  // Default mode: the line search's step length (0 where no step was taken), the flatness
+  // rows of the working set, the second-order corrections the taken step needed, and how
+  // often the damping was raised within the iteration because the damped system was not
+  // positive definite (each a factorisation more).
+  double step_length = 0;
+  int working_rows = 0;
+  int corrections = 0;
+  int damping_raises = 0;
 };
 
 struct RelaxMetrics {
