@@ -286,11 +286,13 @@ TEST(scenes, tights_scene_cuts_sixteen_disks_sewn_on_thirty_four_seams_with_qual
 // The whole chain on the tights at 16 mm (15.3k faces, every piece sewn all round): each solve
 // takes about 3 minutes on two cores, and there are two, so it runs only when PATTERN_SLOW_TESTS
 // is set. Since the eighth session's bound pivoting and ratio test the solve converges
-// first-order optimal (346 iterations; before, it stalled flat after about 25, short of
+// first-order optimal (346 iterations then, 208 since the fourteenth session's solver changes
+// on its machine; before, it stalled flat after about 25, short of
 // optimality). One piece, right_back at this resolution, has exactly flat lengths whose exact
 // layout crosses its own boundary, so no one pattern of it gives them; the flattening splits it
 // along the cut it finds (flatten.split_overlap) into two patterns that do, sewn by a new seam,
-// and the run solves again with that seam as a seam (flatten.solve_again; 392 iterations) and
+// and the run solves again with that seam as a seam (flatten.solve_again; 392 iterations, 231
+// since the fourteenth session) and
 // flattens again. So every pattern gives its lengths exactly, without a flip or a crossing,
 // every seam, the new one and the two it divides included, has one flat length on both sides,
 // and the new seam's bars are unstrained like every seam's. (docs/remesh_and_cut.md)
