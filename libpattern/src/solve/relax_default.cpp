@@ -574,7 +574,8 @@ Step DefaultSolve::linearise(int it) {
   Vec diag = Vec::Zero(nb);
   for (int b = 0; b < nb; ++b) diag[b] = damping * (hdiag[b] + scale) + barrier_diag[b];
   // The triangle rows' curvature: each side's rest length l / (1 + eps) has second derivative
-  // 2 l / (1 + eps)^3, so a binding triangle row's Hessian is diagonal.
+  // 2 l / (1 + eps)^3, so each working-set triangle row adds its multiplier (the last step's,
+  // as for the angle rows) times that times the side's coefficient to the diagonal.
   if (!pen)
     for (int i = 0; i < con.c.size(); ++i) {
       if (con.keys[i].kind != RowKind::triangle || lambda[i] == 0) continue;
