@@ -183,6 +183,21 @@ TEST(RealMeshes, liner_scene_converges_exactly_flat_in_tension_and_meets_its_anc
       std::chrono::seconds(280));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const nlohmann::json report = nlohmann::json::parse(testing::read_file(dir / "out" / "report.json"));
+  // Every solve ends superlinearly: its last three steps cut the stationarity by 1000 or more
+  // together (measured: 36,000, by 9.4, 32 and 122), the last by 10 or more. Without the
+  // triangle rows' curvature in the Hessian (docs/solver.md item 16) the end was linear: 0.39
+  // per step on the first solve, 0.60 on the second after the front's split.
+  int solves = 0;
+  for (const auto& stage : report["stages"]) {
+    if (stage["name"] != "solve.relax") continue;
+    SCOPED_TRACE("solve " + std::to_string(++solves));
+    const nlohmann::json& stationarity = stage["figures"]["history"]["stationarity"];
+    ASSERT_GE(stationarity.size(), 4u);
+    const size_t n = stationarity.size();
+    EXPECT_LE(stationarity[n - 1].get<double>(), 1e-3 * stationarity[n - 4].get<double>());
+    EXPECT_LE(stationarity[n - 1].get<double>(), 0.1 * stationarity[n - 2].get<double>());
+  }
+  EXPECT_GE(solves, 1);
   for (const char* half : {"front", "back"}) {
     SCOPED_TRACE(half);
     ASSERT_TRUE(report["pieces"].contains(half));
