@@ -125,12 +125,15 @@ TEST(RealMeshes, makehuman_socks_cut_by_the_socks_scene_flatten_validly_by_every
 }
 
 // Runs `scene` (meshes/scenes/<scene>.json) as a user does (`pattern run`, every stage it
-// plans) into `dir` and returns its report.json.
-nlohmann::json run_scene_report(const std::string& scene, const testing::TempDir& dir) {
-  const testing::ToolRun run =
-      testing::run_tool({"run", testing::cut_scene_path(scene).string(), "--output", (dir / "out").string(), "--quiet"});
+// plans) into `dir` within `limit` and returns its report.json (no pieces and no stages where
+// the run failed).
+nlohmann::json run_scene_report(const std::string& scene, const testing::TempDir& dir,
+                                std::chrono::seconds limit = std::chrono::seconds(120)) {
+  const testing::ToolRun run = testing::run_tool(
+      {"run", testing::cut_scene_path(scene).string(), "--output", (dir / "out").string(), "--quiet"}, limit);
   EXPECT_EQ(run.exit_code, 0) << run.err;
-  if (run.exit_code != 0) return nlohmann::json::object({{"pieces", nlohmann::json::object()}});
+  if (run.exit_code != 0)
+    return nlohmann::json::object({{"pieces", nlohmann::json::object()}, {"stages", nlohmann::json::array()}});
   return nlohmann::json::parse(testing::read_file(dir / "out" / "report.json"));
 }
 
@@ -178,11 +181,8 @@ TEST(RealMeshes, socks_scene_run_reports_valid_patterns_for_every_method) {
 TEST(RealMeshes, liner_scene_converges_exactly_flat_in_tension_and_meets_its_anchors) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "openlimb/Mean_Skin_Shape.stl");
   const testing::TempDir dir;
-  const testing::ToolRun run = testing::run_tool(
-      {"run", testing::cut_scene_path("liner").string(), "--output", (dir / "out").string(), "--quiet"},
-      std::chrono::seconds(280));
-  ASSERT_EQ(run.exit_code, 0) << run.err;
-  const nlohmann::json report = nlohmann::json::parse(testing::read_file(dir / "out" / "report.json"));
+  // Two solves where the front splits, each beside other tests on two cores.
+  const nlohmann::json report = run_scene_report("liner", dir, std::chrono::seconds(280));
   // Every solve ends superlinearly: its last three steps cut the stationarity by 1000 or more
   // together (measured: 36,000, by 9.4, 32 and 122), the last by 10 or more. Without the
   // triangle rows' curvature in the Hessian (docs/solver.md item 16) the end was linear: 0.39

@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "solve/solve_fixtures.h"
 
@@ -201,6 +204,31 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(to_string(std::get<0>(info.param))) + "_" + std::string(to_string(std::get<1>(info.param)));
     });
 
+// How far `hessian` is from central differences of the gradient of sum_i w_i * row_i over the
+// rows that `weight` gives a weight (kind, where -> w; 0 for the others), relative to its
+// largest entry: the constraint-curvature terms of the Lagrangian's Hessian against the rows'
+// own Jacobian.
+double hessian_error_against_jacobian(const RelaxModel& model, const Eigen::VectorXd& eps, const Eigen::MatrixXd& hessian,
+                                      const std::function<double(RowKind, int)>& weight) {
+  auto gradient = [&](const Eigen::VectorXd& e) {
+    const RowEvaluation ev = evaluate_rows(model, e, RelaxVariables::strain, every_row());
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(ev.residual.size());
+    for (size_t i = 0; i < ev.kinds.size(); ++i) w[static_cast<int>(i)] = weight(ev.kinds[i], ev.where[i]);
+    return Eigen::VectorXd(ev.jacobian.transpose() * w);
+  };
+  double worst = 0, scale = 0;
+  for (int c = 0; c < model.bar_count; ++c) {
+    Eigen::VectorXd p = eps, m = eps;
+    p[c] += 1e-6;
+    m[c] -= 1e-6;
+    const Eigen::VectorXd fd = (gradient(p) - gradient(m)) / 2e-6;
+    worst = std::max(worst, (fd - hessian.col(c)).cwiseAbs().maxCoeff());
+    scale = std::max(scale, hessian.col(c).cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(scale, 0.0);
+  return worst / scale;
+}
+
 TEST(relax_model, angle_sum_hessian_matches_differences_of_the_jacobian) {
   const Garment g = small_garment(PressureModel::membrane);
   const RelaxModel model = build_relax_model(g, {});
@@ -210,24 +238,14 @@ TEST(relax_model, angle_sum_hessian_matches_differences_of_the_jacobian) {
   std::uniform_real_distribution<double> u(-1, 1);
   for (auto& m : mult) m = u(rng);
   const Eigen::MatrixXd h = Eigen::MatrixXd(angle_sum_hessian(model, eps, mult));
-  // Gradient of sum_r mult_r * anglesum_r, from the developability and boundary rows.
-  auto gradient = [&](const Eigen::VectorXd& e) {
-    const RowEvaluation ev = evaluate_rows(model, e, RelaxVariables::strain, every_row());
-    Eigen::VectorXd w = Eigen::VectorXd::Zero(ev.residual.size());
-    for (size_t i = 0; i < ev.kinds.size(); ++i)
-      if (ev.kinds[i] == RowKind::developability || ev.kinds[i] == RowKind::boundary_angle) w[i] = mult[ev.where[i]];
-    return Eigen::VectorXd(ev.jacobian.transpose() * w);
-  };
-  double worst = 0, scale = 0;
-  for (int c = 0; c < model.bar_count; ++c) {
-    Eigen::VectorXd p = eps, m = eps;
-    p[c] += 1e-6;
-    m[c] -= 1e-6;
-    const Eigen::VectorXd fd = (gradient(p) - gradient(m)) / 2e-6;
-    worst = std::max(worst, (fd - h.col(c)).cwiseAbs().maxCoeff());
-    scale = std::max(scale, h.col(c).cwiseAbs().maxCoeff());
-  }
-  EXPECT_LT(worst / scale, 1e-5);
+  // The developability and boundary rows, weighted by their multipliers.
+  EXPECT_LT(hessian_error_against_jacobian(model, eps, h,
+                                           [&](RowKind kind, int where) {
+                                             return kind == RowKind::developability || kind == RowKind::boundary_angle
+                                                        ? mult[static_cast<size_t>(where)]
+                                                        : 0.0;
+                                           }),
+            1e-5);
 }
 
 TEST(relax_model, sewn_nodes_merge_the_seam_vertices_of_both_pieces) {
@@ -240,6 +258,29 @@ TEST(relax_model, sewn_nodes_merge_the_seam_vertices_of_both_pieces) {
   EXPECT_GT(g.sewn_nodes.size(), 0u);
   EXPECT_EQ(static_cast<int>(model.nodes.size()), total - merged);
   EXPECT_EQ(merged, static_cast<int>(g.sewn_nodes.size()));
+}
+
+// The triangle rows' curvature (add_triangle_row_curvature), diagonal, against central
+// differences of their Jacobian, every face's row weighted by a random multiplier.
+TEST(relax_model, triangle_row_curvature_matches_differences_of_the_jacobian) {
+  const Garment g = small_garment(PressureModel::membrane);
+  const RelaxModel model = build_relax_model(g, {});
+  const Eigen::VectorXd eps = random_values(model.bar_count, 13);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> mult(model.face_bars.size());
+  std::vector<std::pair<int, double>> rows;
+  for (size_t f = 0; f < mult.size(); ++f) {
+    mult[f] = u(rng);
+    rows.emplace_back(static_cast<int>(f), mult[f]);
+  }
+  Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(model.bar_count);
+  add_triangle_row_curvature(model, eps, rows, diagonal);
+  const Eigen::MatrixXd h = diagonal.asDiagonal();
+  EXPECT_LT(hessian_error_against_jacobian(
+                model, eps, h,
+                [&](RowKind kind, int where) { return kind == RowKind::triangle ? mult[static_cast<size_t>(where)] : 0.0; }),
+            1e-5);
 }
 
 }  // namespace

@@ -168,6 +168,7 @@ class DefaultSolve {
   void schur_solve(const Step& s, const Vec& rhs, Vec& x);
   bool solve_with_held(Step& s);
   void solve_step(Step& s);
+  Step damped_step(int it);
   void measure_stationarity(Step& s);
   void describe_iterate(Step& s);
   Next enter_interior_point_on_breakdowns(Step& s);
@@ -273,23 +274,7 @@ void DefaultSolve::run(bool cap_start) {
       break;
     }
     if (saved && it > saved->give_up_at) break;
-    Step s = linearise(it);
-    solve_step(s);
-    // Where the damped matrix (the Lagrangian's Hessian plus the flatness rows' penalty, held
-    // bars removed) is not positive definite, the damping rises within the iteration (IPOPT's
-    // inertia correction), not over wasted ones. The retry's bound pivoting goes on from the
-    // set the refused attempt reached: started again from the iteration's set, the
-    // benchmark's 16 real-mesh cases took 442 iterations instead of 453 but 129 s of CPU
-    // instead of 111, the knee sleeve with one anchor 21.7 s instead of 10.1.
-    int qp_solves = s.rec.qp_solves;
-    for (int raises = 1; !s.factorised && damping < 1e8 && !deadline.passed(); ++raises) {
-      damping = std::min(std::max(damping * 10.0, 1e-10), 1e8);
-      s = linearise(it);
-      solve_step(s);
-      qp_solves += s.rec.qp_solves;
-      s.rec.damping_raises = raises;
-    }
-    s.rec.qp_solves = qp_solves;
+    Step s = damped_step(it);
     measure_stationarity(s);
     describe_iterate(s);
     Next next = enter_interior_point_on_breakdowns(s);
@@ -573,24 +558,14 @@ Step DefaultSolve::linearise(int it) {
   SpMat& hl = s.hl;
   Vec diag = Vec::Zero(nb);
   for (int b = 0; b < nb; ++b) diag[b] = damping * (hdiag[b] + scale) + barrier_diag[b];
-  // The triangle rows' curvature: each side's rest length l / (1 + eps) has second derivative
-  // 2 l / (1 + eps)^3, so each working-set triangle row adds its multiplier (the last step's,
-  // as for the angle rows) times that times the side's coefficient to the diagonal.
-  if (!pen)
-    for (int i = 0; i < con.c.size(); ++i) {
-      if (con.keys[i].kind != RowKind::triangle || lambda[i] == 0) continue;
-      const auto& fb = model.face_bars[static_cast<size_t>(con.keys[i].where)];
-      const auto rest = [&](int b) { return model.lengths[b] / (1.0 + eps[b]); };
-      int longest = 0;
-      for (int k = 1; k < 3; ++k)
-        if (rest(fb[k]) > rest(fb[longest])) longest = k;
-      for (int k = 0; k < 3; ++k) {
-        const int b = fb[k];
-        if (fixed[b]) continue;
-        const double coeff = k == longest ? -(1.0 + model.triangle_margin) : 1.0;
-        diag[b] += lambda[i] * coeff * 2.0 * model.lengths[b] / std::pow(1.0 + eps[b], 3);
-      }
-    }
+  // The triangle rows' curvature (the last step's multipliers, as for the angle rows): without
+  // it the end of a solve with binding triangle rows was linear (docs/solver.md item 16).
+  if (!pen) {
+    std::vector<std::pair<int, double>> triangle_rows;
+    for (int i = 0; i < con.c.size(); ++i)
+      if (con.keys[i].kind == RowKind::triangle && lambda[i] != 0) triangle_rows.emplace_back(con.keys[i].where, lambda[i]);
+    add_triangle_row_curvature(model, eps, triangle_rows, diag);
+  }
   for (int b = 0; b < nb; ++b) hl.coeffRef(b, b) += diag[b];
   hl.makeCompressed();
   const SpMat gtg = SpMat(con.g.transpose()) * con.g;
@@ -710,6 +685,28 @@ void DefaultSolve::solve_step(Step& s) {
   s.rec.qp_solves = pivoting.solves;
 }
 
+// The step of iteration `it`. Where its matrix (the damped Lagrangian's Hessian plus the
+// flatness rows' penalty, held bars removed) is not positive definite, the damping rises by 10
+// and the step is solved again within the iteration (IPOPT's inertia correction), up to the
+// cap of 1e8; recover_unfactorised gives up beyond it. The retry's bound pivoting goes on from
+// the set the refused attempt reached: started again from the iteration's set, the
+// benchmark's 16 real-mesh cases took 442 iterations instead of 453 but 129 s of CPU instead
+// of 111, the knee sleeve with one anchor 21.7 s instead of 10.1.
+Step DefaultSolve::damped_step(int it) {
+  Step s = linearise(it);
+  solve_step(s);
+  int qp_solves = s.rec.qp_solves;
+  for (int raises = 1; !s.factorised && damping < 1e8 && !deadline.passed(); ++raises) {
+    damping = std::min(std::max(damping * 10.0, 1e-10), 1e8);
+    s = linearise(it);
+    solve_step(s);
+    qp_solves += s.rec.qp_solves;
+    s.rec.damping_raises = raises;
+  }
+  s.rec.qp_solves = qp_solves;
+  return s;
+}
+
 // First-order optimality of the current iterate, relative to the gradient at the first KKT
 // iteration: the multipliers balance the gradient on the free bars, and no bar on the bound
 // would rather move off it. Small steps alone do not show it: heavy damping makes them small
@@ -785,15 +782,16 @@ Next DefaultSolve::recover_unfactorised(Step& s) {
   const int it = s.it;
   RelaxIteration& rec = s.rec;
   if (!s.factorised) {
-    if (damping >= 1e8) {
-      result.warnings.push_back("default mode: the system could not be factorised even with the largest damping; "
-                                "stopped at iteration " + std::to_string(it + 1));
-      gave_up = true;
-      return Next::stop;
+    // damped_step stopped raising the damping: the time limit (the loop stops on it next), or
+    // the cap.
+    if (deadline.passed()) {
+      record_without_step(rec, it);
+      return Next::next_iteration;
     }
-    damping = std::min(std::max(damping * 10.0, 1e-10), 1e8);
-    record_without_step(rec, it);
-    return Next::next_iteration;
+    result.warnings.push_back("default mode: the system could not be factorised even with the largest damping; "
+                              "stopped at iteration " + std::to_string(it + 1));
+    gave_up = true;
+    return Next::stop;
   }
   return Next::go_on;
 }
@@ -963,8 +961,8 @@ LineSearch DefaultSolve::line_search(const Step& s) {
     // The first trial, usually the one taken, with its gradient; the others values only.
     ct = constraints_at(trial, ls == 0);
     accept = acceptable(s, start, merit_objective(trial), ct.c, alpha == 1.0);
-    // Cut steps too: one the ratio test cut near a nearly degenerate triangle left that
-    // vertex's flatness row 0.14 rad off and was halved 4 to 6 times (the liner scene).
+    // Cut steps too: with whole steps alone corrected, 104 of the liner scene's 258 steps were
+    // taken shorter than whole; with these, 42 of 136 (docs/solver.md item 5).
     if (!accept && !pen && ls == 0 && con.c.size() > 0) accept = correct(s, out, start, alpha == 1.0);
   }
   alpha *= 2.0;

@@ -12,6 +12,16 @@
 namespace pattern {
 namespace {
 
+// Which side (0, 1 or 2) a triangle row puts on the right of a + b >= (1 + margin) c: the
+// longest rest length, the first of equal ones.
+int longest_side(double l0, double l1, double l2) {
+  const double l[3] = {l0, l1, l2};
+  int longest = 0;
+  for (int k = 1; k < 3; ++k)
+    if (l[k] > l[longest]) longest = k;
+  return longest;
+}
+
 constexpr double two_pi = 2.0 * std::numbers::pi;
 
 // Sorts by bar and merges repeated bars.
@@ -496,9 +506,7 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
   const bool all_triangles = selection.triangle_rows == InequalityRows::all;
   for (size_t f = 0; f < model.face_bars.size(); ++f) {
     const auto& fb = model.face_bars[f];
-    int longest = 0;
-    for (int k = 1; k < 3; ++k)
-      if (rest[fb[k]] > rest[fb[longest]]) longest = k;
+    const int longest = longest_side(rest[fb[0]], rest[fb[1]], rest[fb[2]]);
     const int kb = fb[longest], ib = fb[(longest + 1) % 3], jb = fb[(longest + 2) % 3];
     const double r = rest[ib] + rest[jb] - (1.0 + model.triangle_margin) * rest[kb];
     if (!(r < 0) && !all_triangles) continue;
@@ -581,6 +589,20 @@ Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eig
   Eigen::SparseMatrix<double> out(model.bar_count, model.bar_count);
   out.setFromTriplets(t.begin(), t.end());
   return out;
+}
+
+void add_triangle_row_curvature(const RelaxModel& model, const Eigen::VectorXd& eps,
+                                const std::vector<std::pair<int, double>>& rows, Eigen::VectorXd& diagonal) {
+  const auto rest = [&](int b) { return model.lengths[b] / (1.0 + eps[b]); };
+  for (const auto& [f, multiplier] : rows) {
+    const auto& fb = model.face_bars[static_cast<size_t>(f)];
+    const int longest = longest_side(rest(fb[0]), rest(fb[1]), rest(fb[2]));
+    for (int k = 0; k < 3; ++k) {
+      const int b = fb[k];
+      const double coeff = k == longest ? -(1.0 + model.triangle_margin) : 1.0;
+      diagonal[b] += multiplier * coeff * 2.0 * model.lengths[b] / std::pow(1.0 + eps[b], 3);
+    }
+  }
 }
 
 }  // namespace pattern

@@ -125,28 +125,28 @@ class SolveRelaxStage final : public Stage {
       };
     }
     ctx.report.solver_backend = r.backend;
-    nlohmann::json delta = nlohmann::json::array(), residual = nlohmann::json::array();
-    nlohmann::json stationarity = nlohmann::json::array(), defect = nlohmann::json::array();
-    nlohmann::json barrier = nlohmann::json::array(), qp_solves = nlohmann::json::array();
-    nlohmann::json blocked = nlohmann::json::array(), damping = nlohmann::json::array();
-    nlohmann::json step_length = nlohmann::json::array(), bars_at_zero = nlohmann::json::array();
-    nlohmann::json working_rows = nlohmann::json::array(), corrections = nlohmann::json::array();
-    nlohmann::json damping_raises = nlohmann::json::array();
-    for (const RelaxIteration& it : r.history) {
-      damping.push_back(it.step);
-      step_length.push_back(it.step_length);
-      bars_at_zero.push_back(it.bars_at_zero);
-      working_rows.push_back(it.working_rows);
-      corrections.push_back(it.corrections);
-      damping_raises.push_back(it.damping_raises);
-      qp_solves.push_back(it.qp_solves);
-      blocked.push_back(it.blocked);
-      delta.push_back(it.delta_norm2);
-      residual.push_back(it.residual_norm2);
-      defect.push_back(it.max_angle_defect);
-      stationarity.push_back(it.stationarity);  // -1 where not computed (paper mode, penalty phase)
-      barrier.push_back(it.barrier);
-    }
+    // One series per figure of RelaxIteration, an entry per iteration.
+    const auto series = [&](auto member) {
+      nlohmann::json values = nlohmann::json::array();
+      for (const RelaxIteration& it : r.history) values.push_back(it.*member);
+      return values;
+    };
+    nlohmann::json history = {
+        {"delta_norm2", series(&RelaxIteration::delta_norm2)},
+        {"residual_norm2", series(&RelaxIteration::residual_norm2)},
+        {"max_angle_defect", series(&RelaxIteration::max_angle_defect)},
+        // -1 where not computed (paper mode, penalty phase)
+        {"stationarity", series(&RelaxIteration::stationarity)},
+        {"barrier", series(&RelaxIteration::barrier)},
+        {"qp_solves", series(&RelaxIteration::qp_solves)},
+        {"blocked", series(&RelaxIteration::blocked)},
+        {"damping", series(&RelaxIteration::step)},
+        {"step_length", series(&RelaxIteration::step_length)},
+        {"bars_at_zero", series(&RelaxIteration::bars_at_zero)},
+        {"working_rows", series(&RelaxIteration::working_rows)},
+        {"corrections", series(&RelaxIteration::corrections)},
+        {"damping_raises", series(&RelaxIteration::damping_raises)},
+    };
     nlohmann::json diagnoses = nlohmann::json::array();
     for (const RelaxDiagnosis& d : r.diagnoses) {
       std::string piece = d.piece >= 0 ? ctx.garment.pieces[d.piece].name : std::string();
@@ -174,11 +174,7 @@ class SolveRelaxStage final : public Stage {
         {"final_delta_norm2", r.final_delta_norm2},
         {"final_residual_norm2", r.final_residual_norm2},
         {"seconds", r.seconds},
-        {"history",
-         {{"delta_norm2", delta}, {"residual_norm2", residual}, {"max_angle_defect", defect}, {"stationarity", stationarity},
-          {"barrier", barrier}, {"qp_solves", qp_solves}, {"blocked", blocked}, {"damping", damping},
-          {"step_length", step_length}, {"bars_at_zero", bars_at_zero}, {"working_rows", working_rows},
-          {"corrections", corrections}, {"damping_raises", damping_raises}}},
+        {"history", history},
         {"diagnoses", diagnoses},
     };
     for (const std::string& w : r.warnings) ctx.warn(w);

@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "pattern/garment.h"
@@ -163,5 +164,12 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
 // not constraints).
 Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eigen::VectorXd& eps,
                                               const std::vector<double>& multipliers);
+
+// The same term for triangle rows, which is diagonal: a side's rest length l / (1 + eps) has
+// second derivative 2 l / (1 + eps)^3. Adds multiplier * coefficient * that to `diagonal` for
+// each (face, multiplier) of `rows`, in their order, the coefficients those of the face's row
+// in evaluate_rows (1, 1 and -(1 + triangle_margin) on its longest side).
+void add_triangle_row_curvature(const RelaxModel& model, const Eigen::VectorXd& eps,
+                                const std::vector<std::pair<int, double>>& rows, Eigen::VectorXd& diagonal);
 
 }  // namespace pattern
