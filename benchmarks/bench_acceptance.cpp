@@ -346,7 +346,7 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         // inequality row cut short, the steps the line search cut, the steps whose accepted
         // point needed second-order corrections, and the damping raises of refused
         // factorisations (docs/solver.md items 5, 10 and 15).
-        int qp_max = 0, qp_total = 0, blocked = 0, cut = 0, corrected = 0, raises = 0;
+        int qp_max = 0, qp_total = 0, blocked = 0, cut = 0, corrected = 0, raises = 0, joined = 0;
         for (const RelaxIteration& h : r.history) {
           qp_max = std::max(qp_max, h.qp_solves);
           qp_total += h.qp_solves;
@@ -354,6 +354,7 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
           cut += h.step_length > 0 && h.step_length < 1;
           corrected += h.corrections > 0;
           raises += h.damping_raises;
+          joined += h.rows_joined;
         }
         row["qp_solves_max"] = qp_max;
         row["qp_solves_total"] = qp_total;
@@ -361,6 +362,7 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         row["cut_steps"] = cut;
         row["corrected_steps"] = corrected;
         row["damping_raises"] = raises;
+        row["rows_joined"] = joined;
         if (!r.history.empty() && r.history.back().stationarity >= 0)
           row["final_stationarity"] = number(r.history.back().stationarity);
         row["metrics"] = garment_metrics(r);
@@ -580,7 +582,11 @@ int main(int argc, char** argv) {
                          {"anchor_strain_scale", args.anchor_strain_scale},
                          {"initial_strain", args.initial_strain ? json(*args.initial_strain) : json()},
                          {"caps", caps(args)}};
-  auto save = [&] { std::ofstream(args.out) << results.dump(1) << "\n"; };
+  auto save = [&] {
+    if (bench::write_json(args.out, results)) return;
+    std::cerr << "bench_acceptance: could not write " << args.out << "\n  check that its folder exists and is writable\n";
+    std::exit(1);
+  };
   try {
     if (wanted(args.sections, "paper_result")) {
       results["paper_result"] = json::array();

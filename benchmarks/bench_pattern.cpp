@@ -358,6 +358,11 @@ int main(int argc, char** argv) {
   }
   std::sort(args.tolerances.begin(), args.tolerances.end(), std::greater<>());
   const double tightest = args.tolerances.back();
+  const auto save = [&](const json& value) {
+    if (bench::write_json(args.out, value)) return;
+    std::cerr << "bench_pattern: could not write " << args.out << "\n  check that its folder exists and is writable\n";
+    std::exit(1);
+  };
 
   json results = {{"benchmark", "run time against error"}, {"versions", library_versions()}};
   results["machine"] = bench::machine_info();
@@ -434,7 +439,7 @@ int main(int argc, char** argv) {
       cases.push_back(entry);
       json partial = results;  // written after every case, so partial results survive a kill
       partial["cases"] = cases;
-      std::ofstream(args.out) << partial.dump(1) << "\n";
+      save(partial);
     }
   }
   results["cases"] = cases;
@@ -465,7 +470,7 @@ int main(int argc, char** argv) {
     if (auto k = fit_exponent(lscm)) fits[kind]["lscm"] = *k;
   }
   results["time_exponents"] = fits;
-  std::ofstream(args.out) << results.dump(1) << "\n";
+  save(results);
 
   // The short table, last.
   std::printf("\n%-8s %7s %-7s %6s %4s %5s %8s %8s %8s %8s %6s %9s %9s %9s %9s %7s\n", "mesh", "faces", "mode", "tol", "it",

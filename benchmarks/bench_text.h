@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdio>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -19,6 +20,25 @@ inline std::vector<std::string> split(const std::string& text) {
   for (std::string item; std::getline(in, item, ',');)
     if (!item.empty()) out.push_back(item);
   return out;
+}
+
+// `value` written to `path` whole or not at all (a file beside it, then renamed), so that a kill
+// never leaves half a file; false where it could not be written. An unchecked stream had let
+// bench_acceptance end as if it had written its results over a file it could not open.
+inline bool write_json(const std::string& path, const nlohmann::json& value) {
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial);
+    out << value.dump(1) << "\n";
+    out.close();
+    if (!out) {
+      std::remove(partial.c_str());
+      return false;
+    }
+  }
+  if (std::rename(partial.c_str(), path.c_str()) == 0) return true;
+  std::remove(partial.c_str());
+  return false;
 }
 
 // A number as a table cell ("-" for anything else, e.g. a run that was stopped).

@@ -176,17 +176,19 @@ TEST(RealMeshes, socks_scene_run_reports_valid_patterns_for_every_method) {
 // AMD EPYC (another BLAS kernel under CHOLMOD than the machine this was first measured on) its
 // exact layout crossed its boundary at one triangle until the triangle rows' curvature went
 // into the Hessian (docs/solver.md item 16), and the run split that triangle off and solved
-// again (flatten.split_overlap, flatten.solve_again). So a half is either one exact pattern or
-// split into parts that are, and the second solve converges too.
+// again (flatten.split_overlap, flatten.solve_again); since item 17 it splits again, at the same
+// objective. So a half is either one exact pattern or split into parts that are, and the
+// second solve converges too.
 TEST(RealMeshes, liner_scene_converges_exactly_flat_in_tension_and_meets_its_anchors) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "openlimb/Mean_Skin_Shape.stl");
   const testing::TempDir dir;
   // Two solves where the front splits, each beside other tests on two cores.
   const nlohmann::json report = run_scene_report("liner", dir, std::chrono::seconds(280));
   // Every solve ends superlinearly: its last three steps cut the stationarity by 1000 or more
-  // together (measured: 36,000, by 9.4, 32 and 122), the last by 10 or more. Without the
-  // triangle rows' curvature in the Hessian (docs/solver.md item 16) the end was linear: 0.39
-  // per step on the first solve, 0.60 on the second after the front's split.
+  // together (measured: 409,000 by 16, 77 and 342, then 216,000 after the front's split;
+  // 36,000 before docs/solver.md item 17),
+  // the last by 10 or more. Without the triangle rows' curvature in the Hessian (item 16) the
+  // end was linear: 0.39 per step on the first solve, 0.60 on the second after the front's split.
   int solves = 0;
   for (const auto& stage : report["stages"]) {
     if (stage["name"] != "solve.relax") continue;
@@ -196,6 +198,10 @@ TEST(RealMeshes, liner_scene_converges_exactly_flat_in_tension_and_meets_its_anc
     const size_t n = stationarity.size();
     EXPECT_LE(stationarity[n - 1].get<double>(), 1e-3 * stationarity[n - 4].get<double>());
     EXPECT_LE(stationarity[n - 1].get<double>(), 0.1 * stationarity[n - 2].get<double>());
+    // Tens of iterations, not hundreds (issue 6): 74 measured since rows a step would cross
+    // join the working set within the iteration (docs/solver.md item 17), 110 before. The
+    // bound is on the first solve only: a second one, after a split, follows another path.
+    if (solves == 1) EXPECT_LE(stage["figures"]["iterations"].get<int>(), 100);
   }
   EXPECT_GE(solves, 1);
   for (const char* half : {"front", "back"}) {

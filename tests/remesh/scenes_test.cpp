@@ -189,7 +189,9 @@ TEST(scenes, anchored_knee_sleeve_converges_first_order_optimal_by_the_active_se
 // triangle, outside the working set, whose violation grows in proportion to the step. Met only
 // through the merit function, that held the solve at stationarity 0.62 until the damping had
 // stopped every step (a stall, and the interior-point method after it, which did not converge
-// in its budget). The ratio test cuts those steps at the row and puts it in the working set.
+// in its budget). The row now joins the working set: within the iteration, where the step
+// would cross it (rows_joined, docs/solver.md item 17), or through the ratio test, which cuts
+// the step at the row (blocked).
 TEST(scenes, liner_with_one_anchor_converges_first_order_optimal_once_its_blocking_triangle_joins_the_working_set) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "openlimb/Mean_Skin_Shape.stl");
   testing::TempDir dir;
@@ -202,9 +204,9 @@ TEST(scenes, liner_with_one_anchor_converges_first_order_optimal_once_its_blocki
   ASSERT_EQ(placed.piece, back);
   const RelaxResult r = relax_lengths(chain.garment, {});
   expect_first_order_optimal_by_the_active_set(r);
-  int blocked = 0;
-  for (const RelaxIteration& h : r.history) blocked += h.blocked;
-  EXPECT_GT(blocked, 0) << "no step met a blocking row: this test no longer covers the ratio test";
+  int joined = 0;
+  for (const RelaxIteration& h : r.history) joined += h.blocked + h.rows_joined;
+  EXPECT_GT(joined, 0) << "no step met a blocking row: this test no longer covers rows joining the working set";
 }
 
 TEST(scenes, forearm_scene_gives_front_and_back_sewn_on_two_seams) {

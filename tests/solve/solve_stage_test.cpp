@@ -157,7 +157,7 @@ TEST(solve_stage, default_mode_history_says_what_limited_each_step) {
   const size_t n = figures["iterations"].get<size_t>();
   ASSERT_GT(n, 0u);
   for (const char* series : {"delta_norm2", "residual_norm2", "stationarity", "damping", "step_length", "bars_at_zero",
-                             "working_rows", "corrections", "damping_raises", "qp_solves", "blocked"})
+                             "working_rows", "corrections", "damping_raises", "rows_joined", "qp_solves", "blocked"})
     EXPECT_EQ(history[series].size(), n) << series;
   for (size_t i = 0; i < n; ++i) {
     SCOPED_TRACE(i);
@@ -172,6 +172,8 @@ TEST(solve_stage, default_mode_history_says_what_limited_each_step) {
     EXPECT_GE(history["corrections"][i].get<int>(), 0);
     EXPECT_LE(history["corrections"][i].get<int>(), 6);
     EXPECT_GE(history["damping_raises"][i].get<int>(), 0);
+    EXPECT_GE(history["rows_joined"][i].get<int>(), 0);
+    EXPECT_LE(history["rows_joined"][i].get<int>(), 3);
   }
   EXPECT_EQ(history["step_length"][n - 1].get<double>(), 1.0);
 }

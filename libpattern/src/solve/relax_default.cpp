@@ -60,6 +60,9 @@ constexpr int stall_window = 15;
 // Second-order corrections of a rejected first trial, at most (IPOPT's max_soc is 4; each must
 // lower the violation by 1 %, as its kappa_soc asks).
 constexpr int max_corrections = 6;
+// Inequality rows a step would cross that join the working set within one iteration, at most
+// (damped_step). Measured on the tights at 16 mm: 2 at most in one iteration.
+constexpr size_t max_rows_joined = 3;
 
 // The flatness rows of the working set at some lengths: their values, their gradients (the
 // rows of `g`) and which rows they are; and the inequality rows that hold outside it, for the
@@ -100,6 +103,7 @@ struct Step {
   Vec delta;
   bool factorised = true;
   bool qp_solved = true;  // bound pivoting found the QP's solution within its cap
+  std::vector<ConstraintKey> joined_rows;  // rows that joined the working set for this step (damped_step)
   RelaxIteration rec;
 };
 
@@ -108,6 +112,12 @@ struct Step {
 struct MeritStart {
   double f = 0, c = 0, phi = 0;
   bool maratos_allowed = false;
+};
+
+// The inequality row outside the working set that a step meets first, and where.
+struct RowCrossing {
+  double alpha = 1.0;
+  std::optional<ConstraintKey> row;
 };
 
 // What the line search along a step found.
@@ -169,6 +179,7 @@ class DefaultSolve {
   bool solve_with_held(Step& s);
   void solve_step(Step& s);
   Step damped_step(int it);
+  RowCrossing first_row_crossed(const Step& s, bool free_only) const;
   void measure_stationarity(Step& s);
   void describe_iterate(Step& s);
   Next enter_interior_point_on_breakdowns(Step& s);
@@ -176,14 +187,16 @@ class DefaultSolve {
   Next recover_unfactorised(Step& s);
   Next recover_non_finite(Step& s);
   void set_merit_penalty(Step& s);
-  double merit(const Step& s, double f, const Vec& c) const;
+  double merit(const Step& s, double f, const Constraints& k) const;
+  Vec violations(const Constraints& k) const;
   double ratio_test(const Step& s, LineSearch& ls) const;
-  bool acceptable(const Step& s, const MeritStart& start, double f, const Vec& c, bool full_step) const;
+  bool acceptable(const Step& s, const MeritStart& start, double f, const Constraints& k, bool full_step) const;
   bool correct(const Step& s, LineSearch& ls, const MeritStart& start, bool full_step);
   LineSearch line_search(const Step& s);
   void add_to_working_set(const ConstraintKey& key);
   void take_step(Step& s, LineSearch& ls);
   void update_bound_dual(const Step& s, const Vec& trial);
+  void forget_choices_of(const Step& s);
   void reject_step(Step& s);
   void record(RelaxIteration& rec, int it);
   // An iteration that takes no step (a switch, a recovery, an end): its record, step 0.
@@ -286,9 +299,7 @@ void DefaultSolve::run(bool cap_start) {
     set_merit_penalty(s);
     LineSearch ls = line_search(s);
     if (ls.blocked_at_start) {
-      // The bound set was chosen for a step that is not taken (as in reject_step).
-      for (int b = 0; b < nb; ++b)
-        if (at_bound[b] && eps[b] > 0) at_bound[b] = 0;
+      forget_choices_of(s);
       add_to_working_set(*ls.blocking);
       s.rec.blocked = true;
       record_without_step(s.rec, it);
@@ -692,18 +703,72 @@ void DefaultSolve::solve_step(Step& s) {
 // the set the refused attempt reached: started again from the iteration's set, the
 // benchmark's 16 real-mesh cases took 442 iterations instead of 453 but 129 s of CPU instead
 // of 111, the knee sleeve with one anchor 21.7 s instead of 10.1.
+//
+// Where the step would cross an inequality row outside the working set, the row it meets first
+// joins the working set and the step is solved again (a primal active-set method's add, taken
+// within the iteration), up to max_rows_joined rows. Before, the ratio test cut the step
+// short at the row, and the row joined only where the line search took that cut step whole:
+// on the tights at 16 mm, a step at damping 8.5e-4 met a triangle row at 0.6 to 0.9 of its
+// length, the trial there failed the merit (the angle sums' violation rose from 0.003 to 0.1),
+// the line search halved it five times, the row stayed out, and the damping rose by 4; the next
+// step, at 3.4e-3, missed the row; and so on, for 71 of 208 steps (docs/solver.md item 17).
+// Rows join only after bound pivoting solved the QP, and not in the interior-point mode, which
+// does no pivoting: on the free knee sleeve, whose early QPs do not settle within the
+// pivoting's cap, re-solving them spent the 30 s the benchmark allows on 9 iterations. A row
+// joins only where its free bars carry 1 % of its squared gradient: one whose bars are all
+// held has none in the step's system. Should a joined row still break the step down (not
+// finite, or ten times longer than the step without joined rows), it leaves, and the working
+// set, bound set and damping go back to what they were: joining every crossed row at once, the
+// tights' steps grew to 1e132 at iteration 18. The merit counts a joined row's room as no
+// violation (DefaultSolve::merit).
 Step DefaultSolve::damped_step(int it) {
-  Step s = linearise(it);
-  solve_step(s);
-  int qp_solves = s.rec.qp_solves;
-  for (int raises = 1; !s.factorised && damping < 1e8 && !deadline.passed(); ++raises) {
-    damping = std::min(std::max(damping * 10.0, 1e-10), 1e8);
-    s = linearise(it);
+  int qp_solves = 0, raises = 0;
+  const auto solve_damped = [&] {
+    Step s = linearise(it);
     solve_step(s);
     qp_solves += s.rec.qp_solves;
-    s.rec.damping_raises = raises;
+    while (!s.factorised && damping < 1e8 && !deadline.passed()) {
+      damping = std::min(std::max(damping * 10.0, 1e-10), 1e8);
+      s = linearise(it);
+      solve_step(s);
+      qp_solves += s.rec.qp_solves;
+      ++raises;
+    }
+    return s;
+  };
+  const auto usable = [](const Step& s) { return s.factorised && s.delta.allFinite() && s.lambda.allFinite(); };
+  Step s = solve_damped();
+  const double first_length = s.delta.norm();
+  std::vector<ConstraintKey> joined_rows;
+  while (joined_rows.size() < max_rows_joined && !s.pen && !barrier && usable(s) && s.qp_solved && !deadline.passed()) {
+    const std::optional<ConstraintKey> row = first_row_crossed(s, true).row;
+    if (!row) break;
+    const Constraints con_before = con;
+    const std::vector<std::uint8_t> at_bound_before = at_bound;
+    const double damping_before = damping;
+    sticky.insert(*row);
+    con = constraints_at(eps);
+    Step with_row = solve_damped();
+    if (deadline.passed()) {
+      s = std::move(with_row);  // the loop stops on the deadline: no time to solve again
+      joined_rows.push_back(*row);
+      break;
+    }
+    if (!usable(with_row) || with_row.delta.norm() > 10.0 * first_length) {
+      sticky.erase(*row);
+      con = con_before;
+      at_bound = at_bound_before;
+      damping = damping_before;
+      s = solve_damped();
+      break;
+    }
+    s = std::move(with_row);
+    joined_rows.push_back(*row);
   }
+  s.rec.rows_joined = static_cast<int>(joined_rows.size());
+  s.joined_rows = std::move(joined_rows);
   s.rec.qp_solves = qp_solves;
+  s.rec.damping_raises = raises;
   return s;
 }
 
@@ -833,8 +898,18 @@ void DefaultSolve::set_merit_penalty(Step& s) {
   nu = std::max(nu, 1.1 * (lambda.size() ? lambda.lpNorm<Eigen::Infinity>() : 0.0));
 }
 
-double DefaultSolve::merit(const Step& s, double f, const Vec& c) const {
-  return s.pen ? f + 0.5 * s.rho * c.squaredNorm() : f + nu * c.lpNorm<1>();
+// The KKT phase's merit counts how far each row is from holding (flatness_row_violation), not
+// its value: an inequality row in the working set with room to spare (one that joined it before
+// the step reached it, damped_step) is not violated. The penalty phase's merit keeps the values,
+// as its step's model does.
+double DefaultSolve::merit(const Step& s, double f, const Constraints& k) const {
+  return s.pen ? f + 0.5 * s.rho * k.c.squaredNorm() : f + nu * violations(k).lpNorm<1>();
+}
+
+Vec DefaultSolve::violations(const Constraints& k) const {
+  Vec v(k.c.size());
+  for (int i = 0; i < k.c.size(); ++i) v[i] = flatness_row_violation(k.keys[i].kind, k.c[i]);
+  return v;
 }
 
 // The ratio test of a primal active-set method (Nocedal and Wright, 16.5): the largest step
@@ -844,29 +919,47 @@ double DefaultSolve::merit(const Step& s, double f, const Vec& c) const {
 // its violation grew linearly with the step, and the damping climbed until nothing moved
 // (stalled at stationarity 0.62 for 30 iterations).
 double DefaultSolve::ratio_test(const Step& s, LineSearch& ls) const {
-  double alpha = 1.0;
-  if (s.pen || con.inactive_c.size() == 0) return alpha;
+  if (s.pen) return 1.0;
+  const RowCrossing first = first_row_crossed(s, false);
+  ls.blocking = first.row;
+  return first.alpha;
+}
+
+// The inequality row outside the working set that the step meets first, to first order, and
+// the step length at which it does (1 where none is met); with `free_only`, among the rows
+// with free bars to move.
+RowCrossing DefaultSolve::first_row_crossed(const Step& s, bool free_only) const {
+  RowCrossing first;
+  if (con.inactive_c.size() == 0) return first;
   const Vec rate = con.inactive_g * s.delta;
+  const SpMat gt = free_only ? SpMat(con.inactive_g.transpose()) : SpMat();
   for (int i = 0; i < rate.size(); ++i) {
     // Boundary angle rows hold at c <= 0, triangle rows at r >= 0.
     const bool triangle = con.inactive_keys[i].kind == RowKind::triangle;
     const double room = triangle ? con.inactive_c[i] : -con.inactive_c[i];
     const double towards = triangle ? -rate[i] : rate[i];
-    if (towards > 0 && room >= 0 && room < alpha * towards) {
-      alpha = room / towards;
-      ls.blocking = con.inactive_keys[i];
+    if (!(towards > 0 && room >= 0 && room < first.alpha * towards)) continue;
+    if (free_only) {
+      double whole = 0, on_free_bars = 0;
+      for (SpMat::InnerIterator e(gt, i); e; ++e) {
+        whole += e.value() * e.value();
+        if (!held(static_cast<int>(e.row()))) on_free_bars += e.value() * e.value();
+      }
+      if (!(on_free_bars > 0 && on_free_bars >= 0.01 * whole)) continue;
     }
+    first.alpha = room / towards;
+    first.row = con.inactive_keys[i];
   }
-  return alpha;
+  return first;
 }
 
 // A trial point of objective `f` and constraint values `c` is taken on a decrease of the merit
 // (the absolute slack lets a step that changes nothing be taken at a merit of 0) or, for a
 // full step, by the Maratos exception: the objective does not rise and the violation stays
 // within 10 times the current one (or 1e-7).
-bool DefaultSolve::acceptable(const Step& s, const MeritStart& start, double f, const Vec& c, bool full_step) const {
-  if (merit(s, f, c) <= start.phi + 1e-12 * std::abs(start.phi) + 1e-24 * scale) return true;
-  const double c_inf = c.size() ? c.lpNorm<Eigen::Infinity>() : 0.0;
+bool DefaultSolve::acceptable(const Step& s, const MeritStart& start, double f, const Constraints& k, bool full_step) const {
+  if (merit(s, f, k) <= start.phi + 1e-12 * std::abs(start.phi) + 1e-24 * scale) return true;
+  const double c_inf = k.c.size() ? violations(k).lpNorm<Eigen::Infinity>() : 0.0;
   return full_step && start.maratos_allowed && f <= start.f + 1e-12 * std::abs(start.f) &&
          c_inf <= std::max(10.0 * start.c, 1e-7);
 }
@@ -904,7 +997,7 @@ bool DefaultSolve::correct(const Step& s, LineSearch& ls, const MeritStart& star
     Constraints cc = constraints_at(corrected, false);
     const double f2 = merit_objective(corrected);
     const double c2 = cc.c.size() ? cc.c.lpNorm<Eigen::Infinity>() : 0.0;
-    if (acceptable(s, start, f2, cc.c, full_step)) {
+    if (acceptable(s, start, f2, cc, full_step)) {
       ls.trial = corrected;
       ls.ct = cc;
       ls.corrections = k + 1;
@@ -932,8 +1025,8 @@ LineSearch DefaultSolve::line_search(const Step& s) {
   Constraints& ct = out.ct;
   MeritStart start;
   start.f = merit_objective(eps);
-  start.c = con.c.size() ? con.c.lpNorm<Eigen::Infinity>() : 0.0;
-  start.phi = merit(s, start.f, con.c);
+  start.c = con.c.size() ? violations(con).lpNorm<Eigen::Infinity>() : 0.0;
+  start.phi = merit(s, start.f, con);
   // The exception is for a step of ordinary size; a step larger than the state itself (a
   // multiplier solve gone wild) must earn its way through the merit function.
   start.maratos_allowed = !pen && delta.norm() <= 1.0 + eps.norm();
@@ -960,7 +1053,7 @@ LineSearch DefaultSolve::line_search(const Step& s) {
       if (!barrier && (trial[b] < 0 || (alpha == 1.0 && at_bound[b]))) trial[b] = 0;  // exactly on the bound
     // The first trial, usually the one taken, with its gradient; the others values only.
     ct = constraints_at(trial, ls == 0);
-    accept = acceptable(s, start, merit_objective(trial), ct.c, alpha == 1.0);
+    accept = acceptable(s, start, merit_objective(trial), ct, alpha == 1.0);
     // Cut steps too: with whole steps alone corrected, 104 of the liner scene's 258 steps were
     // taken shorter than whole; with these, 42 of 136 (docs/solver.md item 5).
     if (!accept && !pen && ls == 0 && con.c.size() > 0) accept = correct(s, out, start, alpha == 1.0);
@@ -1082,11 +1175,19 @@ bool DefaultSolve::objective_fell(double before) const {
   return before - after > 1e-12 * before + 1e-20 * start;
 }
 
-void DefaultSolve::reject_step(Step& s) {
-  s.rec.delta_norm2 = 0;
-  // The bound set was chosen for a step that is not taken: keep only bars that are at zero.
+// The bound set and the rows that joined the working set were chosen for a step that is not
+// taken: only bars at zero stay on the bound, and the joined rows leave.
+void DefaultSolve::forget_choices_of(const Step& s) {
   for (int b = 0; b < nb; ++b)
     if (at_bound[b] && eps[b] > 0) at_bound[b] = 0;
+  if (s.joined_rows.empty()) return;
+  for (const auto& key : s.joined_rows) sticky.erase(key);
+  con = constraints_at(eps);
+}
+
+void DefaultSolve::reject_step(Step& s) {
+  s.rec.delta_norm2 = 0;
+  forget_choices_of(s);
   damping = std::min(damping * 30.0, 1e8);
   if (!s.pen && ++rejections_in_a_row >= 4 && con.max_defect > 1e-9) {
     // The KKT phase is stuck away from flatness: back to the penalty phase, stiffer.

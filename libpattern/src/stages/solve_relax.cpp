@@ -146,6 +146,7 @@ class SolveRelaxStage final : public Stage {
         {"working_rows", series(&RelaxIteration::working_rows)},
         {"corrections", series(&RelaxIteration::corrections)},
         {"damping_raises", series(&RelaxIteration::damping_raises)},
+        {"rows_joined", series(&RelaxIteration::rows_joined)},
     };
     nlohmann::json diagnoses = nlohmann::json::array();
     for (const RelaxDiagnosis& d : r.diagnoses) {

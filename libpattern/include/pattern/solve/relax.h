@@ -85,6 +85,7 @@ struct RelaxIteration {
   int working_rows = 0;
   int corrections = 0;
   int damping_raises = 0;
+  int rows_joined = 0;
 };
 
 struct RelaxMetrics {
