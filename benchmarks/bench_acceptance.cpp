@@ -582,11 +582,7 @@ int main(int argc, char** argv) {
                          {"anchor_strain_scale", args.anchor_strain_scale},
                          {"initial_strain", args.initial_strain ? json(*args.initial_strain) : json()},
                          {"caps", caps(args)}};
-  auto save = [&] {
-    if (bench::write_json(args.out, results)) return;
-    std::cerr << "bench_acceptance: could not write " << args.out << "\n  check that its folder exists and is writable\n";
-    std::exit(1);
-  };
+  auto save = [&] { bench::write_json_or_exit("bench_acceptance", args.out, results); };
   try {
     if (wanted(args.sections, "paper_result")) {
       results["paper_result"] = json::array();

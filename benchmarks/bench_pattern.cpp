@@ -358,11 +358,7 @@ int main(int argc, char** argv) {
   }
   std::sort(args.tolerances.begin(), args.tolerances.end(), std::greater<>());
   const double tightest = args.tolerances.back();
-  const auto save = [&](const json& value) {
-    if (bench::write_json(args.out, value)) return;
-    std::cerr << "bench_pattern: could not write " << args.out << "\n  check that its folder exists and is writable\n";
-    std::exit(1);
-  };
+  const auto save = [&](const json& value) { bench::write_json_or_exit("bench_pattern", args.out, value); };
 
   json results = {{"benchmark", "run time against error"}, {"versions", library_versions()}};
   results["machine"] = bench::machine_info();

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -39,6 +41,13 @@ inline bool write_json(const std::string& path, const nlohmann::json& value) {
   if (std::rename(partial.c_str(), path.c_str()) == 0) return true;
   std::remove(partial.c_str());
   return false;
+}
+
+// write_json, or the program `program` ends with a message and exit code 1.
+inline void write_json_or_exit(const char* program, const std::string& path, const nlohmann::json& value) {
+  if (write_json(path, value)) return;
+  std::cerr << program << ": could not write " << path << "\n  check that its folder exists and is writable\n";
+  std::exit(1);
 }
 
 // A number as a table cell ("-" for anything else, e.g. a run that was stopped).

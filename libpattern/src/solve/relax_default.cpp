@@ -78,6 +78,16 @@ struct Constraints {
   std::vector<ConstraintKey> inactive_keys;
 };
 
+// How far each row of `k` is from holding (flatness_row_violation), and the largest of those
+// (0 without rows).
+Vec violations(const Constraints& k) {
+  Vec v(k.c.size());
+  for (int i = 0; i < k.c.size(); ++i) v[i] = flatness_row_violation(k.keys[i].kind, k.c[i]);
+  return v;
+}
+
+double largest_violation(const Constraints& k) { return k.c.size() ? violations(k).lpNorm<Eigen::Infinity>() : 0.0; }
+
 // The active set's stalled flat iterate, which the interior-point method goes on from; the
 // answer should that not do better.
 struct SavedIterate {
@@ -103,6 +113,7 @@ struct Step {
   Vec delta;
   bool factorised = true;
   bool qp_solved = true;  // bound pivoting found the QP's solution within its cap
+  bool finite() const { return delta.allFinite() && lambda.allFinite(); }
   std::vector<ConstraintKey> joined_rows;  // rows that joined the working set for this step (damped_step)
   RelaxIteration rec;
 };
@@ -188,7 +199,6 @@ class DefaultSolve {
   Next recover_non_finite(Step& s);
   void set_merit_penalty(Step& s);
   double merit(const Step& s, double f, const Constraints& k) const;
-  Vec violations(const Constraints& k) const;
   double ratio_test(const Step& s, LineSearch& ls) const;
   bool acceptable(const Step& s, const MeritStart& start, double f, const Constraints& k, bool full_step) const;
   bool correct(const Step& s, LineSearch& ls, const MeritStart& start, bool full_step);
@@ -482,11 +492,7 @@ Constraints DefaultSolve::constraints_at(const Vec& e, bool with_gradient) const
 }
 
 // Flat: the developability rows hold, and the inequality rows hold where they are violated.
-bool DefaultSolve::flat_enough(const Constraints& con) const {
-  double worst = 0;
-  for (int i = 0; i < con.c.size(); ++i) worst = std::max(worst, flatness_row_violation(con.keys[i].kind, con.c[i]));
-  return worst <= options.flatness_tolerance;
-}
+bool DefaultSolve::flat_enough(const Constraints& con) const { return largest_violation(con) <= options.flatness_tolerance; }
 
 // Projection onto flat lengths (discrete conformal equivalence, boundary kept); bars it
 // would compress, and held bars, are reset. Returns whether it reduced the defect.
@@ -736,7 +742,7 @@ Step DefaultSolve::damped_step(int it) {
     }
     return s;
   };
-  const auto usable = [](const Step& s) { return s.factorised && s.delta.allFinite() && s.lambda.allFinite(); };
+  const auto usable = [](const Step& s) { return s.factorised && s.finite(); };
   Step s = solve_damped();
   const double first_length = s.delta.norm();
   std::vector<ConstraintKey> joined_rows;
@@ -787,7 +793,7 @@ void DefaultSolve::measure_stationarity(Step& s) {
     const double g0 = grad.lpNorm<Eigen::Infinity>();
     grad_scale = g0 > 0 ? g0 : scale;
   }
-  if (!s.pen && s.factorised && s.delta.allFinite() && s.lambda.allFinite()) {
+  if (!s.pen && s.factorised && s.finite()) {
     const Vec stat = grad + s.gt * s.lambda;
     double worst = 0;
     for (int b = 0; b < nb; ++b)
@@ -818,7 +824,7 @@ Next DefaultSolve::enter_interior_point_on_breakdowns(Step& s) {
   if (s.pen) {
     breakdowns_in_a_row = 0;
   } else if (s.factorised) {
-    const bool breakdown = !s.lambda.allFinite() || !s.delta.allFinite() || rec.stationarity > 1e6;
+    const bool breakdown = !s.finite() || rec.stationarity > 1e6;
     breakdowns_in_a_row = breakdown ? breakdowns_in_a_row + 1 : 0;
   }
   if (!barrier && breakdowns_in_a_row >= 3) {
@@ -864,7 +870,7 @@ Next DefaultSolve::recover_unfactorised(Step& s) {
 Next DefaultSolve::recover_non_finite(Step& s) {
   const int it = s.it;
   RelaxIteration& rec = s.rec;
-  if (!s.delta.allFinite() || !s.lambda.allFinite()) {
+  if (!s.finite()) {
     // A breakdown of the multiplier solve (an inconsistent linearisation): damp harder and
     // fall back to the penalty phase rather than take the step.
     if (++non_finite_steps > 20 && saved) {
@@ -906,11 +912,6 @@ double DefaultSolve::merit(const Step& s, double f, const Constraints& k) const 
   return s.pen ? f + 0.5 * s.rho * k.c.squaredNorm() : f + nu * violations(k).lpNorm<1>();
 }
 
-Vec DefaultSolve::violations(const Constraints& k) const {
-  Vec v(k.c.size());
-  for (int i = 0; i < k.c.size(); ++i) v[i] = flatness_row_violation(k.keys[i].kind, k.c[i]);
-  return v;
-}
 
 // The ratio test of a primal active-set method (Nocedal and Wright, 16.5): the largest step
 // length in (0, 1] at which no inequality row outside the working set is violated to first
@@ -959,9 +960,8 @@ RowCrossing DefaultSolve::first_row_crossed(const Step& s, bool free_only) const
 // within 10 times the current one (or 1e-7).
 bool DefaultSolve::acceptable(const Step& s, const MeritStart& start, double f, const Constraints& k, bool full_step) const {
   if (merit(s, f, k) <= start.phi + 1e-12 * std::abs(start.phi) + 1e-24 * scale) return true;
-  const double c_inf = k.c.size() ? violations(k).lpNorm<Eigen::Infinity>() : 0.0;
   return full_step && start.maratos_allowed && f <= start.f + 1e-12 * std::abs(start.f) &&
-         c_inf <= std::max(10.0 * start.c, 1e-7);
+         largest_violation(k) <= std::max(10.0 * start.c, 1e-7);
 }
 
 // Second-order corrections of a rejected first trial (Nocedal and Wright, 18.3), whole or cut
@@ -1025,7 +1025,7 @@ LineSearch DefaultSolve::line_search(const Step& s) {
   Constraints& ct = out.ct;
   MeritStart start;
   start.f = merit_objective(eps);
-  start.c = con.c.size() ? violations(con).lpNorm<Eigen::Infinity>() : 0.0;
+  start.c = largest_violation(con);
   start.phi = merit(s, start.f, con);
   // The exception is for a step of ordinary size; a step larger than the state itself (a
   // multiplier solve gone wild) must earn its way through the merit function.
