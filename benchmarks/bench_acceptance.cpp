@@ -344,9 +344,11 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
                     {"solve_cpu_seconds", cpu_now() - cpu_start}, {"backend", r.backend}};
         // How hard the steps were: solves of bound pivoting per iteration, the steps a blocking
         // inequality row cut short, the steps the line search cut, the steps whose accepted
-        // point needed second-order corrections, and the damping raises of refused
-        // factorisations (docs/solver.md items 5, 10 and 15).
-        int qp_max = 0, qp_total = 0, blocked = 0, cut = 0, corrected = 0, raises = 0, joined = 0;
+        // point needed second-order corrections, the damping raises of refused
+        // factorisations, and the cuts of the flatness rows' negative curvature and the steps
+        // taken with some of it cut (docs/solver.md items 5, 10, 15 and 18).
+        int qp_max = 0, qp_total = 0, blocked = 0, cut = 0, corrected = 0, raises = 0, joined = 0, curvature_cuts = 0,
+            convexified = 0;
         for (const RelaxIteration& h : r.history) {
           qp_max = std::max(qp_max, h.qp_solves);
           qp_total += h.qp_solves;
@@ -355,6 +357,8 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
           corrected += h.corrections > 0;
           raises += h.damping_raises;
           joined += h.rows_joined;
+          curvature_cuts += h.curvature_cuts;
+          convexified += h.curvature_kept < 1;
         }
         row["qp_solves_max"] = qp_max;
         row["qp_solves_total"] = qp_total;
@@ -363,6 +367,8 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         row["corrected_steps"] = corrected;
         row["damping_raises"] = raises;
         row["rows_joined"] = joined;
+        row["curvature_cuts"] = curvature_cuts;
+        row["steps_with_curvature_cut"] = convexified;
         if (!r.history.empty() && r.history.back().stationarity >= 0)
           row["final_stationarity"] = number(r.history.back().stationarity);
         row["metrics"] = garment_metrics(r);

@@ -289,12 +289,12 @@ TEST(scenes, tights_scene_cuts_sixteen_disks_sewn_on_thirty_four_seams_with_qual
 // takes about 3 minutes on two cores, and there are two, so it runs only when PATTERN_SLOW_TESTS
 // is set. Since the eighth session's bound pivoting and ratio test the solve converges
 // first-order optimal (346 iterations then, 208 since the fourteenth session's solver changes
-// on its machine; before, it stalled flat after about 25, short of
+// on its machine, 89 since the sixteenth's; before, it stalled flat after about 25, short of
 // optimality). One piece, right_back at this resolution, has exactly flat lengths whose exact
 // layout crosses its own boundary, so no one pattern of it gives them; the flattening splits it
 // along the cut it finds (flatten.split_overlap) into two patterns that do, sewn by a new seam,
 // and the run solves again with that seam as a seam (flatten.solve_again; 392 iterations, 231
-// since the fourteenth session) and
+// since the fourteenth session, 65 since the sixteenth) and
 // flattens again. So every pattern gives its lengths exactly, without a flip or a crossing,
 // every seam, the new one and the two it divides included, has one flat length on both sides,
 // and the new seam's bars are unstrained like every seam's. (docs/remesh_and_cut.md)
@@ -316,6 +316,9 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
     EXPECT_EQ(record.pass, ++solves);
     EXPECT_TRUE(record.figures["converged"].get<bool>()) << record.figures["iterations"];
     EXPECT_LE(record.figures["history"]["stationarity"].back().get<double>(), 1e-5);
+    // Issue 6 asks for tens of iterations, not hundreds: 89 and 65 since the sixteenth
+    // session's curvature ladder (docs/solver.md items 18 and 19), 125 and 133 before it.
+    EXPECT_LT(record.figures["iterations"].get<int>(), 100);
   }
   EXPECT_EQ(solves, 2);
   for (const auto& piece : chain.garment.pieces) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <functional>
 #include <map>
@@ -122,6 +124,29 @@ TEST(relax_model, residual_only_evaluation_gives_the_same_rows_and_residuals_wit
   }
 }
 
+// Eq. 8's strict "< 2 pi": default mode's boundary angle rows hold at 1e-3 rad below it, so that
+// no boundary vertex of the pattern can close to 2 pi, where its two boundary edges lie on each
+// other (docs/solver.md item 19); paper mode's at 2 pi, as written.
+TEST(relax_model, default_mode_keeps_boundary_angle_sums_a_milliradian_below_two_pi) {
+  const Garment g = small_garment(PressureModel::membrane);
+  const RelaxModel paper = model_in_mode(g, RelaxMode::paper);
+  const RelaxModel standard = model_in_mode(g, RelaxMode::standard);
+  EXPECT_EQ(paper.boundary_angle_margin, 0.0);
+  EXPECT_EQ(standard.boundary_angle_margin, 1e-3);
+  const Eigen::VectorXd eps = random_values(standard.bar_count, 23);
+  const auto boundary_rows = [&](const RelaxModel& model) {
+    const RowEvaluation ev = evaluate_rows(model, eps, RelaxVariables::strain, every_row());
+    std::map<int, double> rows;
+    for (size_t i = 0; i < ev.kinds.size(); ++i)
+      if (ev.kinds[i] == RowKind::boundary_angle) rows[ev.where[i]] = ev.residual[static_cast<int>(i)];
+    return rows;
+  };
+  const std::map<int, double> in_paper = boundary_rows(paper), in_default = boundary_rows(standard);
+  ASSERT_FALSE(in_default.empty());
+  ASSERT_EQ(in_paper.size(), in_default.size());
+  for (const auto& [where, r] : in_default) EXPECT_NEAR(r - in_paper.at(where), 1e-3, 1e-12) << "row " << where;
+}
+
 // Eq. 9's margin: a face whose relaxed lengths keep 0.5 % of slack (l_i + l_j = 1.005 l_k) gets
 // its triangle row in paper mode, whose margin is 1 %, and not in default mode (0.1 %).
 TEST(relax_model, paper_mode_keeps_one_percent_of_slack_in_the_triangle_inequality) {
@@ -229,14 +254,28 @@ double hessian_error_against_jacobian(const RelaxModel& model, const Eigen::Vect
   return worst / scale;
 }
 
+// n multipliers drawn uniformly from [-1, 1], the same for a seed.
+std::vector<double> random_multipliers(size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> m(n);
+  for (auto& v : m) v = u(rng);
+  return m;
+}
+
+// Every face's triangle row with a multiplier from random_multipliers.
+std::vector<std::pair<int, double>> random_triangle_rows(const RelaxModel& model, unsigned seed) {
+  const std::vector<double> mult = random_multipliers(model.face_bars.size(), seed);
+  std::vector<std::pair<int, double>> rows;
+  for (size_t f = 0; f < mult.size(); ++f) rows.emplace_back(static_cast<int>(f), mult[f]);
+  return rows;
+}
+
 TEST(relax_model, angle_sum_hessian_matches_differences_of_the_jacobian) {
   const Garment g = small_garment(PressureModel::membrane);
   const RelaxModel model = build_relax_model(g, {});
   const Eigen::VectorXd eps = random_values(model.bar_count, 11);
-  std::vector<double> mult(model.angle_rows.size());
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-1, 1);
-  for (auto& m : mult) m = u(rng);
+  const std::vector<double> mult = random_multipliers(model.angle_rows.size(), 3);
   const Eigen::MatrixXd h = Eigen::MatrixXd(angle_sum_hessian(model, eps, mult));
   // The developability and boundary rows, weighted by their multipliers.
   EXPECT_LT(hessian_error_against_jacobian(model, eps, h,
@@ -266,21 +305,57 @@ TEST(relax_model, triangle_row_curvature_matches_differences_of_the_jacobian) {
   const Garment g = small_garment(PressureModel::membrane);
   const RelaxModel model = build_relax_model(g, {});
   const Eigen::VectorXd eps = random_values(model.bar_count, 13);
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<double> mult(model.face_bars.size());
-  std::vector<std::pair<int, double>> rows;
-  for (size_t f = 0; f < mult.size(); ++f) {
-    mult[f] = u(rng);
-    rows.emplace_back(static_cast<int>(f), mult[f]);
-  }
+  const std::vector<std::pair<int, double>> rows = random_triangle_rows(model, 5);
   Eigen::VectorXd diagonal = Eigen::VectorXd::Zero(model.bar_count);
   add_triangle_row_curvature(model, eps, rows, diagonal);
   const Eigen::MatrixXd h = diagonal.asDiagonal();
   EXPECT_LT(hessian_error_against_jacobian(
                 model, eps, h,
-                [&](RowKind kind, int where) { return kind == RowKind::triangle ? mult[static_cast<size_t>(where)] : 0.0; }),
+                [&](RowKind kind, int where) { return kind == RowKind::triangle ? rows[static_cast<size_t>(where)].second : 0.0; }),
             1e-5);
+}
+
+
+// With negative_kept below 1, each face's block loses that share of its negative curvature
+// (the damped step's inertia correction, docs/solver.md item 18): at 0 the term is positive
+// semidefinite, in between it is the affine mix of the two ends, and it only ever adds
+// curvature. The multipliers are random, so the whole term is indefinite and the test can fail.
+TEST(relax_model, angle_sum_hessian_loses_the_asked_share_of_its_negative_curvature) {
+  const Garment g = small_garment(PressureModel::membrane);
+  const RelaxModel model = build_relax_model(g, {});
+  const Eigen::VectorXd eps = random_values(model.bar_count, 17);
+  const std::vector<double> mult = random_multipliers(model.angle_rows.size(), 7);
+  const Eigen::MatrixXd whole = Eigen::MatrixXd(angle_sum_hessian(model, eps, mult, 1.0));
+  const Eigen::MatrixXd none = Eigen::MatrixXd(angle_sum_hessian(model, eps, mult, 0.0));
+  const Eigen::MatrixXd quarter = Eigen::MatrixXd(angle_sum_hessian(model, eps, mult, 0.25));
+  const double scale = whole.cwiseAbs().maxCoeff();
+  ASSERT_GT(scale, 0.0);
+  const auto lowest = [](const Eigen::MatrixXd& m) { return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues().minCoeff(); };
+  EXPECT_LT(lowest(whole), -1e-3 * scale);
+  EXPECT_GT(lowest(none), -1e-12 * scale);
+  EXPECT_GT(lowest(none - whole), -1e-12 * scale);
+  EXPECT_LT((quarter - (0.75 * none + 0.25 * whole)).cwiseAbs().maxCoeff(), 1e-12 * scale);
+  EXPECT_EQ((Eigen::MatrixXd(angle_sum_hessian(model, eps, mult)) - whole).cwiseAbs().maxCoeff(), 0.0);
+}
+
+// The same for the triangle rows' diagonal term: at 0 no entry is negative, and in between the
+// negative terms count by the share kept.
+TEST(relax_model, triangle_row_curvature_loses_the_asked_share_of_its_negative_terms) {
+  const Garment g = small_garment(PressureModel::membrane);
+  const RelaxModel model = build_relax_model(g, {});
+  const Eigen::VectorXd eps = random_values(model.bar_count, 19);
+  const std::vector<std::pair<int, double>> rows = random_triangle_rows(model, 9);
+  const auto diagonal = [&](double kept) {
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(model.bar_count);
+    add_triangle_row_curvature(model, eps, rows, d, kept);
+    return d;
+  };
+  const Eigen::VectorXd whole = diagonal(1.0), none = diagonal(0.0), quarter = diagonal(0.25);
+  const double scale = whole.cwiseAbs().maxCoeff();
+  ASSERT_GT(scale, 0.0);
+  EXPECT_LT(whole.minCoeff(), 0.0);
+  EXPECT_GE(none.minCoeff(), 0.0);
+  EXPECT_LT((quarter - (0.75 * none + 0.25 * whole)).cwiseAbs().maxCoeff(), 1e-12 * scale);
 }
 
 }  // namespace

@@ -157,7 +157,8 @@ TEST(solve_stage, default_mode_history_says_what_limited_each_step) {
   const size_t n = figures["iterations"].get<size_t>();
   ASSERT_GT(n, 0u);
   for (const char* series : {"delta_norm2", "residual_norm2", "stationarity", "damping", "step_length", "bars_at_zero",
-                             "working_rows", "corrections", "damping_raises", "rows_joined", "qp_solves", "blocked"})
+                             "working_rows", "corrections", "damping_raises", "rows_joined", "qp_solves", "blocked",
+                             "curvature_kept", "curvature_cuts"})
     EXPECT_EQ(history[series].size(), n) << series;
   for (size_t i = 0; i < n; ++i) {
     SCOPED_TRACE(i);
@@ -174,6 +175,12 @@ TEST(solve_stage, default_mode_history_says_what_limited_each_step) {
     EXPECT_GE(history["damping_raises"][i].get<int>(), 0);
     EXPECT_GE(history["rows_joined"][i].get<int>(), 0);
     EXPECT_LE(history["rows_joined"][i].get<int>(), 3);
+    // The ladder's shares (docs/solver.md item 18); a cut means a share below the whole.
+    const double kept = history["curvature_kept"][i].get<double>();
+    EXPECT_TRUE(kept == 1.0 || kept == 0.9 || kept == 0.5 || kept == 0.0) << kept;
+    EXPECT_GE(history["curvature_cuts"][i].get<int>(), 0);
+    EXPECT_LE(history["curvature_cuts"][i].get<int>(), 3);
+    if (history["curvature_cuts"][i].get<int>() > 0) EXPECT_LT(kept, 1.0);
   }
   EXPECT_EQ(history["step_length"][n - 1].get<double>(), 1.0);
 }

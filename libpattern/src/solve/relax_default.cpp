@@ -1,6 +1,7 @@
 #include "solve/relax_default.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -63,6 +64,11 @@ constexpr int max_corrections = 6;
 // Inequality rows a step would cross that join the working set within one iteration, at most
 // (damped_step). Measured on the tights at 16 mm: 2 at most in one iteration.
 constexpr size_t max_rows_joined = 3;
+// The shares of the flatness rows' negative curvature the step's matrix keeps, tried in turn
+// where it is refused, and the damping above which the damping rises instead
+// (DefaultSolve::damped_step, docs/solver.md item 18).
+constexpr std::array<double, 4> curvature_ladder = {1.0, 0.9, 0.5, 0.0};
+constexpr double curvature_cut_damping = 1e-2;
 
 // The flatness rows of the working set at some lengths: their values, their gradients (the
 // rows of `g`) and which rows they are; and the inequality rows that hold outside it, for the
@@ -184,7 +190,7 @@ class DefaultSolve {
   bool project_flat(Vec& e, Constraints& c);
   void enter_interior_point(int it, double lift, double theta);
   // The steps of one iteration, in order.
-  Step linearise(int it);
+  Step linearise(int it, double negative_kept);
   Vec solve_free(Vec v);
   void schur_solve(const Step& s, const Vec& rhs, Vec& x);
   bool solve_with_held(Step& s);
@@ -275,6 +281,7 @@ class DefaultSolve {
   std::optional<SavedIterate> saved;
   int next_stall_check = 0;
   int non_finite_steps = 0;
+  size_t rung = 0;
   double grad_scale = -1;         // |gradient|_inf at the first KKT iteration
   bool steps_not_finite = false;  // the going-on from a saved iterate ended so
 };
@@ -545,7 +552,7 @@ void DefaultSolve::enter_interior_point(int it, double lift, double theta) {
 }
 
 // The gradient, the damped Hessian of the Lagrangian and the matrix M = H_L + rho G^T G at eps.
-Step DefaultSolve::linearise(int it) {
+Step DefaultSolve::linearise(int it, double negative_kept) {
   Step s;
   s.it = it;
   s.pen = penalty_phase;
@@ -571,7 +578,7 @@ Step DefaultSolve::linearise(int it) {
   std::vector<double> row_multiplier(model.angle_rows.size(), 0.0);
   for (int i = 0; i < con.c.size(); ++i)
     if (con.keys[i].kind != RowKind::triangle) row_multiplier[con.keys[i].where] = lambda[i];
-  s.hl = pen ? SpMat(h) : SpMat(h + angle_sum_hessian(model, eps, row_multiplier));
+  s.hl = pen ? SpMat(h) : SpMat(h + angle_sum_hessian(model, eps, row_multiplier, negative_kept));
   SpMat& hl = s.hl;
   Vec diag = Vec::Zero(nb);
   for (int b = 0; b < nb; ++b) diag[b] = damping * (hdiag[b] + scale) + barrier_diag[b];
@@ -581,7 +588,7 @@ Step DefaultSolve::linearise(int it) {
     std::vector<std::pair<int, double>> triangle_rows;
     for (int i = 0; i < con.c.size(); ++i)
       if (con.keys[i].kind == RowKind::triangle && lambda[i] != 0) triangle_rows.emplace_back(con.keys[i].where, lambda[i]);
-    add_triangle_row_curvature(model, eps, triangle_rows, diag);
+    add_triangle_row_curvature(model, eps, triangle_rows, diag, negative_kept);
   }
   for (int b = 0; b < nb; ++b) hl.coeffRef(b, b) += diag[b];
   hl.makeCompressed();
@@ -703,9 +710,22 @@ void DefaultSolve::solve_step(Step& s) {
 }
 
 // The step of iteration `it`. Where its matrix (the damped Lagrangian's Hessian plus the
-// flatness rows' penalty, held bars removed) is not positive definite, the damping rises by 10
-// and the step is solved again within the iteration (IPOPT's inertia correction), up to the
-// cap of 1e8; recover_unfactorised gives up beyond it. The retry's bound pivoting goes on from
+// flatness rows' penalty, held bars removed) is not positive definite, and the damping is at
+// most curvature_cut_damping, each face's block of the flatness rows' curvature first loses a
+// share of its negative curvature (curvature_ladder: 10 %, half, all of it); beyond the
+// ladder, or above that damping, the damping rises by 10. Each time the step is solved again
+// within the iteration (IPOPT's inertia correction), up to the damping's cap of 1e8;
+// recover_unfactorised gives up beyond it. The damping alone held back every direction to cure
+// the few of negative curvature: on the tights at 16 mm it sat at 1e-3 to 1e-2, just above
+// where the matrix is refused, from iteration 20 to 110 (125 in all, 55 raises). All the
+// negative curvature taken out at once let the damping fall to its floor, but left the steps 40
+// times the curvature the whole Hessian has along them (114 iterations); with the ladder, 92
+// (docs/solver.md item 18; 89 with item 19's boundary angle margin). Not above damping 1e-2: the liner scene enters the KKT phase at
+// damping 160 with the penalty phase's multipliers, and there the ladder cut all the curvature
+// from its second KKT iteration on, the line search cut the steps to 1/512, and the solve ended
+// at another optimum, 25 % higher, after 377 iterations. An iteration starts one rung above
+// where the last one ended, and a step solved again within it (a row joined) where the last
+// solve ended, so that refusals are not paid again every time. A retry's bound pivoting goes on from
 // the set the refused attempt reached: started again from the iteration's set, the
 // benchmark's 16 real-mesh cases took 442 iterations instead of 453 but 129 s of CPU instead
 // of 111, the knee sleeve with one anchor 21.7 s instead of 10.1.
@@ -728,18 +748,29 @@ void DefaultSolve::solve_step(Step& s) {
 // tights' steps grew to 1e132 at iteration 18. The merit counts a joined row's room as no
 // violation (DefaultSolve::merit).
 Step DefaultSolve::damped_step(int it) {
-  int qp_solves = 0, raises = 0;
+  int qp_solves = 0, raises = 0, cuts = 0;
+  size_t start_rung = rung > 0 && !penalty_phase ? rung - 1 : 0;
   const auto solve_damped = [&] {
-    Step s = linearise(it);
+    size_t k = start_rung;
+    Step s = linearise(it, curvature_ladder[k]);
     solve_step(s);
     qp_solves += s.rec.qp_solves;
+    while (!s.factorised && !s.pen && k + 1 < curvature_ladder.size() && damping <= curvature_cut_damping &&
+           !deadline.passed()) {
+      s = linearise(it, curvature_ladder[++k]);
+      solve_step(s);
+      qp_solves += s.rec.qp_solves;
+      ++cuts;
+    }
+    rung = start_rung = k;
     while (!s.factorised && damping < 1e8 && !deadline.passed()) {
       damping = std::min(std::max(damping * 10.0, 1e-10), 1e8);
-      s = linearise(it);
+      s = linearise(it, curvature_ladder[k]);
       solve_step(s);
       qp_solves += s.rec.qp_solves;
       ++raises;
     }
+    s.rec.curvature_kept = curvature_ladder[k];
     return s;
   };
   const auto usable = [](const Step& s) { return s.factorised && s.finite(); };
@@ -775,6 +806,7 @@ Step DefaultSolve::damped_step(int it) {
   s.joined_rows = std::move(joined_rows);
   s.rec.qp_solves = qp_solves;
   s.rec.damping_raises = raises;
+  s.rec.curvature_cuts = cuts;
   return s;
 }
 

@@ -5,6 +5,8 @@
 #include <map>
 #include <numbers>
 
+#include <Eigen/Eigenvalues>
+
 #include "pattern/error.h"
 #include "pattern/mesh/geometry.h"
 #include "pattern/solve/pressure.h"
@@ -146,6 +148,7 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
   m.pressure_model = options.mode == RelaxMode::paper ? PressureModel::paper : garment.material.pressure_model;
   m.developability_weight = options.developability_weight;
   m.triangle_margin = options.triangle_margin.value_or(options.mode == RelaxMode::paper ? 1e-2 : 1e-3);
+  m.boundary_angle_margin = options.boundary_angle_margin.value_or(options.mode == RelaxMode::paper ? 0.0 : 1e-3);
   const int np = static_cast<int>(garment.pieces.size());
   m.bar_offset.assign(np + 1, 0);
   m.face_offset.assign(np + 1, 0);
@@ -494,7 +497,7 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
         sum += angle_from_lengths(rest[fb[c]], rest[fb[(c + 1) % 3]], rest[fb[(c + 2) % 3]]);
       }
     }
-    const double r = sum - two_pi;
+    const double r = sum - (row.interior ? two_pi : two_pi - model.boundary_angle_margin);
     if (!row.interior && !(r > 0) && !all_boundary_angles) {
       if (with_jacobian) jacobian.discard_row();
       continue;
@@ -535,7 +538,7 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
 }
 
 Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eigen::VectorXd& eps,
-                                              const std::vector<double>& multipliers) {
+                                              const std::vector<double>& multipliers, double negative_kept) {
   // Per face: the weight of each corner's angle (the multiplier of its vertex's row).
   std::vector<std::array<double, 3>> corner_weight(model.face_bars.size(), {0.0, 0.0, 0.0});
   for (size_t r = 0; r < model.angle_rows.size(); ++r)
@@ -579,12 +582,21 @@ Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eig
       gradient(lm, gm);
       for (int i = 0; i < 3; ++i) hl[i][j] = (gp[i] - gm[i]) / (2 * h);
     }
+    Eigen::Matrix3d block;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) {
-        double v = 0.5 * (hl[i][j] + hl[j][i]) * dl[i] * dl[j];
-        if (i == j) v += g0[i] * d2l[i];
-        t.emplace_back(fb[i], fb[j], v);
+        block(i, j) = 0.5 * (hl[i][j] + hl[j][i]) * dl[i] * dl[j];
+        if (i == j) block(i, j) += g0[i] * d2l[i];
       }
+    if (negative_kept != 1.0) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> parts(block);
+      Eigen::Vector3d kept = parts.eigenvalues();
+      for (int k = 0; k < 3; ++k)
+        if (kept[k] < 0) kept[k] *= negative_kept;
+      block = parts.eigenvectors() * kept.asDiagonal() * parts.eigenvectors().transpose();
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) t.emplace_back(fb[i], fb[j], block(i, j));
   }
   Eigen::SparseMatrix<double> out(model.bar_count, model.bar_count);
   out.setFromTriplets(t.begin(), t.end());
@@ -592,7 +604,8 @@ Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eig
 }
 
 void add_triangle_row_curvature(const RelaxModel& model, const Eigen::VectorXd& eps,
-                                const std::vector<std::pair<int, double>>& rows, Eigen::VectorXd& diagonal) {
+                                const std::vector<std::pair<int, double>>& rows, Eigen::VectorXd& diagonal,
+                                double negative_kept) {
   const auto rest = [&](int b) { return model.lengths[b] / (1.0 + eps[b]); };
   for (const auto& [f, multiplier] : rows) {
     const auto& fb = model.face_bars[static_cast<size_t>(f)];
@@ -600,7 +613,8 @@ void add_triangle_row_curvature(const RelaxModel& model, const Eigen::VectorXd& 
     for (int k = 0; k < 3; ++k) {
       const int b = fb[k];
       const double coeff = k == longest ? -(1.0 + model.triangle_margin) : 1.0;
-      diagonal[b] += multiplier * coeff * 2.0 * model.lengths[b] / std::pow(1.0 + eps[b], 3);
+      const double term = multiplier * coeff * 2.0 * model.lengths[b] / std::pow(1.0 + eps[b], 3);
+      diagonal[b] += term > 0 ? term : negative_kept * term;
     }
   }
 }

@@ -147,6 +147,8 @@ class SolveRelaxStage final : public Stage {
         {"corrections", series(&RelaxIteration::corrections)},
         {"damping_raises", series(&RelaxIteration::damping_raises)},
         {"rows_joined", series(&RelaxIteration::rows_joined)},
+        {"curvature_kept", series(&RelaxIteration::curvature_kept)},
+        {"curvature_cuts", series(&RelaxIteration::curvature_cuts)},
     };
     nlohmann::json diagnoses = nlohmann::json::array();
     for (const RelaxDiagnosis& d : r.diagnoses) {

@@ -86,6 +86,11 @@ struct RelaxIteration {
   int corrections = 0;
   int damping_raises = 0;
   int rows_joined = 0;
+  // Default mode: the share of the flatness rows' negative curvature the step's matrix kept
+  // (1, 0.9, 0.5 or 0), and how many shares were tried and refused before it
+  // (docs/solver.md item 18).
+  double curvature_kept = 1.0;
+  int curvature_cuts = 0;
 };
 
 struct RelaxMetrics {

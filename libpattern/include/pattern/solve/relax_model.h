@@ -32,7 +32,7 @@ enum class RowKind {
   pressure,        // eq. 14: pressure at a pressure anchor minus its target
   strain_anchor,   // eps of a bar at a strain anchor minus its target
   developability,  // eq. 15: angle sum of relaxed lengths minus 2 pi at an interior vertex
-  boundary_angle,  // eq. 8 violated: angle sum minus 2 pi at a boundary vertex (active set)
+  boundary_angle,  // eq. 8 violated: angle sum minus (2 pi - boundary_angle_margin) at a boundary vertex (active set)
   triangle,        // eq. 16: l0_i + l0_j - l0_k - margin * l0_k for the longest side k (active set)
   sewn,            // eq. 17: x_b of a sewn bar (root variables only)
   damping,         // eq. 18: delta_b = 0, residual 0 (root variables only)
@@ -51,6 +51,11 @@ struct RelaxModelOptions {
   // (derivatives of order 1 / sin) go wrong (docs/solver.md, "The triangle margin"); 1e-3 in
   // default mode, whose working set keeps a triangle row while its multiplier binds.
   std::optional<double> triangle_margin;
+  // rad kept below 2 pi in the boundary angle rows (eq. 8, whose strict "< 2 pi" needs one).
+  // Unset: 0 in paper mode, as written; 1e-3 in default mode, where a boundary vertex whose
+  // row binds at 2 pi exactly lays its two boundary edges on each other, a slit whose pattern
+  // touches itself (docs/solver.md item 19).
+  std::optional<double> boundary_angle_margin;
   // Default mode: weight of the smoothing rows (0: none). See RelaxOptions::smoothing.
   double smoothing_weight = 0.0;
 };
@@ -105,6 +110,7 @@ struct RelaxModel {
   double anchor_weight = 1.0;        // N_v(M) / N_v(Gamma)
   double developability_weight = 5.0;
   double triangle_margin = 1e-3;
+  double boundary_angle_margin = 1e-3;  // rad
   std::vector<std::string> warnings;
 };
 
@@ -163,13 +169,15 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
 // Gauss-Newton leaves out. `multipliers` has one entry per model.angle_rows (0 for rows that are
 // not constraints).
 Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eigen::VectorXd& eps,
-                                              const std::vector<double>& multipliers);
+                                              const std::vector<double>& multipliers,
+                                              double negative_kept = 1.0);
 
 // The same term for triangle rows, which is diagonal: a side's rest length l / (1 + eps) has
 // second derivative 2 l / (1 + eps)^3. Adds multiplier * coefficient * that to `diagonal` for
 // each (face, multiplier) of `rows`, in their order, the coefficients those of the face's row
 // in evaluate_rows (1, 1 and -(1 + triangle_margin) on its longest side).
 void add_triangle_row_curvature(const RelaxModel& model, const Eigen::VectorXd& eps,
-                                const std::vector<std::pair<int, double>>& rows, Eigen::VectorXd& diagonal);
+                                const std::vector<std::pair<int, double>>& rows, Eigen::VectorXd& diagonal,
+                                double negative_kept = 1.0);
 
 }  // namespace pattern
