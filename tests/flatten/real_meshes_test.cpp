@@ -176,9 +176,9 @@ TEST(RealMeshes, socks_scene_run_reports_valid_patterns_for_every_method) {
 // AMD EPYC (another BLAS kernel under CHOLMOD than the machine this was first measured on) its
 // exact layout crossed its boundary at one triangle until the triangle rows' curvature went
 // into the Hessian (docs/solver.md item 16), and the run split that triangle off and solved
-// again (flatten.split_overlap, flatten.solve_again); since item 17 it splits again, at the same
-// objective. So a half is either one exact pattern or split into parts that are, and the
-// second solve converges too.
+// again (flatten.split_overlap, flatten.solve_again); with item 17 it split again, at the same
+// objective, and since item 18 it lays out whole again. So a half is either one exact pattern
+// or split into parts that are, and the second solve converges too.
 TEST(RealMeshes, liner_scene_converges_exactly_flat_in_tension_and_meets_its_anchors) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "openlimb/Mean_Skin_Shape.stl");
   const testing::TempDir dir;
@@ -198,10 +198,17 @@ TEST(RealMeshes, liner_scene_converges_exactly_flat_in_tension_and_meets_its_anc
     const size_t n = stationarity.size();
     EXPECT_LE(stationarity[n - 1].get<double>(), 1e-3 * stationarity[n - 4].get<double>());
     EXPECT_LE(stationarity[n - 1].get<double>(), 0.1 * stationarity[n - 2].get<double>());
-    // Tens of iterations, not hundreds (issue 6): 74 measured since rows a step would cross
-    // join the working set within the iteration (docs/solver.md item 17), 110 before. The
-    // bound is on the first solve only: a second one, after a split, follows another path.
-    if (solves == 1) EXPECT_LE(stage["figures"]["iterations"].get<int>(), 100);
+    // Tens of iterations, not hundreds (issue 6): 52 measured since the flatness rows'
+    // negative curvature is cut by shares before the damping rises (docs/solver.md item 18),
+    // 74 with item 17 alone, 110 before. The bound is on the first solve only: a second one,
+    // after a split, follows another path. The first solve needs the cuts: 26 of its 52 steps
+    // were taken with some of the curvature cut, and the damping never rose.
+    if (solves == 1) {
+      EXPECT_LE(stage["figures"]["iterations"].get<int>(), 100);
+      int cut = 0;
+      for (const auto& kept : stage["figures"]["history"]["curvature_kept"]) cut += kept.get<double>() < 1.0;
+      EXPECT_GT(cut, 0);
+    }
   }
   EXPECT_GE(solves, 1);
   for (const char* half : {"front", "back"}) {

@@ -134,17 +134,23 @@ TEST(relax_model, default_mode_keeps_boundary_angle_sums_a_milliradian_below_two
   EXPECT_EQ(paper.boundary_angle_margin, 0.0);
   EXPECT_EQ(standard.boundary_angle_margin, 1e-3);
   const Eigen::VectorXd eps = random_values(standard.bar_count, 23);
-  const auto boundary_rows = [&](const RelaxModel& model) {
+  const auto angle_rows = [&](const RelaxModel& model, RowKind kind) {
     const RowEvaluation ev = evaluate_rows(model, eps, RelaxVariables::strain, every_row());
     std::map<int, double> rows;
     for (size_t i = 0; i < ev.kinds.size(); ++i)
-      if (ev.kinds[i] == RowKind::boundary_angle) rows[ev.where[i]] = ev.residual[static_cast<int>(i)];
+      if (ev.kinds[i] == kind) rows[ev.where[i]] = ev.residual[static_cast<int>(i)];
     return rows;
   };
-  const std::map<int, double> in_paper = boundary_rows(paper), in_default = boundary_rows(standard);
+  const std::map<int, double> in_paper = angle_rows(paper, RowKind::boundary_angle);
+  const std::map<int, double> in_default = angle_rows(standard, RowKind::boundary_angle);
   ASSERT_FALSE(in_default.empty());
   ASSERT_EQ(in_paper.size(), in_default.size());
   for (const auto& [where, r] : in_default) EXPECT_NEAR(r - in_paper.at(where), 1e-3, 1e-12) << "row " << where;
+  // The interior vertices' rows keep 2 pi in both modes.
+  const std::map<int, double> interior_paper = angle_rows(paper, RowKind::developability);
+  const std::map<int, double> interior_default = angle_rows(standard, RowKind::developability);
+  ASSERT_FALSE(interior_default.empty());
+  for (const auto& [where, r] : interior_default) EXPECT_EQ(r, interior_paper.at(where)) << "row " << where;
 }
 
 // Eq. 9's margin: a face whose relaxed lengths keep 0.5 % of slack (l_i + l_j = 1.005 l_k) gets
@@ -315,7 +321,6 @@ TEST(relax_model, triangle_row_curvature_matches_differences_of_the_jacobian) {
             1e-5);
 }
 
-
 // With negative_kept below 1, each face's block loses that share of its negative curvature
 // (the damped step's inertia correction, docs/solver.md item 18): at 0 the term is positive
 // semidefinite, in between it is the affine mix of the two ends, and it only ever adds
@@ -355,6 +360,7 @@ TEST(relax_model, triangle_row_curvature_loses_the_asked_share_of_its_negative_t
   ASSERT_GT(scale, 0.0);
   EXPECT_LT(whole.minCoeff(), 0.0);
   EXPECT_GE(none.minCoeff(), 0.0);
+  EXPECT_GE((none - whole).minCoeff(), 0.0);  // only the negative terms lose anything
   EXPECT_LT((quarter - (0.75 * none + 0.25 * whole)).cwiseAbs().maxCoeff(), 1e-12 * scale);
 }
 

@@ -34,8 +34,8 @@ inline std::vector<std::uint8_t> held_bars(const RelaxModel& model) {
 constexpr double slack_strain = 1e-9;
 
 // How far one flatness row is from holding: |defect| at an interior vertex, the excess of a
-// boundary angle sum over 2 pi (eq. 8), the shortfall of a triangle inequality (eq. 9, with the
-// margin); 0 for other rows.
+// boundary angle sum over 2 pi less the model's boundary_angle_margin (eq. 8), the shortfall of
+// a triangle inequality (eq. 9, with the margin); 0 for other rows.
 inline double flatness_row_violation(RowKind kind, double residual) {
   if (kind == RowKind::developability) return std::abs(residual);
   if (kind == RowKind::boundary_angle) return std::max(0.0, residual);

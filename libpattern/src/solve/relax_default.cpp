@@ -281,7 +281,7 @@ class DefaultSolve {
   std::optional<SavedIterate> saved;
   int next_stall_check = 0;
   int non_finite_steps = 0;
-  size_t rung = 0;
+  size_t rung = 0;  // the curvature_ladder share the last step was solved with (damped_step)
   double grad_scale = -1;         // |gradient|_inf at the first KKT iteration
   bool steps_not_finite = false;  // the going-on from a saved iterate ended so
 };
@@ -720,13 +720,15 @@ void DefaultSolve::solve_step(Step& s) {
 // where the matrix is refused, from iteration 20 to 110 (125 in all, 55 raises). All the
 // negative curvature taken out at once let the damping fall to its floor, but left the steps 40
 // times the curvature the whole Hessian has along them (114 iterations); with the ladder, 92
-// (docs/solver.md item 18; 89 with item 19's boundary angle margin). Not above damping 1e-2: the liner scene enters the KKT phase at
-// damping 160 with the penalty phase's multipliers, and there the ladder cut all the curvature
-// from its second KKT iteration on, the line search cut the steps to 1/512, and the solve ended
-// at another optimum, 25 % higher, after 377 iterations. An iteration starts one rung above
-// where the last one ended, and a step solved again within it (a row joined) where the last
-// solve ended, so that refusals are not paid again every time. A retry's bound pivoting goes on from
-// the set the refused attempt reached: started again from the iteration's set, the
+// (docs/solver.md item 18; 89 with item 19's boundary angle margin). Not above damping 1e-2:
+// the liner scene enters the KKT phase at damping 160 with the penalty phase's multipliers,
+// and there the ladder cut all the curvature from its second KKT iteration on, the line search
+// cut the steps to 1/512, and the solve ended at another optimum, 25 % higher, after 377
+// iterations. An iteration at damping up to 1e-2 starts one rung above where the last one
+// ended (above it, with the whole curvature), and a step solved again within it (a row joined)
+// where the last solve ended, so that refusals are not paid again every time; a joined row
+// that leaves again (below) takes its rungs with it. A retry's bound pivoting goes
+// on from the set the refused attempt reached: started again from the iteration's set, the
 // benchmark's 16 real-mesh cases took 442 iterations instead of 453 but 129 s of CPU instead
 // of 111, the knee sleeve with one anchor 21.7 s instead of 10.1.
 //
@@ -749,7 +751,7 @@ void DefaultSolve::solve_step(Step& s) {
 // violation (DefaultSolve::merit).
 Step DefaultSolve::damped_step(int it) {
   int qp_solves = 0, raises = 0, cuts = 0;
-  size_t start_rung = rung > 0 && !penalty_phase ? rung - 1 : 0;
+  size_t start_rung = rung > 0 && !penalty_phase && damping <= curvature_cut_damping ? rung - 1 : 0;
   const auto solve_damped = [&] {
     size_t k = start_rung;
     Step s = linearise(it, curvature_ladder[k]);
@@ -783,6 +785,7 @@ Step DefaultSolve::damped_step(int it) {
     const Constraints con_before = con;
     const std::vector<std::uint8_t> at_bound_before = at_bound;
     const double damping_before = damping;
+    const size_t rung_before = start_rung;
     sticky.insert(*row);
     con = constraints_at(eps);
     Step with_row = solve_damped();
@@ -796,6 +799,7 @@ Step DefaultSolve::damped_step(int it) {
       con = con_before;
       at_bound = at_bound_before;
       damping = damping_before;
+      rung = start_rung = rung_before;
       s = solve_damped();
       break;
     }

@@ -167,7 +167,8 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
 // Sum over angle rows r of multipliers[r] * (Hessian of row r's angle sum by eps), #bars by
 // #bars, in strain variables: the constraint-curvature term of the Lagrangian's Hessian that
 // Gauss-Newton leaves out. `multipliers` has one entry per model.angle_rows (0 for rows that are
-// not constraints).
+// not constraints). With `negative_kept` below 1, each face's 3 x 3 block keeps only that share of
+// its negative eigenvalues (0: the block's positive semidefinite part; docs/solver.md item 18).
 Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eigen::VectorXd& eps,
                                               const std::vector<double>& multipliers,
                                               double negative_kept = 1.0);
@@ -175,7 +176,8 @@ Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eig
 // The same term for triangle rows, which is diagonal: a side's rest length l / (1 + eps) has
 // second derivative 2 l / (1 + eps)^3. Adds multiplier * coefficient * that to `diagonal` for
 // each (face, multiplier) of `rows`, in their order, the coefficients those of the face's row
-// in evaluate_rows (1, 1 and -(1 + triangle_margin) on its longest side).
+// in evaluate_rows (1, 1 and -(1 + triangle_margin) on its longest side); a negative term times
+// `negative_kept`.
 void add_triangle_row_curvature(const RelaxModel& model, const Eigen::VectorXd& eps,
                                 const std::vector<std::pair<int, double>>& rows, Eigen::VectorXd& diagonal,
                                 double negative_kept = 1.0);
