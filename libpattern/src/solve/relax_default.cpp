@@ -114,7 +114,8 @@ struct Step {
   SpMat hl;    // the Lagrangian's Hessian, damped
   double gscale = 0;
   double rho = 0;
-  SpMat m0;  // hl + rho G^T G
+  SpMat gtg;  // G^T G
+  SpMat m0;   // hl + rho G^T G
   SpMat gt;
   Vec delta;
   bool factorised = true;
@@ -190,7 +191,8 @@ class DefaultSolve {
   bool project_flat(Vec& e, Constraints& c);
   void enter_interior_point(int it, double lift, double theta);
   // The steps of one iteration, in order.
-  Step linearise(int it, double negative_kept);
+  Step linearise(int it);
+  void assemble(Step& s, double negative_kept);
   Vec solve_free(Vec v);
   void schur_solve(const Step& s, const Vec& rhs, Vec& x);
   bool solve_with_held(Step& s);
@@ -551,22 +553,33 @@ void DefaultSolve::enter_interior_point(int it, double lift, double theta) {
   rejections_in_a_row = 0;
 }
 
-// The gradient, the damped Hessian of the Lagrangian and the matrix M = H_L + rho G^T G at eps.
-Step DefaultSolve::linearise(int it, double negative_kept) {
+// The gradient, the flatness rows' penalty rho G^T G and G^T at eps: what does not change while
+// damped_step tries dampings and curvature shares (assemble).
+Step DefaultSolve::linearise(int it) {
   Step s;
   s.it = it;
   s.pen = penalty_phase;
-  const bool pen = s.pen;
   // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
   s.grad = a_t * (w2.asDiagonal() * (a * eps - t)) + ridge * (eps - start_eps);
-  Vec& grad = s.grad;
-  Vec barrier_diag = Vec::Zero(nb);
   if (barrier)
     for (int b = 0; b < nb; ++b)
-      if (!fixed[b]) {
-        grad[b] -= barrier_mu() / eps[b];
-        barrier_diag[b] = bound_dual[b] / eps[b];
-      }
+      if (!fixed[b]) s.grad[b] -= barrier_mu() / eps[b];
+  s.gtg = SpMat(con.g.transpose()) * con.g;
+  double gscale = 0;
+  for (int b = 0; b < nb; ++b) gscale += s.gtg.coeff(b, b);
+  gscale = gscale > 0 ? gscale / nb : 1.0;
+  s.gscale = gscale;
+  if (rho_p < 0) rho_p = 1e2 * scale / gscale;
+  s.rho = s.pen ? rho_p : 1e6 * scale / gscale;
+  s.gt = con.g.transpose();
+  return s;
+}
+
+// The damped Hessian of the Lagrangian, with `negative_kept` of the flatness rows' negative
+// curvature, and the matrix M = H_L + rho G^T G, at the current damping; the multipliers start
+// from the last step's.
+void DefaultSolve::assemble(Step& s, double negative_kept) {
+  const bool pen = s.pen;
   s.lambda = Vec::Zero(con.c.size());
   Vec& lambda = s.lambda;
   for (int i = 0; i < con.c.size(); ++i) {
@@ -581,7 +594,8 @@ Step DefaultSolve::linearise(int it, double negative_kept) {
   s.hl = pen ? SpMat(h) : SpMat(h + angle_sum_hessian(model, eps, row_multiplier, negative_kept));
   SpMat& hl = s.hl;
   Vec diag = Vec::Zero(nb);
-  for (int b = 0; b < nb; ++b) diag[b] = damping * (hdiag[b] + scale) + barrier_diag[b];
+  for (int b = 0; b < nb; ++b)
+    diag[b] = damping * (hdiag[b] + scale) + (barrier && !fixed[b] ? bound_dual[b] / eps[b] : 0.0);
   // The triangle rows' curvature (the last step's multipliers, as for the angle rows): without
   // it the end of a solve with binding triangle rows was linear (docs/solver.md item 16).
   if (!pen) {
@@ -592,17 +606,8 @@ Step DefaultSolve::linearise(int it, double negative_kept) {
   }
   for (int b = 0; b < nb; ++b) hl.coeffRef(b, b) += diag[b];
   hl.makeCompressed();
-  const SpMat gtg = SpMat(con.g.transpose()) * con.g;
-  double gscale = 0;
-  for (int b = 0; b < nb; ++b) gscale += gtg.coeff(b, b);
-  gscale = gscale > 0 ? gscale / nb : 1.0;
-  s.gscale = gscale;
-  if (rho_p < 0) rho_p = 1e2 * scale / gscale;
-  s.rho = pen ? rho_p : 1e6 * scale / gscale;
-  s.m0 = hl + s.rho * gtg;
+  s.m0 = hl + s.rho * s.gtg;
   s.m0.makeCompressed();
-  s.gt = con.g.transpose();
-  return s;
 }
 
 // With the current factorisation of M (held bars eliminated).
@@ -716,8 +721,8 @@ void DefaultSolve::solve_step(Step& s) {
 // ladder, or above that damping, the damping rises by 10. Each time the step is solved again
 // within the iteration (IPOPT's inertia correction), up to the damping's cap of 1e8;
 // recover_unfactorised gives up beyond it. The damping alone held back every direction to cure
-// the few of negative curvature: on the tights at 16 mm it sat at 1e-3 to 1e-2, just above
-// where the matrix is refused, from iteration 20 to 110 (125 in all, 55 raises). All the
+// the few of negative curvature: on the tights at 16 mm it sat mostly at 1e-3 to 1e-2, just
+// above where the matrix is refused (54 of iterations 20 to 110; 125 in all, 55 raises). All the
 // negative curvature taken out at once let the damping fall to its floor, but left the steps 40
 // times the curvature the whole Hessian has along them (114 iterations); with the ladder, 92
 // (docs/solver.md item 18; 89 with item 19's boundary angle margin). Not above damping 1e-2:
@@ -754,22 +759,23 @@ Step DefaultSolve::damped_step(int it) {
   size_t start_rung = rung > 0 && !penalty_phase && damping <= curvature_cut_damping ? rung - 1 : 0;
   const auto solve_damped = [&] {
     size_t k = start_rung;
-    Step s = linearise(it, curvature_ladder[k]);
-    solve_step(s);
-    qp_solves += s.rec.qp_solves;
-    while (!s.factorised && !s.pen && k + 1 < curvature_ladder.size() && damping <= curvature_cut_damping &&
-           !deadline.passed()) {
-      s = linearise(it, curvature_ladder[++k]);
+    Step s = linearise(it);
+    const auto attempt = [&] {
+      assemble(s, curvature_ladder[k]);
       solve_step(s);
       qp_solves += s.rec.qp_solves;
+    };
+    attempt();
+    while (!s.factorised && !s.pen && k + 1 < curvature_ladder.size() && damping <= curvature_cut_damping &&
+           !deadline.passed()) {
+      ++k;
+      attempt();
       ++cuts;
     }
     rung = start_rung = k;
     while (!s.factorised && damping < 1e8 && !deadline.passed()) {
       damping = std::min(std::max(damping * 10.0, 1e-10), 1e8);
-      s = linearise(it, curvature_ladder[k]);
-      solve_step(s);
-      qp_solves += s.rec.qp_solves;
+      attempt();
       ++raises;
     }
     s.rec.curvature_kept = curvature_ladder[k];
@@ -947,7 +953,6 @@ void DefaultSolve::set_merit_penalty(Step& s) {
 double DefaultSolve::merit(const Step& s, double f, const Constraints& k) const {
   return s.pen ? f + 0.5 * s.rho * k.c.squaredNorm() : f + nu * violations(k).lpNorm<1>();
 }
-
 
 // The ratio test of a primal active-set method (Nocedal and Wright, 16.5): the largest step
 // length in (0, 1] at which no inequality row outside the working set is violated to first
