@@ -348,7 +348,7 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         // factorisations, and the cuts of the flatness rows' negative curvature and the steps
         // taken with some of it cut (docs/solver.md items 5, 10, 15 and 18).
         int qp_max = 0, qp_total = 0, blocked = 0, cut = 0, corrected = 0, raises = 0, joined = 0, curvature_cuts = 0,
-            convexified = 0;
+            curvature_cut_steps = 0;
         for (const RelaxIteration& h : r.history) {
           qp_max = std::max(qp_max, h.qp_solves);
           qp_total += h.qp_solves;
@@ -358,7 +358,7 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
           raises += h.damping_raises;
           joined += h.rows_joined;
           curvature_cuts += h.curvature_cuts;
-          convexified += h.curvature_kept < 1;
+          curvature_cut_steps += h.curvature_kept < 1;
         }
         row["qp_solves_max"] = qp_max;
         row["qp_solves_total"] = qp_total;
@@ -368,7 +368,7 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
         row["damping_raises"] = raises;
         row["rows_joined"] = joined;
         row["curvature_cuts"] = curvature_cuts;
-        row["steps_with_curvature_cut"] = convexified;
+        row["steps_with_curvature_cut"] = curvature_cut_steps;
         if (!r.history.empty() && r.history.back().stationarity >= 0)
           row["final_stationarity"] = number(r.history.back().stationarity);
         row["metrics"] = garment_metrics(r);

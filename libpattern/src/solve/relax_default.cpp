@@ -117,6 +117,11 @@ struct Step {
   SpMat gtg;  // G^T G
   SpMat m0;   // hl + rho G^T G
   SpMat gt;
+  // The last step's multipliers of the working set's rows, and the flatness rows' curvature
+  // they weight (linearise; not in the penalty phase).
+  Vec last_lambda;
+  AngleSumCurvature angle_curvature;
+  std::vector<std::pair<int, double>> triangle_rows;  // (face, multiplier)
   Vec delta;
   bool factorised = true;
   bool qp_solved = true;  // bound pivoting found the QP's solution within its cap
@@ -553,8 +558,9 @@ void DefaultSolve::enter_interior_point(int it, double lift, double theta) {
   rejections_in_a_row = 0;
 }
 
-// The gradient, the flatness rows' penalty rho G^T G and G^T at eps: what does not change while
-// damped_step tries dampings and curvature shares (assemble).
+// The gradient, the flatness rows' penalty rho G^T G and G^T, the last step's multipliers and
+// the flatness rows' curvature at eps: what does not change while damped_step tries dampings
+// and curvature shares (assemble).
 Step DefaultSolve::linearise(int it) {
   Step s;
   s.it = it;
@@ -564,14 +570,32 @@ Step DefaultSolve::linearise(int it) {
   if (barrier)
     for (int b = 0; b < nb; ++b)
       if (!fixed[b]) s.grad[b] -= barrier_mu() / eps[b];
-  s.gtg = SpMat(con.g.transpose()) * con.g;
+  s.gt = con.g.transpose();
+  s.gtg = s.gt * con.g;
   double gscale = 0;
   for (int b = 0; b < nb; ++b) gscale += s.gtg.coeff(b, b);
   gscale = gscale > 0 ? gscale / nb : 1.0;
   s.gscale = gscale;
   if (rho_p < 0) rho_p = 1e2 * scale / gscale;
   s.rho = s.pen ? rho_p : 1e6 * scale / gscale;
-  s.gt = con.g.transpose();
+  s.last_lambda = Vec::Zero(con.c.size());
+  for (int i = 0; i < con.c.size(); ++i) {
+    auto f = multipliers.find(con.keys[i]);
+    if (f != multipliers.end()) s.last_lambda[i] = f->second;
+  }
+  if (!s.pen) {
+    // The constraints' curvature (the multipliers times the angle sums' Hessians): without it
+    // the steps along the flat manifold converge only linearly.
+    std::vector<double> row_multiplier(model.angle_rows.size(), 0.0);
+    for (int i = 0; i < con.c.size(); ++i)
+      if (con.keys[i].kind != RowKind::triangle) row_multiplier[con.keys[i].where] = s.last_lambda[i];
+    s.angle_curvature = angle_sum_curvature(model, eps, row_multiplier);
+    // The triangle rows' curvature, likewise: without it the end of a solve with binding
+    // triangle rows was linear (docs/solver.md item 16).
+    for (int i = 0; i < con.c.size(); ++i)
+      if (con.keys[i].kind == RowKind::triangle && s.last_lambda[i] != 0)
+        s.triangle_rows.emplace_back(con.keys[i].where, s.last_lambda[i]);
+  }
   return s;
 }
 
@@ -579,31 +603,13 @@ Step DefaultSolve::linearise(int it) {
 // curvature, and the matrix M = H_L + rho G^T G, at the current damping; the multipliers start
 // from the last step's.
 void DefaultSolve::assemble(Step& s, double negative_kept) {
-  const bool pen = s.pen;
-  s.lambda = Vec::Zero(con.c.size());
-  Vec& lambda = s.lambda;
-  for (int i = 0; i < con.c.size(); ++i) {
-    auto f = multipliers.find(con.keys[i]);
-    if (f != multipliers.end()) lambda[i] = f->second;
-  }
-  // The constraints' curvature (the multipliers times the angle sums' Hessians): without it
-  // the steps along the flat manifold converge only linearly.
-  std::vector<double> row_multiplier(model.angle_rows.size(), 0.0);
-  for (int i = 0; i < con.c.size(); ++i)
-    if (con.keys[i].kind != RowKind::triangle) row_multiplier[con.keys[i].where] = lambda[i];
-  s.hl = pen ? SpMat(h) : SpMat(h + angle_sum_hessian(model, eps, row_multiplier, negative_kept));
+  s.lambda = s.last_lambda;
+  s.hl = s.pen ? SpMat(h) : SpMat(h + assemble_curvature(s.angle_curvature, negative_kept));
   SpMat& hl = s.hl;
   Vec diag = Vec::Zero(nb);
   for (int b = 0; b < nb; ++b)
     diag[b] = damping * (hdiag[b] + scale) + (barrier && !fixed[b] ? bound_dual[b] / eps[b] : 0.0);
-  // The triangle rows' curvature (the last step's multipliers, as for the angle rows): without
-  // it the end of a solve with binding triangle rows was linear (docs/solver.md item 16).
-  if (!pen) {
-    std::vector<std::pair<int, double>> triangle_rows;
-    for (int i = 0; i < con.c.size(); ++i)
-      if (con.keys[i].kind == RowKind::triangle && lambda[i] != 0) triangle_rows.emplace_back(con.keys[i].where, lambda[i]);
-    add_triangle_row_curvature(model, eps, triangle_rows, diag, negative_kept);
-  }
+  if (!s.pen) add_triangle_row_curvature(model, eps, s.triangle_rows, diag, negative_kept);
   for (int b = 0; b < nb; ++b) hl.coeffRef(b, b) += diag[b];
   hl.makeCompressed();
   s.m0 = hl + s.rho * s.gtg;

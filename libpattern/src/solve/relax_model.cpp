@@ -537,15 +537,15 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
   return out;
 }
 
-Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eigen::VectorXd& eps,
-                                              const std::vector<double>& multipliers, double negative_kept) {
+AngleSumCurvature angle_sum_curvature(const RelaxModel& model, const Eigen::VectorXd& eps,
+                                      const std::vector<double>& multipliers) {
   // Per face: the weight of each corner's angle (the multiplier of its vertex's row).
   std::vector<std::array<double, 3>> corner_weight(model.face_bars.size(), {0.0, 0.0, 0.0});
   for (size_t r = 0; r < model.angle_rows.size(); ++r)
     if (multipliers[r] != 0)
       for (const auto& [f, c] : model.angle_rows[r].corners) corner_weight[f][c] += multipliers[r];
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(9 * model.face_bars.size());
+  AngleSumCurvature out;
+  out.bar_count = model.bar_count;
   for (size_t f = 0; f < model.face_bars.size(); ++f) {
     const auto& cw = corner_weight[f];
     if (cw[0] == 0 && cw[1] == 0 && cw[2] == 0) continue;
@@ -588,6 +588,17 @@ Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eig
         block(i, j) = 0.5 * (hl[i][j] + hl[j][i]) * dl[i] * dl[j];
         if (i == j) block(i, j) += g0[i] * d2l[i];
       }
+    out.bars.push_back(fb);
+    out.blocks.push_back(block);
+  }
+  return out;
+}
+
+Eigen::SparseMatrix<double> assemble_curvature(const AngleSumCurvature& curvature, double negative_kept) {
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(9 * curvature.blocks.size());
+  for (size_t f = 0; f < curvature.blocks.size(); ++f) {
+    Eigen::Matrix3d block = curvature.blocks[f];
     if (negative_kept != 1.0) {
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> parts(block);
       Eigen::Vector3d kept = parts.eigenvalues();
@@ -595,12 +606,18 @@ Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eig
         if (kept[k] < 0) kept[k] *= negative_kept;
       block = parts.eigenvectors() * kept.asDiagonal() * parts.eigenvectors().transpose();
     }
+    const auto& fb = curvature.bars[f];
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) t.emplace_back(fb[i], fb[j], block(i, j));
   }
-  Eigen::SparseMatrix<double> out(model.bar_count, model.bar_count);
+  Eigen::SparseMatrix<double> out(curvature.bar_count, curvature.bar_count);
   out.setFromTriplets(t.begin(), t.end());
   return out;
+}
+
+Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eigen::VectorXd& eps,
+                                              const std::vector<double>& multipliers, double negative_kept) {
+  return assemble_curvature(angle_sum_curvature(model, eps, multipliers), negative_kept);
 }
 
 void add_triangle_row_curvature(const RelaxModel& model, const Eigen::VectorXd& eps,

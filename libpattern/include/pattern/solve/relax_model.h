@@ -32,7 +32,7 @@ enum class RowKind {
   pressure,        // eq. 14: pressure at a pressure anchor minus its target
   strain_anchor,   // eps of a bar at a strain anchor minus its target
   developability,  // eq. 15: angle sum of relaxed lengths minus 2 pi at an interior vertex
-  boundary_angle,  // eq. 8 violated: angle sum minus (2 pi - boundary_angle_margin) at a boundary vertex (active set)
+  boundary_angle,  // eq. 8 violated: angle sum minus (2 pi - margin) at a boundary vertex (active set)
   triangle,        // eq. 16: l0_i + l0_j - l0_k - margin * l0_k for the longest side k (active set)
   sewn,            // eq. 17: x_b of a sewn bar (root variables only)
   damping,         // eq. 18: delta_b = 0, residual 0 (root variables only)
@@ -167,8 +167,19 @@ RowEvaluation evaluate_rows(const RelaxModel& model, const Eigen::VectorXd& valu
 // Sum over angle rows r of multipliers[r] * (Hessian of row r's angle sum by eps), #bars by
 // #bars, in strain variables: the constraint-curvature term of the Lagrangian's Hessian that
 // Gauss-Newton leaves out. `multipliers` has one entry per model.angle_rows (0 for rows that are
-// not constraints). With `negative_kept` below 1, each face's 3 x 3 block keeps only that share of
-// its negative eigenvalues (0: the block's positive semidefinite part; docs/solver.md item 18).
+// not constraints). It is a sum of 3 x 3 blocks, one per face with a weighted corner, kept
+// apart so that a share of their negative curvature can be cut without computing them again.
+struct AngleSumCurvature {
+  int bar_count = 0;
+  std::vector<std::array<int, 3>> bars;  // each block's face bars
+  std::vector<Eigen::Matrix3d> blocks;
+};
+AngleSumCurvature angle_sum_curvature(const RelaxModel& model, const Eigen::VectorXd& eps,
+                                      const std::vector<double>& multipliers);
+// The blocks summed, each keeping only `negative_kept` of its negative eigenvalues (0: its
+// positive semidefinite part; docs/solver.md item 18).
+Eigen::SparseMatrix<double> assemble_curvature(const AngleSumCurvature& curvature, double negative_kept = 1.0);
+// angle_sum_curvature, assembled.
 Eigen::SparseMatrix<double> angle_sum_hessian(const RelaxModel& model, const Eigen::VectorXd& eps,
                                               const std::vector<double>& multipliers,
                                               double negative_kept = 1.0);
