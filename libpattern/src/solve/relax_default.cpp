@@ -94,6 +94,16 @@ Vec violations(const Constraints& k) {
 
 double largest_violation(const Constraints& k) { return k.c.size() ? violations(k).lpNorm<Eigen::Infinity>() : 0.0; }
 
+// What a row that joins the working set within an iteration changes, to be put back should the
+// step it gives break down (DefaultSolve::damped_step).
+struct WorkingSet {
+  Constraints con;
+  std::vector<std::uint8_t> at_bound;
+  std::set<ConstraintKey> sticky;
+  double damping = 0;
+  size_t rung = 0;
+};
+
 // The active set's stalled flat iterate, which the interior-point method goes on from; the
 // answer should that not do better.
 struct SavedIterate {
@@ -203,6 +213,8 @@ class DefaultSolve {
   bool solve_with_held(Step& s);
   void solve_step(Step& s);
   Step damped_step(int it);
+  WorkingSet working_set() const { return {con, at_bound, sticky, damping, rung}; }
+  void restore(const WorkingSet& w);
   RowCrossing first_row_crossed(const Step& s, bool free_only) const;
   void measure_stationarity(Step& s);
   void describe_iterate(Step& s);
@@ -288,7 +300,7 @@ class DefaultSolve {
   std::optional<SavedIterate> saved;
   int next_stall_check = 0;
   int non_finite_steps = 0;
-  size_t rung = 0;  // the curvature_ladder share the last step was solved with (damped_step)
+  size_t rung = 0;  // the curvature_ladder share the last solve ended with, where the next starts (damped_step)
   double grad_scale = -1;         // |gradient|_inf at the first KKT iteration
   bool steps_not_finite = false;  // the going-on from a saved iterate ended so
 };
@@ -762,9 +774,9 @@ void DefaultSolve::solve_step(Step& s) {
 // violation (DefaultSolve::merit).
 Step DefaultSolve::damped_step(int it) {
   int qp_solves = 0, raises = 0, cuts = 0;
-  size_t start_rung = rung > 0 && !penalty_phase && damping <= curvature_cut_damping ? rung - 1 : 0;
+  rung = rung > 0 && !penalty_phase && damping <= curvature_cut_damping ? rung - 1 : 0;
   const auto solve_damped = [&] {
-    size_t k = start_rung;
+    size_t k = rung;
     Step s = linearise(it);
     const auto attempt = [&] {
       assemble(s, curvature_ladder[k]);
@@ -778,7 +790,7 @@ Step DefaultSolve::damped_step(int it) {
       attempt();
       ++cuts;
     }
-    rung = start_rung = k;
+    rung = k;
     while (!s.factorised && damping < 1e8 && !deadline.passed()) {
       damping = std::min(std::max(damping * 10.0, 1e-10), 1e8);
       attempt();
@@ -794,10 +806,7 @@ Step DefaultSolve::damped_step(int it) {
   while (joined_rows.size() < max_rows_joined && !s.pen && !barrier && usable(s) && s.qp_solved && !deadline.passed()) {
     const std::optional<ConstraintKey> row = first_row_crossed(s, true).row;
     if (!row) break;
-    const Constraints con_before = con;
-    const std::vector<std::uint8_t> at_bound_before = at_bound;
-    const double damping_before = damping;
-    const size_t rung_before = start_rung;
+    const WorkingSet before = working_set();
     sticky.insert(*row);
     con = constraints_at(eps);
     Step with_row = solve_damped();
@@ -807,11 +816,7 @@ Step DefaultSolve::damped_step(int it) {
       break;
     }
     if (!usable(with_row) || with_row.delta.norm() > 10.0 * first_length) {
-      sticky.erase(*row);
-      con = con_before;
-      at_bound = at_bound_before;
-      damping = damping_before;
-      rung = start_rung = rung_before;
+      restore(before);
       s = solve_damped();
       break;
     }
@@ -824,6 +829,14 @@ Step DefaultSolve::damped_step(int it) {
   s.rec.damping_raises = raises;
   s.rec.curvature_cuts = cuts;
   return s;
+}
+
+void DefaultSolve::restore(const WorkingSet& w) {
+  con = w.con;
+  at_bound = w.at_bound;
+  sticky = w.sticky;
+  damping = w.damping;
+  rung = w.rung;
 }
 
 // First-order optimality of the current iterate, relative to the gradient at the first KKT
@@ -980,21 +993,22 @@ RowCrossing DefaultSolve::first_row_crossed(const Step& s, bool free_only) const
   RowCrossing first;
   if (con.inactive_c.size() == 0) return first;
   const Vec rate = con.inactive_g * s.delta;
-  const SpMat gt = free_only ? SpMat(con.inactive_g.transpose()) : SpMat();
+  // Each row's squared gradient, whole and on the free bars.
+  Vec whole, on_free_bars;
+  if (free_only) {
+    const SpMat squared = con.inactive_g.cwiseAbs2();
+    Vec free_bar = Vec::Zero(nb);
+    for (int b = 0; b < nb; ++b) free_bar[b] = held(b) ? 0.0 : 1.0;
+    whole = squared * Vec::Ones(nb);
+    on_free_bars = squared * free_bar;
+  }
   for (int i = 0; i < rate.size(); ++i) {
     // Boundary angle rows hold at c <= 0, triangle rows at r >= 0.
     const bool triangle = con.inactive_keys[i].kind == RowKind::triangle;
     const double room = triangle ? con.inactive_c[i] : -con.inactive_c[i];
     const double towards = triangle ? -rate[i] : rate[i];
     if (!(towards > 0 && room >= 0 && room < first.alpha * towards)) continue;
-    if (free_only) {
-      double whole = 0, on_free_bars = 0;
-      for (SpMat::InnerIterator e(gt, i); e; ++e) {
-        whole += e.value() * e.value();
-        if (!held(static_cast<int>(e.row()))) on_free_bars += e.value() * e.value();
-      }
-      if (!(on_free_bars > 0 && on_free_bars >= 0.01 * whole)) continue;
-    }
+    if (free_only && !(on_free_bars[i] > 0 && on_free_bars[i] >= 0.01 * whole[i])) continue;
     first.alpha = room / towards;
     first.row = con.inactive_keys[i];
   }
