@@ -164,8 +164,11 @@ TEST(relax_default, free_nearly_developable_piece_converges_without_switching_on
 // steps stopped being finite and Gauss-Newton on flatness alone made the last finite iterate
 // flat; on the AMD EPYC of the fourteenth session the damping rises to its cap in iteration 16
 // and neither the conformal flattening nor Gauss-Newton gets it flat (1.3e-3 rad; 9.8e-4 from
-// the 3D surface too). Either way: no exception, finite, tensile, the seams unstretched, and an
-// answer that is flat or a warning that says it is not.
+// the 3D surface too). Since the eighteenth session, which keeps no multipliers from steps that
+// do not balance the gradient, it switches to the interior-point method at iteration 13 and
+// gives up at 41, its steps cut to nothing, again 1.3e-3 rad from flat. Either way: no
+// exception, finite, tensile, the seams unstretched, and an answer that is flat or a warning
+// that says it is not.
 TEST(relax_default, sewn_saddle_whose_steps_keep_breaking_down_gets_a_finite_tensile_answer_not_an_error) {
   SaddleSpec spec;
   spec.size = 50;
@@ -176,8 +179,11 @@ TEST(relax_default, sewn_saddle_whose_steps_keep_breaking_down_gets_a_finite_ten
   ASSERT_NO_THROW(r = relax_lengths(g, {}));
   expect_all_finite(r);
   EXPECT_FALSE(r.converged);
-  EXPECT_TRUE(warns(r, "steps were not finite") || warns(r, "could not be factorised"))
+  EXPECT_TRUE(warns(r, "steps were not finite") || warns(r, "could not be factorised") ||
+              warns(r, "steps were cut to under 1e-6 of their length"))
       << "the breakdown must be reported";
+  // Its steps die out far from flat: the solve must end, not run to the iteration cap.
+  EXPECT_LT(r.iterations, RelaxOptions{}.max_iterations);
   const bool said_not_flat = warns(r, "the pattern will not lie flat exactly");
   for (size_t p = 0; p < g.pieces.size(); ++p) {
     if (!said_not_flat) EXPECT_LE(r.pieces[p].metrics.E_theta_max, 1e-9) << g.pieces[p].name;

@@ -238,6 +238,7 @@ class DefaultSolve {
   void record_without_step(RelaxIteration& rec, int it);
   Next converge(const Step& s, const LineSearch& ls);
   Next handle_stall(const Step& s);
+  Next give_up_without_progress(const Step& s);
   void restore_saved();
 
   const RelaxModel& model;
@@ -348,6 +349,7 @@ void DefaultSolve::run(bool cap_start) {
     record(s.rec, s.it);
     next = converge(s, ls);
     if (next == Next::go_on) next = handle_stall(s);
+    if (next == Next::go_on) next = give_up_without_progress(s);
     if (next == Next::stop) break;
   }
   restore_saved();
@@ -1148,8 +1150,13 @@ void DefaultSolve::take_step(Step& s, LineSearch& ls) {
   if (!ct.has_gradient) ct = constraints_at(trial);  // before the working set below changes
   multipliers.clear();
   sticky.clear();
+  // The multipliers of a step that do not balance the gradient (the breakdown rule's
+  // stationarity above 1e6) are not kept: they would weight the next iteration's flatness
+  // curvature and start its multiplier solve. Kept, at 1e9 to 1e157, they made the curvature
+  // too large for any damping up to 1e8 to factorise (docs/solver.md item 20).
+  const bool balanced = pen || rec.stationarity <= 1e6;
   for (int i = 0; i < con.c.size(); ++i) {
-    multipliers[con.keys[i]] = lambda[i];
+    if (balanced) multipliers[con.keys[i]] = lambda[i];
     // Boundary angle rows are g <= 0, binding with lambda >= 0; triangle rows are r >= 0,
     // binding with lambda <= 0.
     const double sign = con.keys[i].kind == RowKind::boundary_angle ? 1.0 : -1.0;
@@ -1333,6 +1340,28 @@ Next DefaultSolve::handle_stall(const Step& s) {
     }
   }
   return Next::go_on;
+}
+
+// In the interior-point mode no bar is on the bound, so no exchange is left to try: where the
+// line search has cut every step of the last stall_window iterations to under 1e-6 of its
+// length and the lengths are still not flat, the solve has stopped short of flatness. It gives
+// up, as where no damping factorises, so that relax_lengths solves again from the capped start
+// and the answer is made flat where it can be. Measured on the sewn saddles with 12 mm edges
+// (docs/solver.md item 20): with the multipliers of unbalanced steps no longer
+// kept, 25 of 120 ran to the 500-iteration cap this way, at stationarities of 1e18 to 1e20 and
+// step lengths of 1e-12 to 1e-10.
+Next DefaultSolve::give_up_without_progress(const Step& s) {
+  const int n = static_cast<int>(result.history.size());
+  if (!barrier || s.pen || flat_enough(con) || n < stall_window || result.interior_point_from > n - stall_window)
+    return Next::go_on;
+  for (auto entry = result.history.end() - stall_window; entry != result.history.end(); ++entry)
+    if (entry->step_length >= 1e-6) return Next::go_on;
+  result.warnings.push_back("default mode: the interior-point method's steps were cut to under 1e-6 of their length for " +
+                            std::to_string(stall_window) + " iterations in a row with the lengths not flat (largest " +
+                            "violation " + format_number(largest_violation(con)) + " rad); stopped at iteration " +
+                            std::to_string(s.it + 1));
+  gave_up = true;
+  return Next::stop;
 }
 
 // Where going on from the stalled iterate failed, that iterate is the answer, unless the
