@@ -28,7 +28,7 @@ target_compile_definitions(bench_acceptance PRIVATE PATTERN_SHARED_MESHES="${PRO
 set_target_properties(bench_acceptance PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 
 # Default mode's robustness over a family of hard garments, sewn saddle pairs with one strain
-# anchor (docs/solver.md, "The sewn saddle sweep").
+# anchor (docs/performance.md, "Default mode on hard garments").
 add_executable(bench_sewn_saddles bench_sewn_saddles.cpp)
 target_link_libraries(bench_sewn_saddles PRIVATE pattern)
 target_include_directories(bench_sewn_saddles PRIVATE "${PATTERN_TEST_FIXTURES}")

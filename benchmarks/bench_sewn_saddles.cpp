@@ -4,7 +4,7 @@
 // would need compression under the seams; which of them the active set solves, which switch to
 // the interior-point method, and which end unconverged or not flat is not smooth in the
 // curvature, the strain or the anchor's place, and it moves with rounding (docs/solver.md,
-// "The sewn saddle sweep"). A change to the solver's safeguards is judged on the whole family,
+// "Eighteenth session" and item 20; docs/performance.md explains the fields). A change to the solver's safeguards is judged on the whole family,
 // not on the one garment a test holds: this is the instrument.
 //
 // Usage: bench_sewn_saddles [--edges 8,10,12,15] [--curvatures 0.001,0.0015,0.002,0.0025,0.003,0.004]
@@ -79,7 +79,7 @@ Args parse_args(int argc, char** argv) {
       std::cout << "bench_sewn_saddles [--edges 8,10,12,15] [--curvatures 0.001,0.0015,0.002,0.0025,0.003,0.004]\n"
                    "                   [--strains 0.02,0.03,0.05,0.08,0.12] [--positions 0,10,20,30]\n"
                    "                   [--time-limit 60] [--out sewn_saddles.json]\n"
-                   "docs/solver.md (\"The sewn saddle sweep\") explains the family and the fields.\n";
+                   "docs/performance.md (\"Default mode on hard garments\") explains the fields.\n";
       std::exit(0);
     } else if (a == "--edges") {
       args.edges = numbers(a, value(), false);
@@ -90,7 +90,14 @@ Args parse_args(int argc, char** argv) {
     } else if (a == "--positions") {
       args.positions = numbers(a, value(), true);
     } else if (a == "--time-limit") {
-      args.time_limit = std::max(1, static_cast<int>(numbers(a, value(), false).front()));
+      const std::string text = value();
+      try {
+        size_t used = 0;
+        args.time_limit = std::stoi(text, &used);
+        if (used != text.size() || args.time_limit < 1) throw std::invalid_argument(text);
+      } catch (const std::exception&) {
+        usage_error("--time-limit " + text + ": not a positive whole number of seconds");
+      }
     } else if (a == "--out") {
       args.out = value();
     } else {
@@ -129,7 +136,7 @@ json solve_one(double edge, double curvature, double strain, double x, int time_
         size_t bars = 0;
         for (const auto& p : r.pieces) bars += p.strains.size();
         return json{{"bars", bars},
-                    {"iterations", static_cast<int>(r.history.size())},
+                    {"iterations", r.iterations},
                     {"converged", r.converged},
                     {"stalled", r.stalled},
                     {"interior_point_from", r.interior_point_from},
@@ -145,15 +152,18 @@ json solve_one(double edge, double curvature, double strain, double x, int time_
 }
 
 void print_table(const json& runs, const std::vector<double>& edges) {
-  std::printf("%6s %5s %9s %5s %10s %6s %8s %8s %8s\n", "edge", "runs", "converged", "flat", "breakdowns", "stall",
-              "it_total", "it_max", "cpu_s");
+  std::printf("%6s %5s %6s %9s %5s %10s %6s %8s %8s %8s\n", "edge", "runs", "errors", "converged", "flat",
+              "breakdowns", "stall", "it_total", "it_max", "cpu_s");
   for (const double edge : edges) {
-    int n = 0, converged = 0, flat = 0, breakdowns = 0, stall = 0, it_total = 0, it_max = 0;
+    int n = 0, errors = 0, converged = 0, flat = 0, breakdowns = 0, stall = 0, it_total = 0, it_max = 0;
     double cpu = 0;
     for (const auto& r : runs) {
       if (r.at("edge").get<double>() != edge) continue;
       ++n;
-      if (!r.contains("iterations")) continue;  // the child failed or ran out of time: counted as neither
+      if (!r.contains("iterations")) {  // the child failed or ran out of time (its `error`)
+        ++errors;
+        continue;
+      }
       converged += r.at("converged").get<bool>();
       flat += r.at("flat").get<bool>();
       breakdowns += r.at("switched") == "breakdowns";
@@ -162,8 +172,8 @@ void print_table(const json& runs, const std::vector<double>& edges) {
       it_max = std::max(it_max, r.at("iterations").get<int>());
       cpu += r.at("solve_cpu_seconds").get<double>();
     }
-    std::printf("%6g %5d %9d %5d %10d %6d %8d %8d %8.1f\n", edge, n, converged, flat, breakdowns, stall, it_total,
-                it_max, cpu);
+    std::printf("%6g %5d %6d %9d %5d %10d %6d %8d %8d %8.1f\n", edge, n, errors, converged, flat, breakdowns, stall,
+                it_total, it_max, cpu);
   }
 }
 
@@ -192,10 +202,9 @@ int main(int argc, char** argv) {
           row["anchor_strain"] = strain;
           row["x"] = x;
           results["runs"].push_back(row);
+          bench::write_json_or_exit("bench_sewn_saddles", args.out, results);  // a killed run keeps what it measured
         }
-    bench::write_json_or_exit("bench_sewn_saddles", args.out, results);
   }
-  bench::write_json_or_exit("bench_sewn_saddles", args.out, results);
   print_table(results["runs"], args.edges);
   std::cout << "results: " << args.out << "\n";
   return 0;

@@ -7,6 +7,7 @@
 #include <map>
 #include <numbers>
 #include <sstream>
+#include <string>
 
 #include "pattern/error.h"
 #include "pattern/format.h"
@@ -104,6 +105,17 @@ void solve_paper(const RelaxModel& model, const RelaxOptions& options, const Dea
 double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
 // The largest violation of flatness over every flatness row (flatness_row_violation).
+// Why a default-mode solve gave up, from the warning it left (solve_default).
+std::string gave_up_reason(const RelaxResult& r) {
+  for (auto w = r.warnings.rbegin(); w != r.warnings.rend(); ++w) {
+    if (w->find("could not be factorised even with the largest damping") != std::string::npos)
+      return "no damping factorised its system";
+    if (w->find("interior-point method's steps were cut") != std::string::npos)
+      return "the interior-point method's steps died out short of flatness";
+  }
+  return "it could not go on";
+}
+
 double flatness_violation(const RelaxModel& model, const Vec& eps) {
   const RowEvaluation ev = evaluate_rows(model, eps, RelaxVariables::strain, flatness_rows(InequalityRows::all, false));
   double worst = 0;
@@ -227,10 +239,10 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       solve_default(model, options, deadline, again, eps_again, true, gave_up_again);
       if (!gave_up_again) {
         again.warnings.insert(again.warnings.begin(),
-                              "default mode: the start strain " + format_number(result.initial_strain) +
-                                  " degenerated triangles and the solve gave up after " + std::to_string(result.iterations) +
-                                  " iterations; solved again from " + format_number(again.initial_strain) +
-                                  ", the largest start that keeps them");
+                              "default mode: from the start strain " + format_number(result.initial_strain) +
+                                  " the solve gave up after " + std::to_string(result.iterations) + " iterations (" +
+                                  gave_up_reason(result) + "); solved again from " +
+                                  format_number(again.initial_strain) + ", the largest start that keeps every triangle");
         result = std::move(again);
         eps = std::move(eps_again);
       }

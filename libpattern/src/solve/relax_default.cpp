@@ -301,7 +301,9 @@ class DefaultSolve {
   std::optional<SavedIterate> saved;
   int next_stall_check = 0;
   int non_finite_steps = 0;
-  size_t rung = 0;  // the curvature_ladder share the last solve ended with, where the next starts (damped_step)
+  // The curvature_ladder share the last solve ended with: a re-solve within the iteration goes
+  // on from it, the next iteration starts one rung above (damped_step).
+  size_t rung = 0;
   double grad_scale = -1;         // |gradient|_inf at the first KKT iteration
   bool steps_not_finite = false;  // the going-on from a saved iterate ended so
 };
@@ -1343,19 +1345,22 @@ Next DefaultSolve::handle_stall(const Step& s) {
 }
 
 // In the interior-point mode no bar is on the bound, so no exchange is left to try: where the
-// line search has cut every step of the last stall_window iterations to under 1e-6 of its
-// length and the lengths are still not flat, the solve has stopped short of flatness. It gives
-// up, as where no damping factorises, so that relax_lengths solves again from the capped start
-// and the answer is made flat where it can be. Measured on the sewn saddles with 12 mm edges
-// (docs/solver.md item 20): with the multipliers of unbalanced steps no longer
-// kept, 25 of 120 ran to the 500-iteration cap this way, at stationarities of 1e18 to 1e20 and
-// step lengths of 1e-12 to 1e-10.
+// last stall_window iterations were all KKT steps (stationarity measured) whose line search
+// cut them to under 1e-6 of their length (rejected ones count as cut), and the lengths are
+// still not flat, the solve has stopped short of flatness. It gives up, as where no damping
+// factorises: relax_lengths then solves again from the capped start where that start is lower
+// (only with pressure anchors: without them the start is zero), and makes the answer flat
+// where it can. Measured on the sewn saddles with 12 mm edges (docs/solver.md item 20): with
+// the multipliers of unbalanced steps no longer kept, 25 of 120 ran to the 500-iteration cap
+// this way, at stationarities of 1e18 to 1e20 and step lengths of 1e-12 to 1e-10; giving up
+// saved 11,000 of their iterations, but from where it stops, Gauss-Newton on flatness alone
+// got two of them flat fewer (95 flat instead of 97).
 Next DefaultSolve::give_up_without_progress(const Step& s) {
   const int n = static_cast<int>(result.history.size());
   if (!barrier || s.pen || flat_enough(con) || n < stall_window || result.interior_point_from > n - stall_window)
     return Next::go_on;
   for (auto entry = result.history.end() - stall_window; entry != result.history.end(); ++entry)
-    if (entry->step_length >= 1e-6) return Next::go_on;
+    if (entry->stationarity < 0 || entry->step_length >= 1e-6) return Next::go_on;
   result.warnings.push_back("default mode: the interior-point method's steps were cut to under 1e-6 of their length for " +
                             std::to_string(stall_window) + " iterations in a row with the lengths not flat (largest " +
                             "violation " + format_number(largest_violation(con)) + " rad); stopped at iteration " +

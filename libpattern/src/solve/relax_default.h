@@ -17,8 +17,9 @@ namespace pattern::relax_detail {
 // penalty merit function globalises it.
 // With `cap_start`, the uniform start is capped by largest_start_keeping_triangles (and the
 // call iterates not at all, reporting `gave_up`, where the cap would not lower it: `eps` is
-// then the start); `gave_up` says whether the system could not be factorised even with the
-// largest damping (false where a saved iterate was returned instead).
+// then the start); `gave_up` says whether the solve gave up: the system could not be
+// factorised even with the largest damping, or the interior-point method's steps died out
+// short of flatness (false where a saved iterate was returned instead; the warnings say which).
 void solve_default(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
                    Eigen::VectorXd& eps, bool cap_start, bool& gave_up);
 
