@@ -25,6 +25,7 @@ constexpr double two_pi = 2.0 * std::numbers::pi;
 using relax_detail::Clock;
 using relax_detail::Deadline;
 using relax_detail::flatness_row_violation;
+using relax_detail::GaveUp;
 using relax_detail::slack_strain;
 using relax_detail::solve_default;
 
@@ -104,18 +105,18 @@ void solve_paper(const RelaxModel& model, const RelaxOptions& options, const Dea
 
 double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
-// The largest violation of flatness over every flatness row (flatness_row_violation).
-// Why a default-mode solve gave up, from the warning it left (solve_default).
-std::string gave_up_reason(const RelaxResult& r) {
-  for (auto w = r.warnings.rbegin(); w != r.warnings.rend(); ++w) {
-    if (w->find("could not be factorised even with the largest damping") != std::string::npos)
-      return "no damping factorised its system";
-    if (w->find("interior-point method's steps were cut") != std::string::npos)
-      return "the interior-point method's steps died out short of flatness";
+// What made a default-mode solve give up, for the warning of the second attempt.
+std::string describe(GaveUp why) {
+  switch (why) {
+    case GaveUp::unfactorisable: return "no damping factorised its system";
+    case GaveUp::no_progress: return "the interior-point method's steps died out short of flatness";
+    case GaveUp::start_not_lowered: return "the capped start was no lower";
+    case GaveUp::no: break;
   }
-  return "it could not go on";
+  return "it did not give up";
 }
 
+// The largest violation of flatness over every flatness row (flatness_row_violation).
 double flatness_violation(const RelaxModel& model, const Vec& eps) {
   const RowEvaluation ev = evaluate_rows(model, eps, RelaxVariables::strain, flatness_rows(InequalityRows::all, false));
   double worst = 0;
@@ -227,21 +228,21 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
   } else if (options.mode == RelaxMode::paper) {
     solve_paper(model, options, deadline, result, eps);
   } else {
-    bool gave_up = false;
+    GaveUp gave_up = GaveUp::no;
     const RelaxResult before = result;
     solve_default(model, options, deadline, result, eps, false, gave_up);
-    if (gave_up) {
+    if (gave_up != GaveUp::no) {
       // Once more from a start that keeps every triangle (largest_start_keeping_triangles in
       // relax_default.cpp says why).
       RelaxResult again = before;
       Vec eps_again;
-      bool gave_up_again = false;
+      GaveUp gave_up_again = GaveUp::no;
       solve_default(model, options, deadline, again, eps_again, true, gave_up_again);
-      if (!gave_up_again) {
+      if (gave_up_again == GaveUp::no) {
         again.warnings.insert(again.warnings.begin(),
                               "default mode: from the start strain " + format_number(result.initial_strain) +
                                   " the solve gave up after " + std::to_string(result.iterations) + " iterations (" +
-                                  gave_up_reason(result) + "); solved again from " +
+                                  describe(gave_up) + "); solved again from " +
                                   format_number(again.initial_strain) + ", the largest start that keeps every triangle");
         result = std::move(again);
         eps = std::move(eps_again);

@@ -69,6 +69,10 @@ constexpr size_t max_rows_joined = 3;
 // (DefaultSolve::damped_step, docs/solver.md item 18).
 constexpr std::array<double, 4> curvature_ladder = {1.0, 0.9, 0.5, 0.0};
 constexpr double curvature_cut_damping = 1e-2;
+// A KKT step whose multipliers leave a stationarity above this has multipliers that do not
+// balance the gradient: the step broke down (enter_interior_point_on_breakdowns), and its
+// multipliers are not kept (take_step).
+constexpr double unbalanced_stationarity = 1e6;
 
 // The flatness rows of the working set at some lengths: their values, their gradients (the
 // rows of `g`) and which rows they are; and the inequality rows that hold outside it, for the
@@ -173,7 +177,7 @@ struct LineSearch {
 class DefaultSolve {
  public:
   DefaultSolve(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
-               Vec& eps, bool& gave_up)
+               Vec& eps, GaveUp& gave_up)
       : model(model),
         options(options),
         deadline(deadline),
@@ -246,7 +250,7 @@ class DefaultSolve {
   const Deadline& deadline;
   RelaxResult& result;
   Vec& eps;
-  bool& gave_up;
+  GaveUp& gave_up;
   const int nb;
 
   // Fixed bars (their values are in eps).
@@ -309,7 +313,7 @@ class DefaultSolve {
 };
 
 void DefaultSolve::run(bool cap_start) {
-  gave_up = false;
+  gave_up = GaveUp::no;
   result.tolerance = options.tolerance.value_or(1e-12);
   if (!set_start(cap_start)) return;
   set_objective();
@@ -394,7 +398,7 @@ bool DefaultSolve::set_start(bool cap_start) {
     const double cap = largest_start_keeping_triangles(model, fixed, eps);
     // Nothing to try again where the cap does not lower the start.
     if (!(cap < start_strain)) {
-      gave_up = true;
+      gave_up = GaveUp::start_not_lowered;
       return false;
     }
     start_strain = cap;
@@ -889,7 +893,7 @@ Next DefaultSolve::enter_interior_point_on_breakdowns(Step& s) {
   if (s.pen) {
     breakdowns_in_a_row = 0;
   } else if (s.factorised) {
-    const bool breakdown = !s.finite() || rec.stationarity > 1e6;
+    const bool breakdown = !s.finite() || rec.stationarity > unbalanced_stationarity;
     breakdowns_in_a_row = breakdown ? breakdowns_in_a_row + 1 : 0;
   }
   if (!barrier && breakdowns_in_a_row >= 3) {
@@ -926,7 +930,7 @@ Next DefaultSolve::recover_unfactorised(Step& s) {
     }
     result.warnings.push_back("default mode: the system could not be factorised even with the largest damping; "
                               "stopped at iteration " + std::to_string(it + 1));
-    gave_up = true;
+    gave_up = GaveUp::unfactorisable;
     return Next::stop;
   }
   return Next::go_on;
@@ -1152,11 +1156,12 @@ void DefaultSolve::take_step(Step& s, LineSearch& ls) {
   if (!ct.has_gradient) ct = constraints_at(trial);  // before the working set below changes
   multipliers.clear();
   sticky.clear();
-  // The multipliers of a step that do not balance the gradient (the breakdown rule's
-  // stationarity above 1e6) are not kept: they would weight the next iteration's flatness
-  // curvature and start its multiplier solve. Kept, at 1e9 to 1e157, they made the curvature
-  // too large for any damping up to 1e8 to factorise (docs/solver.md item 20).
-  const bool balanced = pen || rec.stationarity <= 1e6;
+  // Multipliers that do not balance the gradient are not kept: they would weight the next
+  // iteration's flatness curvature and start its multiplier solve. Kept (stationarities of
+  // 1e9 and more), the next iterations of the 12 mm sewn saddles were refused at every damping
+  // up to 1e8 and the solves stopped; without them 87 of 120 converge instead of 52
+  // (docs/solver.md item 20).
+  const bool balanced = pen || rec.stationarity <= unbalanced_stationarity;
   for (int i = 0; i < con.c.size(); ++i) {
     if (balanced) multipliers[con.keys[i]] = lambda[i];
     // Boundary angle rows are g <= 0, binding with lambda >= 0; triangle rows are r >= 0,
@@ -1347,7 +1352,8 @@ Next DefaultSolve::handle_stall(const Step& s) {
 // In the interior-point mode no bar is on the bound, so no exchange is left to try: where the
 // last stall_window iterations were all KKT steps (stationarity measured) whose line search
 // cut them to under 1e-6 of their length (rejected ones count as cut), and the lengths are
-// still not flat, the solve has stopped short of flatness. It gives up, as where no damping
+// still not flat, the solve has stopped short of flatness (a penalty iteration in the window,
+// stationarity unmeasured, keeps it going). It gives up, as where no damping
 // factorises: relax_lengths then solves again from the capped start where that start is lower
 // (only with pressure anchors: without them the start is zero), and makes the answer flat
 // where it can. Measured on the sewn saddles with 12 mm edges (docs/solver.md item 20): with
@@ -1357,7 +1363,7 @@ Next DefaultSolve::handle_stall(const Step& s) {
 // got two of them flat fewer (95 flat instead of 97).
 Next DefaultSolve::give_up_without_progress(const Step& s) {
   const int n = static_cast<int>(result.history.size());
-  if (!barrier || s.pen || flat_enough(con) || n < stall_window || result.interior_point_from > n - stall_window)
+  if (!barrier || flat_enough(con) || n < stall_window || result.interior_point_from > n - stall_window)
     return Next::go_on;
   for (auto entry = result.history.end() - stall_window; entry != result.history.end(); ++entry)
     if (entry->stationarity < 0 || entry->step_length >= 1e-6) return Next::go_on;
@@ -1365,7 +1371,7 @@ Next DefaultSolve::give_up_without_progress(const Step& s) {
                             std::to_string(stall_window) + " iterations in a row with the lengths not flat (largest " +
                             "violation " + format_number(largest_violation(con)) + " rad); stopped at iteration " +
                             std::to_string(s.it + 1));
-  gave_up = true;
+  gave_up = GaveUp::no_progress;
   return Next::stop;
 }
 
@@ -1376,7 +1382,7 @@ void DefaultSolve::restore_saved() {
     const std::string why = steps_not_finite      ? "its steps were not finite"
                             : result.stalled      ? "it stalled"
                             : result.time_limited ? "time limit"
-                            : gave_up             ? "gave up"
+                            : gave_up != GaveUp::no ? "gave up"
                             : result.iterations >= options.max_iterations ? "out of iterations"
                                                                           : "out of its iteration budget";
     result.warnings.push_back("default mode: the interior-point phase after the stall at iteration " +
@@ -1385,14 +1391,14 @@ void DefaultSolve::restore_saved() {
     result.stalled = true;
     eps = saved->eps;
     result.history.push_back(saved->record);
-    gave_up = false;
+    gave_up = GaveUp::no;
   }
 }
 
 }  // namespace
 
 void solve_default(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
-                   Vec& eps, bool cap_start, bool& gave_up) {
+                   Vec& eps, bool cap_start, GaveUp& gave_up) {
   DefaultSolve(model, options, deadline, result, eps, gave_up).run(cap_start);
 }
 

@@ -15,12 +15,16 @@ namespace pattern::relax_detail {
 // Gauss-Newton (KKT) step, computed with one positive definite factorisation of
 // H + rho G^T G and Uzawa updates of the multipliers; a backtracking line search on an exact
 // penalty merit function globalises it.
-// With `cap_start`, the uniform start is capped by largest_start_keeping_triangles (and the
-// call iterates not at all, reporting `gave_up`, where the cap would not lower it: `eps` is
-// then the start); `gave_up` says whether the solve gave up: the system could not be
-// factorised even with the largest damping, or the interior-point method's steps died out
-// short of flatness (false where a saved iterate was returned instead; the warnings say which).
+// Whether and why solve_default gave up; relax_lengths then solves again from the capped start.
+enum class GaveUp {
+  no,                 // also where a saved iterate was returned instead
+  start_not_lowered,  // with `cap_start`: the cap would not lower the start (no iteration; `eps` is the start)
+  unfactorisable,     // no damping up to its cap factorised the step's system
+  no_progress,        // the interior-point method's steps died out short of flatness
+};
+
+// With `cap_start`, the uniform start is capped by largest_start_keeping_triangles.
 void solve_default(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
-                   Eigen::VectorXd& eps, bool cap_start, bool& gave_up);
+                   Eigen::VectorXd& eps, bool cap_start, GaveUp& gave_up);
 
 }  // namespace pattern::relax_detail
