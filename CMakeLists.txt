@@ -35,7 +35,7 @@ find_package(assimp 5.2 REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
-include(SuiteSparseCholmod)
+include(SuiteSparse)
 
 add_subdirectory(libpattern)
 add_subdirectory(tools)

@@ -7,5 +7,5 @@ target_include_directories(pattern PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include"
 target_compile_options(pattern PRIVATE -Wall -Wextra -Werror=switch -Wno-unused-parameter)
 target_link_libraries(pattern
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL CGAL::Eigen3_support assimp::assimp SuiteSparse::CHOLMOD)
+  PRIVATE CGAL::CGAL CGAL::Eigen3_support assimp::assimp SuiteSparse::CHOLMOD SuiteSparse::SPQR)
 target_compile_definitions(pattern PRIVATE PATTERN_VERSION="${PROJECT_VERSION}")

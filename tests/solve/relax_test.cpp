@@ -631,6 +631,47 @@ TEST(relax_default, three_breakdowns_in_a_row_switch_to_the_interior_point_metho
   EXPECT_GE(switched, 1) << "no garment of the sweep broke down three times in a row: the sweep no longer covers the switch";
 }
 
+// Where the bound holds bars that some flatness rows of the working set need, those rows are
+// dependent on the free bars and conjugate gradients on the multipliers' Schur complement
+// diverge; the solve drops the rows a rank-revealing QR finds dependent and takes the other
+// rows' multipliers where they balance the gradient (docs/solver.md item 21). On sewn saddle
+// pairs with 10 mm edges and one strain anchor, 48 of 120 take such a step on the AMD EPYC of
+// the nineteenth session (3 of these 4); which ones depends on rounding, so four are swept, and
+// at least one must. Every step that dropped rows must have balanced multipliers (the recorded
+// stationarity at most 1e6) and have dropped no more rows than its working set has, and every
+// garment must end converged, exactly flat and tensile.
+TEST(relax_default, steps_that_drop_dependent_rows_have_multipliers_that_balance_the_gradient) {
+  int runs_with_drops = 0;
+  const double anchor_strain = 0.02;
+  for (const double x : {0.0, 10.0, 20.0, 30.0}) {
+    SCOPED_TRACE("anchor at (" + std::to_string(x) + ", 0)");
+    SaddleSpec spec;
+    spec.curvature = 0.001;
+    spec.edge_length = 10;
+    Garment g = pattern::testing::sewn_saddle_pair(spec);
+    add_anchor(g, 0, Vec3(x, 0, 0.5 * spec.curvature * x * x), anchor_strain, AnchorTarget::strain);
+    const RelaxResult r = relax_lengths(g, {});
+    expect_all_finite(r);
+    EXPECT_TRUE(r.converged);
+    bool dropped = false;
+    for (size_t i = 0; i < r.history.size(); ++i) {
+      const RelaxIteration& h = r.history[i];
+      EXPECT_GE(h.rows_dropped, 0);
+      if (h.rows_dropped == 0) continue;
+      dropped = true;
+      EXPECT_LE(h.rows_dropped, h.working_rows) << "iteration " << i;
+      EXPECT_GE(h.stationarity, 0.0) << "iteration " << i;
+      EXPECT_LE(h.stationarity, 1e6) << "iteration " << i;
+    }
+    runs_with_drops += dropped;
+    for (size_t p = 0; p < g.pieces.size(); ++p) {
+      EXPECT_LE(r.pieces[p].metrics.E_theta_max, 1e-9) << g.pieces[p].name;
+      EXPECT_GE(r.pieces[p].metrics.strain_min, 0.0) << g.pieces[p].name;
+    }
+  }
+  EXPECT_GE(runs_with_drops, 1) << "no garment of the sweep dropped dependent rows: the sweep no longer covers them";
+}
+
 TEST(relax_paper, strain_anchor_fixes_the_strain_of_its_bars) {
   Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
   g.pieces[0].anchors[0].target = AnchorTarget::strain;

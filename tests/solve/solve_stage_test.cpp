@@ -158,7 +158,7 @@ TEST(solve_stage, default_mode_history_says_what_limited_each_step) {
   ASSERT_GT(n, 0u);
   for (const char* series : {"delta_norm2", "residual_norm2", "stationarity", "damping", "step_length", "bars_at_zero",
                              "working_rows", "corrections", "damping_raises", "rows_joined", "qp_solves", "blocked",
-                             "curvature_kept", "curvature_cuts"})
+                             "curvature_kept", "curvature_cuts", "rows_dropped"})
     EXPECT_EQ(history[series].size(), n) << series;
   for (size_t i = 0; i < n; ++i) {
     SCOPED_TRACE(i);
@@ -181,6 +181,8 @@ TEST(solve_stage, default_mode_history_says_what_limited_each_step) {
     EXPECT_GE(history["curvature_cuts"][i].get<int>(), 0);
     EXPECT_LE(history["curvature_cuts"][i].get<int>(), 3);
     if (history["curvature_cuts"][i].get<int>() > 0) EXPECT_LT(kept, 1.0);
+    EXPECT_GE(history["rows_dropped"][i].get<int>(), 0);
+    EXPECT_LE(history["rows_dropped"][i].get<int>(), history["working_rows"][i].get<int>());
   }
   EXPECT_EQ(history["step_length"][n - 1].get<double>(), 1.0);
 }

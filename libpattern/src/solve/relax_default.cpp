@@ -14,6 +14,7 @@
 #include "pattern/format.h"
 #include "pattern/solve/bound_pivoting.h"
 #include "pattern/solve/cetm.h"
+#include "pattern/solve/dependent_rows.h"
 
 namespace pattern::relax_detail {
 namespace {
@@ -213,7 +214,8 @@ class DefaultSolve {
   Step linearise(int it);
   void assemble(Step& s, double negative_kept);
   Vec solve_free(Vec v);
-  void schur_solve(const Step& s, const Vec& rhs, Vec& x);
+  bool schur_cg(const Step& s, const Vec& rhs, Vec& x, const std::vector<std::uint8_t>& dropped);
+  int schur_solve(const Step& s, const Vec& rhs, Vec& x);
   bool solve_with_held(Step& s);
   void solve_step(Step& s);
   Step damped_step(int it);
@@ -221,6 +223,7 @@ class DefaultSolve {
   void restore(const WorkingSet& w);
   RowCrossing first_row_crossed(const Step& s, bool free_only) const;
   void measure_stationarity(Step& s);
+  double stationarity(const Step& s, const Vec& lambda) const;
   void describe_iterate(Step& s);
   Next enter_interior_point_on_breakdowns(Step& s);
   Next stop_at_zero_objective(Step& s);
@@ -646,16 +649,28 @@ Vec DefaultSolve::solve_free(Vec v) {
   return x;
 }
 
-// (G M^-1 G') x = rhs by conjugate gradients, from x.
-void DefaultSolve::schur_solve(const Step& s, const Vec& rhs, Vec& x) {
+// (G M^-1 G') x = rhs by conjugate gradients, from x, over the rows not marked in `dropped`
+// (empty: all rows; the dropped rows' entries of x are set to zero): true where x ends finite
+// with the residual below the right-hand side.
+bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std::vector<std::uint8_t>& dropped) {
   const SpMat& g = con.g;
   const SpMat& gt = s.gt;
+  const auto drop = [&](Vec& v) {
+    if (!dropped.empty())
+      for (int i = 0; i < v.size(); ++i)
+        if (dropped[i]) v[i] = 0;
+  };
+  Vec rhs = rhs_all;
+  drop(rhs);
+  drop(x);
   Vec res = rhs - g * solve_free(gt * x);
+  drop(res);
   Vec dir = res;
   double rr = res.squaredNorm();
   const double stop = std::max(1e-30, 1e-26 * rhs.squaredNorm());
   for (int k = 0; k < 200 && rr > stop; ++k) {
-    const Vec sd = g * solve_free(gt * dir);
+    Vec sd = g * solve_free(gt * dir);
+    drop(sd);
     const double denom = dir.dot(sd);
     if (!(denom > 0)) break;
     const double step = rr / denom;
@@ -666,11 +681,38 @@ void DefaultSolve::schur_solve(const Step& s, const Vec& rhs, Vec& x) {
     dir = res + (rr_new / rr) * dir;
     rr = rr_new;
   }
+  return x.allFinite() && rr <= rhs.squaredNorm();
+}
+
+// The multipliers' solve; returns how many rows it dropped. Where conjugate gradients diverge,
+// the working set's rows are dependent on the free bars (the bound holds bars some rows need)
+// and inconsistent: on the knee sleeve with one anchor each of its 67 diverged solves had
+// dependent rows (1 to 865), none of its 67 that converged had any, and the linearised rows'
+// least-squares residual was 2e-4 to 8e5 of their values. The solve is then made again over the
+// rows a rank-revealing QR keeps (dependent_rows), the others' multipliers zero. Those
+// multipliers are taken where their conjugate gradients end below the right-hand side and
+// they balance the gradient (stationarity at most unbalanced_stationarity). Where they do not, the diverged ones stay: the breakdown handling
+// reads them (not finite: back to the penalty phase; finite and unbalanced: a breakdown
+// counted), and neither replacement held up on the 12 mm sewn saddles (docs/solver.md item 21:
+// the kept rows' multipliers always, 82 of 120 flat against 95; not finite always, 11).
+int DefaultSolve::schur_solve(const Step& s, const Vec& rhs, Vec& x) {
+  const Vec start = x;
+  if (schur_cg(s, rhs, x, {})) return 0;
+  std::vector<std::uint8_t> column_free(nb);
+  for (int b = 0; b < nb; ++b) column_free[b] = !held(b);
+  const std::vector<std::uint8_t> dropped = dependent_rows(con.g, column_free);
+  const int count = static_cast<int>(std::count(dropped.begin(), dropped.end(), 1));
+  if (count == 0) return 0;
+  Vec kept = start;
+  if (!schur_cg(s, rhs, kept, dropped) || !(stationarity(s, kept) <= unbalanced_stationarity)) return 0;
+  x = kept;
+  return count;
 }
 
 // The step with the bars of `at_bound` held on the bound (moved to zero) and the others free:
 // false where M, so reduced, is not positive definite.
 bool DefaultSolve::solve_with_held(Step& s) {
+  s.rec.rows_dropped = 0;
   SpMat m = s.m0;
   for (int col = 0; col < m.outerSize(); ++col)
     for (SpMat::InnerIterator v(m, col); v; ++v)
@@ -687,7 +729,7 @@ bool DefaultSolve::solve_with_held(Step& s) {
   // (G M^-1 G') lambda = c - G M^-1 (grad + rho G' c) by conjugate gradients.
   const Vec m_base = solve_free(grad_f + s.rho * (s.gt * c_f));
   if (s.pen) s.lambda.setZero();
-  if (c_f.size() > 0 && !s.pen) schur_solve(s, c_f - con.g * m_base, s.lambda);
+  if (c_f.size() > 0 && !s.pen) s.rec.rows_dropped = schur_solve(s, c_f - con.g * m_base, s.lambda);
   s.delta = fixed_step - (m_base + solve_free(s.gt * s.lambda));
   return true;
 }
@@ -862,13 +904,19 @@ void DefaultSolve::measure_stationarity(Step& s) {
     const double g0 = grad.lpNorm<Eigen::Infinity>();
     grad_scale = g0 > 0 ? g0 : scale;
   }
-  if (!s.pen && s.factorised && s.finite()) {
-    const Vec stat = grad + s.gt * s.lambda;
-    double worst = 0;
-    for (int b = 0; b < nb; ++b)
-      if (!fixed[b]) worst = std::max(worst, at_bound[b] ? std::max(0.0, -stat[b]) : std::abs(stat[b]));
-    s.rec.stationarity = worst / grad_scale;
-  }
+  if (!s.pen && s.factorised && s.finite()) s.rec.stationarity = stationarity(s, s.lambda);
+}
+
+// First-order optimality with multipliers `lambda` (measure_stationarity); before the first KKT
+// iteration's gradient is known, relative to the current one.
+double DefaultSolve::stationarity(const Step& s, const Vec& lambda) const {
+  const Vec stat = s.grad + s.gt * lambda;
+  double worst = 0;
+  for (int b = 0; b < nb; ++b)
+    if (!fixed[b]) worst = std::max(worst, at_bound[b] ? std::max(0.0, -stat[b]) : std::abs(stat[b]));
+  if (grad_scale >= 0) return worst / grad_scale;
+  const double g0 = s.grad.lpNorm<Eigen::Infinity>();
+  return worst / (g0 > 0 ? g0 : scale);
 }
 
 void DefaultSolve::describe_iterate(Step& s) {
@@ -1054,7 +1102,8 @@ bool DefaultSolve::correct(const Step& s, LineSearch& ls, const MeritStart& star
       if (f != at_trial.end()) c_soc[i] = f->second;
     }
     Vec mu_soc = Vec::Zero(con.c.size());
-    schur_solve(s, c_soc, mu_soc);
+    // Not schur_solve: its test of the multipliers' balance means nothing for a correction.
+    schur_cg(s, c_soc, mu_soc, {});
     Vec corrected = point - solve_free(s.gt * mu_soc);
     bool inside = corrected.allFinite();
     if (barrier)

@@ -149,6 +149,7 @@ class SolveRelaxStage final : public Stage {
         {"rows_joined", series(&RelaxIteration::rows_joined)},
         {"curvature_kept", series(&RelaxIteration::curvature_kept)},
         {"curvature_cuts", series(&RelaxIteration::curvature_cuts)},
+        {"rows_dropped", series(&RelaxIteration::rows_dropped)},
     };
     nlohmann::json diagnoses = nlohmann::json::array();
     for (const RelaxDiagnosis& d : r.diagnoses) {

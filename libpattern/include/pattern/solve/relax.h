@@ -91,6 +91,9 @@ struct RelaxIteration {
   // (docs/solver.md item 18).
   double curvature_kept = 1.0;
   int curvature_cuts = 0;
+  // Default mode: the working set's rows the step's multiplier solve dropped as dependent on
+  // the free bars, where conjugate gradients on all of them diverged (docs/solver.md item 21).
+  int rows_dropped = 0;
 };
 
 struct RelaxMetrics {
