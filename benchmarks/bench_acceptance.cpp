@@ -68,8 +68,10 @@ using bench::in_child;
 using bench::now_seconds;
 using bench::fmt;
 using bench::number;
+using bench::positive_number;
 using bench::remesh_to;
 using bench::split;
+using bench::whole_number;
 
 struct Args {
   std::vector<std::string> sections{"paper_result", "real_meshes"};
@@ -498,22 +500,14 @@ Args parse_args(int argc, char** argv) {
       return argv[++i];
     };
     auto integer = [&](const std::string& text) {
-      try {
-        size_t used = 0;
-        const int v = std::stoi(text, &used);
-        if (used == text.size() && v >= 0) return v;
-      } catch (const std::exception&) {
-      }
-      usage_error(a + " " + text + ": not a non-negative integer");
+      const std::optional<int> v = whole_number(text, 0);
+      if (!v) usage_error(a + " " + text + ": not a non-negative integer");
+      return *v;
     };
     auto real = [&](const std::string& text) {
-      try {
-        size_t used = 0;
-        const double v = std::stod(text, &used);
-        if (used == text.size() && v > 0) return v;
-      } catch (const std::exception&) {
-      }
-      usage_error(a + " " + text + ": not a positive number");
+      const std::optional<double> v = positive_number(text);
+      if (!v) usage_error(a + " " + text + ": not a positive number");
+      return *v;
     };
     auto names = [&](const std::vector<std::string>& allowed) {
       std::vector<std::string> list = split(value());
@@ -560,7 +554,6 @@ Args parse_args(int argc, char** argv) {
       args.leg_scale = real(value());
     } else if (a == "--anchor-strain-scale") {
       args.anchor_strain_scale = real(value());
-      if (!std::isfinite(args.anchor_strain_scale)) usage_error("--anchor-strain-scale: give a finite number");
     } else if (a == "--initial-strain") {
       args.initial_strain = real(value());
       if (*args.initial_strain > 10) usage_error("--initial-strain: at most 10, as solver.initial_strain");

@@ -52,16 +52,9 @@ struct Args {
 std::vector<double> numbers(const std::string& flag, const std::string& text, bool allow_zero) {
   std::vector<double> out;
   for (const auto& s : bench::split(text)) {
-    try {
-      size_t used = 0;
-      const double v = std::stod(s, &used);
-      if (used == s.size() && std::isfinite(v) && (v > 0 || (allow_zero && v == 0))) {
-        out.push_back(v);
-        continue;
-      }
-    } catch (const std::exception&) {
-    }
-    usage_error(flag + " " + s + (allow_zero ? ": not a non-negative number" : ": not a positive number"));
+    const std::optional<double> v = bench::positive_number(s, allow_zero);
+    if (!v) usage_error(flag + " " + s + (allow_zero ? ": not a non-negative number" : ": not a positive number"));
+    out.push_back(*v);
   }
   if (out.empty()) usage_error(flag + ": give at least one value");
   return out;
@@ -91,13 +84,9 @@ Args parse_args(int argc, char** argv) {
       args.positions = numbers(a, value(), true);
     } else if (a == "--time-limit") {
       const std::string text = value();
-      try {
-        size_t used = 0;
-        args.time_limit = std::stoi(text, &used);
-        if (used != text.size() || args.time_limit < 1) throw std::invalid_argument(text);
-      } catch (const std::exception&) {
-        usage_error("--time-limit " + text + ": not a positive whole number of seconds");
-      }
+      const std::optional<int> seconds = bench::whole_number(text, 1);
+      if (!seconds) usage_error("--time-limit " + text + ": not a positive whole number of seconds");
+      args.time_limit = *seconds;
     } else if (a == "--out") {
       args.out = value();
     } else {

@@ -1,12 +1,14 @@
-// Small helpers the benchmark programs share: comma-separated flag values, table cells, and
-// remeshing a mesh to a face count.
+// Small helpers the benchmark programs share: comma-separated flag values and the numbers in
+// them, table cells, and remeshing a mesh to a face count.
 #pragma once
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -22,6 +24,29 @@ inline std::vector<std::string> split(const std::string& text) {
   for (std::string item; std::getline(in, item, ',');)
     if (!item.empty()) out.push_back(item);
   return out;
+}
+
+// `text`, whole, as a finite number above zero (or zero too, with `allow_zero`); none where it
+// is anything else.
+inline std::optional<double> positive_number(const std::string& text, bool allow_zero = false) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(v) && (v > 0 || (allow_zero && v == 0))) return v;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+// `text`, whole, as an integer of at least `least`; none where it is anything else.
+inline std::optional<int> whole_number(const std::string& text, int least) {
+  try {
+    size_t used = 0;
+    const int v = std::stoi(text, &used);
+    if (used == text.size() && v >= least) return v;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
 }
 
 // `value` written to `path` whole or not at all (a file beside it, then renamed), so that a kill
