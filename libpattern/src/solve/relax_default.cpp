@@ -688,13 +688,14 @@ bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std
 // the working set's rows are dependent on the free bars (the bound holds bars some rows need)
 // and inconsistent: on the knee sleeve with one anchor each of its 67 diverged solves had
 // dependent rows (1 to 865), none of its 67 that converged had any, and the linearised rows'
-// least-squares residual was 2e-4 to 8e5 of their values. The solve is then made again over the
-// rows a rank-revealing QR keeps (dependent_rows), the others' multipliers zero. Those
+// least-squares residual was 2e-4 to 8e5 of their values. The solve is then made again over
+// the rows a rank-revealing QR keeps (dependent_rows), the others' multipliers zero. Those
 // multipliers are taken where their conjugate gradients end below the right-hand side and
-// they balance the gradient (stationarity at most unbalanced_stationarity). Where they do not, the diverged ones stay: the breakdown handling
-// reads them (not finite: back to the penalty phase; finite and unbalanced: a breakdown
-// counted), and neither replacement held up on the 12 mm sewn saddles (docs/solver.md item 21:
-// the kept rows' multipliers always, 82 of 120 flat against 95; not finite always, 11).
+// they balance the gradient (stationarity at most unbalanced_stationarity). Where they do not,
+// the diverged ones stay: the breakdown handling reads them (not finite: back to the penalty
+// phase; finite and unbalanced: a breakdown counted). Neither replacement held up on the
+// 12 mm sewn saddles (docs/solver.md item 21): the kept rows' multipliers taken always left
+// 82 of 120 flat, against 95; unbalanced ones made not finite, 11.
 int DefaultSolve::schur_solve(const Step& s, const Vec& rhs, Vec& x) {
   const Vec start = x;
   if (schur_cg(s, rhs, x, {})) return 0;
