@@ -29,7 +29,7 @@ std::vector<std::uint8_t> dependent_rows(const Eigen::SparseMatrix<double>& g, c
   gt.setFromTriplets(entries.begin(), entries.end());
   gt.makeCompressed();
   // One thread: the QR's BLAS calls, threaded, could round differently from run to run
-  // (sparse_cholesky.cpp).
+  // (single_threaded.cpp).
   const SingleThreaded single(true);
   Eigen::SPQR<SpMat> qr;
   qr.compute(gt);

@@ -223,6 +223,7 @@ class DefaultSolve {
   void restore(const WorkingSet& w);
   RowCrossing first_row_crossed(const Step& s, bool free_only) const;
   void measure_stationarity(Step& s);
+  double gradient_scale(const Vec& grad) const;
   double stationarity(const Step& s, const Vec& lambda) const;
   void describe_iterate(Step& s);
   Next enter_interior_point_on_breakdowns(Step& s);
@@ -323,8 +324,7 @@ void DefaultSolve::run(bool cap_start) {
   start_from_flat();
   if (options.bounds == BoundMethod::interior_point) {
     // The gradient at the start (the scale of the barrier; `scale` where it is zero).
-    const double g0 = (a_t * (w2.asDiagonal() * (a * eps - t))).lpNorm<Eigen::Infinity>();
-    grad_scale = g0 > 0 ? g0 : scale;
+    grad_scale = gradient_scale(a_t * (w2.asDiagonal() * (a * eps - t)));
     enter_interior_point(-1, 0.1, 0.01);
   }
   for (int it = 0; it < options.max_iterations; ++it) {
@@ -901,23 +901,26 @@ void DefaultSolve::measure_stationarity(Step& s) {
   // the interior-point start: measured against 1e-300, a free cut cylinder with 1e-4 of its
   // edge as noise read stationarity 1e303, switched to the interior-point method on those
   // "breakdowns" at iteration 8 and ran to 500 iterations.
-  if (grad_scale < 0 && !s.pen) {
-    const double g0 = grad.lpNorm<Eigen::Infinity>();
-    grad_scale = g0 > 0 ? g0 : scale;
-  }
+  if (grad_scale < 0 && !s.pen) grad_scale = gradient_scale(grad);
   if (!s.pen && s.factorised && s.finite()) s.rec.stationarity = stationarity(s, s.lambda);
 }
 
-// First-order optimality with multipliers `lambda` (measure_stationarity); before the first KKT
-// iteration's gradient is known, relative to the current one.
+// What stationarity is measured against: |gradient|_inf at the first KKT iteration once it is
+// known (grad_scale), `grad`'s before; `scale` where that is zero.
+double DefaultSolve::gradient_scale(const Vec& grad) const {
+  if (grad_scale >= 0) return grad_scale;
+  const double g0 = grad.lpNorm<Eigen::Infinity>();
+  return g0 > 0 ? g0 : scale;
+}
+
+// First-order optimality with multipliers `lambda` (measure_stationarity; schur_solve, before
+// the first KKT iteration's gradient is known, against the current one).
 double DefaultSolve::stationarity(const Step& s, const Vec& lambda) const {
   const Vec stat = s.grad + s.gt * lambda;
   double worst = 0;
   for (int b = 0; b < nb; ++b)
     if (!fixed[b]) worst = std::max(worst, at_bound[b] ? std::max(0.0, -stat[b]) : std::abs(stat[b]));
-  if (grad_scale >= 0) return worst / grad_scale;
-  const double g0 = s.grad.lpNorm<Eigen::Infinity>();
-  return worst / (g0 > 0 ? g0 : scale);
+  return worst / gradient_scale(s.grad);
 }
 
 void DefaultSolve::describe_iterate(Step& s) {

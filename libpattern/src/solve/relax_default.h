@@ -8,13 +8,6 @@
 
 namespace pattern::relax_detail {
 
-// Default mode: minimise the weighted equilibrium and pressure rows (linear in eps) subject to
-// exact flatness (developability, active eq. 8 and eq. 9 rows as equalities), sewn bars and
-// strain anchors fixed, and eps >= 0 by an active set (by a primal-dual barrier where that
-// breaks down or stalls, docs/solver.md item 12). Each step is the equality-constrained
-// Gauss-Newton (KKT) step, computed with one positive definite factorisation of
-// H + rho G^T G and Uzawa updates of the multipliers; a backtracking line search on an exact
-// penalty merit function globalises it.
 // Whether and why solve_default gave up; relax_lengths then solves again from the capped start.
 enum class GaveUp {
   no,                 // also where a saved iterate was returned instead
@@ -23,6 +16,13 @@ enum class GaveUp {
   no_progress,        // the interior-point method's steps died out short of flatness
 };
 
+// Default mode: minimise the weighted equilibrium and pressure rows (linear in eps) subject to
+// exact flatness (developability, active eq. 8 and eq. 9 rows as equalities), sewn bars and
+// strain anchors fixed, and eps >= 0 by an active set (by a primal-dual barrier where that
+// breaks down or stalls, docs/solver.md item 12). Each step is the equality-constrained
+// Gauss-Newton (KKT) step, computed with one positive definite factorisation of
+// H + rho G^T G and Uzawa updates of the multipliers; a backtracking line search on an exact
+// penalty merit function globalises it.
 // With `cap_start`, the uniform start is capped by largest_start_keeping_triangles.
 void solve_default(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
                    Eigen::VectorXd& eps, bool cap_start, GaveUp& gave_up);

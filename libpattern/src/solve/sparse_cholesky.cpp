@@ -2,7 +2,6 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
-#include <type_traits>
 #include <vector>
 
 #include "pattern/error.h"
