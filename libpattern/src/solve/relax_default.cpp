@@ -15,6 +15,7 @@
 #include "pattern/solve/bound_pivoting.h"
 #include "pattern/solve/cetm.h"
 #include "pattern/solve/dependent_rows.h"
+#include "pattern/solve/held_set_cholesky.h"
 
 namespace pattern::relax_detail {
 namespace {
@@ -294,7 +295,7 @@ class DefaultSolve {
   // held the stationarity at 8e-3 and stalled the solve after 123 iterations (docs/solver.md
   // item 10).
   std::set<ConstraintKey> sticky;
-  SparseCholesky cholesky;
+  HeldSetCholesky cholesky;
 
   double nu = 0;          // penalty of the merit function, only increased (reset on entering the interior point)
   double damping = 1e-2;  // Levenberg-Marquardt factor on diag(H) + mean diag(H)
@@ -711,14 +712,14 @@ int DefaultSolve::schur_solve(const Step& s, const Vec& rhs, Vec& x) {
 }
 
 // The step with the bars of `at_bound` held on the bound (moved to zero) and the others free:
-// false where M, so reduced, is not positive definite.
+// false where M, so reduced, is not positive definite. Bound pivoting changes a few bars per
+// solve: on systems of 10k bars and more, HeldSetCholesky then updates the factorisation of an
+// earlier set of the same M instead of factorising again (docs/solver.md item 22).
 bool DefaultSolve::solve_with_held(Step& s) {
   s.rec.rows_dropped = 0;
-  SpMat m = s.m0;
-  for (int col = 0; col < m.outerSize(); ++col)
-    for (SpMat::InnerIterator v(m, col); v; ++v)
-      if (held(static_cast<int>(v.row())) || held(col)) v.valueRef() = v.row() == col ? 1.0 : 0.0;
-  if (!cholesky.try_factorize(m)) return false;
+  std::vector<std::uint8_t> held_bars(nb);
+  for (int b = 0; b < nb; ++b) held_bars[b] = held(b);
+  if (!cholesky.prepare(s.m0, held_bars)) return false;
   result.backend = cholesky.backend_name();
   // Held bars move to their bound (or stay); the free ones see that move in grad and c.
   Vec fixed_step = Vec::Zero(nb);

@@ -148,6 +148,14 @@ Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
   return impl_->ldlt.solve(b);
 }
 
+Eigen::MatrixXd SparseCholesky::solve_columns(const Eigen::MatrixXd& b) const {
+  if (impl_->using_cholmod) {
+    const SingleThreaded single(threads_ == CholeskyThreads::one);
+    return impl_->cholmod.solve(b);
+  }
+  return impl_->ldlt.solve(b);
+}
+
 std::string SparseCholesky::backend_name() const {
   return impl_->using_cholmod ? "CHOLMOD supernodal (" + impl_->ordering + ")" : "Eigen SimplicialLDLT";
 }

@@ -46,6 +46,8 @@ class SparseCholesky {
 
   // #n solution of a x = b for the last factorised matrix.
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  // The same for the columns of `b` at once (one pass over the factor for all of them).
+  Eigen::MatrixXd solve_columns(const Eigen::MatrixXd& b) const;
 
   // "CHOLMOD supernodal (AMD)", "CHOLMOD supernodal (METIS)" (the ordering of the last
   // analysis) or "Eigen SimplicialLDLT", for the backend that factorised last.
