@@ -1,5 +1,7 @@
 #include "pattern/solve/held_set_cholesky.h"
 
+#include "pattern/error.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -130,8 +132,8 @@ TEST(held_set_cholesky, penalty_matrices_keep_the_residual_of_a_fresh_factorisat
 }
 
 TEST(held_set_cholesky, freeing_an_index_that_makes_the_matrix_indefinite_is_refused) {
-  // Positive definite with index 3 held; freeing it adds a row whose Schur complement is
-  // negative.
+  // Positive definite with index 3 or index 4 held; with both free, the block of 3 and 4 is
+  // indefinite (0.5 * 2 < 1.5^2).
   Eigen::MatrixXd dense = Eigen::MatrixXd::Identity(6, 6) * 2.0;
   dense(3, 3) = 0.5;
   dense(3, 4) = dense(4, 3) = 1.5;
@@ -140,15 +142,18 @@ TEST(held_set_cholesky, freeing_an_index_that_makes_the_matrix_indefinite_is_ref
   base[3] = 1;
   HeldSetCholesky solver(CholeskyBackend::automatic, CholeskyThreads::one, 48, 0);
   ASSERT_TRUE(solver.prepare(m, base));
+  // Index 3 freed and 4 held: an update, positive definite.
+  Held other(6, 0);
+  other[4] = 1;
+  ASSERT_TRUE(solver.prepare(m, other));
+  EXPECT_EQ(solver.updates(), 1);
+  const Vec b = right_hand_side(6, other), x = solver.solve(b);
+  EXPECT_LT((reduced(m, other) * x - b).norm(), 1e-14);
+  // Both free: refused by the update's Schur complement, then by the fresh factorisation.
   EXPECT_FALSE(solver.prepare(m, Held(6, 0)));
   SparseCholesky fresh;
   EXPECT_FALSE(fresh.try_factorize(reduced(m, Held(6, 0))));
-  // Holding index 4 instead leaves a positive definite matrix again.
-  Held other(6, 0);
-  other[4] = 1;
-  EXPECT_TRUE(solver.prepare(m, other));
-  const Vec b = right_hand_side(6, other), x = solver.solve(b);
-  EXPECT_LT((reduced(m, other) * x - b).norm(), 1e-14);
+  EXPECT_EQ(solver.updates(), 1);
 }
 
 TEST(held_set_cholesky, another_matrix_or_too_many_changes_factorise_afresh) {
@@ -165,7 +170,7 @@ TEST(held_set_cholesky, another_matrix_or_too_many_changes_factorise_afresh) {
   ASSERT_TRUE(solver.prepare(m, many));
   EXPECT_EQ(solver.factorizations(), 2);
   SpMat other = m;
-  other.coeffRef(0, 0) += 1e-9;
+  other.coeffRef(1, 1) += 1e-3;  // index 1 is free in every set here
   ASSERT_TRUE(solver.prepare(other, many));
   EXPECT_EQ(solver.factorizations(), 3);
   EXPECT_EQ(solver.updates(), 1);
@@ -189,6 +194,61 @@ TEST(held_set_cholesky, systems_below_the_size_limit_factorise_every_set) {
   EXPECT_EQ(solver.updates(), 0);
 }
 
+TEST(held_set_cholesky, below_the_size_limit_solves_are_those_of_a_plain_factorisation_to_the_bit) {
+  const SpMat m = grid_matrix(15, 1e-3, 1e4, 2);
+  const int n = static_cast<int>(m.rows());
+  HeldSetCholesky solver(CholeskyBackend::automatic, CholeskyThreads::one, 48, n + 1);
+  std::mt19937 random(3);
+  Held h = every_fifth_held(n);
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_TRUE(solver.prepare(m, h));
+    SparseCholesky plain;
+    plain.factorize(reduced(m, h));
+    const Vec b = right_hand_side(n, h);
+    Vec expected = plain.solve(b);
+    for (int i = 0; i < n; ++i)
+      if (h[i]) expected[i] = 0;
+    EXPECT_TRUE(solver.solve(b) == expected) << "set " << k;
+    h = flipped(h, 3, random);
+  }
+}
+
+TEST(held_set_cholesky, the_eigen_backend_updates_as_cholmod_does) {
+  HeldSetCholesky solver(CholeskyBackend::eigen, CholeskyThreads::one, 48, 0);
+  for_flipped_sets(solver, grid_matrix(12, 0.5, 0.0, 4), 17, {3, 10},
+                   [&](const Held&, const SpMat&, const SparseCholesky& fresh, const Vec& b, int count) {
+                     const Vec expected = fresh.solve(b);
+                     EXPECT_LT((solver.solve(b) - expected).norm(), 1e-12 * expected.norm()) << count << " changes";
+                   });
+  EXPECT_EQ(solver.updates(), 2);
+  EXPECT_EQ(solver.backend_name(), "Eigen SimplicialLDLT");
+}
+
+TEST(held_set_cholesky, solving_after_a_refused_set_is_an_internal_error) {
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Identity(3, 3);
+  dense(0, 0) = -1.0;
+  HeldSetCholesky solver(CholeskyBackend::automatic, CholeskyThreads::one, 48, 0);
+  ASSERT_FALSE(solver.prepare(dense.sparseView(), Held(3, 0)));
+  EXPECT_THROW(solver.solve(Vec::Ones(3)), Error);
+  EXPECT_THROW(solver.prepare(dense.sparseView(), Held(2, 0)), Error);
+}
+
+TEST(held_set_cholesky, a_base_that_has_cached_its_share_of_columns_is_factorised_afresh) {
+  const SpMat m = grid_matrix(12, 0.5, 0.0, 1);
+  const int n = static_cast<int>(m.rows());
+  HeldSetCholesky solver(CholeskyBackend::automatic, CholeskyThreads::one, 8, 0);  // at most 32 columns
+  const Held base = every_fifth_held(n);
+  ASSERT_TRUE(solver.prepare(m, base));
+  // Sets of 6 changes each, none shared: the sixth needs columns 31 to 36.
+  for (int k = 0; k < 6; ++k) {
+    Held h = base;
+    for (int j = 0; j < 6; ++j) h[1 + 6 * k + j] = !h[1 + 6 * k + j];
+    ASSERT_TRUE(solver.prepare(m, h));
+  }
+  EXPECT_EQ(solver.updates(), 5);
+  EXPECT_EQ(solver.factorizations(), 2);
+}
+
 TEST(held_set_cholesky, the_same_sequence_gives_the_same_bits) {
   const SpMat m = grid_matrix(25, 1e-2, 1e4, 9);
   const int n = static_cast<int>(m.rows());
@@ -203,6 +263,7 @@ TEST(held_set_cholesky, the_same_sequence_gives_the_same_bits) {
       EXPECT_TRUE(solver.prepare(m, h));
       out.push_back(solver.solve(right_hand_side(n, h)));
     }
+    EXPECT_EQ(solver.updates(), 6);
     return out;
   };
   const auto first = run(), second = run();

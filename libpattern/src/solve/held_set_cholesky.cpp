@@ -1,6 +1,9 @@
 #include "pattern/solve/held_set_cholesky.h"
 
 #include <cstring>
+#include <string>
+
+#include "pattern/error.h"
 
 namespace pattern {
 
@@ -9,7 +12,10 @@ using SpMat = Eigen::SparseMatrix<double>;
 
 HeldSetCholesky::HeldSetCholesky(CholeskyBackend preferred, CholeskyThreads threads, int max_changes,
                                  int min_unknowns)
-    : cholesky_(preferred, threads), max_changes_(max_changes), min_unknowns_(min_unknowns) {}
+    : cholesky_(preferred, threads),
+      max_changes_(max_changes),
+      max_columns_(4 * max_changes),
+      min_unknowns_(min_unknowns) {}
 
 bool HeldSetCholesky::same_matrix(const SpMat& m) const {
   if (m.rows() != matrix_.rows() || m.cols() != matrix_.cols() || m.nonZeros() != matrix_.nonZeros()) return false;
@@ -22,6 +28,7 @@ bool HeldSetCholesky::same_matrix(const SpMat& m) const {
 
 bool HeldSetCholesky::factorize_base(const SpMat& m, const std::vector<std::uint8_t>& held) {
   base_valid_ = false;
+  prepared_ = false;
   columns_.clear();
   newly_held_.clear();
   newly_freed_.clear();
@@ -35,6 +42,7 @@ bool HeldSetCholesky::factorize_base(const SpMat& m, const std::vector<std::uint
   base_held_ = held;
   held_ = held;
   base_valid_ = true;
+  prepared_ = true;
   return true;
 }
 
@@ -82,6 +90,11 @@ Vec HeldSetCholesky::solve_rr(const Vec& r) const {
 }
 
 bool HeldSetCholesky::prepare(const SpMat& m, const std::vector<std::uint8_t>& held) {
+  if (held.size() != static_cast<size_t>(m.rows()) || m.rows() != m.cols())
+    throw Error(ErrorCode::internal, "HeldSetCholesky::prepare: a held set of " + std::to_string(held.size()) +
+                                         " entries for a " + std::to_string(m.rows()) + " by " +
+                                         std::to_string(m.cols()) + " matrix");
+  prepared_ = false;
   if (!base_valid_ || m.rows() < min_unknowns_ || !same_matrix(m)) return factorize_base(m, held);
   std::vector<int> a_set, f_set;
   for (int i = 0; i < static_cast<int>(held.size()); ++i) {
@@ -89,6 +102,12 @@ bool HeldSetCholesky::prepare(const SpMat& m, const std::vector<std::uint8_t>& h
     if (!held[i] && base_held_[i]) f_set.push_back(i);
   }
   if (static_cast<int>(a_set.size() + f_set.size()) > max_changes_) return factorize_base(m, held);
+  // The cached columns stay within max_columns: a base kept through a long pivoting sequence
+  // would otherwise hold one column of n doubles per index it ever saw change.
+  size_t missing = 0;
+  for (const auto* set : {&a_set, &f_set})
+    for (int i : *set) missing += !columns_.count(i);
+  if (columns_.size() + missing > static_cast<size_t>(max_columns_)) return factorize_base(m, held);
   newly_held_ = std::move(a_set);
   newly_freed_ = std::move(f_set);
   held_ = held;
@@ -104,7 +123,7 @@ bool HeldSetCholesky::prepare(const SpMat& m, const std::vector<std::uint8_t>& h
     for (int j = 0; j < ka; ++j)
       for (int k = 0; k < ka; ++k) c(j, k) = 0.5 * (y_a_(newly_held_[j], k) + y_a_(newly_held_[k], j));
     c_a_.compute(c);
-    if (c_a_.info() != Eigen::Success) return factorize_base(m, held);
+    if (!c.allFinite() || c_a_.info() != Eigen::Success) return factorize_base(m, held);
   }
   if (kf > 0) {
     std::vector<std::uint8_t> in_r(n, 0);
@@ -136,9 +155,11 @@ bool HeldSetCholesky::prepare(const SpMat& m, const std::vector<std::uint8_t>& h
     Eigen::MatrixXd s = m_ff - Eigen::MatrixXd(m_rf_.transpose() * t_f_);
     s = 0.5 * (s + s.transpose()).eval();
     s_f_.compute(s);
-    if (s_f_.info() != Eigen::Success) return factorize_base(m, held);
+    // Eigen's LLT refuses only pivots <= 0, so a NaN would pass it.
+    if (!s.allFinite() || s_f_.info() != Eigen::Success) return factorize_base(m, held);
   }
   ++updates_;
+  prepared_ = true;
   return true;
 }
 
@@ -147,6 +168,9 @@ bool HeldSetCholesky::prepare(const SpMat& m, const std::vector<std::uint8_t>& h
 // 160 times a fresh factorisation's; refined, at most 1.0 times (median 0.67) for up to 48
 // changed indices, but 11.6 times at 63 and 64, hence max_changes.
 Vec HeldSetCholesky::solve(const Vec& b) const {
+  if (!prepared_ || b.size() != matrix_.rows())
+    throw Error(ErrorCode::internal, prepared_ ? "HeldSetCholesky::solve: a right-hand side of the wrong size"
+                                               : "HeldSetCholesky::solve without a successful prepare");
   if (newly_held_.empty() && newly_freed_.empty()) return eliminate(b);
   Vec x = eliminate(b);
   Vec r = b - matrix_ * x;

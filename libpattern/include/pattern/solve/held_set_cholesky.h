@@ -15,9 +15,10 @@
 //                                            submatrix of the base's);
 //   x_F = S_F^-1 (b_F - M_FR M_RR^-1 b_R),  x_R = M_RR^-1 (b_R - M_RF x_F).
 // Each index of A or F costs one back-substitution when it first differs from the base, and
-// each solve one back-substitution plus dense work on those columns. Where S_F (or C_A) is
-// not positive definite to Cholesky's test, M is factorised afresh with H instead, so that
-// the positive-definiteness decision is always the sparse factorisation's own.
+// each solve two back-substitutions (one step of iterative refinement) plus dense work on
+// those columns. Where the dense Cholesky refuses S_F (or C_A), M is factorised afresh with H,
+// so that only the sparse factorisation refuses a set; a set the dense Cholesky accepts is
+// accepted, which near singularity may differ from what CHOLMOD would have decided.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -48,7 +49,8 @@ class HeldSetCholesky {
   bool prepare(const Eigen::SparseMatrix<double>& m, const std::vector<std::uint8_t>& held);
 
   // x with (M restricted to the free indices) x_free = b_free and x_held = 0, for the last
-  // successful prepare; b's held entries are ignored.
+  // prepare, which must have succeeded (Error internal otherwise); b's held entries are
+  // ignored.
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
 
   std::string backend_name() const { return cholesky_.backend_name(); }
@@ -65,13 +67,16 @@ class HeldSetCholesky {
 
   SparseCholesky cholesky_;
   int max_changes_;
+  int max_columns_;
   int min_unknowns_;
   int updates_ = 0;
   Eigen::SparseMatrix<double> matrix_;   // the base's M, unmodified
   std::vector<std::uint8_t> base_held_;  // H0
   bool base_valid_ = false;
+  bool prepared_ = false;  // the last prepare succeeded
   // Per index that differs from the base: M0^-1 e_a for a newly held index, M0^-1 M[free0, f]
-  // for a newly freed one. Kept while the base lives, so that growing sets pay once per index.
+  // for a newly freed one. Kept while the base lives, so that growing sets pay once per index;
+  // at most 4 max_changes of them (a set needing more is factorised afresh).
   std::map<int, Eigen::VectorXd> columns_;
   // The current set, relative to the base.
   std::vector<std::uint8_t> held_;
