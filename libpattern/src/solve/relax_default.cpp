@@ -769,8 +769,12 @@ void DefaultSolve::solve_step(Step& s) {
   // with three anchors; eighth session).
   BoundPivotingOptions pivoting_options;
   pivoting_options.max_solves = 20;
+  int solves_done = 0;
   const BoundPivotingResult pivoting =
       pivot_bounds(at_bound, [&](const std::vector<std::uint8_t>&, std::vector<int>& infeasible) {
+        // The time limit, between solves: the step is then not solved (recover_unfactorised
+        // ends the iteration, and the loop stops on the limit).
+        if (solves_done++ > 0 && deadline.passed()) return false;
         if (!solve_with_held(s)) return false;
         // The bounds' multipliers: the QP's stationarity on the held bars.
         const Vec z = s.pen ? Vec(s.hl * s.delta + s.grad + s.rho * (s.gt * (con.c + con.g * s.delta)))
