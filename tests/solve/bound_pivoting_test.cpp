@@ -160,5 +160,28 @@ TEST(bound_pivoting, a_failed_solve_stops_pivoting_and_is_reported) {
   EXPECT_EQ(calls, 1);
 }
 
+TEST(bound_pivoting, a_stop_request_ends_pivoting_before_the_next_solve_but_never_before_the_first) {
+  // Every solve reports variable 0 infeasible, so only the stop request ends pivoting early.
+  const auto always_infeasible = [](const std::vector<std::uint8_t>&, std::vector<int>& infeasible) {
+    infeasible.push_back(0);
+    return true;
+  };
+  for (int allowed : {0, 1, 3}) {
+    std::vector<std::uint8_t> held(3, 0);
+    int asked = 0;
+    BoundPivotingOptions options;
+    options.stop = [&] { return ++asked > allowed; };
+    const BoundPivotingResult r = pivot_bounds(held, always_infeasible, options);
+    EXPECT_TRUE(r.stopped) << allowed;
+    EXPECT_FALSE(r.optimal);
+    EXPECT_FALSE(r.solve_failed);
+    EXPECT_EQ(r.solves, allowed + 1) << "the first solve is never refused";
+  }
+  std::vector<std::uint8_t> held(3, 0);
+  const BoundPivotingResult r = pivot_bounds(held, always_infeasible);
+  EXPECT_FALSE(r.stopped);
+  EXPECT_EQ(r.solves, BoundPivotingOptions{}.max_solves);
+}
+
 }  // namespace
 }  // namespace pattern

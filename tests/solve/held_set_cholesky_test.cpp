@@ -180,27 +180,13 @@ TEST(held_set_cholesky, another_matrix_or_too_many_changes_factorise_afresh) {
   EXPECT_LT((solver.solve(b) - fresh.solve(b)).norm(), 1e-12 * b.norm());
 }
 
-TEST(held_set_cholesky, systems_below_the_size_limit_factorise_every_set) {
-  const SpMat m = grid_matrix(12, 0.5, 0.0, 1);
-  const int n = static_cast<int>(m.rows());
-  HeldSetCholesky solver(CholeskyBackend::automatic, CholeskyThreads::one, 48, n + 1);
-  std::mt19937 random(5);
-  Held h = every_fifth_held(n);
-  for (int k = 0; k < 4; ++k) {
-    ASSERT_TRUE(solver.prepare(m, h));
-    h = flipped(h, 2, random);
-  }
-  EXPECT_EQ(solver.factorizations(), 4);
-  EXPECT_EQ(solver.updates(), 0);
-}
-
-TEST(held_set_cholesky, below_the_size_limit_solves_are_those_of_a_plain_factorisation_to_the_bit) {
+TEST(held_set_cholesky, below_the_size_limit_every_set_is_a_plain_factorisation_to_the_bit) {
   const SpMat m = grid_matrix(15, 1e-3, 1e4, 2);
   const int n = static_cast<int>(m.rows());
   HeldSetCholesky solver(CholeskyBackend::automatic, CholeskyThreads::one, 48, n + 1);
   std::mt19937 random(3);
   Held h = every_fifth_held(n);
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 4; ++k) {
     ASSERT_TRUE(solver.prepare(m, h));
     SparseCholesky plain;
     plain.factorize(reduced(m, h));
@@ -211,6 +197,8 @@ TEST(held_set_cholesky, below_the_size_limit_solves_are_those_of_a_plain_factori
     EXPECT_TRUE(solver.solve(b) == expected) << "set " << k;
     h = flipped(h, 3, random);
   }
+  EXPECT_EQ(solver.factorizations(), 4);
+  EXPECT_EQ(solver.updates(), 0);
 }
 
 TEST(held_set_cholesky, the_eigen_backend_updates_as_cholmod_does) {

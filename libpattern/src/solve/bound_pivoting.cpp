@@ -12,6 +12,10 @@ BoundPivotingResult pivot_bounds(
   int trials_left = options.block_trials;
   std::vector<int> infeasible;
   while (result.solves < options.max_solves) {
+    if (result.solves > 0 && options.stop && options.stop()) {
+      result.stopped = true;
+      return result;
+    }
     infeasible.clear();
     ++result.solves;
     if (!solve_and_find_infeasible(on_bound, infeasible)) {

@@ -12,10 +12,7 @@ using SpMat = Eigen::SparseMatrix<double>;
 
 HeldSetCholesky::HeldSetCholesky(CholeskyBackend preferred, CholeskyThreads threads, int max_changes,
                                  int min_unknowns)
-    : cholesky_(preferred, threads),
-      max_changes_(max_changes),
-      max_columns_(4 * max_changes),
-      min_unknowns_(min_unknowns) {}
+    : cholesky_(preferred, threads), max_changes_(max_changes), min_unknowns_(min_unknowns) {}
 
 bool HeldSetCholesky::same_matrix(const SpMat& m) const {
   if (m.rows() != matrix_.rows() || m.cols() != matrix_.cols() || m.nonZeros() != matrix_.nonZeros()) return false;
@@ -27,21 +24,26 @@ bool HeldSetCholesky::same_matrix(const SpMat& m) const {
 }
 
 bool HeldSetCholesky::factorize_base(const SpMat& m, const std::vector<std::uint8_t>& held) {
-  base_valid_ = false;
   prepared_ = false;
   columns_.clear();
   newly_held_.clear();
   newly_freed_.clear();
-  matrix_ = m;
-  matrix_.makeCompressed();
-  SpMat reduced = matrix_;
+  SpMat reduced = m;
   for (int col = 0; col < reduced.outerSize(); ++col)
     for (SpMat::InnerIterator v(reduced, col); v; ++v)
       if (held[v.row()] || held[col]) v.valueRef() = v.row() == col ? 1.0 : 0.0;
   if (!cholesky_.try_factorize(reduced)) return false;
+  // The unmodified M only serves later updates: below min_unknowns there are none, and a copy
+  // per factorisation would be the one cost this class adds to the old path.
+  if (m.rows() >= min_unknowns_) {
+    matrix_ = m;
+    matrix_.makeCompressed();
+  } else {
+    matrix_.resize(0, 0);
+  }
+  unknowns_ = static_cast<int>(m.rows());
   base_held_ = held;
   held_ = held;
-  base_valid_ = true;
   prepared_ = true;
   return true;
 }
@@ -78,14 +80,18 @@ void HeldSetCholesky::add_columns(const std::vector<int>& indices) {
   for (size_t k = 0; k < missing.size(); ++k) columns_.emplace(missing[k], x.col(k));
 }
 
+// M0^-1 r made M_RR^-1 r: z - Y_A C_A^-1 z_A, exactly zero on A.
+void HeldSetCholesky::hold_newly_held(Vec& z) const {
+  if (newly_held_.empty()) return;
+  Vec z_a(newly_held_.size());
+  for (size_t k = 0; k < newly_held_.size(); ++k) z_a[k] = z[newly_held_[k]];
+  z -= y_a_ * c_a_.solve(z_a);
+  for (int a : newly_held_) z[a] = 0;
+}
+
 Vec HeldSetCholesky::solve_rr(const Vec& r) const {
   Vec z = base_solve(r);
-  if (!newly_held_.empty()) {
-    Vec z_a(newly_held_.size());
-    for (size_t k = 0; k < newly_held_.size(); ++k) z_a[k] = z[newly_held_[k]];
-    z -= y_a_ * c_a_.solve(z_a);
-    for (int a : newly_held_) z[a] = 0;
-  }
+  hold_newly_held(z);
   return z;
 }
 
@@ -94,20 +100,20 @@ bool HeldSetCholesky::prepare(const SpMat& m, const std::vector<std::uint8_t>& h
     throw Error(ErrorCode::internal, "HeldSetCholesky::prepare: a held set of " + std::to_string(held.size()) +
                                          " entries for a " + std::to_string(m.rows()) + " by " +
                                          std::to_string(m.cols()) + " matrix");
+  if (!prepared_ || m.rows() < min_unknowns_ || !same_matrix(m)) return factorize_base(m, held);
   prepared_ = false;
-  if (!base_valid_ || m.rows() < min_unknowns_ || !same_matrix(m)) return factorize_base(m, held);
   std::vector<int> a_set, f_set;
   for (int i = 0; i < static_cast<int>(held.size()); ++i) {
     if (held[i] && !base_held_[i]) a_set.push_back(i);
     if (!held[i] && base_held_[i]) f_set.push_back(i);
   }
   if (static_cast<int>(a_set.size() + f_set.size()) > max_changes_) return factorize_base(m, held);
-  // The cached columns stay within max_columns: a base kept through a long pivoting sequence
+  // The cached columns stay within 4 max_changes: a base kept through a long pivoting sequence
   // would otherwise hold one column of n doubles per index it ever saw change.
   size_t missing = 0;
   for (const auto* set : {&a_set, &f_set})
     for (int i : *set) missing += !columns_.count(i);
-  if (columns_.size() + missing > static_cast<size_t>(max_columns_)) return factorize_base(m, held);
+  if (columns_.size() + missing > static_cast<size_t>(4 * max_changes_)) return factorize_base(m, held);
   newly_held_ = std::move(a_set);
   newly_freed_ = std::move(f_set);
   held_ = held;
@@ -130,24 +136,23 @@ bool HeldSetCholesky::prepare(const SpMat& m, const std::vector<std::uint8_t>& h
     for (int i = 0; i < n; ++i) in_r[i] = !held[i] && !base_held_[i];
     std::vector<Eigen::Triplet<double>> entries;
     Eigen::MatrixXd m_ff = Eigen::MatrixXd::Zero(kf, kf);
-    std::vector<int> position(n, -1);
-    for (int k = 0; k < kf; ++k) position[newly_freed_[k]] = k;
+    std::vector<int> f_position(n, -1), a_position(n, -1);
+    for (int k = 0; k < kf; ++k) f_position[newly_freed_[k]] = k;
+    for (int k = 0; k < ka; ++k) a_position[newly_held_[k]] = k;
     t_f_.resize(n, kf);
     for (int k = 0; k < kf; ++k) {
       const int f = newly_freed_[k];
-      Vec z = columns_.at(f);  // M0^-1 M[free0, f]
+      Vec m_af = Vec::Zero(ka);
       for (SpMat::InnerIterator v(matrix_, f); v; ++v) {
         const int i = static_cast<int>(v.row());
         if (in_r[i]) entries.emplace_back(i, k, v.value());
-        if (position[i] >= 0) m_ff(position[i], k) = v.value();
+        if (f_position[i] >= 0) m_ff(f_position[i], k) = v.value();
+        if (a_position[i] >= 0) m_af[a_position[i]] = v.value();
       }
-      for (int j = 0; j < ka; ++j) z -= matrix_.coeff(newly_held_[j], f) * y_a_.col(j);  // M0^-1 M[R, f]
-      if (ka > 0) {
-        Vec z_a(ka);
-        for (int j = 0; j < ka; ++j) z_a[j] = z[newly_held_[j]];
-        z -= y_a_ * c_a_.solve(z_a);
-        for (int a : newly_held_) z[a] = 0;
-      }
+      // M0^-1 M[free0, f] less its rows in A is M0^-1 M[R, f]; then M_RR^-1 M[R, f].
+      Vec z = columns_.at(f);
+      for (int j = 0; j < ka; ++j) z -= m_af[j] * y_a_.col(j);
+      hold_newly_held(z);
       t_f_.col(k) = z;
     }
     m_rf_.resize(n, kf);
@@ -168,7 +173,7 @@ bool HeldSetCholesky::prepare(const SpMat& m, const std::vector<std::uint8_t>& h
 // 160 times a fresh factorisation's; refined, at most 1.0 times (median 0.67) for up to 48
 // changed indices, but 11.6 times at 63 and 64, hence max_changes.
 Vec HeldSetCholesky::solve(const Vec& b) const {
-  if (!prepared_ || b.size() != matrix_.rows())
+  if (!prepared_ || b.size() != unknowns_)
     throw Error(ErrorCode::internal, prepared_ ? "HeldSetCholesky::solve: a right-hand side of the wrong size"
                                                : "HeldSetCholesky::solve without a successful prepare");
   if (newly_held_.empty() && newly_freed_.empty()) return eliminate(b);

@@ -214,7 +214,7 @@ class DefaultSolve {
   // The steps of one iteration, in order.
   Step linearise(int it);
   void assemble(Step& s, double negative_kept);
-  Vec solve_free(Vec v);
+  Vec solve_free(const Vec& v);
   bool schur_cg(const Step& s, const Vec& rhs, Vec& x, const std::vector<std::uint8_t>& dropped);
   int schur_solve(const Step& s, const Vec& rhs, Vec& x);
   bool solve_with_held(Step& s);
@@ -640,15 +640,9 @@ void DefaultSolve::assemble(Step& s, double negative_kept) {
   s.m0.makeCompressed();
 }
 
-// With the current factorisation of M (held bars eliminated).
-Vec DefaultSolve::solve_free(Vec v) {
-  for (int b = 0; b < nb; ++b)
-    if (held(b)) v[b] = 0;
-  Vec x = cholesky.solve(v);
-  for (int b = 0; b < nb; ++b)
-    if (held(b)) x[b] = 0;
-  return x;
-}
+// With the current factorisation of M (held bars eliminated): v's held entries are ignored
+// and x's are zero (HeldSetCholesky::solve).
+Vec DefaultSolve::solve_free(const Vec& v) { return cholesky.solve(v); }
 
 // (G M^-1 G') x = rhs by conjugate gradients, from x, over the rows not marked in `dropped`
 // (empty: all rows; the dropped rows' entries of x are set to zero): true where x ends finite
@@ -769,12 +763,11 @@ void DefaultSolve::solve_step(Step& s) {
   // with three anchors; eighth session).
   BoundPivotingOptions pivoting_options;
   pivoting_options.max_solves = 20;
-  int solves_done = 0;
+  // The time limit, between solves: a step so stopped counts as not solved
+  // (recover_unfactorised ends the iteration, and the loop stops on the limit).
+  pivoting_options.stop = [&] { return deadline.passed(); };
   const BoundPivotingResult pivoting =
       pivot_bounds(at_bound, [&](const std::vector<std::uint8_t>&, std::vector<int>& infeasible) {
-        // The time limit, between solves: the step is then not solved (recover_unfactorised
-        // ends the iteration, and the loop stops on the limit).
-        if (solves_done++ > 0 && deadline.passed()) return false;
         if (!solve_with_held(s)) return false;
         // The bounds' multipliers: the QP's stationarity on the held bars.
         const Vec z = s.pen ? Vec(s.hl * s.delta + s.grad + s.rho * (s.gt * (con.c + con.g * s.delta)))
@@ -783,7 +776,7 @@ void DefaultSolve::solve_step(Step& s) {
           if (!fixed[b] && (at_bound[b] ? z[b] < -tol : past_bound(b))) infeasible.push_back(b);
         return true;
       }, pivoting_options);
-  s.factorised = !pivoting.solve_failed;
+  s.factorised = !pivoting.solve_failed && !pivoting.stopped;
   s.qp_solved = pivoting.optimal;
   s.rec.qp_solves = pivoting.solves;
 }

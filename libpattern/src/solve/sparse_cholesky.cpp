@@ -140,7 +140,9 @@ bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& a) {
   }
 }
 
-Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
+// One right-hand side or several, with whichever backend factorised last.
+template <class Dense>
+Dense SparseCholesky::solve_dense(const Dense& b) const {
   if (impl_->using_cholmod) {
     const SingleThreaded single(threads_ == CholeskyThreads::one);
     return impl_->cholmod.solve(b);
@@ -148,13 +150,9 @@ Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
   return impl_->ldlt.solve(b);
 }
 
-Eigen::MatrixXd SparseCholesky::solve_columns(const Eigen::MatrixXd& b) const {
-  if (impl_->using_cholmod) {
-    const SingleThreaded single(threads_ == CholeskyThreads::one);
-    return impl_->cholmod.solve(b);
-  }
-  return impl_->ldlt.solve(b);
-}
+Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const { return solve_dense(b); }
+
+Eigen::MatrixXd SparseCholesky::solve_columns(const Eigen::MatrixXd& b) const { return solve_dense(b); }
 
 std::string SparseCholesky::backend_name() const {
   return impl_->using_cholmod ? "CHOLMOD supernodal (" + impl_->ordering + ")" : "Eigen SimplicialLDLT";

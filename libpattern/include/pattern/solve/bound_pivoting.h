@@ -17,11 +17,15 @@ namespace pattern {
 struct BoundPivotingOptions {
   int max_solves = 60;   // of the QP with a held set
   int block_trials = 3;  // block exchanges allowed without a new best count
+  // Asked before each solve after the first: true stops pivoting there, without that solve
+  // (a time limit: one step's pivoting on a 29k-bar piece ran 20 solves of seconds each).
+  std::function<bool()> stop;
 };
 
 struct BoundPivotingResult {
   bool optimal = false;       // the last solve had no infeasible variable
   bool solve_failed = false;  // the callback could not solve
+  bool stopped = false;       // options.stop said so; the last solve's set is not the one returned
   int solves = 0;
   int single_pivots = 0;  // exchanges by the backup rule
 };

@@ -2,8 +2,8 @@
 // Solves with a symmetric positive definite matrix M restricted to the free indices of a held
 // set (the held rows and columns replaced by the identity), for a sequence of held sets that
 // differ by a few indices: default mode's bound pivoting changes one or a few bars per solve,
-// and factorising M again for each set was most of a step's cost (the 10k-face cylinder: 20
-// factorisations in each of its iterations 11 to 15; docs/performance.md).
+// and M was factorised again for each set (the 10k-face cylinder: 20 factorisations in each
+// of its iterations 11 to 15, 136 in 18; docs/solver.md item 22).
 //
 // One factorisation (the base: M with the held set H0) serves every later set H whose
 // difference from H0 is at most `max_changes` indices, by block elimination (the Schur
@@ -62,18 +62,18 @@ class HeldSetCholesky {
   bool same_matrix(const Eigen::SparseMatrix<double>& m) const;
   void add_columns(const std::vector<int>& indices);
   Eigen::VectorXd base_solve(Eigen::VectorXd r) const;
+  void hold_newly_held(Eigen::VectorXd& z) const;
   Eigen::VectorXd solve_rr(const Eigen::VectorXd& r) const;
   Eigen::VectorXd eliminate(const Eigen::VectorXd& b) const;
 
   SparseCholesky cholesky_;
   int max_changes_;
-  int max_columns_;
   int min_unknowns_;
   int updates_ = 0;
-  Eigen::SparseMatrix<double> matrix_;   // the base's M, unmodified
+  int unknowns_ = 0;
+  bool prepared_ = false;  // the last prepare succeeded: a base and a current set exist
+  Eigen::SparseMatrix<double> matrix_;   // the base's M, unmodified (empty below min_unknowns)
   std::vector<std::uint8_t> base_held_;  // H0
-  bool base_valid_ = false;
-  bool prepared_ = false;  // the last prepare succeeded
   // Per index that differs from the base: M0^-1 e_a for a newly held index, M0^-1 M[free0, f]
   // for a newly freed one. Kept while the base lives, so that growing sets pay once per index;
   // at most 4 max_changes of them (a set needing more is factorised afresh).

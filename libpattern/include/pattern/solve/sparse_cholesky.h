@@ -57,6 +57,8 @@ class SparseCholesky {
 
  private:
   enum class Fallback { after_cholmod, none };
+  template <class Dense>
+  Dense solve_dense(const Dense& b) const;
   void factorize(const Eigen::SparseMatrix<double>& a, const std::string& what, Fallback fallback);
   struct Impl;
   std::unique_ptr<Impl> impl_;
