@@ -205,51 +205,90 @@ TEST(overlap_cut, a_split_asks_to_solve_again_once_unless_told_not_to) {
   EXPECT_TRUE(first.report.pieces.at("p")["split"]["solved_again"].get<bool>());
 }
 
-// Through the runner with the real solve: the strip's 3D mesh is a helical ramp, whose solved
-// flat lengths turn past a full circle, so the first flattening splits it; the runner then
-// solves again with the new seam as a seam and flattens the parts. The second solve holds the
-// new seam's bars unstrained (the first gave them strain) and balances each pair of the path's
-// copies as one node: the garment has as many nodes as the strip had vertices.
-TEST(overlap_cut, a_split_strip_is_solved_again_with_its_new_seam_as_a_seam) {
-  const testing::Spiral s = testing::flat_spiral_strip(60);
+// The runner over solve.relax and flatten.lengths on the helical ramp strip of `columns`
+// columns (tests/support/mesh_fixtures.h), with solve.relax's `solve_options`.
+struct RampRun {
+  testing::Spiral strip;
   Garment garment;
-  garment.pieces.push_back(make_piece("p", s.mesh));
+  RunReport report;
+};
+RampRun run_ramp(const nlohmann::json& solve_options) {
+  RampRun run{testing::flat_spiral_strip(60), {}, {}};
+  run.garment.pieces.push_back(make_piece("p", run.strip.mesh));
   Plan plan;
   for (const std::string name : {"solve.relax", "flatten.lengths"}) {
     PlannedStage& planned = plan.stages.emplace_back();
     planned.stage = builtin_registry().find(name);
     planned.runs = true;
-    planned.options = Options::parse(planned.stage->info().options, nlohmann::json::object(), name);
+    planned.options = Options::parse(planned.stage->info().options,
+                                     name == "solve.relax" ? solve_options : nlohmann::json::object(), name);
   }
   testing::TempDir dir;
   OutputDir output(dir / "out");
-  RunReport report;
-  run_planned_stages(plan, Scene{}, garment, output, report);
-  ASSERT_EQ(report.stages.size(), 4u);
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(report.stages[i].pass, i < 2 ? 1 : 2) << i;
-  EXPECT_EQ(report.stages[1].figures["pieces_split"], 1);
-  EXPECT_EQ(report.stages[3].figures["pieces_split"], 0);
-  EXPECT_EQ(report.stages[0].figures["equilibrium_nodes"], s.mesh.vertex_count());
-  EXPECT_EQ(report.stages[2].figures["equilibrium_nodes"], s.mesh.vertex_count());
-  EXPECT_TRUE(report.stages[2].figures["converged"].get<bool>());
-  const nlohmann::json& split = report.pieces.at("p")["split"];
-  EXPECT_TRUE(split["solved_again"].get<bool>());
-  EXPECT_GT(split["seam_mean_strain"].get<double>(), 0.0);
-  int vertices = 0;
-  for (const Piece& piece : garment.pieces) {
-    SCOPED_TRACE(piece.name);
-    vertices += piece.mesh.vertex_count();
-    EXPECT_EQ(report.pieces.at(piece.name)["split_from"], "p");
-    EXPECT_LE(report.pieces.at(piece.name)["flatten"]["E_L"].get<double>(), 1e-9);
-    EXPECT_TRUE(report.pieces.at(piece.name)["flatten"]["validity"]["valid"].get<bool>());
-    EXPECT_TRUE(report.pieces.at(piece.name).contains("solve"));
+  run_planned_stages(plan, Scene{}, run.garment, output, run.report);
+  return run;
+}
+
+// Through the runner with the real solve: the strip's 3D mesh is a helical ramp, whose solved
+// flat lengths turn past a full circle, so the first flattening splits it; the runner then
+// solves again with the new seam as a seam and flattens the parts. The second solve holds the
+// new seam's bars unstrained (the first gave them strain) and balances each pair of the path's
+// copies as one node: the garment has as many nodes as the strip had vertices. It starts from
+// the first solve's strains, which the parts carry over (solve.relax's warm_start), and so
+// converges in fewer iterations than afresh (measured: 8 against 10), to the same exactly
+// flat, tensile answer within the tolerance.
+TEST(overlap_cut, a_split_strip_is_solved_again_with_its_new_seam_as_a_seam_from_the_first_solves_strains) {
+  const RampRun warm = run_ramp(nlohmann::json::object());
+  const RampRun cold = run_ramp({{"warm_start", false}});
+  for (const RampRun* run : {&warm, &cold}) {
+    SCOPED_TRACE(run == &warm ? "warm start" : "afresh");
+    const testing::Spiral& s = run->strip;
+    const RunReport& report = run->report;
+    const Garment& garment = run->garment;
+    ASSERT_EQ(report.stages.size(), 4u);
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(report.stages[i].pass, i < 2 ? 1 : 2) << i;
+    EXPECT_EQ(report.stages[1].figures["pieces_split"], 1);
+    EXPECT_EQ(report.stages[3].figures["pieces_split"], 0);
+    EXPECT_EQ(report.stages[0].figures["equilibrium_nodes"], s.mesh.vertex_count());
+    EXPECT_EQ(report.stages[2].figures["equilibrium_nodes"], s.mesh.vertex_count());
+    EXPECT_TRUE(report.stages[2].figures["converged"].get<bool>());
+    EXPECT_EQ(report.stages[0].figures["start"], "uniform");
+    EXPECT_EQ(report.stages[0].figures["bars_started_from_strains"], 0);
+    const nlohmann::json& split = report.pieces.at("p")["split"];
+    EXPECT_TRUE(split["solved_again"].get<bool>());
+    EXPECT_GT(split["seam_mean_strain"].get<double>(), 0.0);
+    int vertices = 0;
+    for (const Piece& piece : garment.pieces) {
+      SCOPED_TRACE(piece.name);
+      vertices += piece.mesh.vertex_count();
+      EXPECT_EQ(report.pieces.at(piece.name)["split_from"], "p");
+      EXPECT_LE(report.pieces.at(piece.name)["flatten"]["E_L"].get<double>(), 1e-9);
+      EXPECT_TRUE(report.pieces.at(piece.name)["flatten"]["validity"]["valid"].get<bool>());
+      EXPECT_LE(report.pieces.at(piece.name)["solve"]["E_theta_max"].get<double>(), 1e-9);
+      EXPECT_GE(report.pieces.at(piece.name)["solve"]["strain_min"].get<double>(), 0.0);
+    }
+    const Seam& seam = garment.seams.at(0);
+    ASSERT_EQ(seam.name, split["seam"]);
+    EXPECT_EQ(vertices, s.mesh.vertex_count() + static_cast<int>(seam.side_a.vertices.size()));
+    for (const Seam::Side* side : {&seam.side_a, &seam.side_b})
+      for (const int e : side->edges) EXPECT_EQ(garment.pieces[side->piece].strains[e], 0.0);
+    for (const auto& check : report.stages[3].figures["seams"]) EXPECT_TRUE(check["equal"].get<bool>()) << check.dump();
   }
-  const Seam& seam = garment.seams.at(0);
-  ASSERT_EQ(seam.name, split["seam"]);
-  EXPECT_EQ(vertices, s.mesh.vertex_count() + static_cast<int>(seam.side_a.vertices.size()));
-  for (const Seam::Side* side : {&seam.side_a, &seam.side_b})
-    for (const int e : side->edges) EXPECT_EQ(garment.pieces[side->piece].strains[e], 0.0);
-  for (const auto& check : report.stages[3].figures["seams"]) EXPECT_TRUE(check["equal"].get<bool>()) << check.dump();
+  // Every bar the second solve does not fix started from the first solve's strain.
+  int free_bars = 0;
+  for (const Piece& piece : warm.garment.pieces) free_bars += static_cast<int>(piece.topology.edges.size());
+  for (const Seam& seam : warm.garment.seams) free_bars -= static_cast<int>(seam.side_a.edges.size() + seam.side_b.edges.size());
+  EXPECT_EQ(warm.report.stages[2].figures["start"], "piece_strains");
+  EXPECT_EQ(warm.report.stages[2].figures["bars_started_from_strains"], free_bars);
+  EXPECT_EQ(cold.report.stages[2].figures["start"], "uniform");
+  const int warm_iterations = warm.report.stages[2].figures["iterations"].get<int>();
+  const int cold_iterations = cold.report.stages[2].figures["iterations"].get<int>();
+  EXPECT_LT(warm_iterations, cold_iterations);
+  // Both end at an optimum of the same problem: the same strains to the solve's tolerance.
+  ASSERT_EQ(warm.garment.pieces.size(), cold.garment.pieces.size());
+  for (size_t p = 0; p < warm.garment.pieces.size(); ++p)
+    for (size_t e = 0; e < warm.garment.pieces[p].strains.size(); ++e)
+      EXPECT_NEAR(warm.garment.pieces[p].strains[e], cold.garment.pieces[p].strains[e], 1e-6) << p << " " << e;
 }
 
 // One cut cannot part this strip where it turns 600 degrees or more (measured): its parts still

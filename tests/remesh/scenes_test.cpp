@@ -320,7 +320,17 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
     // session's curvature ladder (docs/solver.md items 18 and 19), 125 and 133 before it.
     EXPECT_LT(record.figures["iterations"].get<int>(), 100);
   }
-  EXPECT_EQ(solves, 2);
+  ASSERT_EQ(solves, 2);
+  // The second solve starts from the first one's strains (solve.relax's warm_start), which the
+  // parts carry over, and so takes far fewer iterations: 25 against 89 (afresh it took 82 of
+  // 89, and 67.8 s against 16.9 s, on the twenty-first session's machine).
+  const StageRecord& first_solve = *std::find_if(chain.report.stages.begin(), chain.report.stages.end(),
+                                                 [](const StageRecord& r) { return r.name == "solve.relax" && r.pass == 1; });
+  const StageRecord& second_solve = *std::find_if(chain.report.stages.begin(), chain.report.stages.end(),
+                                                  [](const StageRecord& r) { return r.name == "solve.relax" && r.pass == 2; });
+  EXPECT_EQ(second_solve.figures["start"], "piece_strains");
+  EXPECT_GT(second_solve.figures["bars_started_from_strains"].get<int>(), 0);
+  EXPECT_LE(2 * second_solve.figures["iterations"].get<int>(), first_solve.figures["iterations"].get<int>());
   for (const auto& piece : chain.garment.pieces) {
     SCOPED_TRACE(piece.name);
     const auto& report = chain.report.pieces[piece.name];

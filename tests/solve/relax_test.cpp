@@ -439,6 +439,45 @@ TEST(relax_default, scaling_mesh_by_k_and_pressure_by_one_over_k_keeps_the_strai
   EXPECT_NEAR(cb / (k * ca), 1.0, 1e-9);
 }
 
+// RelaxStart::piece_strains starts each bar from its piece's strain. Started from its own
+// optimum, a solve stays there: it converges at once to the strains it started from (a start
+// that lost them, say to the uniform start or to a flattening projection, would take the 12
+// of a fresh solve; measured: 1). Started from the optimum for 50 Pa with 55 Pa asked, it
+// converges to the answer a fresh solve gives, in fewer iterations (measured: 7 against 12).
+TEST(relax_default, a_solve_started_from_piece_strains_starts_there) {
+  Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
+  const RelaxResult fresh = relax_lengths(g, {});
+  ASSERT_TRUE(fresh.converged);
+  EXPECT_EQ(fresh.bars_started_from_strains, 0);
+  int free_bars = 0;
+  for (size_t p = 0; p < g.pieces.size(); ++p) {
+    g.pieces[p].strains = fresh.pieces[p].strains;
+    for (int e = 0; e < g.pieces[p].topology.edge_count(); ++e) free_bars += g.pieces[p].edge_kind[e] != EdgeKind::sewn;
+  }
+  RelaxOptions warm;
+  warm.start = RelaxStart::piece_strains;
+  const RelaxResult again = relax_lengths(g, warm);
+  ASSERT_TRUE(again.converged);
+  EXPECT_EQ(again.bars_started_from_strains, free_bars);
+  EXPECT_LE(again.iterations, 3);
+  for (size_t p = 0; p < g.pieces.size(); ++p)
+    for (size_t e = 0; e < fresh.pieces[p].strains.size(); ++e)
+      EXPECT_NEAR(again.pieces[p].strains[e], fresh.pieces[p].strains[e], 1e-9) << p << " " << e;
+
+  for (auto& piece : g.pieces)
+    for (auto& anchor : piece.anchors) anchor.value = 55.0;
+  const RelaxResult fresh_55 = relax_lengths(g, {});
+  const RelaxResult warm_55 = relax_lengths(g, warm);
+  ASSERT_TRUE(fresh_55.converged);
+  ASSERT_TRUE(warm_55.converged);
+  EXPECT_LT(warm_55.iterations, fresh_55.iterations);
+  EXPECT_NEAR(anchor_ring_circumference(g, warm_55), anchor_ring_circumference(g, fresh_55), 1e-6);
+  for (const auto& p : warm_55.pieces) {
+    EXPECT_LE(p.metrics.E_theta_max, 1e-9) << p.name;
+    EXPECT_GE(p.metrics.strain_min, 0.0) << p.name;
+  }
+}
+
 TEST(relax_default, results_are_bit_identical_run_to_run) {
   const Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
   const RelaxResult r1 = relax_lengths(g, {});

@@ -202,6 +202,20 @@ bool make_flat_tensile(const RelaxModel& model, const RelaxOptions& options, con
   return false;
 }
 
+// Default mode's given start (RelaxStart::piece_strains): each piece's strains at its bars,
+// NaN for a piece whose strains do not match its edges; empty for a uniform start.
+Vec given_start(const Garment& garment, const RelaxModel& model, const RelaxOptions& options) {
+  if (options.start != RelaxStart::piece_strains) return Vec();
+  Vec start = Vec::Constant(model.bar_count, std::numeric_limits<double>::quiet_NaN());
+  for (size_t p = 0; p < garment.pieces.size(); ++p) {
+    const std::vector<double>& strains = garment.pieces[p].strains;
+    const int offset = model.bar_offset[p];
+    if (static_cast<int>(strains.size()) != model.bar_offset[p + 1] - offset) continue;
+    for (size_t e = 0; e < strains.size(); ++e) start[offset + static_cast<int>(e)] = strains[e];
+  }
+  return start;
+}
+
 }  // namespace
 
 RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
@@ -230,14 +244,14 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
   } else {
     GaveUp gave_up = GaveUp::no;
     const RelaxResult before = result;
-    solve_default(model, options, deadline, result, eps, false, gave_up);
+    solve_default(model, options, deadline, result, eps, false, given_start(garment, model, options), gave_up);
     if (gave_up != GaveUp::no) {
       // Once more from a start that keeps every triangle (largest_start_keeping_triangles in
       // relax_default.cpp says why).
       RelaxResult again = before;
       Vec eps_again;
       GaveUp gave_up_again = GaveUp::no;
-      solve_default(model, options, deadline, again, eps_again, true, gave_up_again);
+      solve_default(model, options, deadline, again, eps_again, true, Vec(), gave_up_again);
       if (gave_up_again == GaveUp::no) {
         again.warnings.insert(again.warnings.begin(),
                               "default mode: from the start strain " + format_number(result.initial_strain) +

@@ -192,11 +192,11 @@ class DefaultSolve {
         at_bound(nb, 0),
         cholesky(options.backend) {}
 
-  void run(bool cap_start);
+  void run(bool cap_start, const Vec& given_start);
 
  private:
   // Setting up.
-  bool set_start(bool cap_start);
+  bool set_start(bool cap_start, const Vec& given_start);
   void set_objective();
   void start_from_flat();
   // What the iteration evaluates.
@@ -317,10 +317,10 @@ class DefaultSolve {
   bool steps_not_finite = false;  // the going-on from a saved iterate ended so
 };
 
-void DefaultSolve::run(bool cap_start) {
+void DefaultSolve::run(bool cap_start, const Vec& given_start) {
   gave_up = GaveUp::no;
   result.tolerance = options.tolerance.value_or(1e-12);
-  if (!set_start(cap_start)) return;
+  if (!set_start(cap_start, given_start)) return;
   set_objective();
   start_from_flat();
   if (options.bounds == BoundMethod::interior_point) {
@@ -370,7 +370,7 @@ void DefaultSolve::run(bool cap_start) {
 
 // The fixed bars and their values, and the start of the free ones; false (gave_up) where
 // `cap_start` would not lower the start.
-bool DefaultSolve::set_start(bool cap_start) {
+bool DefaultSolve::set_start(bool cap_start, const Vec& given_start) {
   // Fixed bars and their values.
   fixed = held_bars(model);
   eps = Vec::Zero(nb);
@@ -407,8 +407,13 @@ bool DefaultSolve::set_start(bool cap_start) {
     }
     start_strain = cap;
   }
-  for (int b = 0; b < nb; ++b)
-    if (!fixed[b]) eps[b] = start_strain;
+  result.bars_started_from_strains = 0;
+  for (int b = 0; b < nb; ++b) {
+    if (fixed[b]) continue;
+    const bool given = given_start.size() == nb && std::isfinite(given_start[b]);
+    eps[b] = given ? std::max(0.0, given_start[b]) : start_strain;
+    result.bars_started_from_strains += given;
+  }
   result.initial_strain = start_strain;
   return true;
 }
@@ -458,6 +463,15 @@ void DefaultSolve::start_from_flat() {
   for (const auto& row : model.linear_rows) has_pressure_rows |= row.kind == RowKind::pressure;
   if (!has_pressure_rows && con.max_defect > 1e-4 && project_flat(eps, con)) start_eps = eps;
   penalty_phase = con.max_defect > 1e-4;
+  // A given start that is nearly flat already (a solve again after a small change) is trusted
+  // as Levenberg-Marquardt trusts a good guess: the damping starts low, where the uniform
+  // start's 1e-2 spent the first eight iterations dividing it by 4 towards its floor. The half
+  // shells from their 50 Pa optimum with 55 Pa asked: 7 iterations, against 12 from 1e-2 and
+  // 12 afresh; the ramp strip's second solve, 8 against 13 (10 afresh). A start far from flat
+  // (the tights' after their split, 0.95 rad off at the flap's zeroed seam bars) goes through
+  // the penalty phase as any start does: there 1e-4 and 1e-5 gave 37 and 21 iterations
+  // against 25, no clear gain, so it keeps 1e-2.
+  if (result.bars_started_from_strains > 0 && !penalty_phase) damping = 1e-5;
 }
 
 double DefaultSolve::objective(const Vec& e) const {
@@ -1449,8 +1463,8 @@ void DefaultSolve::restore_saved() {
 }  // namespace
 
 void solve_default(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
-                   Vec& eps, bool cap_start, GaveUp& gave_up) {
-  DefaultSolve(model, options, deadline, result, eps, gave_up).run(cap_start);
+                   Vec& eps, bool cap_start, const Vec& given_start, GaveUp& gave_up) {
+  DefaultSolve(model, options, deadline, result, eps, gave_up).run(cap_start, given_start);
 }
 
 }  // namespace pattern::relax_detail

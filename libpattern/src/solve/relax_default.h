@@ -23,8 +23,10 @@ enum class GaveUp {
 // Gauss-Newton (KKT) step, computed with one positive definite factorisation of
 // H + rho G^T G and Uzawa updates of the multipliers; a backtracking line search on an exact
 // penalty merit function globalises it.
-// With `cap_start`, the uniform start is capped by largest_start_keeping_triangles.
+// With `cap_start`, the uniform start is capped by largest_start_keeping_triangles. A non-empty
+// `given_start` (one strain per bar, NaN where there is none) is the start of the bars that are
+// not fixed (RelaxStart::piece_strains), the uniform one where it is NaN.
 void solve_default(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
-                   Eigen::VectorXd& eps, bool cap_start, GaveUp& gave_up);
+                   Eigen::VectorXd& eps, bool cap_start, const Eigen::VectorXd& given_start, GaveUp& gave_up);
 
 }  // namespace pattern::relax_detail

@@ -46,6 +46,9 @@ class SolveRelaxStage final : public Stage {
          "default mode: largest angle defect at which the relaxed lengths count as flat"},
         {"max_seconds", OptionType::number, nullptr, 1e-3, 1e7, {}, "s",
          "stop iterating after this much wall time (the result then depends on the machine's speed); unset: no limit"},
+        {"warm_start", OptionType::boolean, true, {}, {}, {}, "",
+         "default mode, on a run's second pass (after flatten.lengths split a piece): start from the first solve's "
+         "strains, which the split's parts carry over, instead of the uniform start (false: start afresh)"},
     };
   }
   const StageInfo& info() const override { return info_; }
@@ -67,6 +70,9 @@ class SolveRelaxStage final : public Stage {
     ro.flatness_tolerance = o.number("flatness_tolerance");
     ro.smoothing = o.number("smoothing");
     if (o.has("max_seconds")) ro.max_seconds = o.number("max_seconds");
+    // A second pass solves the garment the first one solved, but for the new seams of a split:
+    // it starts at the first optimum, the split's parts carrying its strains (split_piece.h).
+    if (ctx.pass > 1 && o.boolean("warm_start") && ro.mode == RelaxMode::standard) ro.start = RelaxStart::piece_strains;
     if (ctx.progress) ctx.progress(info_.name, 0.0, "solving " + std::string(to_string(ro.mode)) + " mode");
     const RelaxResult r = relax_lengths(ctx.garment, ro);
     // Paper mode solves under eq. 5 whatever the material says; the patterns are then checked
@@ -175,6 +181,8 @@ class SolveRelaxStage final : public Stage {
         {"E_F_per_node", r.equilibrium_nodes > 0 ? r.E_F / r.equilibrium_nodes : 0.0},
         {"tolerance", r.tolerance},
         {"initial_strain", r.initial_strain},
+        {"start", ro.start == RelaxStart::piece_strains ? "piece_strains" : "uniform"},
+        {"bars_started_from_strains", r.bars_started_from_strains},
         {"final_delta_norm2", r.final_delta_norm2},
         {"final_residual_norm2", r.final_residual_norm2},
         {"seconds", r.seconds},

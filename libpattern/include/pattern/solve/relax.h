@@ -27,6 +27,18 @@ enum class BoundMethod {
   interior_point,
 };
 
+// Default mode: where the iteration starts.
+enum class RelaxStart {
+  // The uniform strain that meets the pressure anchors on average (0 without anchors).
+  uniform,
+  // Each piece's `strains` (Piece::strains), as an earlier solve left them or split_piece
+  // carried them over to a split's parts: a garment solved again after a small change (a
+  // split's new seam) starts next to its last optimum instead of from nothing. Sewn bars and
+  // strain anchors' bars start at their fixed values all the same; a piece whose strains do
+  // not match its edges, and a value that is not finite, start uniform; a negative one at 0.
+  piece_strains,
+};
+
 struct RelaxOptions {
   RelaxMode mode = RelaxMode::standard;
   BoundMethod bounds = BoundMethod::active_set;
@@ -40,6 +52,9 @@ struct RelaxOptions {
   // a stationary point of the paper's iteration (every Jacobian entry is 2 x), so it is never
   // the start.
   std::optional<double> initial_strain;
+  // Default mode's start (paper mode starts from initial_strain whatever this says). Where a
+  // solve from piece_strains gives up, the solve again from the capped start is uniform.
+  RelaxStart start = RelaxStart::uniform;
   CholeskyBackend backend = CholeskyBackend::automatic;
   // Default mode: the floor of the Levenberg-Marquardt damping, relative to the mean diagonal
   // of the least-squares normal matrix. It holds the directions no row determines (bars that
@@ -173,7 +188,10 @@ struct RelaxResult {
   double tolerance = 0;
   double final_delta_norm2 = 0;
   double final_residual_norm2 = 0;
-  double initial_strain = 0;  // paper mode: the start
+  double initial_strain = 0;  // paper mode: the start; default mode: the uniform start
+  // Default mode: the bars that started from the pieces' strains (RelaxStart::piece_strains),
+  // the fixed ones not counted; 0 for a uniform start.
+  int bars_started_from_strains = 0;
   double seconds = 0;
   double E_F = 0;       // eq. 22 over the whole garment, each sewn node counted once
   int equilibrium_nodes = 0;  // the garment's nodes, each sewn node once
