@@ -277,7 +277,8 @@ TEST(overlap_cut, a_split_strip_is_solved_again_with_its_new_seam_as_a_seam_from
   // Every bar the second solve does not fix started from the first solve's strain.
   int free_bars = 0;
   for (const Piece& piece : warm.garment.pieces) free_bars += static_cast<int>(piece.topology.edges.size());
-  for (const Seam& seam : warm.garment.seams) free_bars -= static_cast<int>(seam.side_a.edges.size() + seam.side_b.edges.size());
+  for (const Seam& seam : warm.garment.seams)
+    free_bars -= static_cast<int>(seam.side_a.edges.size() + seam.side_b.edges.size());
   EXPECT_EQ(warm.report.stages[2].figures["start"], "piece_strains");
   EXPECT_EQ(warm.report.stages[2].figures["bars_started_from_strains"], free_bars);
   EXPECT_EQ(cold.report.stages[2].figures["start"], "uniform");
@@ -286,9 +287,11 @@ TEST(overlap_cut, a_split_strip_is_solved_again_with_its_new_seam_as_a_seam_from
   EXPECT_LT(warm_iterations, cold_iterations);
   // Both end at an optimum of the same problem: the same strains to the solve's tolerance.
   ASSERT_EQ(warm.garment.pieces.size(), cold.garment.pieces.size());
-  for (size_t p = 0; p < warm.garment.pieces.size(); ++p)
+  for (size_t p = 0; p < warm.garment.pieces.size(); ++p) {
+    ASSERT_EQ(warm.garment.pieces[p].strains.size(), cold.garment.pieces[p].strains.size());
     for (size_t e = 0; e < warm.garment.pieces[p].strains.size(); ++e)
       EXPECT_NEAR(warm.garment.pieces[p].strains[e], cold.garment.pieces[p].strains[e], 1e-6) << p << " " << e;
+  }
 }
 
 // One cut cannot part this strip where it turns 600 degrees or more (measured): its parts still

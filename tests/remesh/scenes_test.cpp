@@ -294,7 +294,8 @@ TEST(scenes, tights_scene_cuts_sixteen_disks_sewn_on_thirty_four_seams_with_qual
 // layout crosses its own boundary, so no one pattern of it gives them; the flattening splits it
 // along the cut it finds (flatten.split_overlap) into two patterns that do, sewn by a new seam,
 // and the run solves again with that seam as a seam (flatten.solve_again; 392 iterations, 231
-// since the fourteenth session, 65 since the sixteenth) and
+// since the fourteenth session, 65 since the sixteenth, 25 from the first solve's strains
+// since the twenty-first) and
 // flattens again. So every pattern gives its lengths exactly, without a flip or a crossing,
 // every seam, the new one and the two it divides included, has one flat length on both sides,
 // and the new seam's bars are unstrained like every seam's. (docs/remesh_and_cut.md)
@@ -324,10 +325,14 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
   // The second solve starts from the first one's strains (solve.relax's warm_start), which the
   // parts carry over, and so takes far fewer iterations: 25 against 89 (afresh it took 82 of
   // 89, and 67.8 s against 16.9 s, on the twenty-first session's machine).
-  const StageRecord& first_solve = *std::find_if(chain.report.stages.begin(), chain.report.stages.end(),
-                                                 [](const StageRecord& r) { return r.name == "solve.relax" && r.pass == 1; });
-  const StageRecord& second_solve = *std::find_if(chain.report.stages.begin(), chain.report.stages.end(),
-                                                  [](const StageRecord& r) { return r.name == "solve.relax" && r.pass == 2; });
+  const auto solve_of_pass = [&](int pass) {
+    return std::find_if(chain.report.stages.begin(), chain.report.stages.end(),
+                        [pass](const StageRecord& r) { return r.name == "solve.relax" && r.pass == pass; });
+  };
+  ASSERT_NE(solve_of_pass(1), chain.report.stages.end());
+  ASSERT_NE(solve_of_pass(2), chain.report.stages.end());
+  const StageRecord& first_solve = *solve_of_pass(1);
+  const StageRecord& second_solve = *solve_of_pass(2);
   EXPECT_EQ(second_solve.figures["start"], "piece_strains");
   EXPECT_GT(second_solve.figures["bars_started_from_strains"].get<int>(), 0);
   EXPECT_LE(2 * second_solve.figures["iterations"].get<int>(), first_solve.figures["iterations"].get<int>());

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <numbers>
 
 #include "pattern/error.h"
@@ -473,6 +474,30 @@ TEST(relax_default, a_solve_started_from_piece_strains_starts_there) {
   EXPECT_LT(warm_55.iterations, fresh_55.iterations);
   EXPECT_NEAR(anchor_ring_circumference(g, warm_55), anchor_ring_circumference(g, fresh_55), 1e-6);
   for (const auto& p : warm_55.pieces) {
+    EXPECT_LE(p.metrics.E_theta_max, 1e-9) << p.name;
+    EXPECT_GE(p.metrics.strain_min, 0.0) << p.name;
+  }
+
+  // A piece whose strains do not match its edges starts uniform, and so does a bar whose
+  // strain is not finite; a negative strain starts at 0. The solve still ends at the optimum.
+  int second_free = 0, first_negative = 0;
+  for (int e = 0; e < g.pieces[1].topology.edge_count(); ++e) second_free += g.pieces[1].edge_kind[e] != EdgeKind::sewn;
+  g.pieces[1].strains.pop_back();
+  int nan_bar = -1;
+  for (int e = 0; e < g.pieces[0].topology.edge_count(); ++e) {
+    if (g.pieces[0].edge_kind[e] == EdgeKind::sewn) continue;
+    if (nan_bar < 0) {
+      nan_bar = e;
+      g.pieces[0].strains[e] = std::numeric_limits<double>::quiet_NaN();
+    } else if (first_negative++ < 5) {
+      g.pieces[0].strains[e] = -0.5;
+    }
+  }
+  const RelaxResult partly = relax_lengths(g, warm);
+  EXPECT_EQ(partly.bars_started_from_strains, free_bars - second_free - 1);
+  ASSERT_TRUE(partly.converged);
+  EXPECT_NEAR(anchor_ring_circumference(g, partly), anchor_ring_circumference(g, fresh_55), 1e-6);
+  for (const auto& p : partly.pieces) {
     EXPECT_LE(p.metrics.E_theta_max, 1e-9) << p.name;
     EXPECT_GE(p.metrics.strain_min, 0.0) << p.name;
   }

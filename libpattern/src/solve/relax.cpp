@@ -245,6 +245,21 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
     GaveUp gave_up = GaveUp::no;
     const RelaxResult before = result;
     solve_default(model, options, deadline, result, eps, false, given_start(garment, model, options), gave_up);
+    if (gave_up != GaveUp::no && result.bars_started_from_strains > 0) {
+      // A given start that gave up is dropped for the uniform one: from there on the solve
+      // goes as a fresh one would, the capped start below included.
+      RelaxResult fresh = before;
+      Vec eps_fresh;
+      GaveUp gave_up_fresh = GaveUp::no;
+      solve_default(model, options, deadline, fresh, eps_fresh, false, Vec(), gave_up_fresh);
+      fresh.warnings.insert(fresh.warnings.begin(),
+                            "default mode: from the pieces' strains (" + std::to_string(result.bars_started_from_strains) +
+                                " bars) the solve gave up after " + std::to_string(result.iterations) + " iterations (" +
+                                describe(gave_up) + "); solved again from the uniform start");
+      result = std::move(fresh);
+      eps = std::move(eps_fresh);
+      gave_up = gave_up_fresh;
+    }
     if (gave_up != GaveUp::no) {
       // Once more from a start that keeps every triangle (largest_start_keeping_triangles in
       // relax_default.cpp says why).

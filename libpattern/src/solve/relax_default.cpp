@@ -463,14 +463,11 @@ void DefaultSolve::start_from_flat() {
   for (const auto& row : model.linear_rows) has_pressure_rows |= row.kind == RowKind::pressure;
   if (!has_pressure_rows && con.max_defect > 1e-4 && project_flat(eps, con)) start_eps = eps;
   penalty_phase = con.max_defect > 1e-4;
-  // A given start that is nearly flat already (a solve again after a small change) is trusted
-  // as Levenberg-Marquardt trusts a good guess: the damping starts low, where the uniform
-  // start's 1e-2 spent the first eight iterations dividing it by 4 towards its floor. The half
-  // shells from their 50 Pa optimum with 55 Pa asked: 7 iterations, against 12 from 1e-2 and
-  // 12 afresh; the ramp strip's second solve, 8 against 13 (10 afresh). A start far from flat
-  // (the tights' after their split, 0.95 rad off at the flap's zeroed seam bars) goes through
-  // the penalty phase as any start does: there 1e-4 and 1e-5 gave 37 and 21 iterations
-  // against 25, no clear gain, so it keeps 1e-2.
+  // A given start that is nearly flat (after the projection, for a piece without pressure
+  // anchors) is trusted as Levenberg-Marquardt trusts a good guess: the damping starts low,
+  // where from 1e-2 the first eight iterations only divide it by 4 towards its floor
+  // (docs/solver.md item 23). A start far from flat takes the penalty phase, as any start.
+  // The interior-point method (bounds: interior_point) sets its own damping after this.
   if (result.bars_started_from_strains > 0 && !penalty_phase) damping = 1e-5;
 }
 

@@ -181,7 +181,10 @@ class SolveRelaxStage final : public Stage {
         {"E_F_per_node", r.equilibrium_nodes > 0 ? r.E_F / r.equilibrium_nodes : 0.0},
         {"tolerance", r.tolerance},
         {"initial_strain", r.initial_strain},
-        {"start", ro.start == RelaxStart::piece_strains ? "piece_strains" : "uniform"},
+        // What the solve that gave the result started from (paper mode: its initial_strain).
+        {"start", r.mode == RelaxMode::paper        ? nlohmann::json(nullptr)
+                  : r.bars_started_from_strains > 0 ? nlohmann::json("piece_strains")
+                                                    : nlohmann::json("uniform")},
         {"bars_started_from_strains", r.bars_started_from_strains},
         {"final_delta_norm2", r.final_delta_norm2},
         {"final_residual_norm2", r.final_residual_norm2},

@@ -36,6 +36,7 @@ enum class RelaxStart {
   // split's new seam) starts next to its last optimum instead of from nothing. Sewn bars and
   // strain anchors' bars start at their fixed values all the same; a piece whose strains do
   // not match its edges, and a value that is not finite, start uniform; a negative one at 0.
+  // The strains are taken by count alone: set them from a solve of this garment's meshes.
   piece_strains,
 };
 
@@ -53,7 +54,8 @@ struct RelaxOptions {
   // the start.
   std::optional<double> initial_strain;
   // Default mode's start (paper mode starts from initial_strain whatever this says). Where a
-  // solve from piece_strains gives up, the solve again from the capped start is uniform.
+  // solve from piece_strains gives up, it is solved again from the uniform start, and from
+  // there on as a fresh solve (the capped start where that gives up too).
   RelaxStart start = RelaxStart::uniform;
   CholeskyBackend backend = CholeskyBackend::automatic;
   // Default mode: the floor of the Levenberg-Marquardt damping, relative to the mean diagonal
@@ -190,7 +192,8 @@ struct RelaxResult {
   double final_residual_norm2 = 0;
   double initial_strain = 0;  // paper mode: the start; default mode: the uniform start
   // Default mode: the bars that started from the pieces' strains (RelaxStart::piece_strains),
-  // the fixed ones not counted; 0 for a uniform start.
+  // the fixed ones not counted, in the solve that gave this result; 0 for a uniform start
+  // (also where a given start gave up and a uniform one replaced it).
   int bars_started_from_strains = 0;
   double seconds = 0;
   double E_F = 0;       // eq. 22 over the whole garment, each sewn node counted once
