@@ -2,6 +2,7 @@
 // automatically, one pressure anchor; the report carries the solver's figures.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -30,6 +31,88 @@ nlohmann::json run_cylinder_scene(const TempDir& dir, const std::string& mode, b
   const auto run = run_tool({"run", (dir / "scene.json").string(), "--json", "--quiet"}, std::chrono::seconds(240));
   EXPECT_EQ(run.exit_code, 0) << run.err;
   return run.exit_code == 0 ? nlohmann::json::parse(run.out) : nlohmann::json();
+}
+
+// The half-shell scene at `pressure` Pa, written to dir/<name>.json with output dir/<name>,
+// its solver section `solver`; the generated meshes at `edge` mm. Returns the tool's run.
+pattern::testing::ToolRun run_pressure_scene(const TempDir& dir, const std::string& name, double pressure,
+                                             const nlohmann::json& solver, double edge = 8.0) {
+  const std::string mesh = "cyl" + std::to_string(static_cast<int>(edge));
+  const auto gen = run_tool({"generate", "cylinder-halves", "-o", (dir / (mesh + ".obj")).string(), "--radius",
+                             "54.75", "--height", "100", "--edge-length", std::to_string(edge)});
+  EXPECT_EQ(gen.exit_code, 0) << gen.err;
+  const nlohmann::json scene = {
+      {"units", "mm"},
+      {"pieces",
+       {{{"name", "front"}, {"mesh", mesh + "_front.obj"}}, {{"name", "back"}, {"mesh", mesh + "_back.obj"}}}},
+      {"seams", "auto"},
+      {"anchors", {{{"point", {0, 54.75, 50}}, {"pressure", pressure}, {"unit", "Pa"}}}},
+      {"material", {{"pressure_model", "membrane"}, {"stiffness", 10.04}}},
+      {"solver", solver},
+      {"flatten", false},
+      {"output", name}};
+  std::ofstream(dir / (name + ".json")) << scene.dump(1);
+  return run_tool({"run", (dir / (name + ".json")).string(), "--json", "--quiet"}, std::chrono::seconds(240));
+}
+
+// The figures of the report's solve.relax stage (null where it has none).
+nlohmann::json solve_figures(const nlohmann::json& report) {
+  nlohmann::json figures;
+  for (const auto& s : report["stages"])
+    if (s["name"] == "solve.relax") figures = s["figures"];
+  return figures;
+}
+
+// A scene changed a little (its anchor from 50 to 55 Pa) starts from the strains its earlier
+// run wrote (solver.start_from, relative to the scene's folder): it converges in fewer
+// iterations than afresh (measured: 7 against 12) to the same pressure. A folder whose
+// pieces were other meshes gives them the uniform start, with a warning per piece; a path that
+// is not a folder is a bad scene (exit 2), named.
+TEST(solve_stage, a_scene_changed_a_little_starts_from_the_strains_its_earlier_run_wrote) {
+  const TempDir dir;
+  ASSERT_EQ(run_pressure_scene(dir, "at_50", 50.0, nlohmann::json::object()).exit_code, 0);
+  const auto fresh = run_pressure_scene(dir, "fresh_55", 55.0, nlohmann::json::object());
+  const auto warm = run_pressure_scene(dir, "warm_55", 55.0, {{"start_from", "at_50"}});
+  ASSERT_EQ(fresh.exit_code, 0) << fresh.err;
+  ASSERT_EQ(warm.exit_code, 0) << warm.err;
+  const nlohmann::json fresh_report = nlohmann::json::parse(fresh.out), warm_report = nlohmann::json::parse(warm.out);
+  const nlohmann::json f = solve_figures(fresh_report);
+  const nlohmann::json w = solve_figures(warm_report);
+  EXPECT_EQ(f["start"], "uniform");
+  EXPECT_TRUE(f["pieces_started_from_files"].is_null());
+  EXPECT_EQ(w["start"], "piece_strains");
+  EXPECT_EQ(w["pieces_started_from_files"], 2);
+  EXPECT_GT(w["bars_started_from_strains"].get<int>(), 0);
+  ASSERT_TRUE(f["converged"].get<bool>());
+  ASSERT_TRUE(w["converged"].get<bool>());
+  EXPECT_LT(w["iterations"].get<int>(), f["iterations"].get<int>());
+  for (const nlohmann::json* report : {&fresh_report, &warm_report}) {
+    const auto& front = (*report)["pieces"]["front"]["solve"];
+    EXPECT_NEAR(front["anchors"][0]["achieved"].get<double>(), 55.0, 1e-6);
+    EXPECT_LE(front["E_theta_max"].get<double>(), 1e-9);
+    EXPECT_GE(front["strain_min"].get<double>(), 0.0);
+  }
+
+  // The 4 mm meshes are not the ones the 8 mm run solved.
+  const auto other = run_pressure_scene(dir, "other_55", 55.0, {{"start_from", "at_50"}}, 4.0);
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  const nlohmann::json other_report = nlohmann::json::parse(other.out);
+  const nlohmann::json o = solve_figures(other_report);
+  EXPECT_EQ(o["start"], "uniform");
+  EXPECT_EQ(o["pieces_started_from_files"], 0);
+  int warned = 0;
+  for (const auto& stage : other_report["stages"])
+    if (stage["name"] == "solve.relax")
+      for (const auto& warning : stage["warnings"])
+        warned += warning.get<std::string>().find("not the mesh that run solved") != std::string::npos;
+  EXPECT_EQ(warned, 2);
+
+  const auto missing = run_pressure_scene(dir, "missing", 55.0, {{"start_from", "no_such_run"}});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("solver.start_from: " + (dir / "no_such_run").string() + " is not a folder"),
+            std::string::npos)
+      << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "missing"));
 }
 
 TEST(solve_stage, default_mode_run_reports_flat_tensile_strains_and_the_anchor_pressure) {
@@ -112,14 +195,6 @@ TEST(solve_stage, a_paper_mode_pattern_is_checked_under_the_papers_pressure_mode
     if (stage["name"] == "solve.relax" && stage.contains("warnings"))
       for (const auto& w : stage["warnings"]) warned |= w.get<std::string>().find("not from material.pressure_model 'membrane'") != std::string::npos;
   EXPECT_TRUE(warned);
-}
-
-// The figures of the report's solve.relax stage (null where it has none).
-nlohmann::json solve_figures(const nlohmann::json& report) {
-  nlohmann::json figures;
-  for (const auto& s : report["stages"])
-    if (s["name"] == "solve.relax") figures = s["figures"];
-  return figures;
 }
 
 TEST(solve_stage, paper_mode_run_records_the_convergence_history) {

@@ -12,6 +12,7 @@
 
 #include "io/assimp_precheck.h"
 #include "io/import_mesh_internal.h"
+#include "io/read_whole_file.h"
 #include "pattern/error.h"
 
 namespace pattern {
@@ -201,18 +202,9 @@ void check_stl(std::string_view head, std::uintmax_t size, const std::string& wh
                 "the file is truncated or not an STL file; export it again");
 }
 
-std::string read_whole_file(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec))
-    throw Error(ErrorCode::io_failed, file.string() + ": no such file", "check the path (relative paths start at the scene's folder)");
-  if (std::filesystem::is_directory(file, ec))
-    throw Error(ErrorCode::bad_mesh, file.string() + ": is a folder, not a mesh file", "name the mesh file itself");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(ErrorCode::io_failed, file.string() + ": cannot be opened for reading", "check its permissions");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw Error(ErrorCode::io_failed, file.string() + ": reading failed", "check the disk and the file");
-  return std::move(buffer).str();
+std::string read_mesh_file(const std::filesystem::path& file) {
+  return detail::read_whole_file(file, "a mesh file", ErrorCode::bad_mesh,
+                                 "check the path (relative paths start at the scene's folder)");
 }
 
 // assimp 5.2.4's OBJ, OFF and PLY readers are not safe on malformed input (all found by
@@ -266,18 +258,18 @@ ImportResult import_mesh(const std::filesystem::path& file, const ImportOptions&
   const MeshFormat format = format_of(file);
   const std::string what = file.string();
   if (options.reader == ImportReader::automatic && has_own_reader(format))
-    return assemble(read_own(read_whole_file(file), format, what), format, options, what);
+    return assemble(read_own(read_mesh_file(file), format, what), format, options, what);
   if (format == MeshFormat::ply || format == MeshFormat::dae || format == MeshFormat::three_ds) {
     // The bytes that were checked are the bytes assimp reads: the file is read once, and cannot
     // change between the check and the read. None of these needs a side file for its geometry
     // (COLLADA and 3DS name only textures); the shared samples give the same groups, triangles
     // and positions either way.
-    const std::string bytes = read_whole_file(file);
+    const std::string bytes = read_mesh_file(file);
     check_before_assimp(bytes, format, what);
     return assemble(detail::read_with_assimp_memory(bytes, format, what), format, options, what);
   }
   // OBJ may name .mtl files beside it, so assimp reads it from the path, after the check.
-  if (has_own_reader(format)) check_before_assimp(read_whole_file(file), format, what);
+  if (has_own_reader(format)) check_before_assimp(read_mesh_file(file), format, what);
   // assimp reads the file itself (glTF needs its side files); check emptiness first for a clear message.
   std::error_code ec;
   if (!std::filesystem::exists(file, ec))

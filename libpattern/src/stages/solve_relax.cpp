@@ -1,6 +1,10 @@
 // Stage solve.relax: the relaxed-length solver (issue 6), a thin adapter over relax_lengths().
+#include <filesystem>
+#include <optional>
+
 #include "pattern/error.h"
 #include "pattern/format.h"
+#include "pattern/io/import_edges_csv.h"
 #include "pattern/solve/relax.h"
 #include "stages/stages.h"
 
@@ -49,6 +53,10 @@ class SolveRelaxStage final : public Stage {
         {"warm_start", OptionType::boolean, true, {}, {}, {}, "",
          "default mode, on a run's second pass (after flatten.lengths split a piece): start from the first solve's "
          "strains, which the split's parts carry over, instead of the uniform start (false: start afresh)"},
+        {"start_from", OptionType::string, nullptr, {}, {}, {}, "",
+         "default mode: start from the strains an earlier run wrote (the output folder's <piece>/edges.csv; relative "
+         "to the scene's folder), for each piece whose mesh is the one that run solved (the others start uniform, "
+         "with a warning): a scene changed a little (pressures, anchors, material) then solves in fewer iterations"},
     };
   }
   const StageInfo& info() const override { return info_; }
@@ -73,6 +81,14 @@ class SolveRelaxStage final : public Stage {
     // A second pass solves the garment the first one solved, but for the new seams of a split:
     // it starts at the first optimum, the split's parts carrying its strains (split_piece.h).
     if (ctx.pass > 1 && o.boolean("warm_start") && ro.mode == RelaxMode::standard) ro.start = RelaxStart::piece_strains;
+    std::optional<int> pieces_from_files;
+    if (ctx.pass == 1 && o.has("start_from")) {
+      if (ro.mode == RelaxMode::paper)
+        ctx.warn("paper mode starts from initial_strain, as the paper does: start_from is ignored");
+      else
+        pieces_from_files = read_start_strains(ctx, o.string("start_from"));
+      if (pieces_from_files) ro.start = RelaxStart::piece_strains;
+    }
     if (ctx.progress) ctx.progress(info_.name, 0.0, "solving " + std::string(to_string(ro.mode)) + " mode");
     const RelaxResult r = relax_lengths(ctx.garment, ro);
     // Paper mode solves under eq. 5 whatever the material says; the patterns are then checked
@@ -186,6 +202,7 @@ class SolveRelaxStage final : public Stage {
                   : r.bars_started_from_strains > 0 ? nlohmann::json("piece_strains")
                                                     : nlohmann::json("uniform")},
         {"bars_started_from_strains", r.bars_started_from_strains},
+        {"pieces_started_from_files", pieces_from_files ? nlohmann::json(*pieces_from_files) : nlohmann::json(nullptr)},
         {"final_delta_norm2", r.final_delta_norm2},
         {"final_residual_norm2", r.final_residual_norm2},
         {"seconds", r.seconds},
@@ -207,6 +224,36 @@ class SolveRelaxStage final : public Stage {
   }
 
  private:
+  // Each piece's strains from `folder`/<piece>/edges.csv where its edges are the piece's (they
+  // are cleared otherwise, with a warning); returns how many pieces got them.
+  static int read_start_strains(StageContext& ctx, const std::string& folder) {
+    std::filesystem::path dir(folder);
+    if (dir.is_relative() && !ctx.scene.base_dir.empty()) dir = ctx.scene.base_dir / dir;
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+      throw Error(ErrorCode::bad_scene, "solver.start_from: " + dir.string() + " is not a folder",
+                  "name an earlier run's output folder, which has <piece>/edges.csv (relative paths start at the "
+                  "scene's folder)");
+    int read = 0;
+    for (Piece& piece : ctx.garment.pieces) {
+      piece.strains.clear();
+      const std::filesystem::path csv = dir / piece.name / "edges.csv";
+      if (!std::filesystem::exists(csv, ec)) {
+        ctx.warn(piece.name + ": start_from has no " + csv.string() + ", so the piece starts uniform");
+        continue;
+      }
+      EdgesCsvStrains from_file = read_edges_csv_strains(csv, piece.mesh, piece.topology);
+      if (!from_file.mismatch.empty()) {
+        ctx.warn(piece.name + ": " + from_file.mismatch +
+                 ": not the mesh that run solved (another file, cut or remesh target), so the piece starts uniform");
+        continue;
+      }
+      piece.strains = std::move(from_file.strains);
+      ++read;
+    }
+    return read;
+  }
+
   StageInfo info_;
 };
 

@@ -1,0 +1,103 @@
+#include "pattern/io/import_edges_csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <string_view>
+
+#include "pattern/error.h"
+#include "pattern/mesh/geometry.h"
+#include "io/read_whole_file.h"
+
+namespace pattern {
+namespace {
+
+constexpr std::string_view header = "v0,v1,length,rest_length,strain,kind";
+
+std::vector<std::string_view> split_commas(std::string_view line) {
+  std::vector<std::string_view> out;
+  size_t start = 0;
+  for (size_t i = 0; i <= line.size(); ++i)
+    if (i == line.size() || line[i] == ',') {
+      out.push_back(line.substr(start, i - start));
+      start = i + 1;
+    }
+  return out;
+}
+
+template <typename T>
+bool parse(std::string_view token, T& value) {
+  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+  return !token.empty() && ec == std::errc() && ptr == token.data() + token.size();
+}
+
+
+}  // namespace
+
+EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const TriangleMesh& mesh,
+                                       const Topology& topo) {
+  const std::string text = detail::read_whole_file(
+      file, "an edges.csv file", ErrorCode::bad_scene,
+      "start_from names an earlier run's output folder, which has <piece>/edges.csv");
+  const auto bad = [&](int line, const std::string& what) {
+    return Error(ErrorCode::bad_scene, file.string() + ", line " + std::to_string(line) + ": " + what,
+                 "start_from reads the edges.csv that io.export wrote; run that scene again to write it anew");
+  };
+  struct Row {
+    int v0 = 0, v1 = 0;
+    double length = 0, strain = 0;
+  };
+  std::vector<Row> rows;
+  std::string_view rest(text);
+  int line_number = 0;
+  while (!rest.empty()) {
+    const size_t end = rest.find('\n');
+    std::string_view line = rest.substr(0, end);
+    rest = end == std::string_view::npos ? std::string_view() : rest.substr(end + 1);
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line_number == 1) {
+      if (line != header) throw bad(1, "the header is not '" + std::string(header) + "'");
+      continue;
+    }
+    if (line.empty()) continue;
+    const std::vector<std::string_view> cells = split_commas(line);
+    if (cells.size() != 6) throw bad(line_number, std::to_string(cells.size()) + " columns, not 6");
+    Row row;
+    if (!parse(cells[0], row.v0) || !parse(cells[1], row.v1))
+      throw bad(line_number, "the vertex ids '" + std::string(cells[0].substr(0, 20)) + "', '" +
+                                 std::string(cells[1].substr(0, 20)) + "' are not integers");
+    if (!parse(cells[2], row.length) || !std::isfinite(row.length))
+      throw bad(line_number, "the length '" + std::string(cells[2].substr(0, 30)) + "' is not a finite number");
+    if (!parse(cells[4], row.strain) || !std::isfinite(row.strain))
+      throw bad(line_number, "the strain '" + std::string(cells[4].substr(0, 30)) + "' is not a finite number");
+    rows.push_back(row);
+  }
+  if (line_number == 0) throw bad(1, "the file is empty");
+
+  EdgesCsvStrains out;
+  if (static_cast<int>(rows.size()) != topo.edge_count()) {
+    out.mismatch = file.string() + " has " + std::to_string(rows.size()) + " edges, the piece " +
+                   std::to_string(topo.edge_count());
+    return out;
+  }
+  const std::vector<double> lengths = edge_lengths(mesh, topo);
+  for (int e = 0; e < topo.edge_count(); ++e) {
+    const Row& row = rows[e];
+    if (row.v0 != topo.edges[e][0] || row.v1 != topo.edges[e][1]) {
+      out.mismatch = file.string() + ": edge " + std::to_string(e) + " joins vertices " + std::to_string(row.v0) +
+                     " and " + std::to_string(row.v1) + ", the piece's " + std::to_string(topo.edges[e][0]) + " and " +
+                     std::to_string(topo.edges[e][1]);
+      return out;
+    }
+    if (!(std::abs(row.length - lengths[e]) <= 1e-9 * lengths[e])) {
+      out.mismatch = file.string() + ": edge " + std::to_string(e) + " is " + std::to_string(row.length) +
+                     " mm long, the piece's " + std::to_string(lengths[e]) + " mm";
+      return out;
+    }
+  }
+  out.strains.reserve(rows.size());
+  for (const Row& row : rows) out.strains.push_back(row.strain);
+  return out;
+}
+
+}  // namespace pattern

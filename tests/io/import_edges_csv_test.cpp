@@ -1,0 +1,118 @@
+// Reading an earlier run's edges.csv back (solve.relax's start_from).
+#include "pattern/io/import_edges_csv.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "pattern/error.h"
+#include "pattern/io/export_mesh.h"
+#include "pattern/mesh/generate.h"
+#include "pattern/mesh/geometry.h"
+#include "support/run_tool.h"
+
+namespace pattern {
+namespace {
+
+using pattern::testing::TempDir;
+
+struct Tube {
+  TriangleMesh mesh;
+  Topology topo;
+};
+Tube tube(double edge) {
+  Tube t;
+  t.mesh = make_cylinder_cut_open(CylinderSpec{.radius = 50.0, .height = 60.0, .edge_length = edge});
+  t.topo = build_topology(t.mesh, "tube");
+  return t;
+}
+
+std::string csv_of(const Tube& t, std::vector<double>& strains) {
+  std::vector<double> rest(t.topo.edge_count());
+  const std::vector<double> lengths = edge_lengths(t.mesh, t.topo);
+  strains.resize(t.topo.edge_count());
+  for (int e = 0; e < t.topo.edge_count(); ++e) {
+    strains[e] = 0.1 + 1e-3 * e + 1.0 / 3.0 * 1e-5;  // digits that a short format would lose
+    rest[e] = lengths[e] / (1.0 + strains[e]);
+  }
+  return edges_csv(t.mesh, t.topo, rest, strains, std::vector<EdgeKind>(t.topo.edge_count(), EdgeKind::interior));
+}
+
+std::filesystem::path write(const TempDir& dir, const std::string& text) {
+  const std::filesystem::path file = dir / "edges.csv";
+  std::ofstream(file, std::ios::binary) << text;
+  return file;
+}
+
+TEST(import_edges_csv, strains_read_back_bit_for_bit_from_the_file_io_export_writes) {
+  const TempDir dir;
+  const Tube t = tube(8.0);
+  std::vector<double> strains;
+  const auto file = write(dir, csv_of(t, strains));
+  const EdgesCsvStrains read = read_edges_csv_strains(file, t.mesh, t.topo);
+  EXPECT_TRUE(read.mismatch.empty()) << read.mismatch;
+  EXPECT_EQ(read.strains, strains);
+}
+
+// Another mesh's file gives no strains, and says why: another edge count, or the same count
+// with a vertex moved (the edge's 3D length differs).
+TEST(import_edges_csv, another_meshs_file_gives_no_strains_and_says_which_edge_differs) {
+  const TempDir dir;
+  const Tube coarse = tube(8.0), fine = tube(4.0);
+  std::vector<double> strains;
+  const auto file = write(dir, csv_of(coarse, strains));
+  const EdgesCsvStrains other = read_edges_csv_strains(file, fine.mesh, fine.topo);
+  EXPECT_TRUE(other.strains.empty());
+  EXPECT_NE(other.mismatch.find("has " + std::to_string(coarse.topo.edge_count()) + " edges, the piece " +
+                                std::to_string(fine.topo.edge_count())),
+            std::string::npos)
+      << other.mismatch;
+
+  Tube moved = coarse;
+  moved.mesh.positions[moved.topo.edges[5][1]] += Vec3(0.0, 0.0, 1e-3);
+  const EdgesCsvStrains shifted = read_edges_csv_strains(file, moved.mesh, moved.topo);
+  EXPECT_TRUE(shifted.strains.empty());
+  EXPECT_NE(shifted.mismatch.find(": edge "), std::string::npos) << shifted.mismatch;
+  EXPECT_NE(shifted.mismatch.find("mm long"), std::string::npos) << shifted.mismatch;
+}
+
+// A file that is not an edges.csv is refused, naming the file, the line and what is wrong.
+TEST(import_edges_csv, a_malformed_file_is_refused_with_its_line) {
+  const TempDir dir;
+  const Tube t = tube(8.0);
+  std::vector<double> strains;
+  const std::string good = csv_of(t, strains);
+  const size_t header_end = good.find('\n') + 1;
+  const std::string first_row = good.substr(header_end, good.find('\n', header_end) + 1 - header_end);
+  const std::string header = "v0,v1,length,rest_length,strain,kind\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"", "line 1: the file is empty"},
+      {"a,b\n", "line 1: the header is not"},
+      {header + first_row + "1,2,3,4,5\n", "line 3: 5 columns, not 6"},
+      {header + "x,2,3,4,5,sewn\n", "line 2: the vertex ids 'x', '2' are not integers"},
+      {header + "1,2,3,4,nan,sewn\n", "line 2: the strain 'nan' is not a finite number"},
+      {header + "1,2,1e999,4,0.1,sewn\n", "line 2: the length '1e999' is not a finite number"},
+  };
+  for (const auto& [text, message] : cases) {
+    SCOPED_TRACE(message);
+    const auto file = write(dir, text);
+    try {
+      read_edges_csv_strains(file, t.mesh, t.topo);
+      ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::bad_scene);
+      EXPECT_NE(e.message().find(file.string() + ", " + message), std::string::npos) << e.what();
+    }
+  }
+  try {
+    read_edges_csv_strains(dir / "missing.csv", t.mesh, t.topo);
+    ADD_FAILURE() << "accepted a missing file";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::io_failed);
+    EXPECT_NE(e.message().find("missing.csv: no such file"), std::string::npos) << e.message();
+  }
+}
+
+}  // namespace
+}  // namespace pattern
