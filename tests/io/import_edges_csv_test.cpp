@@ -53,6 +53,14 @@ TEST(import_edges_csv, strains_read_back_bit_for_bit_from_the_file_io_export_wri
   const EdgesCsvStrains read = read_edges_csv_strains(file, t.mesh, t.topo);
   EXPECT_TRUE(read.mismatch.empty()) << read.mismatch;
   EXPECT_EQ(read.strains, strains);
+
+  // Written on Windows (CRLF), without its last line end, or with blank lines after: the same.
+  std::string crlf;
+  for (const char c : csv_of(t, strains)) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  std::string unended = csv_of(t, strains);
+  unended.pop_back();
+  for (const std::string& text : {crlf, unended, csv_of(t, strains) + "\n\n"})
+    EXPECT_EQ(read_edges_csv_strains(write(dir, text), t.mesh, t.topo).strains, strains);
 }
 
 // Another mesh's file gives no strains, and says why: another edge count, or the same count
@@ -75,6 +83,27 @@ TEST(import_edges_csv, another_meshs_file_gives_no_strains_and_says_which_edge_d
   EXPECT_TRUE(shifted.strains.empty());
   EXPECT_NE(shifted.mismatch.find(": edge "), std::string::npos) << shifted.mismatch;
   EXPECT_NE(shifted.mismatch.find("mm long"), std::string::npos) << shifted.mismatch;
+
+  // The same lengths in another order: edge 0 of the file is not the piece's edge 0.
+  std::string text = csv_of(coarse, strains);
+  const size_t first = text.find('\n') + 1, second = text.find('\n', first) + 1, third = text.find('\n', second) + 1;
+  text = text.substr(0, first) + text.substr(second, third - second) + text.substr(first, second - first) +
+         text.substr(third);
+  const EdgesCsvStrains swapped = read_edges_csv_strains(write(dir, text), coarse.mesh, coarse.topo);
+  EXPECT_TRUE(swapped.strains.empty());
+  EXPECT_NE(swapped.mismatch.find(": edge 0 joins vertices"), std::string::npos) << swapped.mismatch;
+}
+
+// A run that skipped the solver wrote the 3D lengths as rest lengths and every strain 0: no start.
+TEST(import_edges_csv, the_file_of_a_run_that_did_not_solve_gives_no_strains) {
+  const TempDir dir;
+  const Tube t = tube(8.0);
+  const std::vector<double> lengths = edge_lengths(t.mesh, t.topo);
+  const auto file = write(dir, edges_csv(t.mesh, t.topo, lengths, std::vector<double>(lengths.size(), 0.0),
+                                         std::vector<EdgeKind>(t.topo.edge_count(), EdgeKind::interior)));
+  const EdgesCsvStrains read = read_edges_csv_strains(file, t.mesh, t.topo);
+  EXPECT_TRUE(read.strains.empty());
+  EXPECT_NE(read.mismatch.find("did not solve the piece"), std::string::npos) << read.mismatch;
 }
 
 // A file that is not an edges.csv is refused, naming the file, the line and what is wrong.
@@ -88,9 +117,11 @@ TEST(import_edges_csv, a_malformed_file_is_refused_with_its_line) {
   const std::string header = "v0,v1,length,rest_length,strain,kind\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"", "line 1: the file is empty"},
-      {"a,b\n", "line 1: the header is not"},
+      {"a,b\n", "line 1: the header is 'a,b', not 'v0,v1,length,rest_length,strain,kind'"},
       {header + first_row + "1,2,3,4,5\n", "line 3: 5 columns, not 6"},
-      {header + "x,2,3,4,5,sewn\n", "line 2: the vertex ids 'x', '2' are not integers"},
+      {header + "x,2,3,4,5,sewn\n", "line 2: the vertex ids 'x', '2' are not vertex numbers"},
+      {header + "1,99999999999,3,4,5,sewn\n", "line 2: the vertex ids '1', '99999999999' are not vertex numbers"},
+      {header + "1,2,3,inf,0.1,sewn\n", "line 2: the rest length 'inf' is not a finite number"},
       {header + "1,2,3,4,nan,sewn\n", "line 2: the strain 'nan' is not a finite number"},
       {header + "1,2,1e999,4,0.1,sewn\n", "line 2: the length '1e999' is not a finite number"},
   };

@@ -110,6 +110,12 @@ const SceneCase scene_cases[] = {
     {"contradictory_anchors_at_one_vertex",
      R"({"units": "mm", )" MESH_PIECE R"(, "anchors": [{"point": [0, 54.75, 46], "pressure": 5}, {"point": [0, 54.75, 46.01], "pressure": 500}]})",
      "run", "which another anchor already prescribes"},
+    {"start_from_not_a_folder",
+     R"({"units": "mm", )" MESH_PIECE R"(, "anchors": [{"point": [0, 54.75, 46], "pressure": 5}], "solver": {"start_from": "no_such_run"}})",
+     "run", "/no_such_run is not a folder"},
+    {"start_from_empty",
+     R"({"units": "mm", )" MESH_PIECE R"(, "anchors": [{"point": [0, 54.75, 46], "pressure": 5}], "solver": {"start_from": ""}})",
+     "run", "solver.start_from is empty"},
     {"group_that_does_not_exist", R"({"units": "mm", "pieces": [{"name": "p", "mesh": %MESH%, "group": "helper-tights"}]})",
      "run", "helper-tights", {2}},
 };

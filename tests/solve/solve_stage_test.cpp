@@ -107,6 +107,24 @@ TEST(solve_stage, a_scene_changed_a_little_starts_from_the_strains_its_earlier_r
         warned += warning.get<std::string>().find("not the mesh that run solved") != std::string::npos;
   EXPECT_EQ(warned, 2);
 
+  // Run again as it was, from its own output folder (which the run then replaces): it starts
+  // at its optimum and converges at once (measured: 1 iteration).
+  const auto again = run_pressure_scene(dir, "at_50", 50.0, {{"start_from", "at_50"}});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_LE(solve_figures(nlohmann::json::parse(again.out))["iterations"].get<int>(), 2);
+
+  // Paper mode starts from its initial_strain, as the paper does, and says so.
+  const auto paper =
+      run_pressure_scene(dir, "paper", 55.0, {{"mode", "paper"}, {"max_iterations", 3}, {"start_from", "at_50"}});
+  ASSERT_EQ(paper.exit_code, 0) << paper.err;
+  const nlohmann::json paper_figures = solve_figures(nlohmann::json::parse(paper.out));
+  EXPECT_TRUE(paper_figures["start"].is_null());
+  EXPECT_TRUE(paper_figures["pieces_started_from_files"].is_null());
+  EXPECT_NE(paper.out.find("start_from is ignored"), std::string::npos);
+
+  const auto empty = run_pressure_scene(dir, "empty", 55.0, {{"start_from", ""}});
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_NE(empty.err.find("solver.start_from is empty"), std::string::npos) << empty.err;
   const auto missing = run_pressure_scene(dir, "missing", 55.0, {{"start_from", "no_such_run"}});
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("solver.start_from: " + (dir / "no_such_run").string() + " is not a folder"),

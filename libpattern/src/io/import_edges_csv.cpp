@@ -1,10 +1,12 @@
 #include "pattern/io/import_edges_csv.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string_view>
 
 #include "pattern/error.h"
+#include "pattern/io/output_dir.h"
 #include "pattern/mesh/geometry.h"
 #include "io/read_whole_file.h"
 
@@ -37,16 +39,19 @@ EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const 
                                        const Topology& topo) {
   const std::string text = detail::read_whole_file(
       file, "an edges.csv file", ErrorCode::bad_scene,
-      "start_from names an earlier run's output folder, which has <piece>/edges.csv");
+      "start_from names an earlier run's output folder, which has <piece>/edges.csv",
+      "start_from names an earlier run's output folder, whose <piece>/edges.csv must be a file");
   const auto bad = [&](int line, const std::string& what) {
     return Error(ErrorCode::bad_scene, file.string() + ", line " + std::to_string(line) + ": " + what,
                  "start_from reads the edges.csv that io.export wrote; run that scene again to write it anew");
   };
   struct Row {
     int v0 = 0, v1 = 0;
-    double length = 0, strain = 0;
+    double length = 0, rest_length = 0, strain = 0;
   };
+  // Rows past the piece's edge count are only counted: the file is not the piece's anyway.
   std::vector<Row> rows;
+  int row_count = 0;
   std::string_view rest(text);
   int line_number = 0;
   while (!rest.empty()) {
@@ -56,7 +61,8 @@ EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const 
     ++line_number;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (line_number == 1) {
-      if (line != header) throw bad(1, "the header is not '" + std::string(header) + "'");
+      if (line != header)
+        throw bad(1, "the header is '" + std::string(line.substr(0, 40)) + "', not '" + std::string(header) + "'");
       continue;
     }
     if (line.empty()) continue;
@@ -65,18 +71,22 @@ EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const 
     Row row;
     if (!parse(cells[0], row.v0) || !parse(cells[1], row.v1))
       throw bad(line_number, "the vertex ids '" + std::string(cells[0].substr(0, 20)) + "', '" +
-                                 std::string(cells[1].substr(0, 20)) + "' are not integers");
-    if (!parse(cells[2], row.length) || !std::isfinite(row.length))
-      throw bad(line_number, "the length '" + std::string(cells[2].substr(0, 30)) + "' is not a finite number");
-    if (!parse(cells[4], row.strain) || !std::isfinite(row.strain))
-      throw bad(line_number, "the strain '" + std::string(cells[4].substr(0, 30)) + "' is not a finite number");
-    rows.push_back(row);
+                                 std::string(cells[1].substr(0, 20)) + "' are not vertex numbers");
+    const auto number = [&](int column, const char* name, double& value) {
+      if (!parse(cells[column], value) || !std::isfinite(value))
+        throw bad(line_number, std::string("the ") + name + " '" + std::string(cells[column].substr(0, 30)) +
+                                   "' is not a finite number");
+    };
+    number(2, "length", row.length);
+    number(3, "rest length", row.rest_length);
+    number(4, "strain", row.strain);
+    if (++row_count <= topo.edge_count()) rows.push_back(row);
   }
   if (line_number == 0) throw bad(1, "the file is empty");
 
   EdgesCsvStrains out;
-  if (static_cast<int>(rows.size()) != topo.edge_count()) {
-    out.mismatch = file.string() + " has " + std::to_string(rows.size()) + " edges, the piece " +
+  if (row_count != topo.edge_count()) {
+    out.mismatch = file.string() + " has " + std::to_string(row_count) + " edges, the piece " +
                    std::to_string(topo.edge_count());
     return out;
   }
@@ -90,10 +100,16 @@ EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const 
       return out;
     }
     if (!(std::abs(row.length - lengths[e]) <= 1e-9 * lengths[e])) {
-      out.mismatch = file.string() + ": edge " + std::to_string(e) + " is " + std::to_string(row.length) +
-                     " mm long, the piece's " + std::to_string(lengths[e]) + " mm";
+      out.mismatch = file.string() + ": edge " + std::to_string(e) + " is " + full_precision(row.length) +
+                     " mm long, the piece's " + full_precision(lengths[e]) + " mm";
       return out;
     }
+  }
+  // A run that skipped the solver writes its 3D lengths as rest lengths and zero strains: no
+  // start, and a worse one than the uniform strain.
+  if (std::all_of(rows.begin(), rows.end(), [](const Row& r) { return r.strain == 0 && r.rest_length == r.length; })) {
+    out.mismatch = file.string() + " holds the 3D lengths of a run that did not solve the piece (every strain 0)";
+    return out;
   }
   out.strains.reserve(rows.size());
   for (const Row& row : rows) out.strains.push_back(row.strain);

@@ -204,7 +204,8 @@ void check_stl(std::string_view head, std::uintmax_t size, const std::string& wh
 
 std::string read_mesh_file(const std::filesystem::path& file) {
   return detail::read_whole_file(file, "a mesh file", ErrorCode::bad_mesh,
-                                 "check the path (relative paths start at the scene's folder)");
+                                 "check the path (relative paths start at the scene's folder)",
+                                 "name the mesh file itself");
 }
 
 // assimp 5.2.4's OBJ, OFF and PLY readers are not safe on malformed input (all found by

@@ -224,11 +224,14 @@ class SolveRelaxStage final : public Stage {
   }
 
  private:
-  // Each piece's strains from `folder`/<piece>/edges.csv where its edges are the piece's (they
-  // are cleared otherwise, with a warning); returns how many pieces got them.
+  // Each piece's strains from `folder`/<piece>/edges.csv where its edges are the piece's, and
+  // none otherwise (with a warning): a start from another mesh's strains would pair them with
+  // the wrong bars. Returns how many pieces got them.
   static int read_start_strains(StageContext& ctx, const std::string& folder) {
-    std::filesystem::path dir(folder);
-    if (dir.is_relative() && !ctx.scene.base_dir.empty()) dir = ctx.scene.base_dir / dir;
+    if (folder.empty())
+      throw Error(ErrorCode::bad_scene, "solver.start_from is empty",
+                  "name an earlier run's output folder, or leave start_from out");
+    const std::filesystem::path dir = ctx.scene.base_dir / folder;  // an absolute folder stays itself
     std::error_code ec;
     if (!std::filesystem::is_directory(dir, ec))
       throw Error(ErrorCode::bad_scene, "solver.start_from: " + dir.string() + " is not a folder",

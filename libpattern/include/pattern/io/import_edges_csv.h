@@ -21,9 +21,11 @@ struct EdgesCsvStrains {
 
 // The strains of `file` (v0,v1,length,rest_length,strain,kind per edge) where its edges are
 // those of `mesh` and `topo`: the same vertex pairs in the same order, and 3D lengths equal to
-// 1e-9 of the edge. Throws Error(io_failed) where the file cannot be read, and Error(bad_scene)
-// naming the file and line where it is not an edges.csv (header, column count, a number that
-// does not parse or is not finite).
+// 1e-9 of the edge, and not the 3D lengths of a run that skipped the solver. Throws
+// Error(io_failed) where the file does not exist or cannot be read, and Error(bad_scene) where
+// it is a folder, or (naming the file and line) not an edges.csv: the header, the column
+// count, a vertex number, or a length, rest length or strain that does not parse or is not
+// finite. The `kind` column is not read.
 EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const TriangleMesh& mesh,
                                        const Topology& topo);
 
