@@ -46,8 +46,8 @@ bool least_change_step(const SpMat& g, const Vec& c, const Vec& e, const std::ve
   std::vector<std::uint8_t> on_bound(static_cast<size_t>(nb), 0);
   for (int b = 0; b < nb; ++b) on_bound[static_cast<size_t>(b)] = !held[static_cast<size_t>(b)] && e[b] <= 0;
   Vec free_mask(nb);
+  if (deadline.passed()) return false;
   const auto solve = [&](const std::vector<std::uint8_t>& bound, std::vector<int>& infeasible) {
-    if (deadline.passed()) return false;
     Vec moved = Vec::Zero(nb);
     for (int b = 0; b < nb; ++b) {
       const bool is_free = !held[static_cast<size_t>(b)] && !bound[static_cast<size_t>(b)];
@@ -71,10 +71,13 @@ bool least_change_step(const SpMat& g, const Vec& c, const Vec& e, const std::ve
     return true;
   };
   // At most 20 solves, as the default iteration's QP; where pivoting has not settled by then,
-  // the last solve's step is taken, clipped at zero.
+  // the last solve's step is taken, clipped at zero. The deadline is asked between solves, as
+  // in the default iteration's pivoting.
   BoundPivotingOptions pivoting_options;
   pivoting_options.max_solves = 20;
-  return !pivot_bounds(on_bound, solve, pivoting_options).solve_failed;
+  pivoting_options.stop = [&] { return deadline.passed(); };
+  const BoundPivotingResult pivoting = pivot_bounds(on_bound, solve, pivoting_options);
+  return !pivoting.solve_failed && !pivoting.stopped;
 }
 
 }  // namespace
