@@ -1,4 +1,5 @@
-// The solver's acceptance figures (issue 6, acceptance 2 and 4), in two sections:
+// The solver's acceptance figures (issue 6, acceptance 2 and 4), in two sections, and a third
+// on the same meshes:
 //
 //  paper_result  half-shell cylinders (the solver tests' half_shell_cylinder, height 100 mm, two
 //                seams, one 50 Pa anchor at mid-height) with R = 54.75 and 64.75 mm and edges of
@@ -10,6 +11,10 @@
 //                (forearm_two_piece.json, knee_sleeve.json), each free and with 1, 3 and 4
 //                anchors (like the paper's Fig. 6), in both modes: Table 1's errors in paper mode,
 //                E_theta_max <= 1e-9 with every eps >= 0 in default mode.
+//  warm_start    (not in the default run) the real meshes with the --anchors counts above 0,
+//                default mode: solved, then with every pressure --warm-change times as high,
+//                once afresh and once from the first solve's strains (RelaxStart::piece_strains,
+//                solve.relax's start_from; docs/solver.md item 23), all three in one child.
 //
 // Every solve runs in a forked child with a CPU-time limit and an iteration cap, so that one
 // slow case costs only its own row; the JSON is rewritten after every solve, so a killed run
@@ -21,7 +26,7 @@
 //                         [--modes paper,default] [--anchors 0,1,3,4] [--max-iterations 500]
 //                         [--time-limit 30] [--paper-time-limit 120] [--leg-faces 0]
 //                         [--leg-scale 1000] [--anchor-strain-scale 1] [--initial-strain S]
-//                         [--out acceptance.json] [--shared DIR]
+//                         [--warm-change 1.1] [--out acceptance.json] [--shared DIR]
 #include <unistd.h>
 
 #include <algorithm>
@@ -95,6 +100,7 @@ struct Args {
   double leg_scale = 1000.0;  // mm per unit: the shape is dimensionless, 0.67 units long; as metres it is leg-sized
   double anchor_strain_scale = 1.0;     // the anchors ask the pressures of this times their uniform strains
   std::optional<double> initial_strain;  // paper mode's start (RelaxOptions::initial_strain); unset: its own
+  double warm_change = 1.1;              // warm_start: the factor on every pressure anchor's target
   fs::path out = "acceptance.json";
   fs::path shared = PATTERN_SHARED_MESHES;
   fs::path scenes = PATTERN_SOURCE_DIR "/meshes/scenes";
@@ -396,6 +402,48 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
       mode_of(mode_name) == RelaxMode::paper ? std::max(3 * args.time_limit + 60, 600) : 3 * args.time_limit + 60);
 }
 
+// ---------------------------------------------------------------------------------------------
+// warm_start
+
+// One solve's figures for the warm_start rows.
+json warm_figures(const RelaxResult& r, double cpu_seconds) {
+  const json m = garment_metrics(r);
+  return {{"iterations", r.iterations}, {"converged", r.converged}, {"time_limited", r.time_limited},
+          {"solve_cpu_seconds", cpu_seconds}, {"final_residual_norm2", number(r.final_residual_norm2)},
+          {"bars_started_from_strains", r.bars_started_from_strains}, {"E_theta_max", m["E_theta_max"]},
+          {"strain_min", m["strain_min"]}, {"E_P_relative", m.value("E_P_relative", json())}};
+}
+
+// The garment solved as it is, then with every pressure anchor's target times --warm-change,
+// afresh and from the first solve's strains (default mode, the real_meshes caps per solve).
+json warm_case(Garment g, const Args& args) {
+  return in_child(
+      [&] {
+        RelaxOptions o;
+        o.max_iterations = args.max_iterations;
+        o.max_seconds = args.time_limit;
+        double cpu_start = cpu_now();
+        const RelaxResult first = relax_lengths(g, o);
+        json row = {{"first", warm_figures(first, cpu_now() - cpu_start)}};
+        for (Piece& piece : g.pieces)
+          for (Anchor& a : piece.anchors)
+            if (a.target == AnchorTarget::pressure) a.value *= args.warm_change;
+        cpu_start = cpu_now();
+        const RelaxResult fresh = relax_lengths(g, o);
+        row["fresh"] = warm_figures(fresh, cpu_now() - cpu_start);
+        for (size_t p = 0; p < g.pieces.size(); ++p) g.pieces[p].strains = first.pieces[p].strains;
+        o.start = RelaxStart::piece_strains;
+        cpu_start = cpu_now();
+        const RelaxResult warm = relax_lengths(g, o);
+        row["warm"] = warm_figures(warm, cpu_now() - cpu_start);
+        // Both may end at different local optima: how far apart their objectives are.
+        if (fresh.final_residual_norm2 > 0)
+          row["objective_warm_over_fresh"] = number(warm.final_residual_norm2 / fresh.final_residual_norm2);
+        return row;
+      },
+      3 * (3 * args.time_limit + 60));
+}
+
 json case_entry(const RealCase& c) {
   json e = {{"mesh", c.name}};
   if (!c.skipped.empty()) {
@@ -483,6 +531,30 @@ void print_tables(const json& results, const Args& args) {
                   r.contains("error") ? ("  " + r["error"].get<std::string>()).c_str() : "");
     }
   }
+  if (results.contains("warm_start")) {
+    std::printf("\nwarm_start: default mode, every pressure x %.3g, afresh and from the first solve's strains\n",
+                args.warm_change);
+    std::printf("%-18s %2s %6s %6s %6s %8s %8s %7s %10s %5s\n", "mesh", "an", "it_1st", "it_new", "it_wrm", "cpu_new",
+                "cpu_wrm", "ratio", "obj_w/new", "ok");
+    for (const json& r : results["warm_start"]) {
+      if (r.contains("skipped")) {
+        std::printf("%-18s SKIPPED: %s\n", r["mesh"].get<std::string>().c_str(), r["skipped"].get<std::string>().c_str());
+        continue;
+      }
+      const json f = r.value("fresh", json::object()), w = r.value("warm", json::object());
+      const auto good = [](const json& x) {
+        return x.value("converged", false) && x.value("E_theta_max", 1.0) <= 1e-9 && x.value("strain_min", -1.0) >= 0;
+      };
+      const double cf = f.value("solve_cpu_seconds", 0.0), cw = w.value("solve_cpu_seconds", 0.0);
+      std::printf("%-18s %2d %6s %6s %6s %8.2f %8.2f %7s %10s %5s%s\n", r["mesh"].get<std::string>().c_str(),
+                  r["anchors"].get<int>(), fmt(r.value("first", json::object()).value("iterations", json()), "%.0f").c_str(),
+                  fmt(f.value("iterations", json()), "%.0f").c_str(), fmt(w.value("iterations", json()), "%.0f").c_str(), cf,
+                  cw, cf > 0 ? fmt(json(cw / cf), "%.2f").c_str() : "-",
+                  fmt(r.value("objective_warm_over_fresh", json()), "%.6f").c_str(),
+                  good(f) && good(w) ? "yes" : "no",
+                  r.contains("error") ? ("  " + r["error"].get<std::string>()).c_str() : "");
+    }
+  }
   std::printf("results: %s\n", fs::absolute(args.out).string().c_str());
 }
 
@@ -520,15 +592,15 @@ Args parse_args(int argc, char** argv) {
       return list;
     };
     if (a == "--help") {
-      std::cout << "bench_acceptance [--sections paper_result,real_meshes] [--radii 54.75,64.75] [--edges 8,4,2]\n"
+      std::cout << "bench_acceptance [--sections paper_result,real_meshes,warm_start] [--radii 54.75,64.75] [--edges 8,4,2]\n"
                    "                 [--meshes leg,liner,socks,forearm_two_piece,knee_sleeve] [--modes paper,default]\n"
                    "                 [--anchors 0,1,3,4] [--max-iterations 500] [--time-limit 30] [--paper-time-limit 120]\n"
                    "                 [--leg-faces 0] [--leg-scale 1000] [--anchor-strain-scale 1] [--initial-strain S]\n"
-                   "                 [--out acceptance.json] [--shared DIR]\n"
+                   "                 [--warm-change 1.1] [--out acceptance.json] [--shared DIR]\n"
                    "docs/performance.md explains the sections, the caps and the fields.\n";
       std::exit(0);
     } else if (a == "--sections") {
-      args.sections = names({"paper_result", "real_meshes"});
+      args.sections = names({"paper_result", "real_meshes", "warm_start"});
     } else if (a == "--radii") {
       args.radii.clear();
       for (const auto& s : split(value())) args.radii.push_back(real(s));
@@ -557,6 +629,8 @@ Args parse_args(int argc, char** argv) {
     } else if (a == "--initial-strain") {
       args.initial_strain = real(value());
       if (*args.initial_strain > 10) usage_error("--initial-strain: at most 10, as solver.initial_strain");
+    } else if (a == "--warm-change") {
+      args.warm_change = real(value());
     } else if (a == "--out") {
       args.out = value();
     } else if (a == "--shared") {
@@ -580,6 +654,7 @@ int main(int argc, char** argv) {
                          {"leg_faces", args.leg_faces}, {"leg_scale_mm_per_unit", args.leg_scale},
                          {"anchor_strain_scale", args.anchor_strain_scale},
                          {"initial_strain", args.initial_strain ? json(*args.initial_strain) : json()},
+                         {"warm_change", args.warm_change},
                          {"caps", caps(args)}};
   auto save = [&] { bench::write_json_or_exit("bench_acceptance", args.out, results); };
   try {
@@ -624,6 +699,35 @@ int main(int argc, char** argv) {
             results["real_meshes"]["runs"].push_back(row);
             save();
           }
+      }
+    }
+    if (wanted(args.sections, "warm_start")) {
+      results["warm_start"] = json::array();
+      for (const auto& name : args.meshes) {
+        std::cerr << name << ": preparing (warm_start)\n";
+        const RealCase c = name == "leg" ? prepare_leg(args) : prepare_scene(name, args);
+        if (!c.skipped.empty()) {
+          std::cerr << c.skipped << "\n";
+          results["warm_start"].push_back({{"mesh", name}, {"skipped", c.skipped}});
+          continue;
+        }
+        for (int count : args.anchors) {
+          if (count == 0) continue;  // nothing to change without a pressure anchor
+          std::cerr << name << " warm_start " << count << " anchors\n";
+          Garment g = c.garment;
+          json row;
+          try {
+            json anchors = add_anchors(g, count, RelaxMode::standard, args.anchor_strain_scale);
+            row = warm_case(g, args);
+            row["anchor_list"] = anchors;
+          } catch (const Error& e) {
+            row = {{"error", bench::error_text(e)}};
+          }
+          row["mesh"] = name;
+          row["anchors"] = count;
+          results["warm_start"].push_back(row);
+          save();
+        }
       }
     }
   } catch (const Error& e) {

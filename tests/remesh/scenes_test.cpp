@@ -236,6 +236,40 @@ TEST(scenes, free_forearm_sleeve_converges_first_order_optimal_by_the_active_set
     if (h.stationarity >= 0) EXPECT_LT(h.qp_solves, 20) << "a QP that did not settle";
 }
 
+// A designer's second run (solver.start_from): the forearm sleeve with the benchmark's one
+// anchor, solved, then asked 10 % more pressure and started from the first solve's strains
+// (RelaxStart::piece_strains), converges in fewer iterations than afresh, to the same
+// optimum. Its start's bars at zero start on the bound: started with none held (and the
+// damping at 1e-5) it took 58 iterations and 34 s (docs/solver.md item 23; measured: 5
+// iterations against 17 afresh).
+TEST(scenes, forearm_sleeve_asked_more_pressure_converges_faster_from_its_last_strains) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
+  testing::TempDir dir;
+  Chain chain = run_chain(scene_path("forearm_two_piece"), to_tags, dir / "out");
+  add_axis_anchors(chain.garment, 1, PressureModel::membrane);
+  RelaxOptions options;
+  options.max_seconds = 60;
+  const RelaxResult first = relax_lengths(chain.garment, options);
+  ASSERT_TRUE(first.converged);
+  for (Piece& piece : chain.garment.pieces)
+    for (Anchor& anchor : piece.anchors) anchor.value *= 1.1;
+  const RelaxResult fresh = relax_lengths(chain.garment, options);
+  for (size_t p = 0; p < chain.garment.pieces.size(); ++p) chain.garment.pieces[p].strains = first.pieces[p].strains;
+  options.start = RelaxStart::piece_strains;
+  const RelaxResult warm = relax_lengths(chain.garment, options);
+  ASSERT_TRUE(fresh.converged);
+  ASSERT_TRUE(warm.converged) << warm.iterations << " iterations, time limited: " << warm.time_limited;
+  EXPECT_GT(warm.bars_started_from_strains, 0);
+  EXPECT_LT(2 * warm.iterations, fresh.iterations);
+  EXPECT_NEAR(warm.final_residual_norm2 / fresh.final_residual_norm2, 1.0, 1e-3);
+  for (const PieceRelaxResult& piece : warm.pieces) {
+    EXPECT_LE(piece.metrics.E_theta_max, 1e-9) << piece.name;
+    EXPECT_GE(piece.metrics.strain_min, 0.0) << piece.name;
+    ASSERT_TRUE(piece.metrics.E_P_relative.has_value() || piece.anchors.empty());
+    if (piece.metrics.E_P_relative) EXPECT_LT(*piece.metrics.E_P_relative, 1e-3) << piece.name;
+  }
+}
+
 // Issue 6's acceptance 4, paper mode: the forearm sleeve with the benchmark's four anchors
 // (s = 1, as the paper's Table 1 runs) reaches Table 1's errors with eq. 22 read as a mean over
 // nodes (docs/solver.md, "The reading this project reports Table 1 in"). The benchmark measured

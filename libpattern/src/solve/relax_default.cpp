@@ -413,6 +413,9 @@ bool DefaultSolve::set_start(bool cap_start, const Vec& given_start) {
     const bool given = given_start.size() == nb && std::isfinite(given_start[b]);
     eps[b] = given ? std::max(0.0, given_start[b]) : start_strain;
     result.bars_started_from_strains += given;
+    // The given start's bars at zero start on the bound, as its solve left them: the bound
+    // pivoting of the first step then starts from that solve's set instead of from none.
+    if (given && eps[b] == 0) at_bound[b] = 1;
   }
   result.initial_strain = start_strain;
   return true;
