@@ -18,10 +18,10 @@
 //
 // Every solve runs in a forked child with a CPU-time limit and an iteration cap, so that one
 // slow case costs only its own row; the JSON is rewritten after every solve, so a killed run
-// keeps what it measured. Two short tables are printed last. docs/performance.md explains the
+// keeps what it measured. A short table per section is printed last. docs/performance.md explains the
 // fields.
 //
-// Usage: bench_acceptance [--help] [--sections paper_result,real_meshes] [--radii 54.75,64.75]
+// Usage: bench_acceptance [--help] [--sections paper_result,real_meshes,warm_start] [--radii 54.75,64.75]
 //                         [--edges 8,4,2] [--meshes leg,liner,socks,forearm_two_piece,knee_sleeve]
 //                         [--modes paper,default] [--anchors 0,1,3,4] [--max-iterations 500]
 //                         [--time-limit 30] [--paper-time-limit 120] [--leg-faces 0]
@@ -542,8 +542,12 @@ void print_tables(const json& results, const Args& args) {
         continue;
       }
       const json f = r.value("fresh", json::object()), w = r.value("warm", json::object());
+      // Converged, exactly flat and tensile (a figure written as null, not finite, is not).
       const auto good = [](const json& x) {
-        return x.value("converged", false) && x.value("E_theta_max", 1.0) <= 1e-9 && x.value("strain_min", -1.0) >= 0;
+        const auto at = [&](const char* key, double otherwise) {
+          return x.contains(key) && x[key].is_number() ? x[key].get<double>() : otherwise;
+        };
+        return x.value("converged", false) && at("E_theta_max", 1.0) <= 1e-9 && at("strain_min", -1.0) >= 0;
       };
       const double cf = f.value("solve_cpu_seconds", 0.0), cw = w.value("solve_cpu_seconds", 0.0);
       std::printf("%-18s %2d %6s %6s %6s %8.2f %8.2f %7s %10s %5s%s\n", r["mesh"].get<std::string>().c_str(),
@@ -551,7 +555,7 @@ void print_tables(const json& results, const Args& args) {
                   fmt(f.value("iterations", json()), "%.0f").c_str(), fmt(w.value("iterations", json()), "%.0f").c_str(), cf,
                   cw, cf > 0 ? fmt(json(cw / cf), "%.2f").c_str() : "-",
                   fmt(r.value("objective_warm_over_fresh", json()), "%.6f").c_str(),
-                  good(f) && good(w) ? "yes" : "no",
+                  good(r.value("first", json::object())) && good(f) && good(w) ? "yes" : "no",
                   r.contains("error") ? ("  " + r["error"].get<std::string>()).c_str() : "");
     }
   }

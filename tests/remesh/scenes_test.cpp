@@ -261,7 +261,8 @@ TEST(scenes, forearm_sleeve_asked_more_pressure_converges_faster_from_its_last_s
   ASSERT_TRUE(warm.converged) << warm.iterations << " iterations, time limited: " << warm.time_limited;
   EXPECT_GT(warm.bars_started_from_strains, 0);
   EXPECT_LT(2 * warm.iterations, fresh.iterations);
-  EXPECT_NEAR(warm.final_residual_norm2 / fresh.final_residual_norm2, 1.0, 1e-3);
+  // The same optimum, or a lower one (a warm start may find it, docs/solver.md item 23).
+  EXPECT_LE(warm.final_residual_norm2 / fresh.final_residual_norm2, 1.0 + 1e-3);
   for (const PieceRelaxResult& piece : warm.pieces) {
     EXPECT_LE(piece.metrics.E_theta_max, 1e-9) << piece.name;
     EXPECT_GE(piece.metrics.strain_min, 0.0) << piece.name;

@@ -464,7 +464,12 @@ void DefaultSolve::start_from_flat() {
   // from the conformal projection. With anchors the penalty phase's path was measured to be
   // better (the projection's start put hundreds of bars on the bound on the FEA cylinders).
   for (const auto& row : model.linear_rows) has_pressure_rows |= row.kind == RowKind::pressure;
-  if (!has_pressure_rows && con.max_defect > 1e-4 && project_flat(eps, con)) start_eps = eps;
+  if (!has_pressure_rows && con.max_defect > 1e-4 && project_flat(eps, con)) {
+    start_eps = eps;
+    // A given start's bar on the bound (set_start) that the projection lifted is free again.
+    for (int b = 0; b < nb; ++b)
+      if (at_bound[b] && eps[b] > 0) at_bound[b] = 0;
+  }
   penalty_phase = con.max_defect > 1e-4;
   // A given start that is nearly flat (after the projection, for a piece without pressure
   // anchors) is trusted as Levenberg-Marquardt trusts a good guess: the damping starts low,
