@@ -68,6 +68,16 @@ void print_summary(const RunResult& result) {
       std::cout << "skipped: " << s.reason;
     if (s.pass > 1) std::cout << " (again: " << s.again_because << ")";
     std::cout << "\n";
+    // Whether the solve started from strains (a second pass, solver.start_from), and whose.
+    const auto& f = s.figures;
+    if (s.name == "solve.relax" && f.is_object() && f.contains("start") && f["start"] == "piece_strains") {
+      std::cout << "    started from ";
+      if (f.contains("pieces_started_from_files") && f["pieces_started_from_files"].is_number())
+        std::cout << "the earlier run's strains (" << f["pieces_started_from_files"] << " pieces, ";
+      else
+        std::cout << "the first solve's strains (";
+      std::cout << f["bars_started_from_strains"] << " bars)\n";
+    }
     for (const auto& w : s.warnings) std::cout << "    warning: " << w << "\n";
   }
   std::cout << "pieces:\n";

@@ -210,6 +210,9 @@ TEST(tool, a_run_that_splits_a_piece_says_so_and_solves_it_again) {
   }
   EXPECT_EQ(solves, 2) << r.out;
   EXPECT_EQ(again, 2) << r.out;  // solve.relax and flatten.lengths
+  // The second solve says it started from the first one's strains.
+  EXPECT_NE(r.out.find("(asked by flatten.lengths))\n    started from the first solve's strains ("), std::string::npos)
+      << r.out;
   EXPECT_TRUE(split_line) << r.out;
   EXPECT_TRUE(part_lines) << r.out;
   for (const char* part : {"ramp_1", "ramp_2"}) EXPECT_TRUE(fs::exists(dir / "out" / part / "pattern.svg")) << part;
