@@ -408,7 +408,13 @@ json real_case(const Garment& g, const std::string& mode_name, const Args& args)
 // One solve's figures for the warm_start rows.
 json warm_figures(const RelaxResult& r, double cpu_seconds) {
   const json m = garment_metrics(r);
-  return {{"iterations", r.iterations}, {"converged", r.converged}, {"time_limited", r.time_limited},
+  // Steps a blocking inequality row cut short (or stopped at once), and steps not taken.
+  int blocked = 0, not_taken = 0;
+  for (const RelaxIteration& h : r.history) {
+    blocked += h.blocked;
+    not_taken += h.step_length == 0;
+  }
+  return {{"iterations", r.iterations}, {"blocked_steps", blocked}, {"steps_not_taken", not_taken}, {"converged", r.converged}, {"time_limited", r.time_limited},
           {"solve_cpu_seconds", cpu_seconds}, {"final_residual_norm2", number(r.final_residual_norm2)},
           {"bars_started_from_strains", r.bars_started_from_strains}, {"E_theta_max", m["E_theta_max"]},
           {"strain_min", m["strain_min"]}, {"E_P_relative", m.value("E_P_relative", json())}};
