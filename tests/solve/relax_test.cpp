@@ -503,6 +503,30 @@ TEST(relax_default, a_solve_started_from_piece_strains_starts_there) {
   }
 }
 
+// A given start from which the solve gives up (strains alternating 0 and 3 leave triangles
+// that break the triangle inequality; measured: no damping factorised its system after 42
+// iterations) is dropped for the uniform start, with a warning, and the solve then is a fresh
+// one, to the bit.
+TEST(relax_default, a_given_start_that_gives_up_is_solved_again_from_the_uniform_start) {
+  Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
+  const RelaxResult fresh = relax_lengths(g, {});
+  for (auto& piece : g.pieces) {
+    piece.strains.assign(piece.topology.edge_count(), 0.0);
+    for (int e = 0; e < piece.topology.edge_count(); ++e) piece.strains[e] = e % 2 ? 3.0 : 0.0;
+  }
+  RelaxOptions warm;
+  warm.start = RelaxStart::piece_strains;
+  const RelaxResult r = relax_lengths(g, warm);
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_EQ(r.warnings.front().rfind("default mode: from the pieces' strains (1734 bars) the solve gave up after ", 0), 0u)
+      << r.warnings.front();
+  EXPECT_NE(r.warnings.front().find("; solved again from the uniform start"), std::string::npos) << r.warnings.front();
+  EXPECT_EQ(r.bars_started_from_strains, 0);
+  ASSERT_TRUE(r.converged);
+  EXPECT_EQ(r.iterations, fresh.iterations);
+  for (size_t p = 0; p < g.pieces.size(); ++p) EXPECT_EQ(r.pieces[p].strains, fresh.pieces[p].strains) << p;
+}
+
 TEST(relax_default, results_are_bit_identical_run_to_run) {
   const Garment g = half_shell_cylinder(54.75, 8.0, 50.0);
   const RelaxResult r1 = relax_lengths(g, {});
