@@ -205,8 +205,8 @@ TEST(overlap_cut, a_split_asks_to_solve_again_once_unless_told_not_to) {
   EXPECT_TRUE(first.report.pieces.at("p")["split"]["solved_again"].get<bool>());
 }
 
-// The runner over solve.relax and flatten.lengths on the helical ramp strip of `columns`
-// columns (tests/support/mesh_fixtures.h), with solve.relax's `solve_options`.
+// The runner over solve.relax and flatten.lengths on the helical ramp strip of 60 columns
+// (tests/support/mesh_fixtures.h), with solve.relax's `solve_options`.
 struct RampRun {
   testing::Spiral strip;
   Garment garment;

@@ -1,13 +1,13 @@
 #include "pattern/io/import_edges_csv.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <string_view>
 
 #include "pattern/error.h"
 #include "pattern/io/output_dir.h"
 #include "pattern/mesh/geometry.h"
+#include "io/parse_number.h"
 #include "io/read_whole_file.h"
 
 namespace pattern {
@@ -25,13 +25,6 @@ std::vector<std::string_view> split_commas(std::string_view line) {
     }
   return out;
 }
-
-template <typename T>
-bool parse(std::string_view token, T& value) {
-  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-  return !token.empty() && ec == std::errc() && ptr == token.data() + token.size();
-}
-
 
 }  // namespace
 
@@ -69,11 +62,11 @@ EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const 
     const std::vector<std::string_view> cells = split_commas(line);
     if (cells.size() != 6) throw bad(line_number, std::to_string(cells.size()) + " columns, not 6");
     Row row;
-    if (!parse(cells[0], row.v0) || !parse(cells[1], row.v1))
+    if (!detail::parse_number(cells[0], row.v0) || !detail::parse_number(cells[1], row.v1))
       throw bad(line_number, "the vertex ids '" + std::string(cells[0].substr(0, 20)) + "', '" +
                                  std::string(cells[1].substr(0, 20)) + "' are not vertex numbers");
     const auto number = [&](int column, const char* name, double& value) {
-      if (!parse(cells[column], value) || !std::isfinite(value))
+      if (!detail::parse_number(cells[column], value) || !std::isfinite(value))
         throw bad(line_number, std::string("the ") + name + " '" + std::string(cells[column].substr(0, 30)) +
                                    "' is not a finite number");
     };

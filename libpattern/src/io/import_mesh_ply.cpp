@@ -10,6 +10,7 @@
 #include <string>
 
 #include "io/import_mesh_internal.h"
+#include "io/parse_number.h"
 #include "pattern/error.h"
 
 namespace pattern::detail {
@@ -98,11 +99,9 @@ class Cursor {
     if (start == pos_)
       throw Error(ErrorCode::bad_mesh, what_ + ": the ASCII data ends while reading " + context,
                   "the file is truncated; export it again");
-    std::string_view token = bytes_.substr(start, pos_ - start);
-    if (token.front() == '+') token.remove_prefix(1);
+    const std::string_view token = bytes_.substr(start, pos_ - start);
     double value = 0.0;
-    const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-    if (ec != std::errc() || ptr != token.data() + token.size())
+    if (!parse_number(token, value))
       throw Error(ErrorCode::bad_mesh,
                   what_ + ": '" + std::string(token.substr(0, 30)) + "' at byte " + std::to_string(start) +
                       " is not a number (" + context + ")",

@@ -1,12 +1,12 @@
 // Double-precision readers for the two text formats, OBJ and OFF. assimp reads them too, but
 // stores float32 positions; these keep the file's digits.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <map>
 #include <string>
 
 #include "io/import_mesh_internal.h"
+#include "io/parse_number.h"
 #include "pattern/error.h"
 
 namespace pattern::detail {
@@ -57,20 +57,6 @@ std::string_view next_token(std::string_view line, size_t& pos) {
   const size_t start = pos;
   while (pos < line.size() && !is_space(line[pos])) ++pos;
   return line.substr(start, pos - start);
-}
-
-bool parse_double(std::string_view token, double& value) {
-  if (token.empty()) return false;
-  if (token.front() == '+') token.remove_prefix(1);
-  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-  return ec == std::errc() && ptr == token.data() + token.size();
-}
-
-bool parse_long(std::string_view token, long& value) {
-  if (token.empty()) return false;
-  if (token.front() == '+') token.remove_prefix(1);
-  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-  return ec == std::errc() && ptr == token.data() + token.size();
 }
 
 std::string at_line(const std::string& what, int line) { return what + ", line " + std::to_string(line); }
@@ -129,7 +115,7 @@ RawMesh read_obj(std::string_view text, const std::string& what) {
       Vec3 p;
       for (int k = 0; k < 3; ++k) {
         const std::string_view token = next_token(line, pos);
-        if (!parse_double(token, p[k]))
+        if (!parse_number(token, p[k]))
           throw Error(ErrorCode::bad_mesh,
                       at_line(what, lines.line_number()) + ": vertex " + std::to_string(raw.positions.size() + 1) +
                           " has " + (token.empty() ? std::string("fewer than 3 coordinates") : "coordinate " + quoted(token) + ", not a number"),
@@ -146,7 +132,7 @@ RawMesh read_obj(std::string_view text, const std::string& what) {
       for (std::string_view token = next_token(line, pos); !token.empty(); token = next_token(line, pos)) {
         const std::string_view index_text = token.substr(0, token.find('/'));
         long index = 0;
-        if (!parse_long(index_text, index) || index == 0)
+        if (!parse_number(index_text, index) || index == 0)
           throw Error(ErrorCode::bad_mesh,
                       at_line(what, lines.line_number()) + ": face corner " + quoted(token) + " is not a vertex index",
                       "a face line is 'f i j k ...' with 1-based (or negative, relative) vertex indices");
@@ -226,7 +212,7 @@ RawMesh read_off(std::string_view text, const std::string& what) {
   long counts[3] = {0, 0, 0};
   for (int k = 0; k < 2; ++k) {
     if (k > 0) token = next_token(body, pos);
-    if (!parse_long(token, counts[k]) || counts[k] < 0)
+    if (!parse_number(token, counts[k]) || counts[k] < 0)
       throw Error(ErrorCode::bad_mesh,
                   at_line(what, lines.line_number()) + ": expected the vertex and face counts, found " + quoted(token),
                   "the line after 'OFF' is '#vertices #faces #edges'");
@@ -248,7 +234,7 @@ RawMesh read_off(std::string_view text, const std::string& what) {
     Vec3 p;
     for (int k = 0; k < 3; ++k) {
       token = next_token(body, pos);
-      if (!parse_double(token, p[k]))
+      if (!parse_number(token, p[k]))
         throw Error(ErrorCode::bad_mesh,
                     at_line(what, lines.line_number()) + ": vertex " + std::to_string(v) + " has " +
                         (token.empty() ? std::string("fewer than 3 coordinates") : "coordinate " + quoted(token) + ", not a number"),
@@ -271,7 +257,7 @@ RawMesh read_off(std::string_view text, const std::string& what) {
     pos = 0;
     long n = 0;
     token = next_token(body, pos);
-    if (!parse_long(token, n) || n < 0 || n > counts[0] + 1000)
+    if (!parse_number(token, n) || n < 0 || n > counts[0] + 1000)
       throw Error(ErrorCode::bad_mesh,
                   at_line(what, lines.line_number()) + ": face " + std::to_string(f) + " starts with " + quoted(token) +
                       ", not a corner count",
@@ -280,7 +266,7 @@ RawMesh read_off(std::string_view text, const std::string& what) {
     for (long k = 0; k < n; ++k) {
       token = next_token(body, pos);
       long index = 0;
-      if (!parse_long(token, index))
+      if (!parse_number(token, index))
         throw Error(ErrorCode::bad_mesh,
                     at_line(what, lines.line_number()) + ": face " + std::to_string(f) + " has " + std::to_string(k) +
                         " of its " + std::to_string(n) + " corner indices",

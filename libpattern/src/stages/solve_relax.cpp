@@ -83,11 +83,12 @@ class SolveRelaxStage final : public Stage {
     if (ctx.pass > 1 && o.boolean("warm_start") && ro.mode == RelaxMode::standard) ro.start = RelaxStart::piece_strains;
     std::optional<int> pieces_from_files;
     if (ctx.pass == 1 && o.has("start_from")) {
-      if (ro.mode == RelaxMode::paper)
+      if (ro.mode == RelaxMode::paper) {
         ctx.warn("paper mode starts from initial_strain, as the paper does: start_from is ignored");
-      else
+      } else {
         pieces_from_files = read_start_strains(ctx, o.string("start_from"));
-      if (pieces_from_files) ro.start = RelaxStart::piece_strains;
+        ro.start = RelaxStart::piece_strains;
+      }
     }
     if (ctx.progress) ctx.progress(info_.name, 0.0, "solving " + std::string(to_string(ro.mode)) + " mode");
     const RelaxResult r = relax_lengths(ctx.garment, ro);
