@@ -90,6 +90,7 @@ void print_summary(const RunResult& result) {
     }
     if (piece.contains("split_from"))
       std::cout << ": a part of " << piece["split_from"].get<std::string>() << ", split where its lengths lay out on themselves";
+    if (piece.contains("merged_into")) std::cout << "; too small, joined to " << piece["merged_into"].get<std::string>();
     if (piece.contains("solve")) {
       const auto& s = piece["solve"];
       if (s.contains("converged"))
@@ -106,6 +107,9 @@ void print_summary(const RunResult& result) {
     if (piece.contains("split")) {
       const auto& into = piece["split"]["into"];
       std::cout << "; split into " << into[0].get<std::string>() << " and " << into[1].get<std::string>();
+      if (piece["split"].contains("merged"))
+        std::cout << ", " << piece["split"]["merged"]["part"].get<std::string>() << " then joined to "
+                  << piece["split"]["merged"]["into"].get<std::string>();
       if (piece["split"].value("solved_again", false)) std::cout << ", solved again with the new seam";
     }
     std::cout << "\n";

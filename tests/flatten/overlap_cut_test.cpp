@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <set>
 
@@ -14,6 +15,7 @@
 #include "pattern/io/output_dir.h"
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/geometry.h"
+#include "pattern/mesh/sew.h"
 #include "pattern/pipeline/pipeline.h"
 #include "pattern/pipeline/registry.h"
 #include "support/mesh_fixtures.h"
@@ -212,16 +214,19 @@ struct RampRun {
   Garment garment;
   RunReport report;
 };
-RampRun run_ramp(const nlohmann::json& solve_options) {
+RampRun run_ramp(const nlohmann::json& solve_options, const nlohmann::json& flatten_options = nlohmann::json::object(),
+                 std::vector<Piece> more_pieces = {}) {
   RampRun run{testing::flat_spiral_strip(60), {}, {}};
   run.garment.pieces.push_back(make_piece("p", run.strip.mesh));
+  for (Piece& piece : more_pieces) run.garment.pieces.push_back(std::move(piece));
+  if (run.garment.pieces.size() > 1) sew_coincident_boundaries(run.garment, {});
   Plan plan;
   for (const std::string name : {"solve.relax", "flatten.lengths"}) {
     PlannedStage& planned = plan.stages.emplace_back();
     planned.stage = builtin_registry().find(name);
     planned.runs = true;
     planned.options = Options::parse(planned.stage->info().options,
-                                     name == "solve.relax" ? solve_options : nlohmann::json::object(), name);
+                                     name == "solve.relax" ? solve_options : flatten_options, name);
   }
   testing::TempDir dir;
   OutputDir output(dir / "out");
@@ -292,6 +297,85 @@ TEST(overlap_cut, a_split_strip_is_solved_again_with_its_new_seam_as_a_seam_from
     for (size_t e = 0; e < warm.garment.pieces[p].strains.size(); ++e)
       EXPECT_NEAR(warm.garment.pieces[p].strains[e], cold.garment.pieces[p].strains[e], 1e-6) << p << " " << e;
   }
+}
+
+// Columns j0 to j1 of the helical ramp strip (tests/support/mesh_fixtures.h), its vertices
+// computed as the strip's are, so that a column they share coincides to the bit.
+TriangleMesh ramp_columns(int j0, int j1) {
+  TriangleMesh mesh;
+  for (int j = j0; j <= j1; ++j)
+    for (int i = 0; i < 3; ++i) {
+      const double r = 50.0 + 10.0 * i, phi = j * std::numbers::pi / 18;
+      mesh.positions.emplace_back(r * std::cos(phi), r * std::sin(phi), 8.0 * j);
+    }
+  const auto id = [&](int i, int j) { return 3 * (j - j0) + i; };
+  for (int j = j0; j < j1; ++j)
+    for (int i = 0; i < 2; ++i) {
+      mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return mesh;
+}
+
+// The ramp with a cuff sewn to each end. The split leaves a part below half the ramp's area
+// ("small_part": 0.5), which joins the cuff it is sewn to (its neighbour other than the other
+// part): the seam between them goes, the cut becomes that cuff's seam with the other part, and
+// the second solve solves the joined piece, whose pattern then gives its lengths exactly.
+TEST(overlap_cut, a_small_part_of_a_split_joins_the_piece_it_is_sewn_to_and_is_solved_and_laid_out_with_it) {
+  std::vector<Piece> cuffs;
+  cuffs.push_back(make_piece("cuff_0", ramp_columns(-2, 0)));
+  cuffs.push_back(make_piece("cuff_1", ramp_columns(60, 62)));
+  const RampRun run = run_ramp(nlohmann::json::object(), {{"small_part", 0.5}}, std::move(cuffs));
+  const RunReport& report = run.report;
+  const Garment& garment = run.garment;
+  ASSERT_EQ(report.stages.size(), 4u);
+  EXPECT_EQ(report.stages[1].figures["pieces_split"], 1);
+  EXPECT_EQ(report.stages[1].figures["parts_merged"], 1);
+  EXPECT_EQ(report.stages[3].figures["pieces_split"], 0);
+  EXPECT_EQ(report.stages[3].figures["parts_merged"], 0);
+  const nlohmann::json& merged = report.pieces.at("p")["split"]["merged"];
+  ASSERT_TRUE(merged.is_object()) << report.pieces.at("p")["split"].dump(1);
+  EXPECT_EQ(merged["part"], "p_2");
+  const std::string into = merged["into"].get<std::string>();
+  EXPECT_TRUE(into == "cuff_0" || into == "cuff_1") << into;
+  EXPECT_EQ(report.pieces.at("p_2")["merged_into"], into);
+  EXPECT_LT(merged["area_fraction"].get<double>(), 0.5);
+  EXPECT_TRUE(warned(report.stages[1], "p_2: the part that the split of 'p' left is small"));
+
+  ASSERT_EQ(garment.pieces.size(), 3u);
+  std::set<std::string> names;
+  for (const Piece& piece : garment.pieces) names.insert(piece.name);
+  EXPECT_EQ(names, (std::set<std::string>{"p_1", "cuff_0", "cuff_1"}));
+  const Piece& joined = garment.pieces[garment.piece_index(into)];
+  EXPECT_EQ(joined.mesh.face_count(), 8 + merged["faces"].get<int>());
+  EXPECT_TRUE(joined.topology.is_disk());
+  EXPECT_EQ(report.stages[2].figures["converged"], true);
+  for (const Piece& piece : garment.pieces) {
+    SCOPED_TRACE(piece.name);
+    const nlohmann::json& entry = report.pieces.at(piece.name);
+    EXPECT_LE(entry["flatten"]["E_L"].get<double>(), 1e-9);
+    EXPECT_TRUE(entry["flatten"]["validity"]["valid"].get<bool>());
+    EXPECT_LE(entry["solve"]["E_theta_max"].get<double>(), 1e-9);
+    EXPECT_GE(entry["solve"]["strain_min"].get<double>(), 0.0);
+    EXPECT_EQ(piece.flat_positions.size(), piece.mesh.positions.size());
+  }
+  // Two seams, each between p_1 and a cuff, their bars unstrained and their sides equally long flat.
+  ASSERT_EQ(garment.seams.size(), 2u);
+  for (const Seam& seam : garment.seams) {
+    EXPECT_TRUE(seam.side_a.piece == garment.piece_index("p_1") || seam.side_b.piece == garment.piece_index("p_1")) << seam.name;
+    for (const Seam::Side* side : {&seam.side_a, &seam.side_b})
+      for (const int e : side->edges) EXPECT_EQ(garment.pieces[side->piece].strains[e], 0.0) << seam.name;
+  }
+  for (const auto& check : report.stages[3].figures["seams"]) EXPECT_TRUE(check["equal"].get<bool>()) << check.dump();
+
+  // Off, the part stays a pattern of its own.
+  std::vector<Piece> again;
+  again.push_back(make_piece("cuff_0", ramp_columns(-2, 0)));
+  again.push_back(make_piece("cuff_1", ramp_columns(60, 62)));
+  const RampRun kept = run_ramp(nlohmann::json::object(), {{"small_part", 0.5}, {"merge_small_parts", false}}, std::move(again));
+  EXPECT_EQ(kept.garment.pieces.size(), 4u);
+  EXPECT_EQ(kept.report.stages[1].figures["parts_merged"], 0);
+  EXPECT_GE(kept.garment.piece_index("p_2"), 0);
 }
 
 // One cut cannot part this strip where it turns 600 degrees or more (measured): its parts still

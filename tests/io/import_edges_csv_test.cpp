@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <string>
 
@@ -92,6 +93,38 @@ TEST(import_edges_csv, another_meshs_file_gives_no_strains_and_says_which_edge_d
   const EdgesCsvStrains swapped = read_edges_csv_strains(write(dir, text), coarse.mesh, coarse.topo);
   EXPECT_TRUE(swapped.strains.empty());
   EXPECT_NE(swapped.mismatch.find(": edge 0 joins vertices"), std::string::npos) << swapped.mismatch;
+}
+
+// The lower half of the tube, its vertices numbered as the tube's: the piece a merge joined
+// with more faces keeps its vertex numbers (merge_pieces.h), so the joined mesh's file holds
+// every edge of the piece under the same vertex pair, and gives the piece those strains.
+TEST(import_edges_csv, a_file_of_the_piece_joined_with_more_faces_gives_its_strains_by_vertex_pair) {
+  const TempDir dir;
+  const Tube whole = tube(8.0);
+  std::vector<double> strains;
+  const auto file = write(dir, csv_of(whole, strains));
+  Tube half;
+  for (const auto& t : whole.mesh.triangles) {
+    const double z = (whole.mesh.positions[t[0]].z() + whole.mesh.positions[t[1]].z() + whole.mesh.positions[t[2]].z()) / 3;
+    if (z < 30.0) half.mesh.triangles.push_back(t);
+  }
+  int used = 0;
+  for (const auto& t : half.mesh.triangles) used = std::max({used, t[0] + 1, t[1] + 1, t[2] + 1});
+  half.mesh.positions.assign(whole.mesh.positions.begin(), whole.mesh.positions.begin() + used);
+  half.topo = build_topology(half.mesh, "half");
+  ASSERT_LT(half.topo.edge_count(), whole.topo.edge_count());
+  const EdgesCsvStrains read = read_edges_csv_strains(file, half.mesh, half.topo);
+  ASSERT_TRUE(read.mismatch.empty()) << read.mismatch;
+  ASSERT_EQ(read.strains.size(), half.topo.edges.size());
+  for (int e = 0; e < half.topo.edge_count(); ++e)
+    EXPECT_EQ(read.strains[e], strains[whole.topo.edge_between(half.topo.edges[e][0], half.topo.edges[e][1])]) << e;
+
+  // A vertex of the half moved: that edge's length is not the file's.
+  Tube moved = half;
+  moved.mesh.positions[moved.topo.edges[3][0]] += Vec3(0.0, 0.0, 1e-3);
+  const EdgesCsvStrains other = read_edges_csv_strains(file, moved.mesh, moved.topo);
+  EXPECT_TRUE(other.strains.empty());
+  EXPECT_NE(other.mismatch.find("and not edge"), std::string::npos) << other.mismatch;
 }
 
 // A run that skipped the solver wrote the 3D lengths as rest lengths and every strain 0: no start.

@@ -331,7 +331,9 @@ TEST(scenes, tights_scene_cuts_sixteen_disks_sewn_on_thirty_four_seams_with_qual
 // and the run solves again with that seam as a seam (flatten.solve_again; 392 iterations, 231
 // since the fourteenth session, 65 since the sixteenth, 25 from the first solve's strains
 // since the twenty-first) and
-// flattens again. So every pattern gives its lengths exactly, without a flip or a crossing,
+// flattens again. Since the twenty-second session the split's 3-face corner joins right_front,
+// which it is sewn to, before the second solve (flatten.merge_small_parts), so the garment keeps
+// 16 pieces. So every pattern gives its lengths exactly, without a flip or a crossing,
 // every seam, the new one and the two it divides included, has one flat length on both sides,
 // and the new seam's bars are unstrained like every seam's. (docs/remesh_and_cut.md)
 TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_splitting_what_does_not_embed) {
@@ -358,8 +360,9 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
   }
   ASSERT_EQ(solves, 2);
   // The second solve starts from the first one's strains (solve.relax's warm_start), which the
-  // parts carry over, and so takes far fewer iterations: 25 against 89 (afresh it took 82 of
-  // 89, and 67.8 s against 16.9 s, on the twenty-first session's machine).
+  // parts carry over, and so takes far fewer iterations: 37 against 89, where afresh it takes
+  // 65 (21.2 s against 45.4 s; twenty-second session, with right_back's corner joined to
+  // right_front; before, with the corner a piece of its own, 25 against 82).
   const auto solve_of_pass = [&](int pass) {
     return std::find_if(chain.report.stages.begin(), chain.report.stages.end(),
                         [pass](const StageRecord& r) { return r.name == "solve.relax" && r.pass == pass; });
@@ -370,7 +373,7 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
   const StageRecord& second_solve = *solve_of_pass(2);
   EXPECT_EQ(second_solve.figures["start"], "piece_strains");
   EXPECT_GT(second_solve.figures["bars_started_from_strains"].get<int>(), 0);
-  EXPECT_LE(2 * second_solve.figures["iterations"].get<int>(), first_solve.figures["iterations"].get<int>());
+  EXPECT_LE(3 * second_solve.figures["iterations"].get<int>(), 2 * first_solve.figures["iterations"].get<int>());
   for (const auto& piece : chain.garment.pieces) {
     SCOPED_TRACE(piece.name);
     const auto& report = chain.report.pieces[piece.name];
@@ -386,7 +389,7 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
   }
   // The pieces that were split: as one, the exact layout realised their lengths but crossed its
   // boundary, and the cut parts what lies on itself, checked by laying out both parts.
-  size_t splits = 0, divided_runs = 0;
+  size_t splits = 0, divided_runs = 0, merges = 0, joined_seams = 0, concatenated_seams = 0;
   for (const auto& [name, report] : chain.report.pieces.items()) {
     if (!report.contains("split")) continue;
     SCOPED_TRACE(name);
@@ -396,28 +399,39 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
     const auto& cut = report["flatten"]["overlap_cut"];
     EXPECT_GT(cut["crossings"].get<int>(), 0);
     EXPECT_TRUE(cut["parts_valid"].get<bool>());
+    // A divided seam's runs are the garment's seams, but for those a merge took (joined, renamed
+    // or concatenated; its record names them).
+    std::set<std::string> merged_away;
+    if (report["split"].contains("merged")) {
+      const auto& merged = report["split"]["merged"];
+      for (const auto& seam : merged["joined_seams"]) merged_away.insert(seam.get<std::string>());
+      for (const auto& renamed : merged["renamed_seams"]) merged_away.insert(renamed["seam"].get<std::string>());
+      for (const auto& names : merged["concatenated_seams"])
+        for (size_t k = 0; k + 1 < names.size(); ++k) merged_away.insert(names[k].get<std::string>());
+    }
     for (const auto& divided : report["split"]["divided_seams"]) {
       divided_runs += divided["into"].size() - 1;
       for (const auto& run : divided["into"])
-        EXPECT_TRUE(std::any_of(chain.garment.seams.begin(), chain.garment.seams.end(),
+        EXPECT_TRUE(merged_away.contains(run.get<std::string>()) ||
+                    std::any_of(chain.garment.seams.begin(), chain.garment.seams.end(),
                                 [&](const Seam& s) { return s.name == run.get<std::string>(); }))
             << run;
     }
-    // The run solved again with the new seam as a seam: its bars, stretched as the piece solved
-    // as one (by 41 % on right_back), are unstrained now, as every seam's, and their rest
-    // lengths are their 3D lengths.
+    // The run solved again with the new seam as a seam: its bars had been stretched as the
+    // piece solved as one (by 41 % on right_back); below, every seam's are unstrained.
     EXPECT_TRUE(report["split"]["solved_again"].get<bool>());
     EXPECT_GT(report["split"]["seam_mean_strain"].get<double>(), 0.1);
-    const auto seam = std::find_if(chain.garment.seams.begin(), chain.garment.seams.end(),
-                                   [&](const Seam& s) { return s.name == report["split"]["seam"].get<std::string>(); });
-    ASSERT_NE(seam, chain.garment.seams.end());
-    for (const Seam::Side* side : {&seam->side_a, &seam->side_b}) {
-      const Piece& part = chain.garment.pieces[side->piece];
-      const std::vector<double> lengths = edge_lengths(part.mesh, part.topology);
-      for (const int e : side->edges) {
-        EXPECT_EQ(part.strains[e], 0.0);
-        EXPECT_NEAR(part.rest_lengths[e], lengths[e], 1e-12 * lengths[e]);
-      }
+    // A part below 5 % of the piece's area joins the piece it is sewn to (flatten.merge_small_parts):
+    // right_back's 3-face corner joins right_front, and the new seam runs on from theirs.
+    if (report["split"].contains("merged")) {
+      const auto& merged = report["split"]["merged"];
+      ++merges;
+      EXPECT_LT(merged["area_fraction"].get<double>(), 0.05);
+      EXPECT_EQ(chain.report.pieces[merged["part"].get<std::string>()]["merged_into"], merged["into"]);
+      EXPECT_LT(chain.garment.piece_index(merged["part"].get<std::string>()), 0);
+      EXPECT_GE(chain.garment.piece_index(merged["into"].get<std::string>()), 0);
+      joined_seams += merged["joined_seams"].size();
+      concatenated_seams += merged["concatenated_seams"].size();
     }
     std::cout << name << ": split along a cut of " << cut["length_mm"] << " mm, " << cut["points"].size()
               << " points, separating " << cut["separated"] << " of " << cut["overlaps"] << " overlaps (" << cut["crossings"]
@@ -428,15 +442,31 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
   EXPECT_EQ(record_of(chain, "flatten.lengths").pass, 2);
   EXPECT_EQ(record_of(chain, "flatten.lengths").figures["pieces_split"], 0);
   EXPECT_LE(splits, 2u) << "most pieces must embed";
-  EXPECT_EQ(chain.garment.pieces.size(), 16u + splits);
-  // 34 seams of the scene; per split the new one, and a run more per seam its cut divided.
-  EXPECT_EQ(chain.garment.seams.size(), 34u + splits + divided_runs);
+  EXPECT_EQ(chain.garment.pieces.size(), 16u + splits - merges);
+  // 34 seams of the scene; per split the new one, and a run more per seam its cut divided; per
+  // part merged, a seam less for each it was joined by, and for each two that became one.
+  EXPECT_EQ(chain.garment.seams.size(), 34u + splits + divided_runs - joined_seams - concatenated_seams);
   std::set<std::string> seam_names;
   for (const auto& seam : chain.garment.seams) {
     SCOPED_TRACE(seam.name);
     EXPECT_TRUE(seam_names.insert(seam.name).second) << "two seams of one name";
     EXPECT_LT(sewn_length_difference(chain.garment, seam), 1e-6);  // measured: 1.7e-15 before the splits
+    // Solved as a seam: the split's new seam too (its bars stretched by 41 % before), with the
+    // rest of it that the merge continued.
+    for (const Seam::Side* side : {&seam.side_a, &seam.side_b}) {
+      const Piece& piece = chain.garment.pieces[side->piece];
+      const std::vector<double> lengths = edge_lengths(piece.mesh, piece.topology);
+      for (const int e : side->edges) {
+        EXPECT_EQ(piece.strains[e], 0.0);
+        EXPECT_NEAR(piece.rest_lengths[e], lengths[e], 1e-12 * lengths[e]);
+      }
+    }
   }
+  // No pattern is a split's small corner: a split whose part was not merged left two parts of
+  // more than 20 faces each.
+  for (const auto& [name, report] : chain.report.pieces.items())
+    if (report.contains("split") && !report["split"].contains("merged"))
+      for (const auto& faces : report["split"]["faces"]) EXPECT_GT(faces.get<int>(), 20) << name;
 }
 
 TEST(scenes, a_seam_point_off_the_body_fails_the_cut_stage_with_a_scene_error) {

@@ -1,6 +1,8 @@
 #include "pattern/io/import_edges_csv.h"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <string_view>
 
@@ -42,7 +44,6 @@ EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const 
     int v0 = 0, v1 = 0;
     double length = 0, rest_length = 0, strain = 0;
   };
-  // Rows past the piece's edge count are only counted: the file is not the piece's anyway.
   std::vector<Row> rows;
   int row_count = 0;
   std::string_view rest(text);
@@ -73,17 +74,38 @@ EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const 
     number(2, "length", row.length);
     number(3, "rest length", row.rest_length);
     number(4, "strain", row.strain);
-    if (++row_count <= topo.edge_count()) rows.push_back(row);
+    ++row_count;
+    rows.push_back(row);
   }
   if (line_number == 0) throw bad(1, "the file is empty");
 
   EdgesCsvStrains out;
-  if (row_count != topo.edge_count()) {
-    out.mismatch = file.string() + " has " + std::to_string(row_count) + " edges, the piece " +
-                   std::to_string(topo.edge_count());
+  const std::vector<double> lengths = edge_lengths(mesh, topo);
+  const auto same_length = [&](const Row& row, int e) { return std::abs(row.length - lengths[e]) <= 1e-9 * lengths[e]; };
+  const std::string counts =
+      file.string() + " has " + std::to_string(row_count) + " edges, the piece " + std::to_string(topo.edge_count());
+  if (row_count > topo.edge_count()) {
+    // A piece that took a split's small part (flatten.merge_small_parts) kept its vertex
+    // numbers, so the earlier run's joined mesh has every edge of this piece under the same
+    // vertex pair: those rows are its start.
+    std::map<std::array<int, 2>, int> row_of;
+    for (size_t r = 0; r < rows.size(); ++r) row_of.emplace(std::array<int, 2>{rows[r].v0, rows[r].v1}, static_cast<int>(r));
+    std::vector<Row> matched;
+    matched.reserve(topo.edges.size());
+    for (int e = 0; e < topo.edge_count(); ++e) {
+      const auto it = row_of.find(topo.edges[e]);
+      if (it == row_of.end() || !same_length(rows[it->second], e)) {
+        out.mismatch = counts + ", and not edge " + std::to_string(e) + " (vertices " + std::to_string(topo.edges[e][0]) +
+                       " and " + std::to_string(topo.edges[e][1]) + ", " + full_precision(lengths[e]) + " mm) among them";
+        return out;
+      }
+      matched.push_back(rows[it->second]);
+    }
+    rows = std::move(matched);
+  } else if (row_count != topo.edge_count()) {
+    out.mismatch = counts;
     return out;
   }
-  const std::vector<double> lengths = edge_lengths(mesh, topo);
   for (int e = 0; e < topo.edge_count(); ++e) {
     const Row& row = rows[e];
     if (row.v0 != topo.edges[e][0] || row.v1 != topo.edges[e][1]) {
@@ -92,7 +114,7 @@ EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const 
                      std::to_string(topo.edges[e][1]);
       return out;
     }
-    if (!(std::abs(row.length - lengths[e]) <= 1e-9 * lengths[e])) {
+    if (!same_length(row, e)) {
       out.mismatch = file.string() + ": edge " + std::to_string(e) + " is " + full_precision(row.length) +
                      " mm long, the piece's " + full_precision(lengths[e]) + " mm";
       return out;

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <array>
-#include <map>
 #include <utility>
 
-#include "mesh/disjoint_sets.h"
+#include "mesh/seam_names.h"
+#include "mesh/sewn_groups.h"
 #include "pattern/error.h"
 #include "pattern/mesh/cut.h"
 
@@ -37,23 +37,6 @@ int vertex_on_edge(const Part& part, int edge, int vertex) {
   throw Error(ErrorCode::internal, "split_piece_along_path: a part's edge lost its vertex");
 }
 
-// Whether a seam other than garment.seams[except] has the name.
-bool seam_name_taken(const Garment& garment, const std::string& name, int except = -1) {
-  for (size_t s = 0; s < garment.seams.size(); ++s)
-    if (static_cast<int>(s) != except && garment.seams[s].name == name) return true;
-  return false;
-}
-
-// `base`, or "<base>/2", "<base>/3", ... where another seam than `except` has it, or it is `reserved`.
-std::string unused_seam_name(const Garment& garment, const std::string& base, const std::string& reserved, int except) {
-  const auto free = [&](const std::string& name) { return name != reserved && !seam_name_taken(garment, name, except); };
-  if (free(base)) return base;
-  for (int k = 2;; ++k) {
-    std::string name = base + "/" + std::to_string(k);
-    if (free(name)) return name;
-  }
-}
-
 void check_path(const Garment& garment, int piece, const std::vector<int>& path, const std::string& first_name,
                 const std::string& second_name, const std::string& seam_name) {
   if (piece < 0 || piece >= static_cast<int>(garment.pieces.size()))
@@ -69,7 +52,7 @@ void check_path(const Garment& garment, int piece, const std::vector<int>& path,
   };
   if (!name_free(first_name) || !name_free(second_name) || first_name == second_name)
     fail("the parts' names '" + first_name + "' and '" + second_name + "' must differ, and neither be empty nor another piece's");
-  if (seam_name.empty() || seam_name_taken(garment, seam_name))
+  if (seam_name.empty() || seam_names::taken(garment, seam_name))
     fail("the seam's name '" + seam_name + "' is empty or taken");
   if (path.size() < 2) fail("it has fewer than two vertices");
   const int nv = p.mesh.vertex_count();
@@ -132,16 +115,6 @@ std::array<Part, 2> cut_parts(const Piece& piece, const std::vector<int>& path, 
     }
   }
   return parts;
-}
-
-// A name seams.tag makes from a seam's pieces' names (`base` = "<a>+<b>" in piece order): `base`
-// itself, or "<base>/k" where the pair has more than one seam. A seam's name of this form follows
-// its pieces when they are renamed, so that no seam names a piece the garment no longer has (a
-// scene's name that happens to have this form follows them too).
-bool named_from_pieces(const std::string& name, const std::string& base) {
-  if (name == base) return true;
-  return name.size() > base.size() + 1 && name.compare(0, base.size() + 1, base + "/") == 0 &&
-         name.find_first_not_of("0123456789", base.size() + 1) == std::string::npos;
 }
 
 // Divides every seam with a side on the split piece where its edges change part, and points
@@ -207,12 +180,12 @@ std::vector<DividedSeam> divide_seams(Garment& garment, int piece, int second, s
         }
       }
       run.name = seam.name;
-      if (!is_divided && named_from_pieces(seam.name, old_base)) {
+      if (!is_divided && seam_names::named_from_pieces(seam.name, old_base)) {
         const int a = run.side_a.piece, b = run.side_b.piece;
         const std::string base = piece_name(std::min(a, b)) + "+" + piece_name(std::max(a, b));
         if (base != old_base) {
           // Named as the divided runs are, so that a pair's names follow one scheme.
-          run.name = unused_seam_name(garment, base, seam_name, s);
+          run.name = seam_names::unused(garment, base, seam_name, s);
           renamed.push_back({seam.name, s});
         }
       }
@@ -220,7 +193,7 @@ std::vector<DividedSeam> divide_seams(Garment& garment, int piece, int second, s
         const int a = run.side_a.piece, b = run.side_b.piece;
         // Seam s's old name does not count for its first run, which replaces it; later runs
         // must not take the first run's new name, which slot s holds by then.
-        run.name = unused_seam_name(garment, piece_name(std::min(a, b)) + "+" + piece_name(std::max(a, b)), seam_name,
+        run.name = seam_names::unused(garment, piece_name(std::min(a, b)) + "+" + piece_name(std::max(a, b)), seam_name,
                                     r == 0 ? s : -1);
         divided.back().runs.push_back(index);
       }
@@ -254,26 +227,14 @@ void renumber_sewn_nodes(Garment& garment, int piece, int second, const std::arr
     groups.push_back(std::move(renumbered));
   }
   for (const int v : path) groups.push_back(copies[v]);
-  // Merge groups that share a vertex (an end of the path already sewn).
-  std::map<VertexRef, int> group_of;
-  DisjointSets sets(static_cast<int>(groups.size()));
-  for (size_t g = 0; g < groups.size(); ++g)
-    for (const VertexRef& ref : groups[g]) {
-      const auto [it, fresh] = group_of.emplace(ref, static_cast<int>(g));
-      if (!fresh) sets.unite(static_cast<int>(g), it->second);
-    }
-  std::map<int, std::vector<VertexRef>> merged;
-  for (const auto& [ref, g] : group_of) merged[sets.find(g)].push_back(ref);
-  garment.sewn_nodes.clear();
-  for (auto& [g, refs] : merged)
-    if (refs.size() >= 2) garment.sewn_nodes.push_back(std::move(refs));  // refs come sorted from the map
-  std::sort(garment.sewn_nodes.begin(), garment.sewn_nodes.end());
+  // A group an end of the path was already in joins that vertex's new group.
+  garment.sewn_nodes = merged_sewn_groups(groups);
 }
 
 }  // namespace
 
 std::string unused_seam_name(const Garment& garment, const std::string& base) {
-  return unused_seam_name(garment, base, std::string(), -1);
+  return seam_names::unused(garment, base, std::string(), -1);
 }
 
 std::vector<MeshPart> cut_along_path(const TriangleMesh& mesh, const Topology& topology, const std::vector<int>& path,

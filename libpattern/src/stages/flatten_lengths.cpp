@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <chrono>
 #include <optional>
+#include <set>
 
 #include "pattern/error.h"
 #include "pattern/format.h"
@@ -9,6 +10,7 @@
 #include "pattern/flatten/from_lengths.h"
 #include "pattern/io/export_report.h"
 #include "pattern/mesh/geometry.h"
+#include "pattern/mesh/merge_pieces.h"
 #include "pattern/mesh/split_piece.h"
 #include "stages/stages.h"
 
@@ -93,7 +95,7 @@ constexpr int max_splits = 16;
 // seam's bars carry strain, where a seam's would be unstrained (the paper's assumption 5): the
 // warning says how much, and whether the stage asks for a solve with the seam (`solve_again`;
 // the split's `solved_again` turns true on the second pass that did it).
-void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut, bool solve_again) {
+PieceSplit split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut, bool solve_again) {
   const Piece& before = ctx.garment.pieces[p];
   const std::string name = before.name;
   std::optional<double> mean_strain;
@@ -153,6 +155,84 @@ void split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut, bool 
                                        "bars, and this run solved again already or \"solve_again\" is off): sew it "
                                        "with a stretch stitch, or add the cut to the scene's \"cut\" curves and run "
                                        "again")));
+  return split;
+}
+
+double area_of(const Piece& piece) {
+  double area = 0.0;
+  for (const double a : face_areas(piece.mesh)) area += a;
+  return area;
+}
+
+// A split's smaller part, where its 3D area is below `small_part` of the piece's, goes to the
+// neighbour it shares the most seam length with (not its other part), where the two join into
+// one piece (merge_pieces.h): the seams at the cut move, instead of a small pattern being cut
+// and sewn on its own (the tights' 3-face flap at a corner). A neighbour that cannot take it
+// (the join would pinch, close a hole or a handle) is passed over for the next; so is a part of
+// a split. Returns the joined piece's name, which the second solve must solve before it is
+// laid out; empty where the part stays.
+std::string merge_small_part(StageContext& ctx, const std::string& split_name, int p, const PieceSplit& split,
+                             double small_part) {
+  const Piece& part = ctx.garment.pieces[split.second];
+  const double part_area = area_of(part), whole = part_area + area_of(ctx.garment.pieces[p]);
+  if (!(part_area < small_part * whole)) return {};
+  // Seam length per neighbour, in 3D.
+  std::vector<double> shared(ctx.garment.pieces.size(), 0.0);
+  const std::vector<double> lengths = edge_lengths(part.mesh, part.topology);
+  for (const Seam& seam : ctx.garment.seams) {
+    const bool a = seam.side_a.piece == split.second, b = seam.side_b.piece == split.second;
+    if (a == b) continue;  // not on the part, or a seam of the part with itself
+    const int other = a ? seam.side_b.piece : seam.side_a.piece;
+    // Not into a part of any split: that would join again what a cut parted (the long strips'
+    // parts are sewn end to end, and joined they lie on themselves again).
+    const nlohmann::json* entry =
+        ctx.report.pieces.contains(ctx.garment.pieces[other].name) ? &ctx.report.pieces[ctx.garment.pieces[other].name] : nullptr;
+    if (other == p || (entry && entry->contains("split_from"))) continue;
+    const Seam::Side& side = a ? seam.side_a : seam.side_b;
+    for (const int e : side.edges) shared[other] += lengths[e];
+  }
+  std::vector<int> neighbours;
+  for (size_t q = 0; q < shared.size(); ++q)
+    if (shared[q] > 0.0) neighbours.push_back(static_cast<int>(q));
+  std::stable_sort(neighbours.begin(), neighbours.end(), [&](int x, int y) { return shared[x] > shared[y]; });
+  const std::string part_name = part.name;
+  const int part_faces = part.mesh.face_count();
+  nlohmann::json tried = nlohmann::json::array();
+  for (const int q : neighbours) {
+    const std::string neighbour = ctx.garment.pieces[q].name;
+    const PieceMerge merge = merge_pieces(ctx.garment, q, split.second);
+    if (!merge.merged) {
+      tried.push_back({{"piece", neighbour}, {"refused", merge.refused}});
+      continue;
+    }
+    nlohmann::json record = {{"part", part_name},
+                             {"into", neighbour},
+                             {"faces", part_faces},
+                             {"area_mm2", part_area},
+                             {"area_fraction", part_area / whole},
+                             {"shared_seam_mm", shared[q]},
+                             {"joined_seams", merge.joined_seams},
+                             {"renamed_seams", nlohmann::json::array()},
+                             {"concatenated_seams", merge.concatenated_seams},
+                             {"refused_by", tried}};
+    for (const SeamRename& r : merge.renamed_seams) record["renamed_seams"].push_back({{"seam", r.was}, {"now", r.now}});
+    ctx.piece_report(split_name)["split"]["merged"] = record;
+    ctx.piece_report(part_name)["merged_into"] = neighbour;
+    ctx.warn(part_name + ": the part that the split of '" + split_name + "' left is small (" +
+             std::to_string(part_faces) + " faces, " + format_number(part_area) + " mm2, " +
+             format_number(100.0 * part_area / whole) + " % of the piece), so it is joined to '" + neighbour +
+             "', which it was sewn to along " + format_number(shared[q]) +
+             " mm: the seams at the cut move there, and the second solve solves the joined piece");
+    return neighbour;
+  }
+  nlohmann::json record = {{"part", part_name}, {"faces", part_faces}, {"area_mm2", part_area}, {"refused_by", tried}};
+  ctx.piece_report(split_name)["split"]["not_merged"] = record;
+  ctx.warn(part_name + ": the part is small (" + std::to_string(part_faces) + " faces, " + format_number(part_area) +
+           " mm2), but no piece it is sewn to can take it" +
+           (tried.empty() ? std::string(" (it is sewn to no piece but parts of splits)")
+                          : " (" + tried[0]["piece"].get<std::string>() + ": " + tried[0]["refused"].get<std::string>() + ")") +
+           ": it stays a pattern of its own");
+  return {};
 }
 
 // On the second pass, after the solve took the first pass's new seams as seams: their splits
@@ -202,6 +282,12 @@ class FlattenLengthsStage final : public Stage {
          "after a split, run solve.relax and this stage again, once, so that the new seams are solved as seams: "
          "their bars unstrained and their nodes balanced together, as every seam's (off: the new seams' bars keep "
          "the strain of the piece solved as one)"},
+        {"merge_small_parts", OptionType::boolean, true, {}, {}, {}, "",
+         "where a split leaves a part whose 3D area is below small_part of the piece's, join that part to the "
+         "neighbour it shares the most seam with, so that the seams at the cut move there instead of a small pattern "
+         "being cut on its own (needs solve_again: the second solve solves the joined piece)"},
+        {"small_part", OptionType::number, 0.05, 0.0, 0.5, {}, "",
+         "a split's part is small below this fraction of the split piece's 3D area"},
         {"require_valid", OptionType::boolean, true, {}, {}, {}, "",
          "fail the run when a pattern has flipped triangles or a self-overlapping boundary (false: write it, with a "
          "warning)"},
@@ -221,11 +307,16 @@ class FlattenLengthsStage final : public Stage {
     options.propose_cut = ctx.options.boolean("propose_cut");
     const bool split_overlap = options.propose_cut && ctx.options.boolean("split_overlap");
     const bool solve_again = ctx.options.boolean("solve_again") && ctx.pass == 1;
-    int flattened = 0, splits = 0;
+    const bool merge_parts = solve_again && ctx.options.boolean("merge_small_parts");
+    int flattened = 0, splits = 0, merged = 0;
+    // Pieces that took a small part of a split: their lengths are two solves' and a seam's, not
+    // flat; the second solve makes them so, and the second pass lays them out.
+    std::set<std::string> joined;
     // Indexed: a split replaces this piece by its larger part, flattened again at once, and
     // appends the other part, flattened when the loop reaches it.
     for (size_t p = 0; p < ctx.garment.pieces.size(); ++p) {
       Piece& piece = ctx.garment.pieces[p];
+      if (joined.contains(piece.name)) continue;
       refuse_what_cannot_be_flat(piece, ctx.options.boolean("require_valid"));
       const bool geometric = piece.rest_lengths.size() != piece.topology.edges.size();
       if (geometric)
@@ -251,8 +342,17 @@ class FlattenLengthsStage final : public Stage {
       if (worth_splitting(result.overlap_cut) && not_split.empty()) {
         figures["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         ctx.piece_report(piece.name)["flatten"] = figures;  // the piece as one
-        split_at_overlap_cut(ctx, static_cast<int>(p), result.overlap_cut, solve_again);
+        const std::string split_name = piece.name;
+        const PieceSplit split = split_at_overlap_cut(ctx, static_cast<int>(p), result.overlap_cut, solve_again);
         ++splits;
+        if (merge_parts) {
+          const std::string into =
+              merge_small_part(ctx, split_name, static_cast<int>(p), split, ctx.options.number("small_part"));
+          if (!into.empty()) {
+            joined.insert(into);
+            ++merged;
+          }
+        }
         --p;  // lay out the part that took its place (size_t wraps, and ++p brings it back)
         continue;
       }
@@ -291,6 +391,7 @@ class FlattenLengthsStage final : public Stage {
     }
     ctx.record.figures["pieces_flattened"] = flattened;
     ctx.record.figures["pieces_split"] = splits;
+    ctx.record.figures["parts_merged"] = merged;
     ctx.record.figures["seams"] = seams;
     if (splits > 0 && solve_again)
       ctx.run_again_from("solve.relax", std::to_string(splits) + (splits == 1 ? " piece was" : " pieces were") +

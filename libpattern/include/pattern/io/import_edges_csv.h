@@ -21,7 +21,10 @@ struct EdgesCsvStrains {
 
 // The strains of `file` (v0,v1,length,rest_length,strain,kind per edge) where its edges are
 // those of `mesh` and `topo`: the same vertex pairs in the same order, and 3D lengths equal to
-// 1e-9 of the edge, and not the 3D lengths of a run that skipped the solver. Throws
+// 1e-9 of the edge, and not the 3D lengths of a run that skipped the solver. A file with more
+// edges than the piece gives them where it has every edge of the piece under the same vertex
+// pair, with its length: the file of the piece joined with a split's small part
+// (merge_pieces.h keeps the piece's vertex numbers). Throws
 // Error(io_failed) where the file does not exist or cannot be read, and Error(bad_scene) where
 // it is a folder, or (naming the file and line) not an edges.csv: the header, the column
 // count, a vertex number, or a length, rest length or strain that does not parse or is not
