@@ -9,6 +9,7 @@
 #include "mesh/seam_checks.h"
 #include "pattern/error.h"
 #include "pattern/mesh/geometry.h"
+#include "pattern/mesh/sew.h"
 #include "pattern/mesh/split_piece.h"
 
 namespace pattern {
@@ -148,6 +149,65 @@ TEST(merge_pieces, a_corner_cut_off_one_piece_joins_the_piece_it_is_sewn_to_and_
   expect_consistent_seams(garment);
   // Every sewn edge of the front is sewn to the back, and the back's sewn edges add up to the front's.
   EXPECT_EQ(count_kind(garment.pieces[0], EdgeKind::sewn), count_kind(joined, EdgeKind::sewn));
+}
+
+// A flat grid of 5 mm squares over x in [x0, x0 + 20], y in [0, 20], at height dz.
+TriangleMesh flat_grid(double x0, double dz) {
+  TriangleMesh mesh;
+  const int n = 4;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) mesh.positions.emplace_back(x0 + 5.0 * i, 5.0 * j, dz);
+  const auto id = [&](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      mesh.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      mesh.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return mesh;
+}
+
+// Three grids in a row, the first 1e-4 mm off the others, sewn within 1e-3 mm as seams.tag
+// sews: the first joins the second, which comes after it, at the second's place; the third,
+// after both, moves down one and keeps its seam, now named from the joined piece.
+TEST(merge_pieces, a_piece_sewn_within_a_tolerance_joins_a_later_piece_at_its_place) {
+  Garment garment;
+  garment.pieces.push_back(make_piece("a", flat_grid(0.0, 1e-4)));
+  garment.pieces.push_back(make_piece("b", flat_grid(20.0, 0.0)));
+  garment.pieces.push_back(make_piece("c", flat_grid(40.0, 0.0)));
+  sew_coincident_boundaries(garment, {.tolerance = 1e-3});
+  ASSERT_EQ(garment.seams.size(), 2u);
+  garment.pieces[0].anchors.push_back({.value = 5, .vertex = 0});
+  const PieceMerge merge = merge_pieces(garment, 1, 0);
+  ASSERT_TRUE(merge.merged) << merge.refused;
+  EXPECT_EQ(merge.piece, 0);
+  EXPECT_EQ(merge.welded_vertices, 5);
+  ASSERT_EQ(garment.pieces.size(), 2u);
+  const Piece& joined = garment.pieces[0];
+  EXPECT_EQ(joined.name, "b");
+  EXPECT_EQ(garment.pieces[1].name, "c");
+  EXPECT_TRUE(joined.topology.is_disk());
+  EXPECT_EQ(joined.mesh.face_count(), 64);
+  EXPECT_EQ(joined.mesh.vertex_count(), 45);
+  // The welded column is the second's, at height 0; the rest of the first keeps its height.
+  for (const Vec3& p : joined.mesh.positions)
+    EXPECT_EQ(p.z(), p.x() >= 20.0 ? 0.0 : 1e-4) << p.transpose();
+  ASSERT_EQ(joined.anchors.size(), 1u);
+  EXPECT_EQ(joined.mesh.positions[joined.anchors[0].vertex], Vec3(0.0, 0.0, 1e-4));
+  ASSERT_EQ(garment.seams.size(), 1u);
+  EXPECT_EQ(garment.seams[0].side_a.piece + garment.seams[0].side_b.piece, 1) << "between the joined piece and c";
+  EXPECT_EQ(count_kind(joined, EdgeKind::sewn), 4);
+  expect_consistent_seams(garment);
+
+  // Apart by more than 1 % of the edge (0.2 mm of 5), sewn within 0.5 mm: refused.
+  Garment far;
+  far.pieces.push_back(make_piece("a", flat_grid(0.0, 0.2)));
+  far.pieces.push_back(make_piece("b", flat_grid(20.0, 0.0)));
+  sew_coincident_boundaries(far, {.tolerance = 0.5});
+  ASSERT_EQ(far.seams.size(), 1u);
+  const PieceMerge refused = merge_pieces(far, 1, 0);
+  EXPECT_FALSE(refused.merged);
+  EXPECT_NE(refused.refused.find("over 1 % of its shortest edge"), std::string::npos) << refused.refused;
+  EXPECT_EQ(far.pieces.size(), 2u);
 }
 
 TEST(merge_pieces, a_merge_that_would_make_a_hole_or_has_no_seam_is_refused_and_changes_nothing) {

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <array>
-#include <map>
 #include <cmath>
+#include <map>
 #include <string_view>
 
 #include "pattern/error.h"
@@ -45,7 +45,6 @@ EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const 
     double length = 0, rest_length = 0, strain = 0;
   };
   std::vector<Row> rows;
-  int row_count = 0;
   std::string_view rest(text);
   int line_number = 0;
   while (!rest.empty()) {
@@ -74,7 +73,6 @@ EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const 
     number(2, "length", row.length);
     number(3, "rest length", row.rest_length);
     number(4, "strain", row.strain);
-    ++row_count;
     rows.push_back(row);
   }
   if (line_number == 0) throw bad(1, "the file is empty");
@@ -82,6 +80,7 @@ EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const 
   EdgesCsvStrains out;
   const std::vector<double> lengths = edge_lengths(mesh, topo);
   const auto same_length = [&](const Row& row, int e) { return std::abs(row.length - lengths[e]) <= 1e-9 * lengths[e]; };
+  const int row_count = static_cast<int>(rows.size());
   const std::string counts =
       file.string() + " has " + std::to_string(row_count) + " edges, the piece " + std::to_string(topo.edge_count());
   if (row_count > topo.edge_count()) {
@@ -89,7 +88,12 @@ EdgesCsvStrains read_edges_csv_strains(const std::filesystem::path& file, const 
     // numbers, so the earlier run's joined mesh has every edge of this piece under the same
     // vertex pair: those rows are its start.
     std::map<std::array<int, 2>, int> row_of;
-    for (size_t r = 0; r < rows.size(); ++r) row_of.emplace(std::array<int, 2>{rows[r].v0, rows[r].v1}, static_cast<int>(r));
+    for (size_t r = 0; r < rows.size(); ++r)
+      if (!row_of.emplace(std::array<int, 2>{rows[r].v0, rows[r].v1}, static_cast<int>(r)).second) {
+        out.mismatch = counts + ", and lists vertices " + std::to_string(rows[r].v0) + " and " + std::to_string(rows[r].v1) +
+                       " twice";
+        return out;
+      }
     std::vector<Row> matched;
     matched.reserve(topo.edges.size());
     for (int e = 0; e < topo.edge_count(); ++e) {

@@ -1,12 +1,15 @@
 #include "pattern/mesh/merge_pieces.h"
 
 #include <algorithm>
+#include <limits>
+#include <optional>
 #include <utility>
 
 #include "mesh/seam_names.h"
 #include "mesh/sewn_groups.h"
 #include "pattern/error.h"
 #include "pattern/format.h"
+#include "pattern/mesh/geometry.h"
 
 namespace pattern {
 namespace {
@@ -36,6 +39,10 @@ void weld(const Garment& garment, int into, int from, Join& join) {
   std::vector<int> from_vertex_of(a.mesh.vertex_count(), -1);
   join.seam_edge_of_into.assign(a.topology.edges.size(), 0);
   join.seam_edge_of_from.assign(b.topology.edges.size(), 0);
+  std::vector<double> shortest(b.mesh.vertex_count(), std::numeric_limits<double>::infinity());
+  const std::vector<double> lengths = edge_lengths(b.mesh, b.topology);
+  for (int e = 0; e < b.topology.edge_count(); ++e)
+    for (const int v : b.topology.edges[e]) shortest[v] = std::min(shortest[v], lengths[e]);
   for (const Seam& seam : garment.seams) {
     if (!joins(seam, into, from)) continue;
     const Seam::Side& side_into = seam.side_a.piece == into ? seam.side_a : seam.side_b;
@@ -44,10 +51,14 @@ void weld(const Garment& garment, int into, int from, Join& join) {
     for (const int e : side_from.edges) join.seam_edge_of_from[e] = 1;
     for (size_t i = 0; i < side_into.vertices.size(); ++i) {
       const int u = side_into.vertices[i], v = side_from.vertices[i];
+      // seams.tag sews vertices within its tolerance (up to 10 mm) and leaves each where it
+      // was; the weld puts `from`'s at `into`'s place, which is only harmless where that moves
+      // it little against its own edges.
       const double apart = (a.mesh.positions[u] - b.mesh.positions[v]).norm();
-      if (apart > 1e-9 * (1.0 + a.mesh.positions[u].norm())) {
+      if (apart > 0.01 * shortest[v]) {
         join.refused = "seam '" + seam.name + "' sews vertex " + std::to_string(u) + " of '" + a.name + "' to vertex " +
-                       std::to_string(v) + " of '" + b.name + "', " + format_number(apart) + " mm away";
+                       std::to_string(v) + " of '" + b.name + "', " + format_number(apart) +
+                       " mm away, over 1 % of its shortest edge";
         return;
       }
       if ((join.vertex_of[v] >= 0 && join.vertex_of[v] != u) || (from_vertex_of[u] >= 0 && from_vertex_of[u] != v)) {
@@ -86,6 +97,8 @@ void build(const Garment& garment, int into, int from, Join& join) {
     join.refused = "the joined piece would be closed, with no outline to cut along";
     return;
   }
+  // Joined along one run, two outlines become one; a second run between them closes a hole
+  // between the runs (two half-shells sewn on both sides make a tube).
   if (t.boundary_loops.size() + 1 > a.topology.boundary_loops.size() + b.topology.boundary_loops.size()) {
     join.refused = "the seams between them meet its outline more than once, so the joined piece would have a hole";
     return;
@@ -128,7 +141,8 @@ Piece joined_piece(const Garment& garment, int into, int from, Join& join) {
   const bool strains = a.strains.size() == a.topology.edges.size() && b.strains.size() == b.topology.edges.size();
   if (rest) joined.rest_lengths.assign(ne, 0.0);
   if (strains) joined.strains.assign(ne, 0.0);
-  // `from` first, so that on a seam's edges `into`'s values stay.
+  // `from` first, so that on a seam's edges, where both pieces have a bar, `into`'s value stays:
+  // its sewn bars' (a seam's bars are unstrained, on either side).
   for (const auto& [piece, edge_of, on_seam] :
        {std::tuple{&b, &join.edge_of_from, &join.seam_edge_of_from}, std::tuple{&a, &join.edge_of_into, &join.seam_edge_of_into}}) {
     for (size_t e = 0; e < edge_of->size(); ++e) {
@@ -149,7 +163,8 @@ Piece joined_piece(const Garment& garment, int into, int from, Join& join) {
   return joined;
 }
 
-// Moves the edges of seam `gone` to seam `kept` and removes `gone`, renumbering every edge's seam.
+// Two seams made one: every edge that named `gone` names `kept`, and the seams after `gone`
+// move down one, so that edge_seam stays an index into garment.seams.
 void fold_seam_into(Garment& garment, int gone, int kept) {
   for (Piece& piece : garment.pieces)
     for (int& s : piece.edge_seam)
@@ -160,13 +175,13 @@ void fold_seam_into(Garment& garment, int gone, int kept) {
   garment.seams.erase(garment.seams.begin() + gone);
 }
 
-// Appends `next`'s side to `side`: `next` starts where `side` ends.
+// `next` starts at `side`'s last vertex, which it must not list twice.
 void append_side(Seam::Side& side, const Seam::Side& next) {
   side.edges.insert(side.edges.end(), next.edges.begin(), next.edges.end());
   side.vertices.insert(side.vertices.end(), next.vertices.begin() + 1, next.vertices.end());
 }
 
-// The seam run the other way along both sides.
+// Along both sides the other way, which keeps side_a.vertices[i] sewn to side_b.vertices[i].
 void reverse_seam(Seam& seam) {
   for (Seam::Side* side : {&seam.side_a, &seam.side_b}) {
     std::reverse(side->edges.begin(), side->edges.end());
@@ -185,45 +200,51 @@ void concatenate_seams(Garment& garment, int piece, PieceMerge& result) {
       for (size_t y = 0; y < garment.seams.size() && !changed; ++y) {
         if (x == y) continue;
         Seam& first = garment.seams[x];
-        Seam second = garment.seams[y];
         const int pa = first.side_a.piece, pb = first.side_b.piece;
-        if (pa == pb || (pa != piece && pb != piece) || !open(first) || !open(second)) continue;
-        if (second.side_a.piece == pb && second.side_b.piece == pa) std::swap(second.side_a, second.side_b);
-        if (second.side_a.piece != pa || second.side_b.piece != pb) continue;
+        const Seam& other = garment.seams[y];
+        if (pa == pb || (pa != piece && pb != piece) || !open(first) || !open(other)) continue;
+        const bool swapped = other.side_a.piece == pb && other.side_b.piece == pa;
+        if (!swapped && (other.side_a.piece != pa || other.side_b.piece != pb)) continue;
+        Seam second = other;
+        if (swapped) std::swap(second.side_a, second.side_b);
         const std::string base = seam_names::base_for(garment.pieces[std::min(pa, pb)].name, garment.pieces[std::max(pa, pb)].name);
         if (!seam_names::named_from_pieces(first.name, base) || !seam_names::named_from_pieces(second.name, base)) continue;
         // Either may run either way: a split's new seam runs along its cut, not along an outline.
         const auto meets = [](const Seam& s, const Seam& t) {
           return s.side_a.vertices.back() == t.side_a.vertices.front() && s.side_b.vertices.back() == t.side_b.vertices.front();
         };
-        bool joined = false;
+        std::optional<Seam> joined;
         for (const bool reversed : {false, true}) {
           Seam next = second;
           if (reversed) reverse_seam(next);
           if (meets(first, next)) {
-            append_side(first.side_a, next.side_a);
-            append_side(first.side_b, next.side_b);
+            joined = first;
+            append_side(joined->side_a, next.side_a);
+            append_side(joined->side_b, next.side_b);
           } else if (meets(next, first)) {
-            append_side(next.side_a, first.side_a);
-            append_side(next.side_b, first.side_b);
-            first.side_a = std::move(next.side_a);
-            first.side_b = std::move(next.side_b);
+            joined = next;
+            append_side(joined->side_a, first.side_a);
+            append_side(joined->side_b, first.side_b);
+            joined->name = first.name;
           } else {
             continue;
           }
-          joined = true;
           break;
         }
         if (!joined) continue;
-        result.concatenated_seams.push_back({first.name, second.name});
-        if (first.side_a.vertices.front() == first.side_a.vertices.back() &&
-            first.side_b.vertices.front() == first.side_b.vertices.back()) {
-          first.side_a.vertices.pop_back();  // it now goes all round: a closed seam
-          first.side_b.vertices.pop_back();
+        // Gone all round on both sides: a closed seam. On one side only, a side would pass a
+        // vertex twice, so the two stay apart.
+        const bool closes_a = joined->side_a.vertices.front() == joined->side_a.vertices.back();
+        const bool closes_b = joined->side_b.vertices.front() == joined->side_b.vertices.back();
+        if (closes_a != closes_b) continue;
+        if (closes_a) {
+          joined->side_a.vertices.pop_back();
+          joined->side_b.vertices.pop_back();
         }
+        result.concatenated_seams.push_back({first.name, second.name});
+        first = std::move(*joined);
         fold_seam_into(garment, static_cast<int>(y), static_cast<int>(x));
         const int kept = static_cast<int>(y < x ? x - 1 : x);
-        garment.seams[kept].name.clear();
         garment.seams[kept].name = seam_names::unused(garment, base, std::string(), kept);
         result.concatenated_seams.back().push_back(garment.seams[kept].name);
         changed = true;

@@ -150,8 +150,8 @@ std::vector<DividedSeam> divide_seams(Garment& garment, int piece, int second, s
       if (label((start + i) % n) != label((start + i - 1) % n)) breaks.push_back(i);
     breaks.push_back(n);
     const bool is_divided = breaks.size() > 2;
-    const std::string old_base = garment.pieces[std::min(seam.side_a.piece, seam.side_b.piece)].name + "+" +
-                                 garment.pieces[std::max(seam.side_a.piece, seam.side_b.piece)].name;
+    const std::string old_base = seam_names::base_for(garment.pieces[std::min(seam.side_a.piece, seam.side_b.piece)].name,
+                                                      garment.pieces[std::max(seam.side_a.piece, seam.side_b.piece)].name);
     const bool stays_closed = closed && !is_divided;
     if (is_divided) divided.push_back({seam.name, {}});
     for (size_t r = 0; r + 1 < breaks.size(); ++r) {
@@ -182,7 +182,7 @@ std::vector<DividedSeam> divide_seams(Garment& garment, int piece, int second, s
       run.name = seam.name;
       if (!is_divided && seam_names::named_from_pieces(seam.name, old_base)) {
         const int a = run.side_a.piece, b = run.side_b.piece;
-        const std::string base = piece_name(std::min(a, b)) + "+" + piece_name(std::max(a, b));
+        const std::string base = seam_names::base_for(piece_name(std::min(a, b)), piece_name(std::max(a, b)));
         if (base != old_base) {
           // Named as the divided runs are, so that a pair's names follow one scheme.
           run.name = seam_names::unused(garment, base, seam_name, s);
@@ -193,8 +193,8 @@ std::vector<DividedSeam> divide_seams(Garment& garment, int piece, int second, s
         const int a = run.side_a.piece, b = run.side_b.piece;
         // Seam s's old name does not count for its first run, which replaces it; later runs
         // must not take the first run's new name, which slot s holds by then.
-        run.name = seam_names::unused(garment, piece_name(std::min(a, b)) + "+" + piece_name(std::max(a, b)), seam_name,
-                                    r == 0 ? s : -1);
+        const std::string base = seam_names::base_for(piece_name(std::min(a, b)), piece_name(std::max(a, b)));
+        run.name = seam_names::unused(garment, base, seam_name, r == 0 ? s : -1);
         divided.back().runs.push_back(index);
       }
       if (r == 0)

@@ -164,13 +164,13 @@ double area_of(const Piece& piece) {
   return area;
 }
 
-// A split's smaller part, where its 3D area is below `small_part` of the piece's, goes to the
-// neighbour it shares the most seam length with (not its other part), where the two join into
-// one piece (merge_pieces.h): the seams at the cut move, instead of a small pattern being cut
-// and sewn on its own (the tights' 3-face flap at a corner). A neighbour that cannot take it
-// (the join would pinch, close a hole or a handle) is passed over for the next; so is a part of
-// a split. Returns the joined piece's name, which the second solve must solve before it is
-// laid out; empty where the part stays.
+// A split's second part (the one with fewer faces), where its 3D area is below `small_part` of
+// the piece's, goes to the neighbour it shares the most seam length with (not its other part),
+// where the two join into one piece (merge_pieces.h): the seams at the cut move, instead of a
+// small pattern being cut and sewn on its own (the tights' 3-face flap at a corner). A
+// neighbour that cannot take it (the join would pinch, close a hole or a handle) is passed
+// over for the next; so is a part of a split. Returns the joined piece's name, which the second
+// solve must solve before it is laid out; empty where the part stays.
 std::string merge_small_part(StageContext& ctx, const std::string& split_name, int p, const PieceSplit& split,
                              double small_part) {
   const Piece& part = ctx.garment.pieces[split.second];
@@ -349,6 +349,11 @@ class FlattenLengthsStage final : public Stage {
           const std::string into =
               merge_small_part(ctx, split_name, static_cast<int>(p), split, ctx.options.number("small_part"));
           if (!into.empty()) {
+            // Laid out already on this pass, as it was before the join: that layout is of another mesh.
+            if (ctx.garment.piece_index(into) < static_cast<int>(p) && !joined.contains(into)) {
+              --flattened;
+              ctx.piece_report(into).erase("flatten");
+            }
             joined.insert(into);
             ++merged;
           }

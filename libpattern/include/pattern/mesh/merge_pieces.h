@@ -36,7 +36,8 @@ struct PieceMerge {
 // rest lengths and strains are carried (a seam's edges become interior, keeping `into`'s rest
 // length and strain, where both pieces have them); flat positions and baselines are cleared.
 // Sewn nodes are renumbered. Refused, with the reason and the garment unchanged, where no seam
-// joins them, where a seam's two copies of a vertex are not at one place (1e-9 mm), where the
+// joins them, where a seam's two copies of a vertex are further apart than 1 % of the shortest
+// edge at `from`'s copy (the weld puts it at `into`'s; seams.tag sews within a tolerance), where the
 // joined piece would not be a manifold oriented mesh, or would have a hole or a handle that
 // neither piece had, or where an edge of both that no seam joins would close.
 // Throws Error(bad_usage) where an index is not a piece's, or both are one.
