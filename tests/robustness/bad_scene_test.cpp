@@ -93,6 +93,8 @@ const SceneCase scene_cases[] = {
      "validate", "anchors[0].strain"},
     {"negative_solver_tolerance", R"({"units": "mm", )" MESH_PIECE R"(, "solver": {"tolerance": -1}})", "validate", "tolerance"},
     {"unknown_solver_mode", R"({"units": "mm", )" MESH_PIECE R"(, "solver": {"mode": "fast"}})", "validate", "mode"},
+    {"small_part_over_a_half", R"({"units": "mm", )" MESH_PIECE R"(, "flatten": {"small_part": 0.7}})", "validate",
+     "small_part"},
     // Names.
     {"piece_name_with_a_slash", R"({"units": "mm", "pieces": [{"name": "../p", "mesh": %MESH%}]})", "validate",
      "is not a valid piece name"},
