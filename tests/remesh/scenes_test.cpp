@@ -360,9 +360,10 @@ TEST(scenes, tights_chain_gives_exact_valid_patterns_whose_sewn_sides_match_spli
   }
   ASSERT_EQ(solves, 2);
   // The second solve starts from the first one's strains (solve.relax's warm_start), which the
-  // parts carry over, and so takes far fewer iterations: 37 against 89, where afresh it takes
-  // 65 (21.2 s against 45.4 s; twenty-second session, with right_back's corner joined to
-  // right_front; before, with the corner a piece of its own, 25 against 82).
+  // parts carry over, and so takes far fewer iterations: 40 against 71 (twenty-second session,
+  // with right_back's corner joined to right_front and the curvature ladder's 0.99 rung; 37
+  // against 89 without the rung, where afresh the second solve took 65; before the join, with
+  // the corner a piece of its own, 25 against 82).
   const auto solve_of_pass = [&](int pass) {
     return std::find_if(chain.report.stages.begin(), chain.report.stages.end(),
                         [pass](const StageRecord& r) { return r.name == "solve.relax" && r.pass == pass; });

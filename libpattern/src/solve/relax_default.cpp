@@ -68,8 +68,14 @@ constexpr int max_corrections = 6;
 constexpr size_t max_rows_joined = 3;
 // The shares of the flatness rows' negative curvature the step's matrix keeps, tried in turn
 // where it is refused, and the damping above which the damping rises instead
-// (DefaultSolve::damped_step, docs/solver.md item 18).
-constexpr std::array<double, 4> curvature_ladder = {1.0, 0.9, 0.5, 0.0};
+// (DefaultSolve::damped_step, docs/solver.md item 18). The 0.99 rung is for the way out of a
+// saddle point of the flat manifold, where the whole curvature's matrix is barely indefinite:
+// along the way out, a step whose matrix has the curvature lambda' > 0 where the Hessian has
+// lambda < 0 grows the gradient by 1 + |lambda| / lambda' a step, so the less curvature the
+// convexified matrix adds, the sooner the iterate is out. The tights at 16 mm took 17 full
+// steps at 0.9, the stationarity growing 1.06 to 1.2 times a step, before the whole curvature
+// was accepted: 89 iterations, against 71 with this rung (twenty-second session, item 24).
+constexpr std::array<double, 5> curvature_ladder = {1.0, 0.99, 0.9, 0.5, 0.0};
 constexpr double curvature_cut_damping = 1e-2;
 // A KKT step whose multipliers leave a stationarity above this has multipliers that do not
 // balance the gradient: the step broke down (enter_interior_point_on_breakdowns), and its
@@ -803,7 +809,7 @@ void DefaultSolve::solve_step(Step& s) {
 // The step of iteration `it`. Where its matrix (the damped Lagrangian's Hessian plus the
 // flatness rows' penalty, held bars removed) is not positive definite, and the damping is at
 // most curvature_cut_damping, each face's block of the flatness rows' curvature first loses a
-// share of its negative curvature (curvature_ladder: 10 %, half, all of it); beyond the
+// share of its negative curvature (curvature_ladder: 1 %, 10 %, half, all of it); beyond the
 // ladder, or above that damping, the damping rises by 10. Each time the step is solved again
 // within the iteration (IPOPT's inertia correction), up to the damping's cap of 1e8;
 // recover_unfactorised gives up beyond it. The damping alone held back every direction to cure
