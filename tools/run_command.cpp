@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "commands.h"
 #include "pattern/pipeline/pipeline.h"
@@ -103,6 +104,18 @@ void print_summary(const RunResult& result) {
       if (s.contains("strain_min"))
         std::cout << "; strain min " << s["strain_min"].get<double>() << " mean " << s["strain_mean"].get<double>()
                   << " max " << s["strain_max"].get<double>();
+    }
+    // What the body feels under the pattern as cut, off the openings (report: pattern.pressure_map).
+    if (piece.contains("pattern") && piece["pattern"].contains("pressure_map") &&
+        piece["pattern"]["pressure_map"].contains("median_pa")) {
+      const auto& m = piece["pattern"]["pressure_map"];
+      std::ostringstream text;
+      text << std::setprecision(3) << "; pressure median " << m["median_pa"].get<double>() << " Pa ("
+           << m["median_mmhg"].get<double>() << " mmHg), 90 % of the area " << m["p05_pa"].get<double>() << " to "
+           << m["p95_pa"].get<double>() << " Pa";
+      if (const double lifting = m["negative_area_fraction"].get<double>(); lifting > 0)
+        text << ", " << 100.0 * lifting << " % pulling away";
+      std::cout << text.str();
     }
     if (piece.contains("split")) {
       const auto& into = piece["split"]["into"];

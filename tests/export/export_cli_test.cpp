@@ -37,7 +37,8 @@ TEST(ExportCli, demo_run_writes_contract_files_and_a_comparison_of_every_method)
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto out = dir / "out";
   for (const char* piece : {"front", "back"})
-    for (const char* file : {"mesh.obj", "pattern.obj", "edges.csv", "pattern.svg", "pattern_uv.obj", "strain.ply", "overlay.svg"})
+    for (const char* file : {"mesh.obj", "pattern.obj", "edges.csv", "pattern.svg", "pattern_uv.obj", "strain.ply", "pressure.ply",
+                             "overlay.svg"})
       EXPECT_TRUE(std::filesystem::exists(out / piece / file)) << piece << "/" << file;
   for (const char* method : {"lscm", "arap", "shrink"})
     EXPECT_TRUE(std::filesystem::exists(out / "baselines" / method / "front/pattern.obj")) << method;
@@ -57,6 +58,15 @@ TEST(ExportCli, demo_run_writes_contract_files_and_a_comparison_of_every_method)
   EXPECT_LT(ours, 0.5);
   for (const char* method : {"lscm", "arap", "shrink"}) EXPECT_GT(cmp[method]["E_P_pa"].get<double>(), 10 * ours + 5) << method;
   EXPECT_LE(report["pieces"]["front"]["flatten"]["E_L"].get<double>(), 1e-6);
+  // Laplace's law on the sewn cylinder: the map is the anchor's 50 Pa wherever the body is
+  // under the garment, on both pieces (measured: 50 Pa to 2.5e-8).
+  for (const char* piece : {"front", "back"}) {
+    const auto& map = report["pieces"][piece]["pattern"]["pressure_map"];
+    EXPECT_GT(map["vertices"].get<int>(), 200) << piece;
+    EXPECT_NEAR(map["min_pa"].get<double>(), 50.0, 0.5) << piece;
+    EXPECT_NEAR(map["max_pa"].get<double>(), 50.0, 0.5) << piece;
+    EXPECT_NEAR(map["mean_mmhg"].get<double>(), 50.0 / 133.322, 0.5 / 133.322) << piece;
+  }
 }
 
 TEST(ExportCli, two_runs_write_bit_identical_pattern_files) {
@@ -65,7 +75,8 @@ TEST(ExportCli, two_runs_write_bit_identical_pattern_files) {
   ASSERT_EQ(run_tool({"run", "-q", (dir / "scene.json").string(), "-o", (dir / "a").string()}).exit_code, 0);
   ASSERT_EQ(run_tool({"run", "-q", (dir / "scene.json").string(), "-o", (dir / "b").string()}).exit_code, 0);
   for (const char* file : {"front/pattern.obj", "front/edges.csv", "front/pattern.svg", "back/mesh.obj", "pattern.dxf",
-                           "baselines/lscm/back/pattern.obj", "baselines/arap/back/pattern.obj", "front/overlay.svg"}) {
+                           "baselines/lscm/back/pattern.obj", "baselines/arap/back/pattern.obj", "front/overlay.svg",
+                           "front/pressure.ply", "back/strain.ply"}) {
     const std::string a = read_file(dir / "a" / file), b = read_file(dir / "b" / file);
     EXPECT_FALSE(a.empty()) << file;
     EXPECT_TRUE(a == b) << file << " differs between two runs";

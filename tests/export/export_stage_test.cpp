@@ -3,7 +3,9 @@
 // parsed as XML, and the comparison with a baseline.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -343,6 +345,54 @@ TEST_F(ExportStage, strain_ply_has_a_coloured_vertex_per_mesh_vertex_with_its_me
     EXPECT_NEAR(strain, 1.0 / 0.9 - 1.0, 1e-12);
     EXPECT_TRUE(r >= 0 && r <= 255 && g >= 0 && g <= 255 && b >= 0 && b <= 255);
   }
+}
+
+// Every bar is stretched alike, so the body feels Laplace's law T / R everywhere off the cuffs
+// (T = k * strain): pressure.ply gives it per vertex in Pa and mmHg, flagged defined, and the
+// report's pressure map summarises the same figure.
+TEST_F(ExportStage, pressure_ply_gives_laplaces_law_per_vertex_in_pa_and_mmhg) {
+  const auto lines = lines_of(out / "front/pressure.ply");
+  const Piece& piece = garment.pieces[0];
+  size_t header_end = 0;
+  while (header_end < lines.size() && lines[header_end] != "end_header") ++header_end;
+  ASSERT_LT(header_end, lines.size());
+  std::vector<std::string> properties;
+  for (size_t i = 0; i < header_end; ++i)
+    if (lines[i].rfind("property ", 0) == 0 && lines[i].find("list") == std::string::npos) properties.push_back(lines[i]);
+  const std::vector<std::string> expected = {"property double x",           "property double y",
+                                             "property double z",           "property uchar red",
+                                             "property uchar green",        "property uchar blue",
+                                             "property double pressure_pa", "property double pressure_mmhg",
+                                             "property uchar pressure_defined"};
+  EXPECT_EQ(properties, expected);
+  ASSERT_EQ(lines.size(), header_end + 1 + piece.mesh.vertex_count() + piece.mesh.face_count());
+  double radius = 0;
+  for (const Vec3& q : piece.mesh.positions) radius = std::max(radius, std::hypot(q.x(), q.y()));
+  const double laplace = 1000.0 * garment.material.stiffness * (1.0 / 0.9 - 1.0) / radius;
+  std::vector<std::uint8_t> on_opening(piece.mesh.vertex_count(), 0);
+  for (int e = 0; e < piece.topology.edge_count(); ++e)
+    if (piece.edge_kind[e] == EdgeKind::free) on_opening[piece.topology.edges[e][0]] = on_opening[piece.topology.edges[e][1]] = 1;
+  int inside = 0;
+  for (int v = 0; v < piece.mesh.vertex_count(); ++v) {
+    std::istringstream in(lines[header_end + 1 + v]);
+    double x, y, z, pa, mmhg;
+    int r, g, b, defined;
+    in >> x >> y >> z >> r >> g >> b >> pa >> mmhg >> defined;
+    ASSERT_FALSE(in.fail()) << lines[header_end + 1 + v];
+    EXPECT_EQ(x, piece.mesh.positions[v].x());
+    EXPECT_EQ(defined, 1) << v;
+    EXPECT_TRUE(std::isfinite(pa) && std::isfinite(mmhg));
+    EXPECT_NEAR(mmhg * 133.322, pa, 1e-12 * std::abs(pa) + 1e-15);
+    EXPECT_TRUE(r >= 0 && r <= 255 && g >= 0 && g <= 255 && b >= 0 && b <= 255);
+    if (on_opening[v]) continue;
+    ++inside;
+    EXPECT_NEAR(pa, laplace, 1e-9 * laplace) << v;
+  }
+  const auto& map = report.pieces["front"]["pattern"]["pressure_map"];
+  EXPECT_EQ(map["vertices"], inside);
+  EXPECT_EQ(map["undefined"], 0);
+  EXPECT_NEAR(map["mean_pa"].get<double>(), laplace, 1e-9 * laplace);
+  EXPECT_NEAR(map["mean_mmhg"].get<double>(), laplace / 133.322, 1e-9 * laplace);
 }
 
 }  // namespace

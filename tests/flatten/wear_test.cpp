@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "pattern/flatten/from_lengths.h"
+#include "pattern/mesh/generate.h"
 #include "pattern/mesh/geometry.h"
 #include "support/garment_fixtures.h"
 
@@ -144,6 +146,149 @@ TEST(wear, a_seam_anchor_has_no_pressure_where_a_sewn_piece_has_no_layout) {
   EXPECT_FALSE(worn[0]->anchors[0].pressure);
   ASSERT_TRUE(worn[0]->anchors[1].pressure);
   EXPECT_EQ(*worn[0]->pressure_error, std::abs(*worn[0]->anchors[1].pressure - 50));
+}
+
+// The vertices of a piece on none of its free edges (its openings), where the map's summary looks.
+std::vector<int> off_the_openings(const Piece& piece) {
+  std::vector<std::uint8_t> on(piece.mesh.vertex_count(), 0);
+  for (int e = 0; e < piece.topology.edge_count(); ++e)
+    if (piece.edge_kind[e] == EdgeKind::free) on[piece.topology.edges[e][0]] = on[piece.topology.edges[e][1]] = 1;
+  std::vector<int> out;
+  for (int v = 0; v < piece.mesh.vertex_count(); ++v)
+    if (!on[v]) out.push_back(v);
+  return out;
+}
+
+// Laplace's law at every vertex, not only at the anchors: a uniformly stretched tube presses T / R
+// everywhere off its openings, on the seams too (where each node counts both pieces' bars), and
+// the vertices sewn into one node have one pressure, bit for bit.
+TEST(wear, a_uniformly_stretched_tube_presses_by_laplaces_law_at_every_vertex_off_its_openings) {
+  Garment g = testing::sewn_half_shells(spec());
+  const auto layouts = uniform_strain_layouts(g);
+  const auto worn = garment_wear_figures(g, pointers(layouts));
+  const double laplace = 1000.0 * g.material.stiffness * strain / radius;
+  for (int p = 0; p < 2; ++p) {
+    ASSERT_TRUE(worn[p]);
+    const auto& map = worn[p]->vertex_pressures;
+    ASSERT_EQ(static_cast<int>(map.size()), g.pieces[p].mesh.vertex_count());
+    const std::vector<int> inside = off_the_openings(g.pieces[p]);
+    for (const int v : inside) {
+      ASSERT_TRUE(map[v]) << g.pieces[p].name << " vertex " << v;
+      EXPECT_NEAR(*map[v], laplace, 1e-9 * laplace) << g.pieces[p].name << " vertex " << v;
+    }
+    const PressureMapSummary& summary = worn[p]->pressure_map;
+    EXPECT_EQ(summary.vertices, static_cast<int>(inside.size()));
+    EXPECT_EQ(summary.undefined, 0);
+    EXPECT_NEAR(summary.min, laplace, 1e-9 * laplace);
+    EXPECT_NEAR(summary.max, laplace, 1e-9 * laplace);
+    EXPECT_NEAR(summary.mean, laplace, 1e-9 * laplace);
+    EXPECT_NEAR(summary.p05, laplace, 1e-9 * laplace);
+    EXPECT_NEAR(summary.p95, laplace, 1e-9 * laplace);
+    EXPECT_EQ(summary.negative_area_fraction, 0.0);
+  }
+  int seam_vertices = 0;
+  for (const auto& node : g.sewn_nodes) {
+    ASSERT_GE(node.size(), 2u);
+    const auto first = worn[node[0].piece]->vertex_pressures[node[0].vertex];
+    ASSERT_TRUE(first);
+    for (const VertexRef& r : node) {
+      EXPECT_EQ(worn[r.piece]->vertex_pressures[r.vertex], first);
+      ++seam_vertices;
+    }
+  }
+  EXPECT_GT(seam_vertices, 0);
+}
+
+// A tube worn over a limb presses T / R on it; worn inside a pipe (the faces turned over, so
+// that the body lies on the other side) the same pattern pulls away from it, -T / R over all its
+// area. The tube is cut open along one generator and sewn to itself there.
+TEST(wear, a_tube_presses_over_a_limb_and_pulls_away_inside_a_pipe) {
+  const TriangleMesh limb = make_cylinder_cut_open(spec());
+  TriangleMesh pipe = limb;
+  for (auto& t : pipe.triangles) std::swap(t[1], t[2]);
+  std::vector<WearFigures> worn;
+  double laplace = 0;
+  for (const TriangleMesh* mesh : {&limb, static_cast<const TriangleMesh*>(&pipe)}) {
+    Garment g = testing::make_garment({*mesh});
+    ASSERT_FALSE(g.sewn_nodes.empty());
+    laplace = 1000.0 * g.material.stiffness * strain / radius;
+    const auto layouts = uniform_strain_layouts(g);
+    worn.push_back(*garment_wear_figures(g, pointers(layouts))[0]);
+  }
+  for (const bool over : {true, false}) {
+    SCOPED_TRACE(over ? "over a limb" : "inside a pipe");
+    const PressureMapSummary& m = worn[over ? 0 : 1].pressure_map;
+    const double expected = over ? laplace : -laplace;
+    ASSERT_GT(m.vertices, 100);
+    EXPECT_EQ(m.undefined, 0);
+    for (const double q : {m.min, m.p05, m.median, m.mean, m.p95, m.max}) EXPECT_NEAR(q, expected, 1e-9 * laplace);
+    EXPECT_EQ(m.negative_area_fraction, over ? 0.0 : 1.0);
+  }
+  for (size_t v = 0; v < worn[0].vertex_pressures.size(); ++v) {
+    ASSERT_TRUE(worn[0].vertex_pressures[v] && worn[1].vertex_pressures[v]);
+    EXPECT_NEAR(*worn[1].vertex_pressures[v], -*worn[0].vertex_pressures[v], 1e-9 * laplace) << v;
+  }
+}
+
+// The map and the anchors' figures are one formula: at an anchor, on a seam or off it, the map
+// gives the anchor's pressure.
+TEST(wear, the_pressure_map_at_an_anchor_is_the_anchors_pressure) {
+  Garment g = testing::sewn_half_shells(spec());
+  testing::add_anchor(g, 0, {radius, 0, 50}, 50.0);
+  testing::add_anchor(g, 0, {0, radius, 50}, 50.0);
+  auto layouts = uniform_strain_layouts(g);
+  // Not uniform, so that the seam's node sums two different sides: the back 3 % longer.
+  for (Vec2& q : layouts[1]) q *= 0.97;
+  const auto worn = garment_wear_figures(g, pointers(layouts));
+  ASSERT_TRUE(worn[0]);
+  for (const AnchorPressure& a : worn[0]->anchors) {
+    ASSERT_TRUE(a.pressure && worn[0]->vertex_pressures[a.vertex]);
+    EXPECT_NEAR(*worn[0]->vertex_pressures[a.vertex], *a.pressure, 1e-12 * std::abs(*a.pressure)) << a.vertex;
+  }
+  EXPECT_EQ(worn[0]->anchors[0].sewn_vertices, 2);
+  EXPECT_GT(*worn[0]->anchors[0].pressure, *worn[0]->anchors[1].pressure);  // the back's side pulls harder
+}
+
+// Where a piece sewn to a vertex has no layout, the map does not know the pressure there: each
+// seam vertex off the openings is counted undefined, and the rest of the map stands.
+TEST(wear, the_pressure_map_is_unknown_at_seam_vertices_whose_other_piece_has_no_layout) {
+  Garment g = testing::sewn_half_shells(spec());
+  const auto layouts = uniform_strain_layouts(g);
+  const auto worn = garment_wear_figures(g, {&layouts[0], nullptr});
+  ASSERT_TRUE(worn[0]);
+  std::vector<std::uint8_t> sewn(g.pieces[0].mesh.vertex_count(), 0);
+  for (const auto& node : g.sewn_nodes)
+    for (const VertexRef& r : node)
+      if (r.piece == 0) sewn[r.vertex] = 1;
+  int unknown = 0;
+  for (const int v : off_the_openings(g.pieces[0])) {
+    EXPECT_EQ(worn[0]->vertex_pressures[v].has_value(), !sewn[v]) << v;
+    unknown += sewn[v];
+  }
+  EXPECT_GT(unknown, 0);
+  EXPECT_EQ(worn[0]->pressure_map.undefined, unknown);
+  EXPECT_EQ(worn[0]->pressure_map.vertices + unknown, static_cast<int>(off_the_openings(g.pieces[0]).size()));
+}
+
+// Eq. 5 divides by the mean curvature: on a flat disk it is undefined at every vertex, and the
+// map says so (no value, never a NaN); the membrane model gives 0 Pa there, as a flat sheet does.
+TEST(wear, on_a_flat_disk_eq_5_leaves_the_map_undefined_and_the_membrane_gives_zero) {
+  CapSpec disk;
+  disk.radius = 40.0;
+  Garment g = testing::make_garment({make_flat_disk(disk)});
+  std::vector<Vec2> layout;
+  for (const Vec3& q : g.pieces[0].mesh.positions) layout.emplace_back(q.x() / 1.1, q.y() / 1.1);
+  const WearFigures membrane = wear_figures(g.pieces[0], g.material, layout);
+  ASSERT_GT(membrane.pressure_map.vertices, 0);
+  EXPECT_EQ(membrane.pressure_map.undefined, 0);
+  EXPECT_NEAR(membrane.pressure_map.max, 0.0, 1e-9);
+  EXPECT_NEAR(membrane.pressure_map.min, 0.0, 1e-9);
+  g.material.pressure_model = PressureModel::paper;
+  const auto paper = garment_wear_figures(g, {&layout});
+  ASSERT_TRUE(paper[0]);
+  for (const auto& p : paper[0]->vertex_pressures) EXPECT_FALSE(p.has_value());
+  EXPECT_EQ(paper[0]->pressure_map.vertices, 0);
+  EXPECT_EQ(paper[0]->pressure_map.undefined, static_cast<int>(off_the_openings(g.pieces[0]).size()));
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 #include "pattern/flatten/wear.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <set>
 #include <utility>
@@ -26,6 +28,61 @@ std::optional<double> pressure_error(const std::vector<AnchorPressure>& anchors)
   return sum / counted;
 }
 
+// The map's summary: over the vertices on no free edge (a piece without edge kinds: on no
+// boundary edge), the mean weighted by the vertex areas.
+PressureMapSummary summarize_pressure_map(const Piece& piece, const std::vector<std::optional<double>>& pressures,
+                                          const std::vector<double>& areas) {
+  const Topology& topo = piece.topology;
+  const bool kinds = piece.edge_kind.size() == topo.edges.size();
+  std::vector<std::uint8_t> on_opening(piece.mesh.vertex_count(), 0);
+  for (int e = 0; e < topo.edge_count(); ++e)
+    if (kinds ? piece.edge_kind[e] == EdgeKind::free : topo.is_boundary_edge(e))
+      on_opening[topo.edges[e][0]] = on_opening[topo.edges[e][1]] = 1;
+  PressureMapSummary out;
+  std::vector<std::pair<double, double>> samples;  // (pressure, area)
+  double weighted = 0.0, area = 0.0, negative = 0.0;
+  for (int v = 0; v < piece.mesh.vertex_count(); ++v) {
+    if (on_opening[v] || topo.vertex_edges.size(v) == 0) continue;
+    if (!pressures[v]) {
+      ++out.undefined;
+      continue;
+    }
+    const double p = *pressures[v];
+    samples.emplace_back(p, areas[v]);
+    weighted += areas[v] * p;
+    area += areas[v];
+    if (p < 0) negative += areas[v];
+  }
+  out.vertices = static_cast<int>(samples.size());
+  if (samples.empty()) return out;
+  std::sort(samples.begin(), samples.end());
+  out.min = samples.front().first;
+  out.max = samples.back().first;
+  if (!(area > 0)) {
+    out.mean = out.p05 = out.median = out.p95 = samples[samples.size() / 2].first;
+    return out;
+  }
+  out.mean = weighted / area;
+  out.negative_area_fraction = negative / area;
+  // The first sample whose cumulative area reaches the share.
+  const auto quantile = [&](double share) {
+    double below = 0.0;
+    for (const auto& [p, a] : samples) {
+      below += a;
+      if (below >= share * area) return p;
+    }
+    return samples.back().first;
+  };
+  out.p05 = quantile(0.05);
+  out.median = quantile(0.5);
+  out.p95 = quantile(0.95);
+  return out;
+}
+
+void summarize_pressure_map(const Piece& piece, WearFigures& w) {
+  w.pressure_map = summarize_pressure_map(piece, w.vertex_pressures, pressure_geometry(piece.mesh, piece.topology).vertex_areas);
+}
+
 }  // namespace
 
 WearFigures wear_figures(const Piece& piece, const Material& material, const std::vector<Vec2>& layout) {
@@ -38,10 +95,7 @@ WearFigures wear_figures(const Piece& piece, const Material& material, const std
   w.validity = check_pattern(piece.mesh, topo, layout);
   w.pressure_model = material.pressure_model;
 
-  bool any_pressure_anchor = false;
-  for (const auto& a : piece.anchors) any_pressure_anchor = any_pressure_anchor || a.target == AnchorTarget::pressure;
-  if (!any_pressure_anchor) return w;
-  std::vector<std::optional<double>> pressures;
+  std::vector<std::optional<double>>& pressures = w.vertex_pressures;
   switch (material.pressure_model) {
     case PressureModel::membrane:
       for (double p : membrane_pressures(piece.mesh, topo, w.strains, material.stiffness)) pressures.emplace_back(p);
@@ -50,12 +104,13 @@ WearFigures wear_figures(const Piece& piece, const Material& material, const std
       pressures = paper_pressures(piece.mesh, topo, w.strains, material.s);
       break;
   }
+  for (auto& p : pressures)
+    if (p && !std::isfinite(*p)) p.reset();  // a vertex without area
+  summarize_pressure_map(piece, w);
   for (int i = 0; i < static_cast<int>(piece.anchors.size()); ++i) {
     const Anchor& a = piece.anchors[i];
     if (a.target != AnchorTarget::pressure || a.vertex < 0 || a.vertex >= piece.mesh.vertex_count()) continue;
-    AnchorPressure ap{a.vertex, a.value, pressures[a.vertex], i};
-    if (ap.pressure && !std::isfinite(*ap.pressure)) ap.pressure.reset();
-    w.anchors.push_back(ap);
+    w.anchors.push_back(AnchorPressure{a.vertex, a.value, pressures[a.vertex], i});
   }
   w.pressure_error = pressure_error(w.anchors);
   return w;
@@ -70,33 +125,42 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
   for (int p = 0; p < np; ++p)
     if (layouts[p]) out[p] = wear_figures(garment.pieces[p], garment.material, *layouts[p]);
 
-  // Only a pressure anchor on a sewn node differs from its piece's own figure.
+  // Only a sewn vertex (a pressure anchor there, and the map) differs from its piece's own figure.
   std::map<std::pair<int, int>, int> sewn_vertices;
   for (const auto& node : garment.sewn_nodes)
     for (const VertexRef& r : node) sewn_vertices[{r.piece, r.vertex}] = static_cast<int>(node.size());
   std::set<int> changed;
+  for (const auto& [ref, members] : sewn_vertices)
+    if (members > 1 && out[ref.first]) {
+      // Unknown until the sewn node's pressure replaces the one-sided value below.
+      out[ref.first]->vertex_pressures[ref.second].reset();
+      changed.insert(ref.first);
+    }
   for (int p = 0; p < np; ++p) {
     if (!out[p]) continue;
     for (AnchorPressure& ap : out[p]->anchors)
       if (const auto it = sewn_vertices.find({p, ap.vertex}); it != sewn_vertices.end() && it->second > 1) {
-        // Unknown until the sewn node's pressure replaces the one-sided value below.
         ap.sewn_vertices = it->second;
         ap.pressure.reset();
-        changed.insert(p);
       }
   }
   if (changed.empty()) return out;
-  const auto recompute_errors = [&] {
-    for (const int p : changed) out[p]->pressure_error = pressure_error(out[p]->anchors);
+  const auto recompute_summaries = [&] {
+    for (const int p : changed) {
+      out[p]->pressure_error = pressure_error(out[p]->anchors);
+      summarize_pressure_map(garment.pieces[p], *out[p]);
+    }
   };
 
   // The solver's own node sums. A garment it cannot take (a stale topology, an unsnapped
-  // anchor: nothing the pipeline hands over) leaves those anchors unknown rather than one-sided.
+  // anchor: nothing the pipeline hands over) leaves those vertices unknown rather than one-sided.
   std::optional<RelaxModel> built;
   try {
-    built = build_relax_model(garment, RelaxModelOptions{});
+    RelaxModelOptions options;
+    options.node_pressures = true;
+    built = build_relax_model(garment, options);
   } catch (const Error&) {
-    recompute_errors();
+    recompute_summaries();
     return out;
   }
   const RelaxModel& model = *built;
@@ -104,18 +168,28 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
   for (int p = 0; p < np; ++p)
     if (out[p])
       for (size_t e = 0; e < out[p]->strains.size(); ++e) eps[model.bar_offset[p] + e] = out[p]->strains[e];
-  for (const RelaxModel::AnchorInfo& info : model.anchors) {
-    const auto& members = model.nodes[info.node];
-    if (info.target != AnchorTarget::pressure || members.size() < 2 || !out[info.piece]) continue;
-    bool every_layout = info.has_row;
-    for (const VertexRef& r : members) every_layout = every_layout && out[r.piece].has_value();
-    if (!every_layout) continue;
+  const auto node_pressure = [&](int node, const std::vector<std::pair<int, double>>& coeffs) -> std::optional<double> {
+    for (const VertexRef& r : model.nodes[node])
+      if (!out[r.piece]) return std::nullopt;
     double p = 0.0;
-    for (const auto& [bar, coeff] : info.pressure_coeffs) p += coeff * eps[bar];
-    for (AnchorPressure& ap : out[info.piece]->anchors)
-      if (ap.anchor == info.index && std::isfinite(p)) ap.pressure = p;
+    for (const auto& [bar, coeff] : coeffs) p += coeff * eps[bar];
+    if (!std::isfinite(p)) return std::nullopt;
+    return p;
+  };
+  for (int node = 0; node < static_cast<int>(model.nodes.size()); ++node) {
+    const auto& members = model.nodes[node];
+    if (members.size() < 2 || !model.node_pressure_coeffs[node]) continue;
+    if (const std::optional<double> p = node_pressure(node, *model.node_pressure_coeffs[node]))
+      for (const VertexRef& r : members) out[r.piece]->vertex_pressures[r.vertex] = p;
   }
-  recompute_errors();
+  for (const RelaxModel::AnchorInfo& info : model.anchors) {
+    if (info.target != AnchorTarget::pressure || model.nodes[info.node].size() < 2 || !out[info.piece] || !info.has_row)
+      continue;
+    if (const std::optional<double> p = node_pressure(info.node, info.pressure_coeffs))
+      for (AnchorPressure& ap : out[info.piece]->anchors)
+        if (ap.anchor == info.index) ap.pressure = p;
+  }
+  recompute_summaries();
   return out;
 }
 

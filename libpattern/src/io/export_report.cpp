@@ -1,5 +1,10 @@
 #include "pattern/io/export_report.h"
 
+#include <string>
+#include <utility>
+
+#include "pattern/units.h"
+
 namespace pattern {
 
 nlohmann::json to_json(const PatternValidity& v) {
@@ -47,6 +52,19 @@ nlohmann::json to_json(const FlattenResult& r) {
 
 namespace pattern {
 
+nlohmann::json to_json(const PressureMapSummary& m) {
+  nlohmann::json j = {{"vertices", m.vertices}, {"undefined", m.undefined}};
+  if (m.vertices == 0) return j;
+  const std::pair<const char*, double> figures[] = {{"min", m.min},       {"p05", m.p05}, {"median", m.median},
+                                                     {"mean", m.mean},     {"p95", m.p95}, {"max", m.max}};
+  for (const auto& [name, pa] : figures) {
+    j[std::string(name) + "_pa"] = pa;
+    j[std::string(name) + "_mmhg"] = pa / pascal_per_mmhg;
+  }
+  j["negative_area_fraction"] = m.negative_area_fraction;
+  return j;
+}
+
 nlohmann::json to_json(const WearFigures& w, double seconds) {
   nlohmann::json anchors = nlohmann::json::array();
   for (const auto& a : w.anchors)
@@ -60,6 +78,7 @@ nlohmann::json to_json(const WearFigures& w, double seconds) {
                       {"E_P_pa", w.pressure_error ? nlohmann::json(*w.pressure_error) : nlohmann::json(nullptr)},
                       {"pressure_model", std::string(to_string(w.pressure_model))},
                       {"anchors", anchors},
+                      {"pressure_map", to_json(w.pressure_map)},
                       {"validity", to_json(w.validity)}};
   if (seconds >= 0) j["seconds"] = seconds;
   return j;

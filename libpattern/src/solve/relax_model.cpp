@@ -326,6 +326,31 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
     }
   }
 
+  // The pressure at a node under the garment's model, as coefficients on the bars' strains:
+  // nullopt where the model is undefined there (eq. 5 where kappa_H is about 0; a node without
+  // area under the membrane model).
+  const auto paper_curvature = [&](int node) {
+    const double area = m.node_area[node];
+    return area > 0 ? node_curvature[node].dot(m.node_normal[node]) / (2.0 * area) : 0.0;
+  };
+  const auto pressure_coeffs_at =
+      [&](int node, const std::vector<BarAt>& bars) -> std::optional<std::vector<std::pair<int, double>>> {
+    if (membrane) {
+      if (!(m.node_area[node] > 0)) return std::nullopt;
+      return normal_load[node];
+    }
+    const double kappa = paper_curvature(node);
+    if (!(std::abs(kappa) * mean_edge >= paper_flat_curvature_threshold)) return std::nullopt;
+    std::vector<std::pair<int, double>> coeffs;
+    for (const BarAt& b : bars)
+      coeffs.emplace_back(b.bar, garment.material.s * (-b.t.dot(m.node_normal[node])) * b.theta / (two_pi * kappa));
+    return merged(coeffs);
+  };
+  if (options.node_pressures) {
+    m.node_pressure_coeffs.resize(nn);
+    for (int i = 0; i < nn; ++i) m.node_pressure_coeffs[i] = pressure_coeffs_at(i, membrane ? std::vector<BarAt>{} : bars_at(i));
+  }
+
   // Anchors.
   int total_vertices = 0, anchor_count = 0;
   for (const Piece& piece : garment.pieces) {
@@ -350,23 +375,14 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
       const auto bars = bars_at(info.node);
       const std::string where = "piece '" + piece.name + "', anchor " + std::to_string(a) + " (vertex " +
                                 std::to_string(anchor.vertex) + ")";
-      if (membrane) {
-        info.pressure_coeffs = normal_load[info.node];
-      } else {
-        const double area = m.node_area[info.node];
-        const double kappa = area > 0 ? node_curvature[info.node].dot(m.node_normal[info.node]) / (2.0 * area) : 0.0;
-        if (std::abs(kappa) * mean_edge >= paper_flat_curvature_threshold) {
-          for (const BarAt& b : bars)
-            info.pressure_coeffs.emplace_back(
-                b.bar, garment.material.s * (-b.t.dot(m.node_normal[info.node])) * b.theta / (two_pi * kappa));
-        } else if (anchor.target == AnchorTarget::pressure) {
-          info.has_row = false;
-          m.warnings.push_back(where + ": the mean curvature is " + std::to_string(kappa) +
-                               " 1/mm, so the paper's eq. 5 (which divides by it) is undefined there; the anchor "
-                               "is ignored. Move it to a curved place, or use pressure_model 'membrane'");
-        }
+      if (auto coeffs = pressure_coeffs_at(info.node, bars)) {
+        info.pressure_coeffs = std::move(*coeffs);
+      } else if (!membrane && anchor.target == AnchorTarget::pressure) {
+        info.has_row = false;
+        m.warnings.push_back(where + ": the mean curvature is " + std::to_string(paper_curvature(info.node)) +
+                             " 1/mm, so the paper's eq. 5 (which divides by it) is undefined there; the anchor "
+                             "is ignored. Move it to a curved place, or use pressure_model 'membrane'");
       }
-      info.pressure_coeffs = merged(info.pressure_coeffs);
       auto add_anchor_row = [&](RowKind kind, decltype(info.pressure_coeffs) coeffs) {
         RelaxModel::LinearRow row;
         row.kind = kind;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include "pattern/error.h"
 
@@ -69,6 +70,15 @@ class IoExportStage final : public Stage {
     const auto our_wear = garment_wear_figures(garment, our_layouts);
     std::map<std::string, std::vector<std::optional<WearFigures>>> baseline_wear;
     for (const auto& [name, layouts] : baseline_layouts) baseline_wear[name] = garment_wear_figures(garment, layouts);
+    // One colour ramp for every piece's pressure map, so that the pieces compare: from 0 Pa (or
+    // the least pressure, where the fabric lifts off) to the most, off the openings (a hem's open
+    // ring can lie outside that range, and is clamped). From 0, so that a pressure uniform to
+    // rounding is one colour, not the ramp's noise.
+    std::pair<double, double> pressure_range{0.0, 0.0};
+    for (const auto& w : our_wear)
+      if (w && w->pressure_map.vertices > 0)
+        pressure_range = {std::min(pressure_range.first, w->pressure_map.min),
+                          std::max(pressure_range.second, w->pressure_map.max)};
 
     for (int p = 0; p < np; ++p) {
       const Piece& piece = garment.pieces[p];
@@ -117,6 +127,8 @@ class IoExportStage final : public Stage {
         write(dir + "pattern.svg", pattern_svg(garment, p, piece.flat_positions, strains, svg));
         write(dir + "pattern_uv.obj", pattern_uv_obj(piece.mesh, piece.flat_positions));
         write(dir + "strain.ply", strain_ply(piece.mesh, topo, strains, s_lo, s_hi));
+        write(dir + "pressure.ply",
+              pressure_ply(piece.mesh, our_wear[p]->vertex_pressures, pressure_range.first, pressure_range.second));
         dxf_pieces.push_back({p, &piece.flat_positions});
       } else {
         ctx.warn(piece.name + ": no flat pattern (flatten.lengths did not run): pattern files skipped");

@@ -26,6 +26,22 @@ struct AnchorPressure {
   int sewn_vertices = 1;     // the vertices whose bars the pressure counts: more than 1 on a seam
 };
 
+// The pressure map over a piece's vertices off the free boundary (the openings: cuffs, hems),
+// where the ring is open and the membrane's normal load is not a pressure the body feels alike.
+// Sewn boundary vertices count: on the body they are inside the garment.
+struct PressureMapSummary {
+  int vertices = 0;        // vertices off the free boundary where the pressure is defined
+  int undefined = 0;       // vertices off the free boundary where it is not
+  double min = 0.0, max = 0.0;
+  double mean = 0.0;       // weighted by the vertices' mixed Voronoi areas
+  // Area-weighted quantiles: the pressure below which 5 %, 50 %, 95 % of that area lies (a few
+  // vertices at a crotch or a heel set min and max).
+  double p05 = 0.0, median = 0.0, p95 = 0.0;
+  // The share of that area where the pressure is negative: the fabric bridges a hollow there
+  // and pulls away from the body instead of pressing on it.
+  double negative_area_fraction = 0.0;
+};
+
 struct WearFigures {
   std::vector<double> strains;  // #E, 3D length / flat length - 1
   StrainSummary strain;
@@ -38,6 +54,11 @@ struct WearFigures {
   // E_P = (1 / m_a) sum |p_v - p0_v| over the pressure anchors where p is defined (paper eq. 21),
   // Pa; nullopt without such anchors.
   std::optional<double> pressure_error;
+  // #V, Pa: the pressure the body feels at every vertex under the pressure model, the anchors'
+  // formula applied everywhere (the pressure map). nullopt where the model is undefined (eq. 5
+  // on flat parts), or at a sewn vertex where a piece sewn there has no layout.
+  std::vector<std::optional<double>> vertex_pressures;
+  PressureMapSummary pressure_map;
   PatternValidity validity;
 };
 
@@ -46,7 +67,8 @@ WearFigures wear_figures(const Piece& piece, const Material& material, const std
 // Every piece of the garment worn from its layout, layouts[p] (nullptr: the piece has none, and
 // its figures are nullopt). As wear_figures, but the pressure at an anchor on a sewn node sums
 // the bars of all the node's vertices, with the node's normal and area, as the solve does
-// (RelaxModel::anchors[i].pressure_coeffs).
+// (RelaxModel::anchors[i].pressure_coeffs), and so does the pressure map at every sewn vertex
+// (RelaxModel::node_pressure_coeffs): every vertex of a node has the node's pressure.
 std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garment,
                                                              const std::vector<const std::vector<Vec2>*>& layouts);
 

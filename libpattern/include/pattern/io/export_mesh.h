@@ -5,9 +5,11 @@
 //   pattern_uv.obj  the 3D mesh with the pattern as texture coordinates
 //   edges.csv       v0,v1,length,rest_length,strain,kind per edge (0-based vertex ids)
 //   strain.ply      the 3D mesh with per-vertex strain as colours, for any mesh viewer
+//   pressure.ply    the 3D mesh with the pressure map (Pa and mmHg) as colours
 // Each function returns the file's text; the caller writes it through the output folder.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,12 @@ std::vector<double> vertex_strains(const TriangleMesh& mesh, const Topology& top
 // strain itself as a double property.
 std::string strain_ply(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& strains, double lo,
                        double hi);
+
+// ASCII PLY with x y z, red green blue (the same colour ramp between `lo_pa` and `hi_pa`; grey
+// where the pressure is undefined), and per vertex `pressure_pa`, `pressure_mmhg` (doubles) and
+// `pressure_defined` (uchar 1 or 0; an undefined pressure is written as 0, never as nan).
+std::string pressure_ply(const TriangleMesh& mesh, const std::vector<std::optional<double>>& pressures, double lo_pa,
+                         double hi_pa);
 
 // The colour ramp used by every strain picture: t in [0, 1] (clamped) to RGB in 0..255.
 struct Rgb {

@@ -25,4 +25,6 @@ namespace pattern {
 // A layout's wear figures for the report and the comparison: E_P, strain min/mean/max,
 // fraction in compression, E_L, validity, and `seconds` when given (>= 0).
 nlohmann::json to_json(const WearFigures& wear, double seconds = -1.0);
+// The pressure map's summary, in Pa and mmHg (no min, mean, max where no vertex has a pressure).
+nlohmann::json to_json(const PressureMapSummary& summary);
 }  // namespace pattern

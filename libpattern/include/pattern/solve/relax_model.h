@@ -58,6 +58,8 @@ struct RelaxModelOptions {
   std::optional<double> boundary_angle_margin;
   // Default mode: weight of the smoothing rows (0: none). See RelaxOptions::smoothing.
   double smoothing_weight = 0.0;
+  // Fill RelaxModel::node_pressure_coeffs, for every node (the garment's pressure map).
+  bool node_pressures = false;
 };
 
 struct RelaxModel {
@@ -107,6 +109,10 @@ struct RelaxModel {
     std::vector<std::pair<int, double>> pressure_coeffs;  // p = sum coeff * eps (model's pressure)
   };
   std::vector<AnchorInfo> anchors;
+  // With RelaxModelOptions::node_pressures, #nodes: the node's pressure under the model as
+  // (bar, coefficient) on the strains, as an anchor's; nullopt where the model is undefined
+  // there (eq. 5 at kappa_H about 0, or a node without area). Empty otherwise.
+  std::vector<std::optional<std::vector<std::pair<int, double>>>> node_pressure_coeffs;
   double anchor_weight = 1.0;        // N_v(M) / N_v(Gamma)
   double developability_weight = 5.0;
   double triangle_margin = 1e-3;
