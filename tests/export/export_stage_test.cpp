@@ -197,6 +197,16 @@ TEST_F(ExportStage, comparison_table_and_overlay_put_ours_beside_the_baseline) {
   EXPECT_NEAR(cmp["ours"]["strain"]["mean"].get<double>(), 1.0 / 0.9 - 1.0, 1e-8);
   EXPECT_NEAR(cmp["lscm"]["strain"]["mean"].get<double>(), 0.0, 1e-8);
   EXPECT_EQ(cmp["ours"]["validity"]["valid"], true);
+  // So ours presses Laplace's T / R and the isometry presses nothing, in the table as in the report.
+  EXPECT_GT(cmp["ours"]["pressure_map"]["median_pa"].get<double>(), 1.0);
+  EXPECT_NEAR(cmp["lscm"]["pressure_map"]["median_pa"].get<double>(), 0.0, 1e-6);
+  const auto row = [&](const std::string& method) {
+    const size_t at = md.find("| " + method + " |");
+    return at == std::string::npos ? std::string() : md.substr(at, md.find('\n', at) - at);
+  };
+  char ours[64];
+  std::snprintf(ours, sizeof ours, "| %.4g (", cmp["ours"]["pressure_map"]["median_pa"].get<double>());
+  EXPECT_NE(row("ours").find(ours), std::string::npos) << row("ours") << " lacks " << ours;
 }
 
 TEST_F(ExportStage, seams_keep_equal_flat_lengths_on_both_sides) {
