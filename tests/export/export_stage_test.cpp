@@ -4,13 +4,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "pattern/error.h"
 #include "pattern/flatten/from_lengths.h"
+#include "pattern/io/export_mesh.h"
 #include "pattern/io/output_dir.h"
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/geometry.h"
@@ -216,6 +219,42 @@ TEST_F(ExportStage, seams_keep_equal_flat_lengths_on_both_sides) {
   for (const auto& c : checks) EXPECT_TRUE(c.equal) << c.seam << " " << c.relative_difference;
 }
 
+// Where the pressure is undefined (eq. 5 on a flat part), pressure.ply says so per vertex: grey,
+// 0 Pa and pressure_defined 0, never a nan; a defined vertex is coloured on the ramp, its ends
+// at the range's ends, and one outside the range (on an opening) is clamped to them.
+TEST(PressurePly, an_undefined_pressure_is_grey_zero_and_flagged_and_the_ramp_is_clamped) {
+  const Piece piece = make_piece("disk", make_flat_disk({}));
+  std::vector<std::optional<double>> pressures(piece.mesh.vertex_count());
+  pressures[1] = 10.0;
+  pressures[2] = 30.0;
+  pressures[3] = 99.0;
+  const std::string text = pressure_ply(piece.mesh, pressures, 10.0, 30.0);
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line) && line != "end_header") {
+  }
+  std::vector<std::array<int, 4>> seen;  // r, g, b, defined
+  std::vector<double> pa;
+  for (int v = 0; v < 4 && std::getline(in, line); ++v) {
+    std::istringstream row(line);
+    double x, y, z, p, mmhg;
+    int r, g, b, defined;
+    row >> x >> y >> z >> r >> g >> b >> p >> mmhg >> defined;
+    seen.push_back({r, g, b, defined});
+    pa.push_back(p);
+  }
+  ASSERT_EQ(seen.size(), 4u);
+  EXPECT_EQ(seen[0], (std::array<int, 4>{160, 160, 160, 0}));
+  EXPECT_EQ(pa[0], 0.0);
+  const Rgb lo = strain_colour(0.0), hi = strain_colour(1.0);
+  EXPECT_EQ(seen[1], (std::array<int, 4>{lo.r, lo.g, lo.b, 1}));
+  EXPECT_EQ(seen[2], (std::array<int, 4>{hi.r, hi.g, hi.b, 1}));
+  EXPECT_EQ(seen[3], (std::array<int, 4>{hi.r, hi.g, hi.b, 1}));
+  EXPECT_EQ(pa[3], 99.0);
+  EXPECT_THROW(pressure_ply(piece.mesh, {}, 0.0, 1.0), Error);
+}
+
 // A piece that flatten.lengths splits (a strip of exactly flat lengths turning 400 degrees,
 // overlap_cut.h) is exported as its two parts, like any pieces: their folders, one DXF block
 // each, and edges.csv with every part's bars at their rest lengths.
@@ -368,7 +407,8 @@ TEST_F(ExportStage, pressure_ply_gives_laplaces_law_per_vertex_in_pa_and_mmhg) {
   ASSERT_LT(header_end, lines.size());
   std::vector<std::string> properties;
   for (size_t i = 0; i < header_end; ++i)
-    if (lines[i].rfind("property ", 0) == 0 && lines[i].find("list") == std::string::npos) properties.push_back(lines[i]);
+    if (lines[i].rfind("property ", 0) == 0 && lines[i].find("list") == std::string::npos)
+      properties.push_back(lines[i]);
   const std::vector<std::string> expected = {"property double x",           "property double y",
                                              "property double z",           "property uchar red",
                                              "property uchar green",        "property uchar blue",
@@ -381,7 +421,8 @@ TEST_F(ExportStage, pressure_ply_gives_laplaces_law_per_vertex_in_pa_and_mmhg) {
   const double laplace = 1000.0 * garment.material.stiffness * (1.0 / 0.9 - 1.0) / radius;
   std::vector<std::uint8_t> on_opening(piece.mesh.vertex_count(), 0);
   for (int e = 0; e < piece.topology.edge_count(); ++e)
-    if (piece.edge_kind[e] == EdgeKind::free) on_opening[piece.topology.edges[e][0]] = on_opening[piece.topology.edges[e][1]] = 1;
+    if (piece.edge_kind[e] == EdgeKind::free)
+      on_opening[piece.topology.edges[e][0]] = on_opening[piece.topology.edges[e][1]] = 1;
   int inside = 0;
   for (int v = 0; v < piece.mesh.vertex_count(); ++v) {
     std::istringstream in(lines[header_end + 1 + v]);

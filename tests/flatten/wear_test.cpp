@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "pattern/flatten/from_lengths.h"
 #include "pattern/mesh/generate.h"
@@ -227,6 +228,66 @@ TEST(wear, a_tube_presses_over_a_limb_and_pulls_away_inside_a_pipe) {
   for (size_t v = 0; v < worn[0].vertex_pressures.size(); ++v) {
     ASSERT_TRUE(worn[0].vertex_pressures[v] && worn[1].vertex_pressures[v]);
     EXPECT_NEAR(*worn[1].vertex_pressures[v], -*worn[0].vertex_pressures[v], 1e-9 * laplace) << v;
+  }
+}
+
+// The summary weighs each vertex by its area: on a disk whose interior vertices are given
+// pressures 1, 2, 3, ... Pa in vertex order, and areas 1 mm^2 except one vertex a quarter of
+// the way of 1e6 mm^2, that vertex's pressure is every quantile, where vertex counts would put
+// them a twentieth, half and 95 % of the way. A value that is not finite counts as undefined,
+// and only pressures below -lifting_floor_pa count as pulling away.
+TEST(wear, the_pressure_map_summary_weighs_vertices_by_area) {
+  CapSpec disk;
+  disk.radius = 40.0;
+  Garment g = testing::make_garment({make_flat_disk(disk)});
+  const Piece& piece = g.pieces[0];
+  const std::vector<int> inside = off_the_openings(piece);
+  ASSERT_GT(inside.size(), 20u);
+  std::vector<std::optional<double>> pressures(piece.mesh.vertex_count(), -1e6);  // on the rim: not counted
+  std::vector<double> areas(piece.mesh.vertex_count(), 1.0);
+  for (size_t k = 0; k < inside.size(); ++k) pressures[inside[k]] = static_cast<double>(k + 1);
+  const int heavy = inside[inside.size() / 4];
+  areas[heavy] = 1e6;
+  pressures[inside.back()] = std::numeric_limits<double>::quiet_NaN();
+  pressures[inside[inside.size() - 2]].reset();
+  pressures[inside[0]] = -0.5 * lifting_floor_pa;  // rounding about 0: not pulling away
+  pressures[inside[1]] = -2.0 * lifting_floor_pa;  // pulling away
+  const PressureMapSummary m = summarize_pressure_map(piece, pressures, areas);
+  const int n = static_cast<int>(inside.size());
+  EXPECT_EQ(m.vertices, n - 2);
+  EXPECT_EQ(m.undefined, 2);
+  EXPECT_EQ(m.min, -2.0 * lifting_floor_pa);
+  EXPECT_EQ(m.max, static_cast<double>(n - 2));
+  EXPECT_EQ(m.p05, *pressures[heavy]);
+  EXPECT_EQ(m.median, *pressures[heavy]);
+  EXPECT_EQ(m.p95, *pressures[heavy]);
+  const double total = (n - 3) + 1e6;
+  EXPECT_NEAR(m.negative_area_fraction, 1.0 / total, 1e-18);
+  double weighted = 0.0;
+  for (const int v : inside)
+    if (pressures[v] && std::isfinite(*pressures[v])) weighted += areas[v] * *pressures[v];
+  EXPECT_NEAR(m.mean, weighted / total, 1e-12 * m.max);
+  // All areas 0 (degenerate faces): the vertices weigh alike, so the median is the middle one.
+  const PressureMapSummary alike = summarize_pressure_map(piece, pressures, std::vector<double>(areas.size(), 0.0));
+  EXPECT_EQ(alike.vertices, n - 2);
+  EXPECT_NEAR(alike.negative_area_fraction, 1.0 / (n - 2), 1e-15);
+  EXPECT_NEAR(alike.median, (n - 2) / 2.0, 1.0);
+}
+
+// A layout of the 3D lengths themselves (an isometry, as LSCM gives a developable piece) presses
+// nothing: the map is 0 Pa to rounding, and none of it counts as pulling away.
+TEST(wear, an_isometric_layout_presses_nothing_and_pulls_nowhere) {
+  Garment g = testing::sewn_half_shells(spec());
+  std::vector<std::vector<Vec2>> layouts;
+  for (const Piece& piece : g.pieces)
+    layouts.push_back(
+        flatten_from_lengths(piece.mesh, piece.topology, edge_lengths(piece.mesh, piece.topology)).positions);
+  const auto worn = garment_wear_figures(g, pointers(layouts));
+  for (const auto& w : worn) {
+    ASSERT_TRUE(w);
+    ASSERT_GT(w->pressure_map.vertices, 100);
+    EXPECT_LT(std::max(std::abs(w->pressure_map.min), std::abs(w->pressure_map.max)), 1e-6);
+    EXPECT_EQ(w->pressure_map.negative_area_fraction, 0.0);
   }
 }
 

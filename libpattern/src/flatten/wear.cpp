@@ -28,39 +28,49 @@ std::optional<double> pressure_error(const std::vector<AnchorPressure>& anchors)
   return sum / counted;
 }
 
-// The map's summary: over the vertices on no free edge (a piece without edge kinds: on no
-// boundary edge), the mean weighted by the vertex areas.
+}  // namespace
+
 PressureMapSummary summarize_pressure_map(const Piece& piece, const std::vector<std::optional<double>>& pressures,
                                           const std::vector<double>& areas) {
   const Topology& topo = piece.topology;
+  const int nv = piece.mesh.vertex_count();
+  if (static_cast<int>(pressures.size()) != nv || static_cast<int>(areas.size()) != nv)
+    throw Error(ErrorCode::internal,
+                piece.name + ": summarize_pressure_map: one pressure and one area per vertex expected",
+                "report this as a bug");
   const bool kinds = piece.edge_kind.size() == topo.edges.size();
-  std::vector<std::uint8_t> on_opening(piece.mesh.vertex_count(), 0);
+  std::vector<std::uint8_t> on_opening(nv, 0);
   for (int e = 0; e < topo.edge_count(); ++e)
     if (kinds ? piece.edge_kind[e] == EdgeKind::free : topo.is_boundary_edge(e))
       on_opening[topo.edges[e][0]] = on_opening[topo.edges[e][1]] = 1;
   PressureMapSummary out;
   std::vector<std::pair<double, double>> samples;  // (pressure, area)
-  double weighted = 0.0, area = 0.0, negative = 0.0;
-  for (int v = 0; v < piece.mesh.vertex_count(); ++v) {
+  double area = 0.0, largest = 0.0;
+  for (int v = 0; v < nv; ++v) {
     if (on_opening[v] || topo.vertex_edges.size(v) == 0) continue;
-    if (!pressures[v]) {
+    if (!pressures[v] || !std::isfinite(*pressures[v])) {
       ++out.undefined;
       continue;
     }
-    const double p = *pressures[v];
-    samples.emplace_back(p, areas[v]);
-    weighted += areas[v] * p;
-    area += areas[v];
-    if (p < 0) negative += areas[v];
+    const double a = std::isfinite(areas[v]) ? std::max(areas[v], 0.0) : 0.0;
+    samples.emplace_back(*pressures[v], a);
+    area += a;
+    largest = std::max(largest, std::abs(*pressures[v]));
   }
   out.vertices = static_cast<int>(samples.size());
   if (samples.empty()) return out;
   std::sort(samples.begin(), samples.end());
   out.min = samples.front().first;
   out.max = samples.back().first;
-  if (!(area > 0)) {
-    out.mean = out.p05 = out.median = out.p95 = samples[samples.size() / 2].first;
-    return out;
+  if (!(area > 0)) {  // degenerate faces only: every vertex weighs alike
+    for (auto& sample : samples) sample.second = 1.0;
+    area = static_cast<double>(samples.size());
+  }
+  double weighted = 0.0, negative = 0.0;
+  const double lifting_below = -std::max(lifting_floor_pa, 1e-9 * largest);
+  for (const auto& [p, a] : samples) {
+    weighted += a * p;
+    if (p < lifting_below) negative += a;
   }
   out.mean = weighted / area;
   out.negative_area_fraction = negative / area;
@@ -78,12 +88,6 @@ PressureMapSummary summarize_pressure_map(const Piece& piece, const std::vector<
   out.p95 = quantile(0.95);
   return out;
 }
-
-void summarize_pressure_map(const Piece& piece, WearFigures& w) {
-  w.pressure_map = summarize_pressure_map(piece, w.vertex_pressures, pressure_geometry(piece.mesh, piece.topology).vertex_areas);
-}
-
-}  // namespace
 
 WearFigures wear_figures(const Piece& piece, const Material& material, const std::vector<Vec2>& layout) {
   WearFigures w;
@@ -104,9 +108,12 @@ WearFigures wear_figures(const Piece& piece, const Material& material, const std
       pressures = paper_pressures(piece.mesh, topo, w.strains, material.s);
       break;
   }
-  for (auto& p : pressures)
-    if (p && !std::isfinite(*p)) p.reset();  // a vertex without area
-  summarize_pressure_map(piece, w);
+  // A vertex without area (only degenerate faces around it) has no pressure to speak of, and
+  // an infinite strain (a layout edge of length 0) none that is finite.
+  const std::vector<double> areas = pressure_geometry(piece.mesh, topo).vertex_areas;
+  for (int v = 0; v < piece.mesh.vertex_count(); ++v)
+    if (!(areas[v] > 0) || (pressures[v] && !std::isfinite(*pressures[v]))) pressures[v].reset();
+  w.pressure_map = summarize_pressure_map(piece, pressures, areas);
   for (int i = 0; i < static_cast<int>(piece.anchors.size()); ++i) {
     const Anchor& a = piece.anchors[i];
     if (a.target != AnchorTarget::pressure || a.vertex < 0 || a.vertex >= piece.mesh.vertex_count()) continue;
@@ -131,7 +138,8 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
     for (const VertexRef& r : node) sewn_vertices[{r.piece, r.vertex}] = static_cast<int>(node.size());
   std::set<int> changed;
   for (const auto& [ref, members] : sewn_vertices)
-    if (members > 1 && out[ref.first]) {
+    if (members > 1 && ref.first >= 0 && ref.first < np && out[ref.first] && ref.second >= 0 &&
+        ref.second < static_cast<int>(out[ref.first]->vertex_pressures.size())) {
       // Unknown until the sewn node's pressure replaces the one-sided value below.
       out[ref.first]->vertex_pressures[ref.second].reset();
       changed.insert(ref.first);
@@ -148,7 +156,9 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
   const auto recompute_summaries = [&] {
     for (const int p : changed) {
       out[p]->pressure_error = pressure_error(out[p]->anchors);
-      summarize_pressure_map(garment.pieces[p], *out[p]);
+      const Piece& piece = garment.pieces[p];
+      const std::vector<double> areas = pressure_geometry(piece.mesh, piece.topology).vertex_areas;
+      out[p]->pressure_map = summarize_pressure_map(piece, out[p]->vertex_pressures, areas);
     }
   };
 

@@ -148,8 +148,8 @@ std::string pressure_ply(const TriangleMesh& mesh, const std::vector<std::option
                          double hi_pa) {
   if (static_cast<int>(pressures.size()) != mesh.vertex_count())
     throw Error(ErrorCode::internal, "pressure_ply: one pressure per vertex expected", "report this as a bug");
-  std::string out = "ply\nformat ascii 1.0\ncomment units mm, Pa and mmHg (1 mmHg = " + full_precision(pascal_per_mmhg) +
-                    " Pa); colour ramp from " + full_precision(lo_pa) + " Pa (blue) to " + full_precision(hi_pa) +
+  std::string out = "ply\nformat ascii 1.0\ncomment units mm, Pa and mmHg (1 mmHg = " +
+                    full_precision(pascal_per_mmhg) + " Pa); colour ramp from " + full_precision(lo_pa) + " Pa (blue) to " + full_precision(hi_pa) +
                     " Pa (red), grey where the pressure is undefined\n";
   out += "element vertex " + std::to_string(mesh.vertex_count()) +
          "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
@@ -163,8 +163,8 @@ std::string pressure_ply(const TriangleMesh& mesh, const std::vector<std::option
     const bool defined = p && std::isfinite(*p);
     const Rgb c = defined ? strain_colour(span > 0 ? (*p - lo_pa) / span : 0.5) : Rgb{160, 160, 160};
     const double pa = defined ? *p : 0.0;
-    out += full_precision(x.x()) + " " + full_precision(x.y()) + " " + full_precision(x.z()) + " " + std::to_string(c.r) +
-           " " + std::to_string(c.g) + " " + std::to_string(c.b) + " " + full_precision(pa) + " " +
+    out += full_precision(x.x()) + " " + full_precision(x.y()) + " " + full_precision(x.z()) + " " +
+           std::to_string(c.r) + " " + std::to_string(c.g) + " " + std::to_string(c.b) + " " + full_precision(pa) + " " +
            full_precision(pa / pascal_per_mmhg) + " " + (defined ? "1" : "0") + "\n";
   }
   for (const auto& t : mesh.triangles)

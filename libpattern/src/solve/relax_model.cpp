@@ -348,7 +348,8 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
   };
   if (options.node_pressures) {
     m.node_pressure_coeffs.resize(nn);
-    for (int i = 0; i < nn; ++i) m.node_pressure_coeffs[i] = pressure_coeffs_at(i, membrane ? std::vector<BarAt>{} : bars_at(i));
+    for (int i = 0; i < nn; ++i)
+      m.node_pressure_coeffs[i] = pressure_coeffs_at(i, membrane ? std::vector<BarAt>{} : bars_at(i));
   }
 
   // Anchors.

@@ -37,10 +37,20 @@ struct PressureMapSummary {
   // Area-weighted quantiles: the pressure below which 5 %, 50 %, 95 % of that area lies (a few
   // vertices at a crotch or a heel set min and max).
   double p05 = 0.0, median = 0.0, p95 = 0.0;
-  // The share of that area where the pressure is negative: the fabric bridges a hollow there
-  // and pulls away from the body instead of pressing on it.
+  // The share of that area where the pressure is negative, below -lifting_floor_pa: the
+  // fabric bridges a hollow there and pulls away from the body instead of pressing on it.
   double negative_area_fraction = 0.0;
 };
+
+// Pa. A pressure above -1e-3 Pa (1 mmHg is 133.322 Pa) does not count as pulling away: an
+// isometric layout (LSCM's) presses 0 Pa give or take 1e-9, and half its area would count.
+inline constexpr double lifting_floor_pa = 1e-3;
+
+// The summary of `pressures` (#V, Pa) over `piece`'s vertices on no free edge (on no boundary
+// edge where the piece has no edge kinds) and with an edge, weighted by `areas` (#V, mm^2; all
+// alike where they sum to 0). A vertex without a finite pressure counts as undefined.
+PressureMapSummary summarize_pressure_map(const Piece& piece, const std::vector<std::optional<double>>& pressures,
+                                          const std::vector<double>& areas);
 
 struct WearFigures {
   std::vector<double> strains;  // #E, 3D length / flat length - 1
@@ -56,7 +66,8 @@ struct WearFigures {
   std::optional<double> pressure_error;
   // #V, Pa: the pressure the body feels at every vertex under the pressure model, the anchors'
   // formula applied everywhere (the pressure map). nullopt where the model is undefined (eq. 5
-  // on flat parts), or at a sewn vertex where a piece sewn there has no layout.
+  // on flat parts), at a vertex without area, or at a sewn vertex where a piece sewn there has
+  // no layout.
   std::vector<std::optional<double>> vertex_pressures;
   PressureMapSummary pressure_map;
   PatternValidity validity;
