@@ -230,6 +230,31 @@ TEST(FlattenUpright, body_up_is_pattern_up_on_a_standing_cylinder) {
   for (int v = 0; v < mesh.vertex_count(); ++v) EXPECT_NEAR(r.positions[v].y(), mesh.positions[v].z(), 1e-7) << v;
 }
 
+// The same cylinder lying along y (a MakeHuman scene's up, "up": "+y"), or hanging along -x:
+// with the scene's up the rectangle stands upright again, its flat y the height along up.
+TEST(FlattenUpright, the_scenes_up_is_pattern_up_whatever_the_mesh_axes) {
+  CylinderSpec spec;
+  const TriangleMesh standing = make_cylinder_cut_open(spec);
+  for (const Vec3& up : {Vec3(Vec3::UnitY()), Vec3(-Vec3::UnitX())}) {
+    // A rotation taking +z to `up`: (x, y, z) to (x, z, -y) for +y, to (-z, y, x) for -x.
+    TriangleMesh mesh = standing;
+    for (Vec3& p : mesh.positions)
+      p = up.y() > 0 ? Vec3(p.x(), p.z(), -p.y()) : Vec3(-p.z(), p.y(), p.x());
+    const Topology topo = build_topology(mesh);
+    FlattenOptions options;
+    options.up = up;
+    const FlattenResult r = flatten_from_lengths(mesh, topo, edge_lengths(mesh, topo), options);
+    // Every vertex's flat y is its height along up (the bottom at y = 0, as standing).
+    for (int v = 0; v < mesh.vertex_count(); ++v) EXPECT_NEAR(r.positions[v].y(), up.dot(mesh.positions[v]), 1e-7) << v;
+    // Left at +z, the same mesh lies sideways on the sheet: its flat y is not its height.
+    const FlattenResult sideways = flatten_from_lengths(mesh, topo, edge_lengths(mesh, topo));
+    double largest = 0.0;
+    for (int v = 0; v < mesh.vertex_count(); ++v)
+      largest = std::max(largest, std::abs(sideways.positions[v].y() - up.dot(mesh.positions[v])));
+    EXPECT_GT(largest, 10.0);
+  }
+}
+
 // Tutte's embedding needs a disk: a torus with one hole (one boundary loop, genus 1) lays out
 // folded, and the refinement starts from that layout, not from Tutte's, and says so.
 TEST(FlattenTutte, a_piece_with_a_handle_is_not_started_from_tutte) {

@@ -50,6 +50,21 @@ TEST(scene, minimal_scene_parses_with_defaults_and_converts_units) {
   EXPECT_TRUE(fs::is_regular_file(scene.pieces[0].mesh));
 }
 
+// Up on the body, in the mesh's axes: +z unless the scene says otherwise, an axis or a direction.
+TEST(scene, up_is_plus_z_by_default_and_takes_an_axis_or_a_direction) {
+  EXPECT_EQ(parse_scene(minimal(), scenes_dir()).up, Vec3::UnitZ());
+  const std::pair<const char*, Vec3> cases[] = {{R"("+y")", Vec3::UnitY()},
+                                                {R"("y")", Vec3::UnitY()},
+                                                {R"("-x")", -Vec3::UnitX()},
+                                                {R"("-z")", -Vec3::UnitZ()},
+                                                {"[0, 3, 4]", Vec3(0, 0.6, 0.8)}};
+  for (const auto& [given, expected] : cases) {
+    json j = minimal();
+    j["up"] = json::parse(given);
+    EXPECT_NEAR((parse_scene(j, scenes_dir()).up - expected).norm(), 0.0, 1e-15) << given;
+  }
+}
+
 TEST(scene, every_bad_scene_names_the_key_that_is_wrong) {
   struct Case {
     const char* patch;  // JSON merge patch applied to the minimal scene
@@ -81,6 +96,10 @@ TEST(scene, every_bad_scene_names_the_key_that_is_wrong) {
       {R"({"sewing": {"tolerance": -1}})", "sewing.tolerance: is -1, below the minimum"},
       {R"({"sewing": {"tol": 1}})", "sewing: unknown key \"tol\""},
       {R"({"sewing": 3})", "sewing: is number, not an object"},
+      {R"({"up": "sideways"})", "up: is \"sideways\", not one of +x, -x, +y, -y, +z, -z"},
+      {R"({"up": [0, 0, 0]})", "up: is [0,0,0], a direction of length 0"},
+      {R"({"up": [0, "1", 0]})", "up[1]: is \"1\", not a finite number"},
+      {R"({"up": 1})", "up: is 1, not an axis or a direction"},
   };
   for (const auto& c : cases) {
     json j = minimal();

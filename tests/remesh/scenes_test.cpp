@@ -271,6 +271,48 @@ TEST(scenes, forearm_sleeve_asked_more_pressure_converges_faster_from_its_last_s
   }
 }
 
+// MakeHuman's meshes are Y up, and the scene says so ("up": "+y"): the forearm's patterns
+// stand as the arm hangs, their flat y following the body's height (the geometric patterns
+// here, without a solve: correlation 0.952 and 0.923 over the vertices; the arm is not quite
+// vertical in MakeHuman's A pose). Taken as +z, as before the scene could say, they came out
+// upside down: -0.863 and -0.842.
+TEST(scenes, makehuman_patterns_stand_upright_with_the_scenes_y_up) {
+  PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");
+  testing::TempDir dir;
+  const auto correlation = [](const Piece& piece) {
+    const int n = piece.mesh.vertex_count();
+    double mf = 0, mb = 0;
+    for (int v = 0; v < n; ++v) {
+      mf += piece.flat_positions[v].y() / n;
+      mb += piece.mesh.positions[v].y() / n;
+    }
+    double ff = 0, bb = 0, fb = 0;
+    for (int v = 0; v < n; ++v) {
+      const double f = piece.flat_positions[v].y() - mf, b = piece.mesh.positions[v].y() - mb;
+      ff += f * f;
+      bb += b * b;
+      fb += f * b;
+    }
+    return fb / std::sqrt(ff * bb);
+  };
+  std::vector<std::string> stages = to_tags;
+  stages.push_back("flatten.lengths");
+  for (const bool scene_up : {true, false}) {
+    Chain chain = run_chain(scene_path("forearm_two_piece"), stages, dir / (scene_up ? "y" : "z"), [&](Scene& scene) {
+      ASSERT_EQ(scene.up, Vec3::UnitY());
+      if (!scene_up) scene.up = Vec3::UnitZ();
+    });
+    ASSERT_EQ(chain.garment.pieces.size(), 2u);
+    for (const Piece& piece : chain.garment.pieces) {
+      ASSERT_EQ(piece.flat_positions.size(), piece.mesh.positions.size()) << piece.name;
+      if (scene_up)
+        EXPECT_GT(correlation(piece), 0.9) << piece.name;
+      else
+        EXPECT_LT(correlation(piece), 0.5) << piece.name;
+    }
+  }
+}
+
 // Issue 6's acceptance 4, paper mode: the forearm sleeve with the benchmark's four anchors
 // (s = 1, as the paper's Table 1 runs) reaches Table 1's errors with eq. 22 read as a mean over
 // nodes (docs/solver.md, "The reading this project reports Table 1 in"). The benchmark measured

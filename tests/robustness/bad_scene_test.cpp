@@ -95,6 +95,7 @@ const SceneCase scene_cases[] = {
     {"unknown_solver_mode", R"({"units": "mm", )" MESH_PIECE R"(, "solver": {"mode": "fast"}})", "validate", "mode"},
     {"small_part_over_a_half", R"({"units": "mm", )" MESH_PIECE R"(, "flatten": {"small_part": 0.7}})", "validate",
      "small_part"},
+    {"up_of_length_zero", R"({"units": "mm", "up": [0, 0, 0], )" MESH_PIECE R"(})", "validate", "up"},
     // Names.
     {"piece_name_with_a_slash", R"({"units": "mm", "pieces": [{"name": "../p", "mesh": %MESH%}]})", "validate",
      "is not a valid piece name"},

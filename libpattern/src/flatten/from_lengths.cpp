@@ -8,7 +8,7 @@
 
 namespace pattern {
 
-void make_upright(const TriangleMesh& mesh, std::vector<Vec2>& flat) {
+void make_upright(const TriangleMesh& mesh, std::vector<Vec2>& flat, const Vec3& up) {
   std::vector<char> used(mesh.positions.size(), 0);
   for (const auto& t : mesh.triangles)
     for (int v : t) used[v] = 1;
@@ -19,7 +19,7 @@ void make_upright(const TriangleMesh& mesh, std::vector<Vec2>& flat) {
   for (size_t v = 0; v < used.size(); ++v)
     if (used[v]) {
       centre += flat[v];
-      z0 += mesh.positions[v].z();
+      z0 += up.dot(mesh.positions[v]);
       ++n;
     }
   if (n < 3) return;
@@ -31,7 +31,7 @@ void make_upright(const TriangleMesh& mesh, std::vector<Vec2>& flat) {
     if (used[v]) {
       const Vec2 d = flat[v] - centre;
       m += d * d.transpose();
-      r += d * (mesh.positions[v].z() - z0);
+      r += d * (up.dot(mesh.positions[v]) - z0);
       extent = std::max(extent, d.norm());
     }
   const Eigen::Vector2d a = m.ldlt().solve(r);
@@ -60,7 +60,7 @@ FlattenResult flatten_from_lengths(const TriangleMesh& mesh, const Topology& top
   if (options.upright) {
     // A rigid motion changes no length, but round-off could flip a sliver: keep it only if not.
     std::vector<Vec2> turned = result.positions;
-    make_upright(mesh, turned);
+    make_upright(mesh, turned, options.up);
     if (check_pattern(mesh, topo, turned).flipped_triangles <= check_pattern(mesh, topo, result.positions).flipped_triangles)
       result.positions.swap(turned);
   }

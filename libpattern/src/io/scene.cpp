@@ -14,8 +14,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const std::vector<std::string>& scene_structural_keys() {
-  static const std::vector<std::string> keys{"version", "units", "pieces", "seams", "bands", "anchors",
-                                             "material", "baselines", "output"};
+  static const std::vector<std::string> keys{"version", "units", "up",        "pieces", "seams", "bands",
+                                             "anchors", "material", "baselines", "output"};
   return keys;
 }
 
@@ -52,6 +52,33 @@ double get_number(const json& value, const std::string& key, double min, const s
   if (!std::isfinite(x) || x < min)
     fail(key, "is " + value.dump() + ", must be a finite number >= " + std::to_string(min), "give a number in " + unit);
   return x;
+}
+
+// "up": an axis ("+y", "-z", "x" for "+x") or a direction [x, y, z]; unit length.
+Vec3 parse_up(const json& value) {
+  const char* hint = "give the body's up in the mesh files' axes: \"+z\" (the default), \"+y\" (MakeHuman, most "
+                     "scanners' Y-up exports), ..., or a direction [x, y, z]";
+  if (value.is_string()) {
+    std::string axis = value.get<std::string>();
+    double sign = 1.0;
+    if (axis.size() == 2 && (axis[0] == '+' || axis[0] == '-')) {
+      sign = axis[0] == '-' ? -1.0 : 1.0;
+      axis = axis.substr(1);
+    }
+    if (axis == "x") return sign * Vec3::UnitX();
+    if (axis == "y") return sign * Vec3::UnitY();
+    if (axis == "z") return sign * Vec3::UnitZ();
+    fail("up", "is " + value.dump() + ", not one of +x, -x, +y, -y, +z, -z", hint);
+  }
+  if (!value.is_array() || value.size() != 3) fail("up", "is " + value.dump() + ", not an axis or a direction", hint);
+  Vec3 d;
+  for (int i = 0; i < 3; ++i) {
+    if (!value[i].is_number() || !std::isfinite(value[i].get<double>()))
+      fail("up[" + std::to_string(i) + "]", "is " + value[i].dump() + ", not a finite number", hint);
+    d[i] = value[i].get<double>();
+  }
+  if (!(d.norm() > 1e-12)) fail("up", "is " + value.dump() + ", a direction of length 0", hint);
+  return d.normalized();
 }
 
 Vec3 get_point(const json& value, const std::string& key, double scale) {
@@ -209,6 +236,7 @@ Scene parse_scene(const json& j, const fs::path& base_dir, const fs::path& file)
   if (!unit) fail("units", "is \"" + units.get<std::string>() + "\", not one of mm, cm, dm, m", "MakeHuman meshes are in dm");
   scene.units = *unit;
   const double scale = millimetres_per(scene.units);
+  if (j.contains("up")) scene.up = parse_up(j["up"]);
 
   const auto& pieces = require(j, "pieces", "", "list the pieces: \"pieces\": [{\"name\": \"sleeve\", \"mesh\": \"sleeve.obj\"}]");
   if (!pieces.is_array() || pieces.empty()) fail("pieces", "must be a non-empty list", "give at least one piece");

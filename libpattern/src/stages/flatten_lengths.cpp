@@ -305,6 +305,7 @@ class FlattenLengthsStage final : public Stage {
     options.refine.max_iterations = ctx.options.integer("max_iterations");
     options.refine.residual_tolerance = ctx.options.number("tolerance");
     options.propose_cut = ctx.options.boolean("propose_cut");
+    options.up = ctx.scene.up;
     const bool split_overlap = options.propose_cut && ctx.options.boolean("split_overlap");
     const bool solve_again = ctx.options.boolean("solve_again") && ctx.pass == 1;
     const bool merge_parts = solve_again && ctx.options.boolean("merge_small_parts");

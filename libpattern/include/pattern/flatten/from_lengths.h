@@ -15,10 +15,11 @@ struct FlattenOptions {
   LayoutOptions layout;
   RefineOptions refine;
   bool refine_enabled = true;  // false: keep the least-squares layout as it is
-  // Turn the finished pattern (a rigid motion, which changes no length) so that "up" on the
-  // body (+z of the mesh) is up (+y) on the pattern, and move its box to start at (0, 0): a
-  // cutter reads it the way it is worn. Pieces with no height (flat in z) are only moved.
+  // Turn the finished pattern (a rigid motion, which changes no length) so that `up` on the
+  // body is up (+y) on the pattern, and move its box to start at (0, 0): a cutter reads it the
+  // way it is worn. Pieces with no height (flat across `up`) are only moved.
   bool upright = true;
+  Vec3 up = Vec3::UnitZ();  // unit length; the scene's "up"
   // Where the least-squares layout folds over (flipped triangles or a self-overlapping
   // boundary), start the refinement from Tutte's embedding instead, which cannot fold, so the
   // pattern comes out valid. Only for a piece that is one disk.
@@ -44,7 +45,7 @@ struct FlattenResult {
 
 // Rotates `flat` about the origin so that the least-squares gradient of the mesh's z over the
 // layout points along +y, then moves the box of the used vertices to start at (0, 0).
-void make_upright(const TriangleMesh& mesh, std::vector<Vec2>& flat);
+void make_upright(const TriangleMesh& mesh, std::vector<Vec2>& flat, const Vec3& up = Vec3::UnitZ());
 
 FlattenResult flatten_from_lengths(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& rest_lengths,
                                    const FlattenOptions& options = {});

@@ -47,6 +47,9 @@ struct Scene {
   std::filesystem::path file;  // the scene file itself; empty for an in-memory scene
   std::filesystem::path base_dir;
   LengthUnit units = LengthUnit::mm;
+  // Up on the body, in the mesh files' axes (unit length): patterns are laid out with it up on
+  // the sheet. +z unless the scene says otherwise ("up": "+y" for MakeHuman's Y-up meshes).
+  Vec3 up = Vec3::UnitZ();
   std::vector<PieceSpec> pieces;
   SeamMode seam_mode = SeamMode::none;
   std::vector<SeamSpec> seams;  // when seam_mode == listed
