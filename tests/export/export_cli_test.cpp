@@ -43,6 +43,8 @@ TEST(ExportCli, demo_run_writes_contract_files_and_a_comparison_of_every_method)
   for (const char* method : {"lscm", "arap", "shrink"})
     EXPECT_TRUE(std::filesystem::exists(out / "baselines" / method / "front/pattern.obj")) << method;
   EXPECT_TRUE(std::filesystem::exists(out / "pattern.dxf"));
+  EXPECT_TRUE(std::filesystem::exists(out / "pressure_map.svg"));
+  EXPECT_TRUE(std::filesystem::exists(out / "strain_map.svg"));
   const std::string md = read_file(out / "compare.md");
   for (const char* row : {"| ours |", "| lscm |", "| arap |", "| shrink |"}) EXPECT_NE(md.find(row), std::string::npos) << row;
 
@@ -76,7 +78,7 @@ TEST(ExportCli, two_runs_write_bit_identical_pattern_files) {
   ASSERT_EQ(run_tool({"run", "-q", (dir / "scene.json").string(), "-o", (dir / "b").string()}).exit_code, 0);
   for (const char* file : {"front/pattern.obj", "front/edges.csv", "front/pattern.svg", "back/mesh.obj", "pattern.dxf",
                            "baselines/lscm/back/pattern.obj", "baselines/arap/back/pattern.obj", "front/overlay.svg",
-                           "front/pressure.ply", "back/strain.ply"}) {
+                           "front/pressure.ply", "back/strain.ply", "pressure_map.svg", "strain_map.svg"}) {
     const std::string a = read_file(dir / "a" / file), b = read_file(dir / "b" / file);
     EXPECT_FALSE(a.empty()) << file;
     EXPECT_TRUE(a == b) << file << " differs between two runs";

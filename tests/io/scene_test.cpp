@@ -57,7 +57,10 @@ TEST(scene, up_is_plus_z_by_default_and_takes_an_axis_or_a_direction) {
                                                 {R"("y")", Vec3::UnitY()},
                                                 {R"("-x")", -Vec3::UnitX()},
                                                 {R"("-z")", -Vec3::UnitZ()},
-                                                {"[0, 3, 4]", Vec3(0, 0.6, 0.8)}};
+                                                {"[0, 3, 4]", Vec3(0, 0.6, 0.8)},
+                                                {"[1e200, 0, 0]", Vec3::UnitX()},
+                                                {"[1e300, 1e300, 0]", Vec3(1, 1, 0).normalized()},
+                                                {"[0, 0, -1e-13]", -Vec3::UnitZ()}};
   for (const auto& [given, expected] : cases) {
     json j = minimal();
     j["up"] = json::parse(given);

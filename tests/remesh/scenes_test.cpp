@@ -273,8 +273,8 @@ TEST(scenes, forearm_sleeve_asked_more_pressure_converges_faster_from_its_last_s
 
 // MakeHuman's meshes are Y up, and the scene says so ("up": "+y"): the forearm's patterns
 // stand as the arm hangs, their flat y following the body's height (the geometric patterns
-// here, without a solve: correlation 0.952 and 0.923 over the vertices; the arm is not quite
-// vertical in MakeHuman's A pose). Taken as +z, as before the scene could say, they came out
+// here, without a solve: correlation 0.952 and 0.923 over the vertices; in MakeHuman's A pose
+// the forearm's axis is about 61 degrees from vertical). Taken as +z, as before the scene could say, they came out
 // upside down: -0.863 and -0.842.
 TEST(scenes, makehuman_patterns_stand_upright_with_the_scenes_y_up) {
   PATTERN_SHARED_MESH_OR_SKIP(mesh, "mpfb2/makehuman_base_hm08.obj");

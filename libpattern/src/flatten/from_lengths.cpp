@@ -12,9 +12,9 @@ void make_upright(const TriangleMesh& mesh, std::vector<Vec2>& flat, const Vec3&
   std::vector<char> used(mesh.positions.size(), 0);
   for (const auto& t : mesh.triangles)
     for (int v : t) used[v] = 1;
-  // z = a . p + c in least squares over the used vertices, centred for conditioning.
+  // The height up . x = a . p + c in least squares over the used vertices, centred for conditioning.
   Vec2 centre = Vec2::Zero();
-  double z0 = 0.0, extent = 0.0;
+  double z0 = 0.0;
   int n = 0;
   for (size_t v = 0; v < used.size(); ++v)
     if (used[v]) {
@@ -32,7 +32,6 @@ void make_upright(const TriangleMesh& mesh, std::vector<Vec2>& flat, const Vec3&
       const Vec2 d = flat[v] - centre;
       m += d * d.transpose();
       r += d * (up.dot(mesh.positions[v]) - z0);
-      extent = std::max(extent, d.norm());
     }
   const Eigen::Vector2d a = m.ldlt().solve(r);
   if (a.allFinite() && a.norm() > 1e-9) {  // dz per mm of pattern

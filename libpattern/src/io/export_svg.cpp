@@ -8,6 +8,7 @@
 
 #include "pattern/io/export_mesh.h"
 #include "pattern/io/output_dir.h"
+#include "io/svg_text.h"
 
 namespace pattern {
 namespace {
@@ -32,14 +33,18 @@ std::string points_attr(const Page& page, const std::vector<Vec2>& points) {
   return out;
 }
 
-std::string rgb(const Rgb& c) {
-  return "rgb(" + std::to_string(c.r) + "," + std::to_string(c.g) + "," + std::to_string(c.b) + ")";
-}
 
 std::string percent(double strain) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.2f%%", 100.0 * strain);
   return buffer;
+}
+
+
+}  // namespace
+
+std::string rgb(const Rgb& c) {
+  return "rgb(" + std::to_string(c.r) + "," + std::to_string(c.g) + "," + std::to_string(c.b) + ")";
 }
 
 std::string svg_header(double width, double height, const std::string& title) {
@@ -49,7 +54,15 @@ std::string svg_header(double width, double height, const std::string& title) {
          "\" fill=\"white\"/>\n";
 }
 
-}  // namespace
+std::string ramp_legend_start(double x, double y, double width, double height, const std::string& id) {
+  std::string out = "<defs><linearGradient id=\"" + id + "\" x1=\"0\" y1=\"0\" x2=\"1\" y2=\"0\">\n";
+  for (int k = 0; k <= 8; ++k)
+    out += "<stop offset=\"" + fp(k / 8.0) + "\" stop-color=\"" + rgb(strain_colour(k / 8.0)) + "\"/>\n";
+  out += "</linearGradient></defs>\n<g id=\"legend\" font-family=\"sans-serif\" font-size=\"3.5\" fill=\"black\">\n";
+  out += "<rect x=\"" + fp(x) + "\" y=\"" + fp(y) + "\" width=\"" + fp(width) + "\" height=\"" + fp(height) +
+         "\" fill=\"url(#" + id + ")\" stroke=\"black\" stroke-width=\"0.2\"/>\n";
+  return out;
+}
 
 std::string xml_escape(const std::string& text) {
   std::string out;
@@ -148,12 +161,7 @@ std::string pattern_svg(const Garment& garment, int piece_index, const std::vect
 
   // Legend: the ramp from lo to hi, under the drawing.
   const double lx = options.margin, ly = drawing_height + 4, lw = std::min(100.0, width - 2 * options.margin), lh = 6;
-  out += "<defs><linearGradient id=\"strain-ramp\" x1=\"0\" y1=\"0\" x2=\"1\" y2=\"0\">\n";
-  for (int k = 0; k <= 8; ++k)
-    out += "<stop offset=\"" + fp(k / 8.0) + "\" stop-color=\"" + rgb(strain_colour(k / 8.0)) + "\"/>\n";
-  out += "</linearGradient></defs>\n<g id=\"legend\" font-family=\"sans-serif\" font-size=\"3.5\" fill=\"black\">\n";
-  out += "<rect x=\"" + fp(lx) + "\" y=\"" + fp(ly) + "\" width=\"" + fp(lw) + "\" height=\"" + fp(lh) +
-         "\" fill=\"url(#strain-ramp)\" stroke=\"black\" stroke-width=\"0.2\"/>\n";
+  out += ramp_legend_start(lx, ly, lw, lh, "strain-ramp");
   const double ty = ly + lh + 4.5;
   out += "<text x=\"" + fp(lx) + "\" y=\"" + fp(ty) + "\" text-anchor=\"start\">" + percent(lo) + "</text>\n";
   out += "<text x=\"" + fp(lx + lw / 2) + "\" y=\"" + fp(ty) + "\" text-anchor=\"middle\">" + percent(0.5 * (lo + hi)) +

@@ -56,8 +56,8 @@ double get_number(const json& value, const std::string& key, double min, const s
 
 // "up": an axis ("+y", "-z", "x" for "+x") or a direction [x, y, z]; unit length.
 Vec3 parse_up(const json& value) {
-  const char* hint = "give the body's up in the mesh files' axes: \"+z\" (the default), \"+y\" (MakeHuman, most "
-                     "scanners' Y-up exports), ..., or a direction [x, y, z]";
+  const char* hint = "give the body's up in the mesh files' axes: \"+z\" (the default), \"+y\" (MakeHuman's "
+                     "meshes), ..., or a direction [x, y, z]";
   if (value.is_string()) {
     std::string axis = value.get<std::string>();
     double sign = 1.0;
@@ -77,8 +77,10 @@ Vec3 parse_up(const json& value) {
       fail("up[" + std::to_string(i) + "]", "is " + value[i].dump() + ", not a finite number", hint);
     d[i] = value[i].get<double>();
   }
-  if (!(d.norm() > 1e-12)) fail("up", "is " + value.dump() + ", a direction of length 0", hint);
-  return d.normalized();
+  // Scaled first, so that [1e200, 0, 0] and [1e-13, 0, 0] are directions like [1, 0, 0].
+  const double largest = d.cwiseAbs().maxCoeff();
+  if (!(largest > 0)) fail("up", "is " + value.dump() + ", a direction of length 0", hint);
+  return (d / largest).normalized();
 }
 
 Vec3 get_point(const json& value, const std::string& key, double scale) {

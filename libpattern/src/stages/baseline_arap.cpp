@@ -7,7 +7,7 @@ namespace pattern::stages {
 std::unique_ptr<Stage> make_baseline_arap_stage() {
   return std::make_unique<BaselineStage>(
       baseline_info("baseline.arap", "CGAL as-rigid-as-possible parameterisation, for comparison", ""), "arap",
-      [](const Piece& piece, const Options&) { return arap_layout(piece.mesh, piece.topology, {}, piece.name); });
+      [](const Piece& piece, const Options&, const Scene&) { return arap_layout(piece.mesh, piece.topology, {}, piece.name); });
 }
 
 }  // namespace pattern::stages

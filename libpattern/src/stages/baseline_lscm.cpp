@@ -7,7 +7,7 @@ namespace pattern::stages {
 std::unique_ptr<Stage> make_baseline_lscm_stage() {
   return std::make_unique<BaselineStage>(
       baseline_info("baseline.lscm", "CGAL least-squares conformal map, for comparison", ""), "lscm",
-      [](const Piece& piece, const Options&) { return lscm_layout(piece.mesh, piece.topology, {}, piece.name); });
+      [](const Piece& piece, const Options&, const Scene&) { return lscm_layout(piece.mesh, piece.topology, {}, piece.name); });
 }
 
 }  // namespace pattern::stages

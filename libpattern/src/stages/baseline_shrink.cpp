@@ -9,9 +9,10 @@ std::unique_ptr<Stage> make_baseline_shrink_stage() {
                                  "shrink");
   info.options = {{"reduction", OptionType::number, 0.10, 0.0, 0.95, {}, "",
                    "fraction removed from every length of the geometric flattening (0.1 = 10%)"}};
-  return std::make_unique<BaselineStage>(std::move(info), "shrink", [](const Piece& piece, const Options& options) {
+  return std::make_unique<BaselineStage>(std::move(info), "shrink", [](const Piece& piece, const Options& options, const Scene& scene) {
     ShrinkOptions shrink;
     shrink.reduction = options.number("reduction");
+    shrink.flatten.up = scene.up;
     return shrink_layout(piece.mesh, piece.topology, shrink, piece.name);
   });
 }

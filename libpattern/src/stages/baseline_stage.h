@@ -20,7 +20,8 @@ namespace pattern::stages {
 
 class BaselineStage final : public Stage {
  public:
-  using Method = std::function<BaselineResult(const Piece&, const Options&)>;
+  // The scene for what a method takes from it (the shrink baseline's up).
+  using Method = std::function<BaselineResult(const Piece&, const Options&, const Scene&)>;
   BaselineStage(StageInfo info, std::string method, Method run) : info_(std::move(info)), method_(std::move(method)), run_(std::move(run)) {}
   const StageInfo& info() const override { return info_; }
 
@@ -37,7 +38,7 @@ class BaselineStage final : public Stage {
       nlohmann::json& entry = ctx.piece_report(piece.name)["baselines"][method_];
       BaselineResult result;
       try {
-        result = run_(piece, ctx.options);
+        result = run_(piece, ctx.options, ctx.scene);
       } catch (const Error& e) {
         // A piece the method cannot take (not a disk, ...) is reported, and the run goes on:
         // the comparison is a figure, not the product.

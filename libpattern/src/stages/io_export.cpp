@@ -13,14 +13,60 @@
 #include "pattern/flatten/wear.h"
 #include "pattern/io/export_compare.h"
 #include "pattern/io/export_dxf.h"
+#include "pattern/io/export_map_svg.h"
 #include "pattern/io/export_mesh.h"
 #include "pattern/io/export_report.h"
 #include "pattern/io/export_svg.h"
 #include "pattern/mesh/geometry.h"
+#include "pattern/units.h"
 #include "stages/stages.h"
 
 namespace pattern::stages {
 namespace {
+
+// The garment as worn, from four sides (export_map_svg.h): the pressure map and the strain
+// (per vertex, the mean of its bars'), for every piece with a pattern.
+template <class Write>
+void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearFigures>>& wear,
+                        const std::pair<double, double>& pressure_range, Write& write) {
+  const Garment& garment = ctx.garment;
+  const int np = static_cast<int>(garment.pieces.size());
+  std::vector<const std::vector<std::optional<double>>*> pressures(np, nullptr), strains(np, nullptr);
+  std::vector<std::vector<std::optional<double>>> strain_values(np);
+  std::vector<double> all_strains;
+  for (int p = 0; p < np; ++p) {
+    if (!wear[p]) continue;
+    const Piece& piece = garment.pieces[p];
+    pressures[p] = &wear[p]->vertex_pressures;
+    for (const double s : vertex_strains(piece.mesh, piece.topology, wear[p]->strains)) {
+      strain_values[p].emplace_back(100.0 * s);
+      all_strains.push_back(100.0 * s);
+    }
+    strains[p] = &strain_values[p];
+  }
+  if (all_strains.empty()) return;
+  // As the pressure's: from 0 (or the lowest 5 %) to the highest 95 % of the vertices.
+  std::sort(all_strains.begin(), all_strains.end());
+  const auto at = [&](double share) { return all_strains[static_cast<size_t>(share * (all_strains.size() - 1))]; };
+  const std::pair<double, double> strain_range{std::min(0.0, at(0.05)), std::max(0.0, at(0.95))};
+  MapSvgOptions options;
+  options.up = ctx.scene.up;
+  options.title = "Pressure on the body under the patterns as cut (" +
+                  std::string(garment.material.pressure_model == PressureModel::membrane ? "membrane model" : "eq. 5") +
+                  ")";
+  options.quantity = "pressure, Pa";
+  options.lo = pressure_range.first;
+  options.hi = pressure_range.second;
+  options.also_unit = "mmHg";
+  options.also_per = pascal_per_mmhg;
+  write("pressure_map.svg", garment_map_svg(garment, pressures, options));
+  options.title = "Strain of the patterns as cut, worn";
+  options.quantity = "strain, % (a vertex's bars' mean)";
+  options.lo = strain_range.first;
+  options.hi = strain_range.second;
+  options.also_unit.clear();
+  write("strain_map.svg", garment_map_svg(garment, strains, options));
+}
 
 class IoExportStage final : public Stage {
  public:
@@ -71,14 +117,16 @@ class IoExportStage final : public Stage {
     std::map<std::string, std::vector<std::optional<WearFigures>>> baseline_wear;
     for (const auto& [name, layouts] : baseline_layouts) baseline_wear[name] = garment_wear_figures(garment, layouts);
     // One colour ramp for every piece's pressure map, so that the pieces compare: from 0 Pa (or
-    // the least pressure, where the fabric lifts off) to the most, off the openings (a hem's open
-    // ring can lie outside that range, and is clamped). From 0, so that a pressure uniform to
-    // rounding is one colour, not the ramp's noise.
+    // the pieces' lowest 5 % quantile, where the fabric pulls away) to their highest 95 %
+    // quantile, off the openings; beyond, the ramp's end colours. From 0, so that a pressure
+    // uniform to rounding is one colour, not the ramp's noise; to the quantiles, so that a few
+    // vertices at a heel or a crotch (the tights: -389 and 472 Pa, against 5 % to 95 % of -28 and
+    // 272 Pa) do not leave the rest one colour.
     std::pair<double, double> pressure_range{0.0, 0.0};
     for (const auto& w : our_wear)
       if (w && w->pressure_map.vertices > 0)
-        pressure_range = {std::min(pressure_range.first, w->pressure_map.min),
-                          std::max(pressure_range.second, w->pressure_map.max)};
+        pressure_range = {std::min(pressure_range.first, w->pressure_map.p05),
+                          std::max(pressure_range.second, w->pressure_map.p95)};
 
     for (int p = 0; p < np; ++p) {
       const Piece& piece = garment.pieces[p];
@@ -165,6 +213,7 @@ class IoExportStage final : public Stage {
       write(dir + "overlay.svg", overlay_svg(garment, p, overlay));
       comparisons.push_back(std::move(cmp));
     }
+    write_garment_maps(ctx, our_wear, pressure_range, write);
     if (!dxf_pieces.empty()) {
       DxfOptions dxf;
       dxf.outline = outline;

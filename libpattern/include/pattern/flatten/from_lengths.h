@@ -43,7 +43,7 @@ struct FlattenResult {
   OverlapCut overlap_cut;
 };
 
-// Rotates `flat` about the origin so that the least-squares gradient of the mesh's z over the
+// Rotates `flat` about the origin so that the least-squares gradient of the height up . p over the
 // layout points along +y, then moves the box of the used vertices to start at (0, 0).
 void make_upright(const TriangleMesh& mesh, std::vector<Vec2>& flat, const Vec3& up = Vec3::UnitZ());
 

@@ -1,0 +1,135 @@
+// The garment maps (export_map_svg.h): four views around up, the garment filling each to its
+// height, faces coloured by their vertices' mean value and drawn far to near.
+#include "pattern/io/export_map_svg.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+#include <string>
+
+#include "pattern/error.h"
+#include "pattern/io/export_mesh.h"
+#include "pattern/mesh/generate.h"
+#include "support/garment_fixtures.h"
+
+namespace pattern {
+namespace {
+
+struct Polygon {
+  std::vector<Vec2> points;
+  std::string fill;
+};
+
+// The polygons of group `view-<k>`, in drawing order.
+std::vector<Polygon> polygons_of_view(const std::string& svg, int k) {
+  const std::string open = "<g id=\"view-" + std::to_string(k) + "\"";
+  const size_t start = svg.find(open);
+  EXPECT_NE(start, std::string::npos) << open;
+  if (start == std::string::npos) return {};
+  const std::string group = svg.substr(start, svg.find("</g>", start) - start);
+  std::vector<Polygon> out;
+  static const std::regex polygon(R"re(<polygon points="([^"]*)" fill="([^"]*)")re");
+  static const std::regex point(R"(([-0-9.]+),([-0-9.]+))");
+  for (auto it = std::sregex_iterator(group.begin(), group.end(), polygon); it != std::sregex_iterator(); ++it) {
+    Polygon p;
+    p.fill = (*it)[2];
+    const std::string pts = (*it)[1];
+    for (auto q = std::sregex_iterator(pts.begin(), pts.end(), point); q != std::sregex_iterator(); ++q)
+      p.points.emplace_back(std::stod((*q)[1]), std::stod((*q)[2]));
+    out.push_back(p);
+  }
+  return out;
+}
+
+std::string fill_of(double t) {
+  const Rgb c = strain_colour(t);
+  return "rgb(" + std::to_string(c.r) + "," + std::to_string(c.g) + "," + std::to_string(c.b) + ")";
+}
+
+TEST(map_svg, the_views_look_around_up_from_the_axis_least_aligned_with_it) {
+  const auto names = [](const Vec3& up) {
+    std::vector<std::string> out;
+    for (const MapView& v : map_views(up)) {
+      EXPECT_NEAR(v.from.norm(), 1.0, 1e-15);
+      EXPECT_NEAR(v.from.dot(up), 0.0, 1e-15);
+      out.push_back(v.name);
+    }
+    return out;
+  };
+  EXPECT_EQ(names(Vec3::UnitY()), (std::vector<std::string>{"+z", "+x", "-z", "-x"}));  // MakeHuman: front first
+  EXPECT_EQ(names(Vec3::UnitZ()), (std::vector<std::string>{"+x", "+y", "-x", "-y"}));
+  EXPECT_EQ(map_views(Vec3(1, 1, 0).normalized())[0].name, "+z");
+}
+
+// A tube of radius 50 and height 100 standing on z: each view shows a rectangle as high as the
+// view (120 mm for 100 mm) and a diameter wide at that scale, the near side drawn over the far
+// side, and a uniform value one colour; a piece without values is not drawn.
+TEST(map_svg, a_standing_tube_fills_each_view_to_scale_near_side_last) {
+  CylinderSpec spec;
+  Garment g = testing::make_garment({make_cylinder_tube(spec)});
+  const TriangleMesh& mesh = g.pieces[0].mesh;
+  std::vector<std::optional<double>> uniform(mesh.vertex_count(), 50.0);
+  MapSvgOptions options;
+  options.lo = 0.0;
+  options.hi = 50.0;
+  const std::string svg = garment_map_svg(g, {&uniform}, options);
+  for (int k = 0; k < 4; ++k) {
+    const std::vector<Polygon> faces = polygons_of_view(svg, k);
+    ASSERT_EQ(static_cast<int>(faces.size()), mesh.face_count()) << k;
+    double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+    for (const Polygon& f : faces) {
+      EXPECT_EQ(f.fill, fill_of(1.0));
+      for (const Vec2& p : f.points) {
+        x0 = std::min(x0, p.x());
+        x1 = std::max(x1, p.x());
+        y0 = std::min(y0, p.y());
+        y1 = std::max(y1, p.y());
+      }
+    }
+    EXPECT_NEAR(y1 - y0, options.view_height, 2e-3) << k;
+    EXPECT_NEAR(x1 - x0, 2 * spec.radius * options.view_height / spec.height, 2e-3) << k;
+  }
+  // Blue behind (x < 0), red in front (x > 0), seen from +x: every all-blue face before every
+  // all-red one.
+  std::vector<std::optional<double>> sides(mesh.vertex_count());
+  for (int v = 0; v < mesh.vertex_count(); ++v) sides[v] = mesh.positions[v].x() > 1e-9 ? 50.0 : 0.0;
+  const std::vector<Polygon> seen = polygons_of_view(garment_map_svg(g, {&sides}, options), 0);
+  int last_blue = -1, first_red = static_cast<int>(seen.size());
+  for (int i = 0; i < static_cast<int>(seen.size()); ++i) {
+    if (seen[i].fill == fill_of(0.0)) last_blue = i;
+    if (seen[i].fill == fill_of(1.0)) first_red = std::min(first_red, i);
+  }
+  ASSERT_GE(last_blue, 0);
+  ASSERT_LT(first_red, static_cast<int>(seen.size()));
+  EXPECT_LT(last_blue, first_red);
+  EXPECT_TRUE(polygons_of_view(garment_map_svg(g, {nullptr}, options), 0).empty());
+}
+
+// A face with an undefined vertex is grey, a value outside the range is clamped to the ramp's
+// end, and no "nan" reaches the file; the legend gives both units.
+TEST(map_svg, undefined_is_grey_and_the_legend_gives_both_units) {
+  Garment g = testing::make_garment({make_flat_disk({})});
+  const TriangleMesh& mesh = g.pieces[0].mesh;
+  std::vector<std::optional<double>> values(mesh.vertex_count(), 500.0);
+  values[mesh.triangles[0][0]].reset();
+  MapSvgOptions options;
+  options.lo = 0.0;
+  options.hi = 133.322;
+  options.also_unit = "mmHg";
+  options.also_per = 133.322;
+  const std::string svg = garment_map_svg(g, {&values}, options);
+  EXPECT_EQ(svg.find("nan"), std::string::npos);
+  int grey = 0, red = 0;
+  for (const Polygon& f : polygons_of_view(svg, 0)) {
+    grey += f.fill == "rgb(160,160,160)";
+    red += f.fill == fill_of(1.0);
+  }
+  EXPECT_GE(grey, 1);
+  EXPECT_EQ(grey + red, mesh.face_count());
+  EXPECT_NE(svg.find("133.3 (1.00 mmHg)"), std::string::npos);
+  EXPECT_THROW(garment_map_svg(g, {}, options), Error);
+}
+
+}  // namespace
+}  // namespace pattern
