@@ -104,6 +104,43 @@ TEST(map_svg, a_standing_tube_fills_each_view_to_scale_near_side_last) {
   ASSERT_LT(first_red, static_cast<int>(seen.size()));
   EXPECT_LT(last_blue, first_red);
   EXPECT_TRUE(polygons_of_view(garment_map_svg(g, {nullptr}, options), 0).empty());
+  // Not mirrored: seen from +x with z up, +y is on the viewer's right, so the red half (y > 0)
+  // lies right of the blue one.
+  std::vector<std::optional<double>> halves(mesh.vertex_count());
+  for (int v = 0; v < mesh.vertex_count(); ++v) halves[v] = mesh.positions[v].y() > 1e-9 ? 50.0 : 0.0;
+  double red_x = 0, blue_x = 0;
+  int reds = 0, blues = 0;
+  for (const Polygon& f : polygons_of_view(garment_map_svg(g, {&halves}, options), 0)) {
+    const double cx = (f.points[0].x() + f.points[1].x() + f.points[2].x()) / 3;
+    if (f.fill == fill_of(1.0)) red_x += cx, ++reds;
+    if (f.fill == fill_of(0.0)) blue_x += cx, ++blues;
+  }
+  ASSERT_GT(reds, 0);
+  ASSERT_GT(blues, 0);
+  EXPECT_GT(red_x / reds, blue_x / blues + 0.5 * options.view_height * spec.radius / spec.height);
+}
+
+// A garment with no height along up (a flat disk lying across it) still gives a finite page:
+// its widest view spans four view heights, and no number is infinite or not a number.
+TEST(map_svg, a_garment_flat_across_up_gives_a_finite_picture) {
+  Garment g = testing::make_garment({make_flat_disk({})});
+  std::vector<std::optional<double>> values(g.pieces[0].mesh.vertex_count(), 1.0);
+  for (const Vec3& up : {Vec3(Vec3::UnitZ()), Vec3(0, 1e-300, 1)}) {
+    MapSvgOptions options;
+    options.up = up;
+    options.hi = 2.0;
+    const std::string svg = garment_map_svg(g, {&values}, options);
+    EXPECT_EQ(svg.find("nan"), std::string::npos);
+    EXPECT_EQ(svg.find("inf"), std::string::npos);
+    const std::regex width(R"re(width="([0-9.e+]+)mm")re");
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(svg, m, width));
+    EXPECT_LT(std::stod(m[1]), 5000.0);
+    double x1 = -1e9;
+    for (const Polygon& f : polygons_of_view(svg, 0))
+      for (const Vec2& p : f.points) x1 = std::max(x1, p.x());
+    EXPECT_LT(x1, 10.0 + 4 * options.view_height + 1e-3);
+  }
 }
 
 // A face with an undefined vertex is grey, a value outside the range is clamped to the ramp's

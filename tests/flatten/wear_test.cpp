@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "pattern/error.h"
 #include "pattern/flatten/from_lengths.h"
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/geometry.h"
@@ -272,6 +273,28 @@ TEST(wear, the_pressure_map_summary_weighs_vertices_by_area) {
   EXPECT_EQ(alike.vertices, n - 2);
   EXPECT_NEAR(alike.negative_area_fraction, 1.0 / (n - 2), 1e-15);
   EXPECT_NEAR(alike.median, (n - 2) / 2.0, 1.0);
+}
+
+// The garment's summary weighs every piece's vertices together: the front pressing T / R and the
+// back, laid out 3 % smaller, more, each with half the area, so the garment's 5 % quantile is
+// the front's pressure and its 95 % the back's, where neither piece's own quantiles span both.
+TEST(wear, the_garments_pressure_map_summary_takes_every_piece_at_once) {
+  Garment g = testing::sewn_half_shells(spec());
+  auto layouts = uniform_strain_layouts(g);
+  for (Vec2& q : layouts[1]) q *= 0.97;
+  const auto worn = garment_wear_figures(g, pointers(layouts));
+  const PressureMapSummary whole = summarize_garment_pressure_map(g, worn);
+  const PressureMapSummary& front = worn[0]->pressure_map;
+  const PressureMapSummary& back = worn[1]->pressure_map;
+  EXPECT_EQ(whole.vertices, front.vertices + back.vertices);
+  EXPECT_LT(front.p95, back.p05);  // the seams lie between
+  EXPECT_EQ(whole.min, std::min(front.min, back.min));
+  EXPECT_EQ(whole.max, std::max(front.max, back.max));
+  EXPECT_LE(whole.p05, front.median);
+  EXPECT_GE(whole.p95, back.median);
+  EXPECT_GT(whole.median, front.p05);
+  EXPECT_LT(whole.median, back.p95);
+  EXPECT_THROW(summarize_garment_pressure_map(g, {worn[0]}), Error);
 }
 
 // A layout of the 3D lengths themselves (an isometry, as LSCM gives a developable piece) presses

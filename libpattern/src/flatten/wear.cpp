@@ -30,8 +30,13 @@ std::optional<double> pressure_error(const std::vector<AnchorPressure>& anchors)
 
 }  // namespace
 
-PressureMapSummary summarize_pressure_map(const Piece& piece, const std::vector<std::optional<double>>& pressures,
-                                          const std::vector<double>& areas) {
+namespace {
+
+// The map's samples of one piece, (pressure, area), over its vertices off the openings that
+// have an edge; `undefined` counts those without a finite pressure.
+void collect_pressure_samples(const Piece& piece, const std::vector<std::optional<double>>& pressures,
+                              const std::vector<double>& areas, std::vector<std::pair<double, double>>& samples,
+                              int& undefined) {
   const Topology& topo = piece.topology;
   const int nv = piece.mesh.vertex_count();
   if (static_cast<int>(pressures.size()) != nv || static_cast<int>(areas.size()) != nv)
@@ -43,25 +48,29 @@ PressureMapSummary summarize_pressure_map(const Piece& piece, const std::vector<
   for (int e = 0; e < topo.edge_count(); ++e)
     if (kinds ? piece.edge_kind[e] == EdgeKind::free : topo.is_boundary_edge(e))
       on_opening[topo.edges[e][0]] = on_opening[topo.edges[e][1]] = 1;
-  PressureMapSummary out;
-  std::vector<std::pair<double, double>> samples;  // (pressure, area)
-  double area = 0.0, largest = 0.0;
   for (int v = 0; v < nv; ++v) {
     if (on_opening[v] || topo.vertex_edges.size(v) == 0) continue;
     if (!pressures[v] || !std::isfinite(*pressures[v])) {
-      ++out.undefined;
+      ++undefined;
       continue;
     }
-    const double a = std::isfinite(areas[v]) ? std::max(areas[v], 0.0) : 0.0;
-    samples.emplace_back(*pressures[v], a);
-    area += a;
-    largest = std::max(largest, std::abs(*pressures[v]));
+    samples.emplace_back(*pressures[v], std::isfinite(areas[v]) ? std::max(areas[v], 0.0) : 0.0);
   }
+}
+
+PressureMapSummary summarize_samples(std::vector<std::pair<double, double>> samples, int undefined) {
+  PressureMapSummary out;
+  out.undefined = undefined;
   out.vertices = static_cast<int>(samples.size());
   if (samples.empty()) return out;
   std::sort(samples.begin(), samples.end());
   out.min = samples.front().first;
   out.max = samples.back().first;
+  double area = 0.0, largest = 0.0;
+  for (const auto& [p, a] : samples) {
+    area += a;
+    largest = std::max(largest, std::abs(p));
+  }
   if (!(area > 0)) {  // degenerate faces only: every vertex weighs alike
     for (auto& sample : samples) sample.second = 1.0;
     area = static_cast<double>(samples.size());
@@ -87,6 +96,31 @@ PressureMapSummary summarize_pressure_map(const Piece& piece, const std::vector<
   out.median = quantile(0.5);
   out.p95 = quantile(0.95);
   return out;
+}
+
+}  // namespace
+
+PressureMapSummary summarize_pressure_map(const Piece& piece, const std::vector<std::optional<double>>& pressures,
+                                          const std::vector<double>& areas) {
+  std::vector<std::pair<double, double>> samples;
+  int undefined = 0;
+  collect_pressure_samples(piece, pressures, areas, samples, undefined);
+  return summarize_samples(std::move(samples), undefined);
+}
+
+PressureMapSummary summarize_garment_pressure_map(const Garment& garment,
+                                                  const std::vector<std::optional<WearFigures>>& wear) {
+  if (wear.size() != garment.pieces.size())
+    throw Error(ErrorCode::internal, "summarize_garment_pressure_map: one figure per piece expected", "report this as a bug");
+  std::vector<std::pair<double, double>> samples;
+  int undefined = 0;
+  for (size_t p = 0; p < wear.size(); ++p) {
+    if (!wear[p]) continue;
+    const Piece& piece = garment.pieces[p];
+    collect_pressure_samples(piece, wear[p]->vertex_pressures, pressure_geometry(piece.mesh, piece.topology).vertex_areas,
+                             samples, undefined);
+  }
+  return summarize_samples(std::move(samples), undefined);
 }
 
 WearFigures wear_figures(const Piece& piece, const Material& material, const std::vector<Vec2>& layout) {

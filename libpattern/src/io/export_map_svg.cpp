@@ -16,7 +16,7 @@ namespace {
 
 // A picture, not a cut file: 3 decimals of a mm are finer than any screen or printer.
 std::string num(double v) {
-  char buffer[32];
+  char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.3f", v);
   return buffer;
 }
@@ -45,7 +45,8 @@ struct DrawnFace {
 
 }  // namespace
 
-std::vector<MapView> map_views(const Vec3& up) {
+std::vector<MapView> map_views(const Vec3& given_up) {
+  const Vec3 up = given_up.normalized();
   // The axis least aligned with up, z first on a tie, made perpendicular to it.
   Vec3 first = Vec3::UnitZ();
   for (const Vec3& axis : {Vec3(Vec3::UnitX()), Vec3(Vec3::UnitY())})
@@ -90,7 +91,12 @@ std::string garment_map_svg(const Garment& garment, const std::vector<const std:
       }
   }
   const bool empty = !(high >= low);
-  const double scale = empty || high - low <= 0 ? 1.0 : options.view_height / (high - low);
+  // A garment flat across up (a panel lying in the plane of the views' directions) has no
+  // height to scale to: its widest view then spans four view heights.
+  double widest = 0.0;
+  for (size_t k = 0; k < views.size(); ++k) widest = std::max(widest, empty ? 0.0 : right[k] - left[k]);
+  const double extent = std::max(empty ? 0.0 : high - low, widest / 4);
+  const double scale = extent > 0 && std::isfinite(extent) ? options.view_height / extent : 1.0;
   const double margin = 10.0, gap = 12.0, title_height = 10.0, label_height = 6.0, legend_height = 22.0;
   std::vector<double> view_x(views.size(), margin);
   double x = margin;
@@ -98,7 +104,7 @@ std::string garment_map_svg(const Garment& garment, const std::vector<const std:
     view_x[k] = x;
     x += (empty ? 0.0 : (right[k] - left[k]) * scale) + gap;
   }
-  const double width = std::max(x - gap + margin, 130.0);
+  const double width = std::max(x - gap + margin, 200.0);  // room for the title and the key
   const double top = margin + title_height;
   const double height = top + options.view_height + label_height + legend_height + margin;
 

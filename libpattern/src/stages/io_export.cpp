@@ -45,7 +45,7 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
     strains[p] = &strain_values[p];
   }
   if (all_strains.empty()) return;
-  // As the pressure's: from 0 (or the lowest 5 %) to the highest 95 % of the vertices.
+  // From 0 (or the lowest 5 %) to the highest 95 % of all the garment's vertices, by count.
   std::sort(all_strains.begin(), all_strains.end());
   const auto at = [&](double share) { return all_strains[static_cast<size_t>(share * (all_strains.size() - 1))]; };
   const std::pair<double, double> strain_range{std::min(0.0, at(0.05)), std::max(0.0, at(0.95))};
@@ -117,16 +117,16 @@ class IoExportStage final : public Stage {
     std::map<std::string, std::vector<std::optional<WearFigures>>> baseline_wear;
     for (const auto& [name, layouts] : baseline_layouts) baseline_wear[name] = garment_wear_figures(garment, layouts);
     // One colour ramp for every piece's pressure map, so that the pieces compare: from 0 Pa (or
-    // the pieces' lowest 5 % quantile, where the fabric pulls away) to their highest 95 %
-    // quantile, off the openings; beyond, the ramp's end colours. From 0, so that a pressure
-    // uniform to rounding is one colour, not the ramp's noise; to the quantiles, so that a few
-    // vertices at a heel or a crotch (the tights: -389 and 472 Pa, against 5 % to 95 % of -28 and
-    // 272 Pa) do not leave the rest one colour.
-    std::pair<double, double> pressure_range{0.0, 0.0};
-    for (const auto& w : our_wear)
-      if (w && w->pressure_map.vertices > 0)
-        pressure_range = {std::min(pressure_range.first, w->pressure_map.p05),
-                          std::max(pressure_range.second, w->pressure_map.p95)};
+    // the garment's 5 % quantile, where the fabric pulls away) to its 95 % quantile, by area off
+    // the openings; beyond, the ramp's end colours. From 0, so that a pressure uniform to
+    // rounding is one colour, not the ramp's noise; to the garment's quantiles, so that a few
+    // vertices at the toes (the tights at 16 mm: 472 Pa, the feet's 95 % 272 Pa) do not leave the
+    // rest one colour.
+    const PressureMapSummary garment_map = summarize_garment_pressure_map(garment, our_wear);
+    ctx.record.figures["pressure_map"] = to_json(garment_map);
+    const std::pair<double, double> pressure_range =
+        garment_map.vertices > 0 ? std::pair(std::min(0.0, garment_map.p05), std::max(0.0, garment_map.p95))
+                                 : std::pair(0.0, 0.0);
 
     for (int p = 0; p < np; ++p) {
       const Piece& piece = garment.pieces[p];

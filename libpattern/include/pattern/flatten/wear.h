@@ -83,4 +83,10 @@ WearFigures wear_figures(const Piece& piece, const Material& material, const std
 std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garment,
                                                              const std::vector<const std::vector<Vec2>*>& layouts);
 
+// The pressure map's summary over every piece with figures at once (the vertices of a sewn node
+// count once per piece, each with its own area): the garment's median and quantiles, where the
+// pieces' own would let the most extreme piece speak for all.
+PressureMapSummary summarize_garment_pressure_map(const Garment& garment,
+                                                  const std::vector<std::optional<WearFigures>>& wear);
+
 }  // namespace pattern
