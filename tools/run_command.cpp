@@ -58,6 +58,17 @@ void print_plan(const Plan& plan) {
     std::cout << "  " << std::left << std::setw(18) << p.stage->info().name << (p.runs ? "runs" : "skipped: " + p.reason) << "\n";
 }
 
+// A pressure map's summary (report: pressure_map) in one line.
+std::string pressure_line(const nlohmann::json& m) {
+  std::ostringstream text;
+  text << std::setprecision(3) << "pressure median " << m["median_pa"].get<double>() << " Pa ("
+       << m["median_mmhg"].get<double>() << " mmHg), 90 % of the area " << m["p05_pa"].get<double>() << " to "
+       << m["p95_pa"].get<double>() << " Pa";
+  if (const double lifting = m["negative_area_fraction"].get<double>(); lifting > 0)
+    text << ", " << 100.0 * lifting << " % pulling away";
+  return text.str();
+}
+
 void print_summary(const RunResult& result) {
   const auto& report = result.report;
   std::cout << "stages:\n";
@@ -79,6 +90,9 @@ void print_summary(const RunResult& result) {
         std::cout << "the first solve's strains (";
       std::cout << f["bars_started_from_strains"] << " bars)\n";
     }
+    // The garment's pressure map, every piece at once (io.export's figures).
+    if (s.name == "io.export" && f.is_object() && f.contains("pressure_map") && f["pressure_map"].contains("median_pa"))
+      std::cout << "    " << pressure_line(f["pressure_map"]) << " (the whole garment)\n";
     for (const auto& w : s.warnings) std::cout << "    warning: " << w << "\n";
   }
   std::cout << "pieces:\n";
@@ -107,16 +121,8 @@ void print_summary(const RunResult& result) {
     }
     // What the body feels under the pattern as cut, off the openings (report: pattern.pressure_map).
     if (piece.contains("pattern") && piece["pattern"].contains("pressure_map") &&
-        piece["pattern"]["pressure_map"].contains("median_pa")) {
-      const auto& m = piece["pattern"]["pressure_map"];
-      std::ostringstream text;
-      text << std::setprecision(3) << "; pressure median " << m["median_pa"].get<double>() << " Pa ("
-           << m["median_mmhg"].get<double>() << " mmHg), 90 % of the area " << m["p05_pa"].get<double>() << " to "
-           << m["p95_pa"].get<double>() << " Pa";
-      if (const double lifting = m["negative_area_fraction"].get<double>(); lifting > 0)
-        text << ", " << 100.0 * lifting << " % pulling away";
-      std::cout << text.str();
-    }
+        piece["pattern"]["pressure_map"].contains("median_pa"))
+      std::cout << "; " << pressure_line(piece["pattern"]["pressure_map"]);
     if (piece.contains("split")) {
       const auto& into = piece["split"]["into"];
       std::cout << "; split into " << into[0].get<std::string>() << " and " << into[1].get<std::string>();

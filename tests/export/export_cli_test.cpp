@@ -35,6 +35,10 @@ TEST(ExportCli, demo_run_writes_contract_files_and_a_comparison_of_every_method)
   write_scene(dir);
   const auto run = run_tool({"run", "-q", (dir / "scene.json").string()});
   ASSERT_EQ(run.exit_code, 0) << run.err;
+  // The summary gives the pressure map per piece and for the whole garment: Laplace's 50 Pa.
+  EXPECT_NE(run.out.find("pressure median 50 Pa (0.375 mmHg), 90 % of the area 50 to 50 Pa (the whole garment)"),
+            std::string::npos)
+      << run.out;
   const auto out = dir / "out";
   for (const char* piece : {"front", "back"})
     for (const char* file : {"mesh.obj", "pattern.obj", "edges.csv", "pattern.svg", "pattern_uv.obj", "strain.ply", "pressure.ply",
