@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <regex>
 #include <string>
 
@@ -28,12 +29,19 @@ std::vector<Polygon> polygons_of_view(const std::string& svg, int k) {
   EXPECT_NE(start, std::string::npos) << open;
   if (start == std::string::npos) return {};
   const std::string group = svg.substr(start, svg.find("</g>", start) - start);
+  std::map<std::string, std::string> fills;  // class to colour, from the style sheet
+  static const std::regex rule(R"re(\.(c[0-9]+)\{fill:([^;]+);stroke:([^}]+)\})re");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), rule); it != std::sregex_iterator(); ++it) {
+    EXPECT_EQ((*it)[2], (*it)[3]);  // the stroke hides the seams between faces
+    fills[(*it)[1]] = (*it)[2];
+  }
   std::vector<Polygon> out;
-  static const std::regex polygon(R"re(<polygon points="([^"]*)" fill="([^"]*)")re");
+  static const std::regex polygon(R"re(<polygon points="([^"]*)" class="([^"]*)")re");
   static const std::regex point(R"(([-0-9.]+),([-0-9.]+))");
   for (auto it = std::sregex_iterator(group.begin(), group.end(), polygon); it != std::sregex_iterator(); ++it) {
     Polygon p;
-    p.fill = (*it)[2];
+    EXPECT_TRUE(fills.contains((*it)[2])) << (*it)[2];
+    p.fill = fills[(*it)[2]];
     const std::string pts = (*it)[1];
     for (auto q = std::sregex_iterator(pts.begin(), pts.end(), point); q != std::sregex_iterator(); ++q)
       p.points.emplace_back(std::stod((*q)[1]), std::stod((*q)[2]));

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <vector>
 
 #include "io/svg_text.h"
 #include "pattern/error.h"
@@ -112,6 +114,11 @@ std::string garment_map_svg(const Garment& garment, const std::vector<const std:
   out += "<text x=\"" + num(margin) + "\" y=\"" + num(margin + 5) +
          "\" font-family=\"sans-serif\" font-size=\"5\" fill=\"black\">" + xml_escape(options.title) + "</text>\n";
   const double span = options.hi - options.lo;
+  // One class per colour, in the order the colours first appear: a polygon then names its
+  // class, not its fill and stroke (the tights' maps: a third smaller).
+  std::map<std::string, int> class_of;
+  std::vector<const std::string*> colours;
+  std::string drawn;
   for (size_t k = 0; k < views.size(); ++k) {
     const Vec3 w = views[k].from, r = up.cross(w);
     std::vector<DrawnFace> faces;
@@ -133,7 +140,7 @@ std::string garment_map_svg(const Garment& garment, const std::vector<const std:
       if (a.depth != b.depth) return a.depth < b.depth;
       return a.piece != b.piece ? a.piece < b.piece : a.face < b.face;
     });
-    out += "<g id=\"view-" + std::to_string(k) + "\" stroke-width=\"0.05\" stroke-linejoin=\"round\">\n";
+    drawn += "<g id=\"view-" + std::to_string(k) + "\" stroke-width=\"0.05\" stroke-linejoin=\"round\">\n";
     for (const DrawnFace& d : faces) {
       const auto& t = garment.pieces[d.piece].mesh.triangles[d.face];
       const auto& vals = *values[d.piece];
@@ -142,14 +149,20 @@ std::string garment_map_svg(const Garment& garment, const std::vector<const std:
         const double mean = (*vals[t[0]] + *vals[t[1]] + *vals[t[2]]) / 3.0;
         if (std::isfinite(mean)) colour = rgb(strain_colour(span > 0 ? (mean - options.lo) / span : 0.5));
       }
-      out += "<polygon points=\"" + num(d.corners[0].x()) + "," + num(d.corners[0].y()) + " " + num(d.corners[1].x()) +
-             "," + num(d.corners[1].y()) + " " + num(d.corners[2].x()) + "," + num(d.corners[2].y()) + "\" fill=\"" +
-             colour + "\" stroke=\"" + colour + "\"/>\n";
+      const auto [at, added] = class_of.emplace(colour, static_cast<int>(colours.size()));
+      if (added) colours.push_back(&at->first);
+      drawn += "<polygon points=\"" + num(d.corners[0].x()) + "," + num(d.corners[0].y()) + " " +
+               num(d.corners[1].x()) + "," + num(d.corners[1].y()) + " " + num(d.corners[2].x()) + "," +
+               num(d.corners[2].y()) + "\" class=\"c" + std::to_string(at->second) + "\"/>\n";
     }
-    out += "</g>\n<text x=\"" + num(view_x[k]) + "\" y=\"" + num(top + options.view_height + 5) +
+    drawn += "</g>\n<text x=\"" + num(view_x[k]) + "\" y=\"" + num(top + options.view_height + 5) +
            "\" font-family=\"sans-serif\" font-size=\"3.5\" fill=\"black\">seen from " + xml_escape(views[k].name) +
            "</text>\n";
   }
+  out += "<style>\n";
+  for (size_t c = 0; c < colours.size(); ++c)
+    out += ".c" + std::to_string(c) + "{fill:" + *colours[c] + ";stroke:" + *colours[c] + "}\n";
+  out += "</style>\n" + drawn;
 
   // Legend: the ramp, its ends and middle in both units, and grey for undefined.
   const double lx = margin, ly = top + options.view_height + label_height + 2, lw = std::min(160.0, width - 2 * margin),
