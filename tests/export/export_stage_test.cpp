@@ -212,6 +212,18 @@ TEST_F(ExportStage, comparison_table_and_overlay_put_ours_beside_the_baseline) {
   EXPECT_NE(row("ours").find(ours), std::string::npos) << row("ours") << " lacks " << ours;
 }
 
+// The baselines are turned as ours are, the body's up (+z here) up on the sheet: the LSCM
+// pattern of a standing half-cylinder is an isometry, so its flat y is the height.
+TEST_F(ExportStage, the_lscm_baseline_stands_upright_as_ours_does) {
+  const Piece& piece = garment.pieces[0];
+  ASSERT_EQ(piece.baselines.size(), 1u);
+  const std::vector<Vec2>& lscm = piece.baselines[0].flat_positions;
+  ASSERT_EQ(lscm.size(), piece.mesh.positions.size());
+  double low = 1e9;
+  for (const Vec3& q : piece.mesh.positions) low = std::min(low, q.z());
+  for (size_t v = 0; v < lscm.size(); ++v) EXPECT_NEAR(lscm[v].y(), piece.mesh.positions[v].z() - low, 1e-6) << v;
+}
+
 TEST_F(ExportStage, seams_keep_equal_flat_lengths_on_both_sides) {
   std::vector<const std::vector<Vec2>*> layouts = {&garment.pieces[0].flat_positions, &garment.pieces[1].flat_positions};
   const auto checks = check_seam_lengths(garment, layouts);

@@ -1,5 +1,6 @@
 // baseline.arap: CGAL's ARAP parameterisation (flatten/arap.h), for comparison.
 #include "pattern/flatten/arap.h"
+#include "pattern/flatten/from_lengths.h"
 #include "stages/baseline_stage.h"
 
 namespace pattern::stages {
@@ -7,7 +8,11 @@ namespace pattern::stages {
 std::unique_ptr<Stage> make_baseline_arap_stage() {
   return std::make_unique<BaselineStage>(
       baseline_info("baseline.arap", "CGAL as-rigid-as-possible parameterisation, for comparison", ""), "arap",
-      [](const Piece& piece, const Options&, const Scene&) { return arap_layout(piece.mesh, piece.topology, {}, piece.name); });
+      [](const Piece& piece, const Options&, const Scene& scene) {
+        BaselineResult result = arap_layout(piece.mesh, piece.topology, {}, piece.name);
+        make_upright(piece.mesh, result.positions, scene.up);  // as ours: a rigid motion, the figures unchanged
+        return result;
+      });
 }
 
 }  // namespace pattern::stages
