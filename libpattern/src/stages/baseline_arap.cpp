@@ -10,7 +10,7 @@ std::unique_ptr<Stage> make_baseline_arap_stage() {
       baseline_info("baseline.arap", "CGAL as-rigid-as-possible parameterisation, for comparison", ""), "arap",
       [](const Piece& piece, const Options&, const Scene& scene) {
         BaselineResult result = arap_layout(piece.mesh, piece.topology, {}, piece.name);
-        make_upright(piece.mesh, result.positions, scene.up);  // as ours: a rigid motion, the figures unchanged
+        make_upright(piece.mesh, result.positions, scene.up);  // as ours: rigid, so the figures move by rounding only
         return result;
       });
 }

@@ -10,7 +10,7 @@ std::unique_ptr<Stage> make_baseline_lscm_stage() {
       baseline_info("baseline.lscm", "CGAL least-squares conformal map, for comparison", ""), "lscm",
       [](const Piece& piece, const Options&, const Scene& scene) {
         BaselineResult result = lscm_layout(piece.mesh, piece.topology, {}, piece.name);
-        make_upright(piece.mesh, result.positions, scene.up);  // as ours: a rigid motion, the figures unchanged
+        make_upright(piece.mesh, result.positions, scene.up);  // as ours: rigid, so the figures move by rounding only
         return result;
       });
 }
