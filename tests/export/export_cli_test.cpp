@@ -49,6 +49,13 @@ TEST(ExportCli, demo_run_writes_contract_files_and_a_comparison_of_every_method)
   EXPECT_TRUE(std::filesystem::exists(out / "pattern.dxf"));
   EXPECT_TRUE(std::filesystem::exists(out / "pressure_map.svg"));
   EXPECT_TRUE(std::filesystem::exists(out / "strain_map.svg"));
+  // The anchor (at +y, on the front) is marked once, in the view from +y, with what it got.
+  const std::string map = read_file(out / "pressure_map.svg");
+  size_t rings = 0;
+  const std::string ring = "<circle class=\"marker\"";
+  for (size_t at = map.find(ring); at != std::string::npos; at = map.find(ring, at + 1)) ++rings;
+  EXPECT_EQ(rings, 1u);
+  EXPECT_NE(map.find("asked 50 Pa, the patterns give 50 Pa (0.375 mmHg)"), std::string::npos);
   const std::string md = read_file(out / "compare.md");
   for (const char* row : {"| ours |", "| lscm |", "| arap |", "| shrink |"}) EXPECT_NE(md.find(row), std::string::npos) << row;
 

@@ -151,6 +151,39 @@ TEST(map_svg, a_garment_flat_across_up_gives_a_finite_picture) {
   }
 }
 
+// An anchor's ring shows in the views its surface faces, with its label: on a standing tube,
+// a mark at +x is seen from +x, not from -x nor edge-on from +y and -y.
+TEST(map_svg, a_marker_shows_in_the_views_that_face_it) {
+  CylinderSpec spec;
+  Garment g = testing::make_garment({make_cylinder_tube(spec)});
+  std::vector<std::optional<double>> values(g.pieces[0].mesh.vertex_count(), 1.0);
+  MapSvgOptions options;
+  options.hi = 2.0;
+  options.markers.push_back({Vec3(spec.radius, 0, 50), Vec3::UnitX(), "asked 50 Pa & got <50>"});
+  const std::string svg = garment_map_svg(g, {&values}, options);
+  const auto rings_in_view = [&](int k) {
+    const size_t start = svg.find("<g id=\"view-" + std::to_string(k) + "\"");
+    const std::string group = svg.substr(start, svg.find("</g>", start) - start);
+    int rings = 0;
+    for (size_t at = group.find("<circle class=\"marker\""); at != std::string::npos;
+         at = group.find("<circle class=\"marker\"", at + 1))
+      ++rings;
+    return rings;
+  };
+  EXPECT_EQ(rings_in_view(0), 1);  // from +x
+  EXPECT_EQ(rings_in_view(1), 0);
+  EXPECT_EQ(rings_in_view(2), 0);  // from -x: behind
+  EXPECT_EQ(rings_in_view(3), 0);
+  EXPECT_NE(svg.find("<title>asked 50 Pa &amp; got &lt;50&gt;</title>"), std::string::npos);
+  // Where it is drawn: the middle of the view across, half way up.
+  const std::regex ring(R"re(<circle class="marker" cx="([0-9.]+)" cy="([0-9.]+)")re");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(svg, m, ring));
+  const double width = 2 * spec.radius * options.view_height / spec.height;
+  EXPECT_NEAR(std::stod(m[1]), 10.0 + width / 2, 1e-3);
+  EXPECT_NEAR(std::stod(m[2]), 20.0 + options.view_height / 2, 1e-3);
+}
+
 // A face with an undefined vertex is grey, a value outside the range is clamped to the ramp's
 // end, and no "nan" reaches the file; the legend gives both units.
 TEST(map_svg, undefined_is_grey_and_the_legend_gives_both_units) {

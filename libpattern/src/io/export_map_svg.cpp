@@ -155,6 +155,15 @@ std::string garment_map_svg(const Garment& garment, const std::vector<const std:
                num(d.corners[1].x()) + "," + num(d.corners[1].y()) + " " + num(d.corners[2].x()) + "," +
                num(d.corners[2].y()) + "\" class=\"c" + std::to_string(at->second) + "\"/>\n";
     }
+    for (const MapMarker& m : options.markers) {
+      // Facing the viewer by more than a glance: at the silhouette (a normal about 80 degrees
+      // or more from the view) a ring would sit on the outline, half over nothing.
+      if (!(m.normal.dot(w) > 0.2) || !m.position.allFinite()) continue;
+      const Vec2 at(view_x[k] + (r.dot(m.position) - left[k]) * scale, top + (high - up.dot(m.position)) * scale);
+      drawn += "<circle class=\"marker\" cx=\"" + num(at.x()) + "\" cy=\"" + num(at.y()) +
+               "\" r=\"1.5\" fill=\"none\" stroke=\"black\" stroke-width=\"0.5\"><title>" + xml_escape(m.label) +
+               "</title></circle>\n";
+    }
     drawn += "</g>\n<text x=\"" + num(view_x[k]) + "\" y=\"" + num(top + options.view_height + 5) +
            "\" font-family=\"sans-serif\" font-size=\"3.5\" fill=\"black\">seen from " + xml_escape(views[k].name) +
            "</text>\n";

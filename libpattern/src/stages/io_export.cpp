@@ -5,6 +5,7 @@
 //   DIR/pattern.dxf                                    one block per flat piece
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <utility>
 
@@ -18,6 +19,7 @@
 #include "pattern/io/export_report.h"
 #include "pattern/io/export_svg.h"
 #include "pattern/mesh/geometry.h"
+#include "pattern/solve/pressure.h"
 #include "pattern/units.h"
 #include "stages/stages.h"
 
@@ -51,6 +53,21 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
   const std::pair<double, double> strain_range{std::min(0.0, at(0.05)), std::max(0.0, at(0.95))};
   MapSvgOptions options;
   options.up = ctx.scene.up;
+  // The pressure anchors, where each asked and what the patterns give.
+  for (int p = 0; p < np; ++p) {
+    if (!wear[p] || wear[p]->anchors.empty()) continue;
+    const Piece& piece = garment.pieces[p];
+    const std::vector<Vec3> normals = pressure_geometry(piece.mesh, piece.topology).normals;
+    for (const AnchorPressure& a : wear[p]->anchors) {
+      char text[160];
+      if (a.pressure)
+        std::snprintf(text, sizeof text, "%s, vertex %d: asked %.4g Pa, the patterns give %.4g Pa (%.3g mmHg)",
+                      piece.name.c_str(), a.vertex, a.target, *a.pressure, *a.pressure / pascal_per_mmhg);
+      else
+        std::snprintf(text, sizeof text, "%s, vertex %d: asked %.4g Pa", piece.name.c_str(), a.vertex, a.target);
+      options.markers.push_back({piece.mesh.positions[a.vertex], normals[a.vertex], text});
+    }
+  }
   options.title = "Pressure on the body under the patterns as cut (" +
                   std::string(garment.material.pressure_model == PressureModel::membrane ? "membrane model" : "eq. 5") +
                   ")";
@@ -65,6 +82,7 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
   options.lo = strain_range.first;
   options.hi = strain_range.second;
   options.also_unit.clear();
+  options.markers.clear();
   write("strain_map.svg", garment_map_svg(garment, strains, options));
 }
 

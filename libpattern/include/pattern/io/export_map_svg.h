@@ -18,6 +18,15 @@
 
 namespace pattern {
 
+// A point to mark on the map (an anchor): a ring drawn over the faces in every view its
+// surface faces (normal . view direction > 0.2), with `label` as its tooltip. A ring facing the
+// viewer can still be behind another part of the garment (an arm before the torso).
+struct MapMarker {
+  Vec3 position;
+  Vec3 normal;  // unit, outward
+  std::string label;
+};
+
 struct MapSvgOptions {
   Vec3 up = Vec3::UnitZ();  // unit length: the scene's up
   std::string title;        // the picture's title, above the views
@@ -29,6 +38,7 @@ struct MapSvgOptions {
   double also_per = 1.0;
   int decimals = 1;  // of the legend's numbers
   double view_height = 120.0;  // mm
+  std::vector<MapMarker> markers;
 };
 
 struct MapView {
