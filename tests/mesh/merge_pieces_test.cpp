@@ -11,6 +11,7 @@
 #include "pattern/mesh/geometry.h"
 #include "pattern/mesh/sew.h"
 #include "pattern/mesh/split_piece.h"
+#include "support/garment_fixtures.h"
 
 namespace pattern {
 namespace {
@@ -45,13 +46,7 @@ std::vector<int> interior_path(const Piece& piece, int from, int to) {
   return path;
 }
 
-double area_of(const Piece& piece) {
-  double area = 0.0;
-  for (const double a : face_areas(piece.mesh)) area += a;
-  return area;
-}
-
-int count_kind(const Piece& piece, EdgeKind kind) { return static_cast<int>(std::count(piece.edge_kind.begin(), piece.edge_kind.end(), kind)); }
+using testing::count_kind;
 
 bool named_from(const std::string& name, const std::string& base) { return name == base || name.rfind(base + "/", 0) == 0; }
 
@@ -90,7 +85,7 @@ TEST(merge_pieces, joining_the_parts_of_a_split_gives_back_the_piece_with_its_ba
   }
   EXPECT_EQ(joined.anchors.size(), before.pieces[0].anchors.size());
   EXPECT_EQ(joined.mesh.positions[joined.anchors[0].vertex], before.pieces[0].mesh.positions[before.pieces[0].anchors[0].vertex]);
-  EXPECT_NEAR(area_of(joined), area_of(before.pieces[0]), 1e-9 * area_of(before.pieces[0]));
+  EXPECT_NEAR(total_area(joined.mesh), total_area(before.pieces[0].mesh), 1e-9 * total_area(before.pieces[0].mesh));
 
   ASSERT_EQ(garment.seams.size(), 2u);
   for (const Seam& seam : garment.seams) {
@@ -128,7 +123,7 @@ TEST(merge_pieces, a_corner_cut_off_one_piece_joins_the_piece_it_is_sewn_to_and_
   EXPECT_EQ(joined.name, "back");
   EXPECT_TRUE(joined.topology.is_disk());
   EXPECT_EQ(joined.mesh.face_count(), back.mesh.face_count() + flap.mesh.face_count());
-  EXPECT_NEAR(area_of(joined), area_of(back) + area_of(flap), 1e-9 * area_of(joined));
+  EXPECT_NEAR(total_area(joined.mesh), total_area(back.mesh) + total_area(flap.mesh), 1e-9 * total_area(joined.mesh));
   for (int e = 0; e < joined.topology.edge_count(); ++e) {
     EXPECT_DOUBLE_EQ(joined.rest_lengths[e], by_place(joined, e)) << e;
     EXPECT_DOUBLE_EQ(joined.strains[e], 2.0 * by_place(joined, e)) << e;

@@ -5,13 +5,12 @@
 #include <cmath>
 
 #include "pattern/mesh/generate.h"
+#include "support/garment_fixtures.h"
 
 namespace pattern {
 namespace {
 
-int count_kind(const Piece& piece, EdgeKind kind) {
-  return static_cast<int>(std::count(piece.edge_kind.begin(), piece.edge_kind.end(), kind));
-}
+using testing::count_kind;
 
 TEST(sew, half_shells_get_two_seams_and_free_rims) {
   const CylinderSpec spec{.radius = 54.75, .height = 100, .edge_length = 8};

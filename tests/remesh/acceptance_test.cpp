@@ -13,13 +13,12 @@
 #include "pattern/mesh/sew.h"
 #include "remesh/scene_cut.h"
 #include "support/shared_meshes.h"
+#include "support/garment_fixtures.h"
 
 namespace pattern {
 namespace {
 
-int count_kind(const Piece& piece, EdgeKind kind) {
-  return static_cast<int>(std::count(piece.edge_kind.begin(), piece.edge_kind.end(), kind));
-}
+using testing::count_kind;
 
 
 void expect_quality(const RemeshResult& result) {

@@ -12,21 +12,15 @@
 #include "pattern/mesh/geometry.h"
 #include "pattern/mesh/remesh.h"
 #include "pattern/mesh/sew.h"
+#include "support/garment_fixtures.h"
 
 namespace pattern {
 namespace {
 
 constexpr double pi = std::numbers::pi;
 
-double total_area(const TriangleMesh& mesh) {
-  double a = 0.0;
-  for (double x : face_areas(mesh)) a += x;
-  return a;
-}
 
-int count_kind(const Piece& piece, EdgeKind kind) {
-  return static_cast<int>(std::count(piece.edge_kind.begin(), piece.edge_kind.end(), kind));
-}
+using testing::count_kind;
 
 // A straight seam along the tube at angle `angle`, from z0 to z1.
 SeamCurve generator(std::string name, double r, double angle, double z0, double z1) {

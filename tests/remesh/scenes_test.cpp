@@ -22,6 +22,7 @@
 #include "remesh/scene_cut.h"
 #include "support/run_tool.h"
 #include "support/shared_meshes.h"
+#include "support/garment_fixtures.h"
 
 namespace pattern {
 namespace {
@@ -61,9 +62,7 @@ fs::path scene_path(const std::string& name) { return testing::cut_scene_path(na
 
 const std::vector<std::string> to_tags = {"io.import", "mesh.validate", "seams.cut", "mesh.remesh", "seams.tag"};
 
-int count_kind(const Piece& piece, EdgeKind kind) {
-  return static_cast<int>(std::count(piece.edge_kind.begin(), piece.edge_kind.end(), kind));
-}
+using testing::count_kind;
 
 // The stage's last record (its second pass, where the run went back to it).
 const StageRecord& record_of(const Chain& chain, const std::string& name) {

@@ -2,6 +2,7 @@
 // of every area (the robustness stress cases, export, flatten, remesh).
 #pragma once
 
+#include <algorithm>
 #include <limits>
 #include <string>
 #include <vector>
@@ -11,6 +12,11 @@
 #include "pattern/mesh/sew.h"
 
 namespace pattern::testing {
+
+// How many of the piece's edges are of `kind`.
+inline int count_kind(const Piece& piece, EdgeKind kind) {
+  return static_cast<int>(std::count(piece.edge_kind.begin(), piece.edge_kind.end(), kind));
+}
 
 // One piece per mesh, named "piece0", "piece1", ... (the name also labels topology errors),
 // every boundary edge free; then, unless `sew` is false, sewn wherever boundaries coincide

@@ -31,8 +31,8 @@ void require_disk(const TriangleMesh& mesh, const Topology& topo, std::string_vi
 }
 
 double match_area(const TriangleMesh& mesh, std::vector<Vec2>& positions) {
-  double area3d = 0.0, area2d = 0.0;
-  for (double a : face_areas(mesh)) area3d += a;
+  const double area3d = total_area(mesh);
+  double area2d = 0.0;
   for (const auto& t : mesh.triangles) area2d += std::abs(flat_signed_area(positions, t));
   if (!(area2d > 0) || !std::isfinite(area2d)) return 1.0;
   const double scale = std::sqrt(area3d / area2d);

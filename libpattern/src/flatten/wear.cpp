@@ -28,10 +28,6 @@ std::optional<double> pressure_error(const std::vector<AnchorPressure>& anchors)
   return sum / counted;
 }
 
-}  // namespace
-
-namespace {
-
 // The map's samples of one piece, (pressure, area), over its vertices off the openings that
 // have an edge; `undefined` counts those without a finite pressure.
 void collect_pressure_samples(const Piece& piece, const std::vector<std::optional<double>>& pressures,
@@ -115,10 +111,7 @@ PressureMapSummary summarize_garment_pressure_map(const Garment& garment,
   std::vector<std::pair<double, double>> samples;
   int undefined = 0;
   for (size_t p = 0; p < wear.size(); ++p) {
-    if (!wear[p]) continue;
-    const Piece& piece = garment.pieces[p];
-    collect_pressure_samples(piece, wear[p]->vertex_pressures, pressure_geometry(piece.mesh, piece.topology).vertex_areas,
-                             samples, undefined);
+    if (wear[p]) collect_pressure_samples(garment.pieces[p], wear[p]->vertex_pressures, wear[p]->vertex_areas, samples, undefined);
   }
   return summarize_samples(std::move(samples), undefined);
 }
@@ -144,10 +137,10 @@ WearFigures wear_figures(const Piece& piece, const Material& material, const std
   }
   // A vertex without area (only degenerate faces around it) has no pressure to speak of, and
   // an infinite strain (a layout edge of length 0) none that is finite.
-  const std::vector<double> areas = pressure_geometry(piece.mesh, topo).vertex_areas;
+  w.vertex_areas = pressure_geometry(piece.mesh, topo).vertex_areas;
   for (int v = 0; v < piece.mesh.vertex_count(); ++v)
-    if (!(areas[v] > 0) || (pressures[v] && !std::isfinite(*pressures[v]))) pressures[v].reset();
-  w.pressure_map = summarize_pressure_map(piece, pressures, areas);
+    if (!(w.vertex_areas[v] > 0) || (pressures[v] && !std::isfinite(*pressures[v]))) pressures[v].reset();
+  w.pressure_map = summarize_pressure_map(piece, pressures, w.vertex_areas);
   for (int i = 0; i < static_cast<int>(piece.anchors.size()); ++i) {
     const Anchor& a = piece.anchors[i];
     if (a.target != AnchorTarget::pressure || a.vertex < 0 || a.vertex >= piece.mesh.vertex_count()) continue;
@@ -190,9 +183,7 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
   const auto recompute_summaries = [&] {
     for (const int p : changed) {
       out[p]->pressure_error = pressure_error(out[p]->anchors);
-      const Piece& piece = garment.pieces[p];
-      const std::vector<double> areas = pressure_geometry(piece.mesh, piece.topology).vertex_areas;
-      out[p]->pressure_map = summarize_pressure_map(piece, out[p]->vertex_pressures, areas);
+      out[p]->pressure_map = summarize_pressure_map(garment.pieces[p], out[p]->vertex_pressures, out[p]->vertex_areas);
     }
   };
 

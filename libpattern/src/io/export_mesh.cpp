@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "pattern/error.h"
 #include "pattern/io/output_dir.h"
@@ -123,53 +124,61 @@ Rgb strain_colour(double t) {
   return {mix(0), mix(1), mix(2)};
 }
 
-std::string strain_ply(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& strains, double lo,
-                       double hi) {
-  const auto per_vertex = vertex_strains(mesh, topo, strains);
-  std::string out = "ply\nformat ascii 1.0\ncomment units mm; colour ramp from strain " + full_precision(lo) + " (blue) to " +
-                    full_precision(hi) + " (red)\n";
+namespace {
+
+// An ASCII PLY of `mesh`, per vertex x y z, red green blue and then `extra_properties` (their
+// header lines); row(v) gives the vertex's colour and the text of its extra values.
+template <class Row>
+std::string coloured_ply(const TriangleMesh& mesh, const std::string& comment, const std::string& extra_properties,
+                         Row row) {
+  std::string out = "ply\nformat ascii 1.0\ncomment " + comment + "\n";
   out += "element vertex " + std::to_string(mesh.vertex_count()) +
          "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
-         "property uchar blue\nproperty double strain\n";
+         "property uchar blue\n" +
+         extra_properties;
   out += "element face " + std::to_string(mesh.face_count()) + "\nproperty list uchar int vertex_indices\nend_header\n";
-  const double span = hi - lo;
   for (int v = 0; v < mesh.vertex_count(); ++v) {
-    const auto& p = mesh.positions[v];
-    const Rgb c = strain_colour(span > 0 ? (per_vertex[v] - lo) / span : 0.5);
-    out += full_precision(p.x()) + " " + full_precision(p.y()) + " " + full_precision(p.z()) + " " + std::to_string(c.r) +
-           " " + std::to_string(c.g) + " " + std::to_string(c.b) + " " + full_precision(per_vertex[v]) + "\n";
+    const auto& x = mesh.positions[v];
+    const auto [c, values] = row(v);
+    out += full_precision(x.x()) + " " + full_precision(x.y()) + " " + full_precision(x.z()) + " " +
+           std::to_string(c.r) + " " + std::to_string(c.g) + " " + std::to_string(c.b) + " " + values + "\n";
   }
   for (const auto& t : mesh.triangles)
     out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
   return out;
 }
 
+}  // namespace
+
+std::string strain_ply(const TriangleMesh& mesh, const Topology& topo, const std::vector<double>& strains, double lo,
+                       double hi) {
+  const auto per_vertex = vertex_strains(mesh, topo, strains);
+  const double span = hi - lo;
+  return coloured_ply(mesh,
+                      "units mm; colour ramp from strain " + full_precision(lo) + " (blue) to " + full_precision(hi) +
+                          " (red)",
+                      "property double strain\n", [&](int v) {
+                        return std::pair(strain_colour(span > 0 ? (per_vertex[v] - lo) / span : 0.5),
+                                         full_precision(per_vertex[v]));
+                      });
+}
+
 std::string pressure_ply(const TriangleMesh& mesh, const std::vector<std::optional<double>>& pressures, double lo_pa,
                          double hi_pa) {
   if (static_cast<int>(pressures.size()) != mesh.vertex_count())
     throw Error(ErrorCode::internal, "pressure_ply: one pressure per vertex expected", "report this as a bug");
-  std::string out = "ply\nformat ascii 1.0\ncomment units mm, Pa and mmHg (1 mmHg = " +
-                    full_precision(pascal_per_mmhg) + " Pa); colour ramp from " + full_precision(lo_pa) + " Pa (blue) to " + full_precision(hi_pa) +
-                    " Pa (red), grey where the pressure is undefined\n";
-  out += "element vertex " + std::to_string(mesh.vertex_count()) +
-         "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nproperty uchar green\n"
-         "property uchar blue\nproperty double pressure_pa\nproperty double pressure_mmhg\nproperty uchar "
-         "pressure_defined\n";
-  out += "element face " + std::to_string(mesh.face_count()) + "\nproperty list uchar int vertex_indices\nend_header\n";
   const double span = hi_pa - lo_pa;
-  for (int v = 0; v < mesh.vertex_count(); ++v) {
-    const auto& x = mesh.positions[v];
-    const std::optional<double>& p = pressures[v];
-    const bool defined = p && std::isfinite(*p);
-    const Rgb c = defined ? strain_colour(span > 0 ? (*p - lo_pa) / span : 0.5) : Rgb{160, 160, 160};
-    const double pa = defined ? *p : 0.0;
-    out += full_precision(x.x()) + " " + full_precision(x.y()) + " " + full_precision(x.z()) + " " +
-           std::to_string(c.r) + " " + std::to_string(c.g) + " " + std::to_string(c.b) + " " + full_precision(pa) + " " +
-           full_precision(pa / pascal_per_mmhg) + " " + (defined ? "1" : "0") + "\n";
-  }
-  for (const auto& t : mesh.triangles)
-    out += "3 " + std::to_string(t[0]) + " " + std::to_string(t[1]) + " " + std::to_string(t[2]) + "\n";
-  return out;
+  return coloured_ply(
+      mesh,
+      "units mm, Pa and mmHg (1 mmHg = " + full_precision(pascal_per_mmhg) + " Pa); colour ramp from " +
+          full_precision(lo_pa) + " Pa (blue) to " + full_precision(hi_pa) + " Pa (red), grey where the pressure is undefined",
+      "property double pressure_pa\nproperty double pressure_mmhg\nproperty uchar pressure_defined\n", [&](int v) {
+        const std::optional<double>& p = pressures[v];
+        const bool defined = p && std::isfinite(*p);
+        const double pa = defined ? *p : 0.0;
+        return std::pair(defined ? strain_colour(span > 0 ? (pa - lo_pa) / span : 0.5) : Rgb{160, 160, 160},
+                         full_precision(pa) + " " + full_precision(pa / pascal_per_mmhg) + " " + (defined ? "1" : "0"));
+      });
 }
 
 }  // namespace pattern

@@ -45,6 +45,12 @@ std::vector<double> face_areas(const TriangleMesh& mesh) {
   return areas;
 }
 
+double total_area(const TriangleMesh& mesh) {
+  double area = 0.0;
+  for (const double a : face_areas(mesh)) area += a;
+  return area;
+}
+
 std::vector<Vec3> face_normals(const TriangleMesh& mesh) {
   std::vector<Vec3> normals(mesh.triangles.size());
   for (size_t f = 0; f < mesh.triangles.size(); ++f) {

@@ -8,7 +8,7 @@ namespace pattern {
 
 std::optional<AreaStretchBound> area_stretch_bound(const Piece& piece) {
   AreaStretchBound b;
-  for (double a : face_areas(piece.mesh)) b.surface_area += a;
+  b.surface_area = total_area(piece.mesh);
   const std::vector<double> lengths = edge_lengths(piece.mesh, piece.topology);
   for (int e = 0; e < piece.topology.edge_count(); ++e)
     if (piece.topology.is_boundary_edge(e)) b.boundary_length += lengths[e];

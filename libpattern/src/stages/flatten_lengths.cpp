@@ -158,12 +158,6 @@ PieceSplit split_at_overlap_cut(StageContext& ctx, int p, const OverlapCut& cut,
   return split;
 }
 
-double area_of(const Piece& piece) {
-  double area = 0.0;
-  for (const double a : face_areas(piece.mesh)) area += a;
-  return area;
-}
-
 // A split's second part (the one with fewer faces), where its 3D area is below `small_part` of
 // the piece's, goes to the neighbour it shares the most seam length with (not its other part),
 // where the two join into one piece (merge_pieces.h): the seams at the cut move, instead of a
@@ -174,7 +168,7 @@ double area_of(const Piece& piece) {
 std::string merge_small_part(StageContext& ctx, const std::string& split_name, int p, const PieceSplit& split,
                              double small_part) {
   const Piece& part = ctx.garment.pieces[split.second];
-  const double part_area = area_of(part), whole = part_area + area_of(ctx.garment.pieces[p]);
+  const double part_area = total_area(part.mesh), whole = part_area + total_area(ctx.garment.pieces[p].mesh);
   if (!(part_area < small_part * whole)) return {};
   // Seam length per neighbour, in 3D.
   std::vector<double> shared(ctx.garment.pieces.size(), 0.0);

@@ -19,7 +19,6 @@
 #include "pattern/io/export_report.h"
 #include "pattern/io/export_svg.h"
 #include "pattern/mesh/geometry.h"
-#include "pattern/solve/pressure.h"
 #include "pattern/units.h"
 #include "stages/stages.h"
 
@@ -57,7 +56,7 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
   for (int p = 0; p < np; ++p) {
     if (!wear[p] || wear[p]->anchors.empty()) continue;
     const Piece& piece = garment.pieces[p];
-    const std::vector<Vec3> normals = pressure_geometry(piece.mesh, piece.topology).normals;
+    const std::vector<Vec3> normals = vertex_normals(piece.mesh, piece.topology);
     for (const AnchorPressure& a : wear[p]->anchors) {
       char text[160];
       if (a.pressure)

@@ -69,6 +69,7 @@ struct WearFigures {
   // on flat parts), at a vertex without area, or at a sewn vertex where a piece sewn there has
   // no layout.
   std::vector<std::optional<double>> vertex_pressures;
+  std::vector<double> vertex_areas;  // #V, mm^2: the mixed Voronoi areas the map is weighted by
   PressureMapSummary pressure_map;
   PatternValidity validity;
 };

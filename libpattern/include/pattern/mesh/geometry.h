@@ -24,6 +24,8 @@ std::vector<double> angle_sums(const TriangleMesh& mesh, const std::vector<std::
 
 // #F areas of the mesh's triangles in 3D.
 std::vector<double> face_areas(const TriangleMesh& mesh);
+// The sum of face_areas, in face order.
+double total_area(const TriangleMesh& mesh);
 
 // #F unit face normals (zero for zero-area faces).
 std::vector<Vec3> face_normals(const TriangleMesh& mesh);
