@@ -93,6 +93,18 @@ void print_summary(const RunResult& result) {
     // The garment's pressure map, every piece at once (io.export's figures).
     if (s.name == "io.export" && f.is_object() && f.contains("pressure_map") && f["pressure_map"].contains("median_pa"))
       std::cout << "    " << pressure_line(f["pressure_map"]) << " (the whole garment)\n";
+    // Each pressure region: the mean asked, and what the patterns give there.
+    if (s.name == "io.export" && f.is_object() && f.contains("pressure_regions"))
+      for (const auto& r : f["pressure_regions"]) {
+        std::ostringstream line;
+        line << std::setprecision(4) << "region " << r["name"].get<std::string>() << ": asked a mean of "
+             << r["asked_pa"].get<double>() << " Pa";
+        if (r.contains("mean_pa"))
+          line << ", the patterns give " << r["mean_pa"].get<double>() << " Pa; " << pressure_line(r);
+        else
+          line << ", no pressure defined there";
+        std::cout << "    " << line.str() << "\n";
+      }
     for (const auto& w : s.warnings) std::cout << "    warning: " << w << "\n";
   }
   std::cout << "pieces:\n";

@@ -45,6 +45,14 @@ Piece make_piece(std::string name, TriangleMesh mesh, std::string source) {
   return piece;
 }
 
+bool PressureRegion::contains(const Vec3& position) const {
+  if (shape == RegionShape::ball) return (position - center).norm() <= radius;
+  // Half-open, so that bands given end to end ([a, b], [b, c]) share no vertex, which they would
+  // each ask their own pressure.
+  const double height = position.dot(up);
+  return height >= from && height < to;
+}
+
 int Garment::piece_index(std::string_view name) const {
   for (size_t i = 0; i < pieces.size(); ++i)
     if (pieces[i].name == name) return static_cast<int>(i);

@@ -184,6 +184,52 @@ TEST(map_svg, a_marker_shows_in_the_views_that_face_it) {
   EXPECT_NEAR(std::stod(m[2]), 20.0 + options.view_height / 2, 1e-3);
 }
 
+// A level of a field over a tube (its height) crosses it in a ring: every segment's ends lie at
+// the level, on the surface, and the ring's length is the section's perimeter (a polygon
+// inscribed in the circle, so a little shorter); no face gives two segments, and a level
+// past the tube gives none.
+TEST(map_svg, a_level_of_the_height_rings_a_tube_at_that_height) {
+  CylinderSpec spec;
+  const TriangleMesh tube = make_cylinder_tube(spec);
+  std::vector<double> height(tube.vertex_count());
+  for (int v = 0; v < tube.vertex_count(); ++v) height[v] = tube.positions[v].z();
+  const auto ring = level_segments(tube, height, 47.0);
+  ASSERT_FALSE(ring.empty());
+  double length = 0;
+  for (const auto& seg : ring) {
+    EXPECT_NEAR(seg.a.z(), 47.0, 1e-12);
+    EXPECT_NEAR(seg.b.z(), 47.0, 1e-12);
+    EXPECT_LE(std::hypot(seg.a.x(), seg.a.y()), spec.radius + 1e-9);
+    EXPECT_NEAR(seg.normal.norm(), 1.0, 1e-12);
+    length += (seg.b - seg.a).norm();
+  }
+  const double circumference = 2 * std::acos(-1.0) * spec.radius;
+  EXPECT_LT(length, circumference);
+  EXPECT_GT(length, 0.98 * circumference);
+  EXPECT_LE(ring.size(), static_cast<size_t>(tube.face_count()));
+  EXPECT_TRUE(level_segments(tube, height, 500.0).empty());
+}
+
+// A pressure region's edge is drawn as a dashed path, with its tooltip, in every view: the
+// ring faces each of them somewhere.
+TEST(map_svg, an_outline_is_drawn_in_the_views_it_faces) {
+  CylinderSpec spec;
+  Garment g = testing::make_garment({make_cylinder_tube(spec)});
+  std::vector<std::optional<double>> values(g.pieces[0].mesh.vertex_count(), 1.0);
+  std::vector<double> height(g.pieces[0].mesh.vertex_count());
+  for (int v = 0; v < g.pieces[0].mesh.vertex_count(); ++v) height[v] = g.pieces[0].mesh.positions[v].z();
+  MapSvgOptions options;
+  options.hi = 2.0;
+  options.outlines.push_back({level_segments(g.pieces[0].mesh, height, 47.0), "region calf"});
+  const std::string svg = garment_map_svg(g, {&values}, options);
+  for (int k = 0; k < 4; ++k) {
+    const size_t start = svg.find("<g id=\"view-" + std::to_string(k) + "\"");
+    const std::string group = svg.substr(start, svg.find("</g>", start) - start);
+    EXPECT_NE(group.find("<path class=\"outline\""), std::string::npos) << "view " << k;
+    EXPECT_NE(group.find("<title>region calf</title>"), std::string::npos) << "view " << k;
+  }
+}
+
 // A face with an undefined vertex is grey, a value outside the range is clamped to the ramp's
 // end, and no "nan" reaches the file; the legend gives both units.
 TEST(map_svg, undefined_is_grey_and_the_legend_gives_both_units) {

@@ -13,6 +13,7 @@
 
 #include "pattern/error.h"
 #include "pattern/flatten/from_lengths.h"
+#include "pattern/io/export_compare.h"
 #include "pattern/io/export_mesh.h"
 #include "pattern/io/output_dir.h"
 #include "pattern/mesh/generate.h"
@@ -229,6 +230,25 @@ TEST_F(ExportStage, seams_keep_equal_flat_lengths_on_both_sides) {
   const auto checks = check_seam_lengths(garment, layouts);
   ASSERT_EQ(checks.size(), 2u);
   for (const auto& c : checks) EXPECT_TRUE(c.equal) << c.seam << " " << c.relative_difference;
+}
+
+// compare.md opens with the pressure regions: the mean each asks, each method's mean, median
+// and 5 % to 95 % over it; a method with no pressure there gets dashes, not zeros.
+TEST(CompareMarkdown, opens_with_the_regions_asked_and_each_methods_mean) {
+  PressureMapSummary ours;
+  ours.vertices = 10;
+  ours.mean = 60.0;
+  ours.median = 59.5;
+  ours.p05 = 55.25;
+  ours.p95 = 64.75;
+  PressureMapSummary none;
+  const std::string text =
+      compare_markdown({}, Material{}, {CompareRegion{"ankle", 70.0, {{"ours", ours}, {"lscm", none}}}});
+  const size_t table = text.find("## Pressure regions");
+  ASSERT_NE(table, std::string::npos);
+  EXPECT_NE(text.find("| ankle | 70 | ours | 60 | 59.5 (55.25 to 64.75) | 0.00% |", table), std::string::npos) << text;
+  EXPECT_NE(text.find("| ankle | 70 | lscm | - | - | - |", table), std::string::npos) << text;
+  EXPECT_EQ(compare_markdown({}, Material{}).find("Pressure regions"), std::string::npos);
 }
 
 // Where the pressure is undefined (eq. 5 on a flat part), pressure.ply says so per vertex: grey,

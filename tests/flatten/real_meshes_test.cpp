@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -251,6 +252,40 @@ TEST(RealMeshes, liner_scene_converges_exactly_flat_in_tension_and_meets_its_anc
       EXPECT_LE(part["pattern"]["E_L"].get<double>(), 1e-9);
       EXPECT_TRUE(part["pattern"]["validity"]["valid"].get<bool>());
     }
+  }
+}
+
+// The graduated liner (meshes/scenes/liner_graduated.json): no anchor, three bands asking a mean
+// of 60, 45 and 30 Pa from the distal end up, as evenly as flat patterns allow. The patterns as
+// cut give each band its mean within 1 % and 90 % of its area within 25 % of it (measured: 0.4
+// to 0.8 % and 7 to 18 %), graduated from the distal end up, exact, valid and in tension.
+TEST(RealMeshes, graduated_liner_presses_each_band_at_its_mean_from_the_distal_end_up) {
+  PATTERN_SHARED_MESH_OR_SKIP(path, "openlimb/Mean_Skin_Shape.stl");
+  const testing::TempDir dir;
+  const nlohmann::json report = run_scene_report("liner_graduated", dir, std::chrono::seconds(280));
+  nlohmann::json regions;
+  for (const auto& stage : report["stages"])
+    if (stage["name"] == "io.export") regions = stage["figures"]["pressure_regions"];
+  ASSERT_EQ(regions.size(), 3u);
+  double above = INFINITY;
+  for (const auto& r : regions) {
+    SCOPED_TRACE(r["name"].get<std::string>());
+    const double asked = r["asked_pa"].get<double>(), mean = r["mean_pa"].get<double>();
+    EXPECT_NEAR(mean, asked, 1e-2 * asked);
+    EXPECT_GE(r["p05_pa"].get<double>(), 0.75 * mean);
+    EXPECT_LE(r["p95_pa"].get<double>(), 1.25 * mean);
+    EXPECT_LT(mean, above);  // graduated: each band below the one before it
+    above = mean;
+  }
+  for (const char* half : {"front", "back"}) {
+    SCOPED_TRACE(half);
+    const nlohmann::json& entry = report["pieces"][half];
+    ASSERT_TRUE(entry.contains("pattern"));
+    EXPECT_TRUE(entry["solve"]["converged"].get<bool>());
+    EXPECT_LE(entry["solve"]["E_theta_max"].get<double>(), 1e-9);
+    EXPECT_GE(entry["solve"]["strain_min"].get<double>(), 0.0);
+    EXPECT_LE(entry["pattern"]["E_L"].get<double>(), 1e-9);
+    EXPECT_TRUE(entry["pattern"]["validity"]["valid"].get<bool>());
   }
 }
 

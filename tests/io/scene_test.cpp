@@ -68,6 +68,35 @@ TEST(scene, up_is_plus_z_by_default_and_takes_an_axis_or_a_direction) {
   }
 }
 
+// Pressure regions in the scene's units and pressure unit, a band's up the scene's.
+TEST(scene, pressure_regions_are_read_in_the_scenes_units_with_its_up) {
+  json j = minimal();
+  j["units"] = "dm";
+  j["up"] = "+y";
+  j["pressure_regions"] = json::parse(R"([
+    {"name": "calf", "heights": [-5.6, -4.8], "pressure": 20, "unit": "mmHg", "evenness": 1},
+    {"name": "scar", "point": [1, 2, 3], "radius": 0.5, "pressure": 3000}])");
+  const Scene scene = parse_scene(j, scenes_dir());
+  ASSERT_EQ(scene.pressure_regions.size(), 2u);
+  const PressureRegion& band = scene.pressure_regions[0];
+  EXPECT_EQ(band.name, "calf");
+  EXPECT_EQ(band.shape, RegionShape::band);
+  EXPECT_EQ(band.up, Vec3::UnitY());
+  EXPECT_DOUBLE_EQ(band.from, -560.0);
+  EXPECT_DOUBLE_EQ(band.to, -480.0);
+  EXPECT_DOUBLE_EQ(band.value, 20 * 133.322);
+  EXPECT_EQ(band.evenness, 1.0);
+  EXPECT_TRUE(band.contains(Vec3(7, -560, 7)));   // from is in
+  EXPECT_FALSE(band.contains(Vec3(7, -480, 7)));  // to is out: bands end to end share nothing
+  const PressureRegion& ball = scene.pressure_regions[1];
+  EXPECT_EQ(ball.shape, RegionShape::ball);
+  EXPECT_EQ(ball.center, Vec3(100, 200, 300));
+  EXPECT_DOUBLE_EQ(ball.radius, 50.0);
+  EXPECT_EQ(ball.evenness, 0.0);
+  EXPECT_TRUE(ball.contains(Vec3(100, 249, 300)));
+  EXPECT_FALSE(ball.contains(Vec3(100, 251, 300)));
+}
+
 TEST(scene, every_bad_scene_names_the_key_that_is_wrong) {
   struct Case {
     const char* patch;  // JSON merge patch applied to the minimal scene

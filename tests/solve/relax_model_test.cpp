@@ -183,7 +183,9 @@ class RowJacobian : public ::testing::TestWithParam<std::tuple<RowKind, RelaxMod
 
 TEST_P(RowJacobian, jacobian_matches_central_differences) {
   const auto [kind, mode, vars] = GetParam();
-  const Garment g = small_garment(PressureModel::membrane);
+  Garment g = small_garment(PressureModel::membrane);
+  testing::add_band(g, "band", 6.0, 18.0, 40.0);
+  g.pressure_regions.back().evenness = 0.5;  // the per-node rows too
   RelaxModelOptions o;
   o.mode = mode;
   o.smoothing_weight = 0.1;  // default mode only: paper mode has no smoothing rows
@@ -221,6 +223,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(std::make_tuple(RowKind::equilibrium, RelaxMode::paper, RelaxVariables::root),
                       std::make_tuple(RowKind::pressure, RelaxMode::paper, RelaxVariables::root),
                       std::make_tuple(RowKind::strain_anchor, RelaxMode::paper, RelaxVariables::root),
+                      std::make_tuple(RowKind::region_pressure, RelaxMode::paper, RelaxVariables::root),
                       std::make_tuple(RowKind::developability, RelaxMode::paper, RelaxVariables::root),
                       std::make_tuple(RowKind::boundary_angle, RelaxMode::paper, RelaxVariables::root),
                       std::make_tuple(RowKind::triangle, RelaxMode::paper, RelaxVariables::root),
@@ -228,6 +231,7 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_tuple(RowKind::damping, RelaxMode::paper, RelaxVariables::root),
                       std::make_tuple(RowKind::equilibrium, RelaxMode::standard, RelaxVariables::strain),
                       std::make_tuple(RowKind::pressure, RelaxMode::standard, RelaxVariables::strain),
+                      std::make_tuple(RowKind::region_pressure, RelaxMode::standard, RelaxVariables::strain),
                       std::make_tuple(RowKind::developability, RelaxMode::standard, RelaxVariables::strain),
                       std::make_tuple(RowKind::triangle, RelaxMode::standard, RelaxVariables::strain),
                       std::make_tuple(RowKind::smoothing, RelaxMode::standard, RelaxVariables::strain)),

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "support/run_tool.h"
@@ -148,6 +149,50 @@ TEST(solve_stage, default_mode_run_reports_flat_tensile_strains_and_the_anchor_p
   EXPECT_LE(report["pieces"]["back"]["solve"]["E_theta_max"].get<double>(), 1e-9);
   // E_F's node count, so that a reader can take its mean: every vertex of the piece.
   EXPECT_EQ(front["equilibrium_nodes"].get<int>(), report["pieces"]["front"]["import"]["vertices"].get<int>());
+}
+
+// Graduated compression through `pattern run`: two bands of the sleeve asked 0.45 mmHg below
+// and 30 Pa above, with no anchor. anchors.place says which vertices and pieces each holds,
+// solve.relax what mean it gives, and io.export what mean the patterns as cut give: the mean
+// asked, both.
+TEST(solve_stage, pressure_bands_get_their_mean_pressures_in_the_report) {
+  const TempDir dir;
+  const auto gen = run_tool({"generate", "cylinder-halves", "-o", (dir / "cyl.obj").string(), "--radius", "54.75",
+                             "--height", "100", "--edge-length", "8"});
+  ASSERT_EQ(gen.exit_code, 0) << gen.err;
+  const nlohmann::json scene = {
+      {"units", "mm"},
+      {"pieces", {{{"name", "front"}, {"mesh", "cyl_front.obj"}}, {{"name", "back"}, {"mesh", "cyl_back.obj"}}}},
+      {"seams", "auto"},
+      {"pressure_regions",
+       {{{"name", "lower"}, {"heights", {0, 50}}, {"pressure", 0.45}, {"unit", "mmHg"}},
+        {{"name", "upper"}, {"heights", {50, 100}}, {"pressure", 30}}}},
+      {"output", "out"}};
+  std::ofstream(dir / "scene.json") << scene.dump(1);
+  const auto run = run_tool({"run", (dir / "scene.json").string(), "--json", "--quiet"}, std::chrono::seconds(240));
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(run.out);
+  std::map<std::string, nlohmann::json> figures;
+  for (const auto& s : report["stages"]) figures[s["name"].get<std::string>()] = s["figures"];
+  const double asked[2] = {0.45 * 133.322, 30.0};
+  const auto& placed = figures["anchors.place"]["pressure_regions"];
+  const auto& solved = figures["solve.relax"]["pressure_regions"];
+  const auto& worn = figures["io.export"]["pressure_regions"];
+  ASSERT_EQ(placed.size(), 2u);
+  ASSERT_EQ(solved.size(), 2u);
+  ASSERT_EQ(worn.size(), 2u);
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_GT(placed[r]["vertices"].get<int>(), 0);
+    EXPECT_EQ(placed[r]["pieces"], nlohmann::json({"front", "back"}));
+    EXPECT_NEAR(solved[r]["asked_pa"].get<double>(), asked[r], 1e-12);
+    EXPECT_NEAR(solved[r]["achieved_pa"].get<double>(), asked[r], 1e-5 * asked[r]);
+    EXPECT_GT(solved[r]["area_mm2"].get<double>(), 0.0);
+    EXPECT_EQ(worn[r]["name"], solved[r]["name"]);
+    EXPECT_NEAR(worn[r]["mean_pa"].get<double>(), solved[r]["achieved_pa"].get<double>(), 1e-6);
+    EXPECT_NEAR(worn[r]["asked_mmhg"].get<double>(), asked[r] / 133.322, 1e-12);
+  }
+  EXPECT_GT(worn[0]["median_pa"].get<double>(), worn[1]["median_pa"].get<double>());
+  EXPECT_EQ(report["pieces"]["front"]["solve"]["converged"], true);
 }
 
 // An anchor on a seam: anchors.place says which seam, and the pattern's own check of the

@@ -54,6 +54,18 @@ inline void add_anchor(Garment& g, int piece, const Vec3& point, double value,
   g.pieces[piece].anchors.push_back(a);
 }
 
+// A pressure region asking a mean of `value` Pa between heights `from` and `to` (mm) along +z.
+inline void add_band(Garment& g, std::string name, double from, double to, double value) {
+  PressureRegion r;
+  r.name = std::move(name);
+  r.shape = RegionShape::band;
+  r.up = Vec3::UnitZ();
+  r.from = from;
+  r.to = to;
+  r.value = value;
+  g.pressure_regions.push_back(std::move(r));
+}
+
 // The tube of `spec` as the two half-shells of make_cylinder_half_shells, "front" and "back",
 // sewn on their two generator seams: each cuff is then one opening split between the pieces.
 inline Garment sewn_half_shells(const CylinderSpec& spec = {}) {

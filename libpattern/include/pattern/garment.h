@@ -95,6 +95,29 @@ struct Seam {
   Side side_a, side_b;  // side_a.vertices[i] is sewn to side_b.vertices[i]
 };
 
+// A part of the garment where the mean pressure is prescribed, over an area rather than at a
+// point: a band between two heights along the body's up (a calf band asked 20 mmHg), or a ball
+// around a point (a scar under a burn garment). Geometric, so that it survives the pieces being
+// cut, split or joined; the vertices it holds are those the pressure map counts (solve/
+// pressure_regions.h), over every piece.
+enum class RegionShape { band, ball };
+
+struct PressureRegion {
+  std::string name;
+  double value = 0.0;  // Pa, the area-weighted mean pressure asked over the region
+  RegionShape shape = RegionShape::band;
+  Vec3 up = Vec3::UnitZ();   // band: unit up on the body (the scene's)
+  double from = 0.0, to = 0.0;  // band: heights p . up in [from, to), mm
+  Vec3 center = Vec3::Zero();   // ball, mm
+  double radius = 0.0;          // ball, mm
+  // Weight of the rows asking every vertex the region holds for `value`, each weighted by the
+  // square root of its share of the region's area, relative to the mean's own row: 0 asks the
+  // mean only and leaves its spread to the smoothing rows.
+  double evenness = 0.0;
+
+  bool contains(const Vec3& position) const;
+};
+
 struct Garment {
   std::vector<Piece> pieces;
   std::vector<Seam> seams;
@@ -102,6 +125,7 @@ struct Garment {
   // sorted, and the groups are sorted by their first member.
   std::vector<std::vector<VertexRef>> sewn_nodes;
   Material material;
+  std::vector<PressureRegion> pressure_regions;
 
   int piece_index(std::string_view name) const;  // -1 if absent
 };

@@ -10,6 +10,7 @@
 #include "pattern/error.h"
 #include "pattern/mesh/geometry.h"
 #include "pattern/solve/pressure.h"
+#include "pattern/solve/pressure_regions.h"
 #include "pattern/solve/relax_model.h"
 
 namespace pattern {
@@ -28,24 +29,19 @@ std::optional<double> pressure_error(const std::vector<AnchorPressure>& anchors)
   return sum / counted;
 }
 
-// The map's samples of one piece, (pressure, area), over its vertices off the openings that
-// have an edge; `undefined` counts those without a finite pressure.
+// The map's samples of one piece, (pressure, area), over the vertices the map counts (and
+// `mask` holds, where given); `undefined` counts those without a finite pressure.
 void collect_pressure_samples(const Piece& piece, const std::vector<std::optional<double>>& pressures,
                               const std::vector<double>& areas, std::vector<std::pair<double, double>>& samples,
-                              int& undefined) {
-  const Topology& topo = piece.topology;
+                              int& undefined, const std::vector<std::uint8_t>* mask = nullptr) {
   const int nv = piece.mesh.vertex_count();
   if (static_cast<int>(pressures.size()) != nv || static_cast<int>(areas.size()) != nv)
     throw Error(ErrorCode::internal,
                 piece.name + ": summarize_pressure_map: one pressure and one area per vertex expected",
                 "report this as a bug");
-  const bool kinds = piece.edge_kind.size() == topo.edges.size();
-  std::vector<std::uint8_t> on_opening(nv, 0);
-  for (int e = 0; e < topo.edge_count(); ++e)
-    if (kinds ? piece.edge_kind[e] == EdgeKind::free : topo.is_boundary_edge(e))
-      on_opening[topo.edges[e][0]] = on_opening[topo.edges[e][1]] = 1;
+  const std::vector<std::uint8_t> counted = pressure_map_vertices(piece);
   for (int v = 0; v < nv; ++v) {
-    if (on_opening[v] || topo.vertex_edges.size(v) == 0) continue;
+    if (!counted[v] || (mask && !(*mask)[v])) continue;
     if (!pressures[v] || !std::isfinite(*pressures[v])) {
       ++undefined;
       continue;
@@ -112,6 +108,24 @@ PressureMapSummary summarize_garment_pressure_map(const Garment& garment,
   int undefined = 0;
   for (size_t p = 0; p < wear.size(); ++p) {
     if (wear[p]) collect_pressure_samples(garment.pieces[p], wear[p]->vertex_pressures, wear[p]->vertex_areas, samples, undefined);
+  }
+  return summarize_samples(std::move(samples), undefined);
+}
+
+PressureMapSummary summarize_region_pressure_map(const Garment& garment,
+                                                 const std::vector<std::optional<WearFigures>>& wear,
+                                                 const PressureRegion& region) {
+  if (wear.size() != garment.pieces.size())
+    throw Error(ErrorCode::internal, "summarize_region_pressure_map: one figure per piece expected", "report this as a bug");
+  const auto in_region = region_vertices(garment, region);
+  std::vector<std::pair<double, double>> samples;
+  int undefined = 0;
+  for (size_t p = 0; p < wear.size(); ++p) {
+    if (wear[p])
+      collect_pressure_samples(garment.pieces[p], wear[p]->vertex_pressures, wear[p]->vertex_areas, samples, undefined,
+                               &in_region[p]);
+    else
+      for (std::uint8_t in : in_region[p]) undefined += in;
   }
   return summarize_samples(std::move(samples), undefined);
 }

@@ -19,7 +19,8 @@ std::string pct(double v) {
 
 }  // namespace
 
-std::string compare_markdown(const std::vector<ComparePiece>& pieces, const Material& material) {
+std::string compare_markdown(const std::vector<ComparePiece>& pieces, const Material& material,
+                             const std::vector<CompareRegion>& regions) {
   std::string out = "# Patterns compared\n\n";
   out += "What each flat pattern gives when worn on the 3D mesh: strain per bar = 3D length / flat length - 1; ";
   out += "E_P = mean |p - p0| over the pressure anchors (paper eq. 21) under the ";
@@ -31,6 +32,20 @@ std::string compare_markdown(const std::vector<ComparePiece>& pieces, const Mate
   out += "piece has none). The pressure map is that model at every vertex off the openings: its area-weighted ";
   out += "median, and in brackets the 5 % and 95 % quantiles. \"ours\" is flatten.lengths; its seconds are the ";
   out += "flattening's only.\n";
+  if (!regions.empty()) {
+    out += "\n## Pressure regions\n\n";
+    out += "The mean pressure each region asks, and what each method's patterns give over it (area-weighted, off the ";
+    out += "openings, every piece it spans at once).\n\n";
+    out += "| region | asked (Pa) | method | mean (Pa) | median (5 % to 95 %), Pa | area pulling away |\n";
+    out += "|---|---|---|---|---|---|\n";
+    for (const auto& region : regions)
+      for (const auto& [method, map] : region.methods)
+        out += "| " + region.name + " | " + g4(region.asked) + " | " + method + " | " +
+               (map.vertices > 0 ? g4(map.mean) + " | " + g4(map.median) + " (" + g4(map.p05) + " to " + g4(map.p95) +
+                                       ") | " + pct(map.negative_area_fraction)
+                                 : std::string("- | - | -")) +
+               " |\n";
+  }
   for (const auto& piece : pieces) {
     out += "\n## " + piece.piece + "\n\n";
     out += "| method | E_P (Pa) | pressure median (5 % to 95 %), Pa | strain min | strain mean | strain max | bars in compression | E_L | flipped | boundary crossings | seconds |\n";

@@ -47,6 +47,28 @@ struct DrawnFace {
 
 }  // namespace
 
+std::vector<MapOutline::Segment> level_segments(const TriangleMesh& mesh, const std::vector<double>& values, double level) {
+  if (static_cast<int>(values.size()) != mesh.vertex_count())
+    throw Error(ErrorCode::internal, "level_segments: one value per vertex expected", "report this as a bug");
+  std::vector<MapOutline::Segment> out;
+  for (const auto& t : mesh.triangles) {
+    std::array<Vec3, 2> ends;
+    int found = 0;
+    for (int c = 0; c < 3 && found < 2; ++c) {
+      const int i = t[c], j = t[(c + 1) % 3];
+      const bool above_i = values[i] >= level, above_j = values[j] >= level;
+      if (above_i == above_j) continue;
+      const double s = (level - values[i]) / (values[j] - values[i]);
+      ends[found++] = mesh.positions[i] + s * (mesh.positions[j] - mesh.positions[i]);
+    }
+    if (found < 2) continue;
+    const Vec3 n = (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
+    if (!(n.norm() > 0) || !ends[0].allFinite() || !ends[1].allFinite()) continue;
+    out.push_back({ends[0], ends[1], n.normalized()});
+  }
+  return out;
+}
+
 std::vector<MapView> map_views(const Vec3& given_up) {
   const Vec3 up = given_up.normalized();
   // The axis least aligned with up, z first on a tie, made perpendicular to it.
@@ -154,6 +176,21 @@ std::string garment_map_svg(const Garment& garment, const std::vector<const std:
       drawn += "<polygon points=\"" + num(d.corners[0].x()) + "," + num(d.corners[0].y()) + " " +
                num(d.corners[1].x()) + "," + num(d.corners[1].y()) + " " + num(d.corners[2].x()) + "," +
                num(d.corners[2].y()) + "\" class=\"c" + std::to_string(at->second) + "\"/>\n";
+    }
+    for (const MapOutline& o : options.outlines) {
+      std::string path;
+      for (const auto& seg : o.segments) {
+        if (!(seg.normal.dot(w) > 0)) continue;
+        const auto page = [&](const Vec3& q) {
+          return Vec2(view_x[k] + (r.dot(q) - left[k]) * scale, top + (high - up.dot(q)) * scale);
+        };
+        const Vec2 a = page(seg.a), b = page(seg.b);
+        path += "M" + num(a.x()) + " " + num(a.y()) + "L" + num(b.x()) + " " + num(b.y());
+      }
+      if (path.empty()) continue;
+      drawn += "<path class=\"outline\" d=\"" + path +
+               "\" fill=\"none\" stroke=\"black\" stroke-width=\"0.3\" stroke-dasharray=\"1 0.6\"><title>" +
+               xml_escape(o.label) + "</title></path>\n";
     }
     for (const MapMarker& m : options.markers) {
       // Facing the viewer by more than a glance: at the silhouette (a normal about 80 degrees

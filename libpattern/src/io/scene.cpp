@@ -14,8 +14,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const std::vector<std::string>& scene_structural_keys() {
-  static const std::vector<std::string> keys{"version", "units", "up",        "pieces", "seams", "bands",
-                                             "anchors", "material", "baselines", "output"};
+  static const std::vector<std::string> keys{"version",  "units",           "up",       "pieces",
+                                             "seams",    "bands",           "anchors",  "pressure_regions",
+                                             "material", "baselines",       "output"};
   return keys;
 }
 
@@ -81,6 +82,17 @@ Vec3 parse_up(const json& value) {
   const double largest = d.cwiseAbs().maxCoeff();
   if (!(largest > 0)) fail("up", "is " + value.dump() + ", a direction of length 0", hint);
   return (d / largest).normalized();
+}
+
+// `object`'s "pressure" in its "unit" (Pa by default, or mmHg), in Pa.
+double get_pressure(const json& object, const std::string& where) {
+  PressureUnit unit = PressureUnit::pa;
+  if (object.contains("unit")) {
+    const auto u = parse_pressure_unit(get_string(object["unit"], where + ".unit"));
+    if (!u) fail(where + ".unit", "is " + object["unit"].dump() + ", not Pa or mmHg", "1 mmHg = 133.322 Pa");
+    unit = *u;
+  }
+  return get_number(object["pressure"], where + ".pressure", 0.0, to_string(unit).data()) * pascals_per(unit);
 }
 
 Vec3 get_point(const json& value, const std::string& key, double scale) {
@@ -345,14 +357,8 @@ Scene parse_scene(const json& j, const fs::path& base_dir, const fs::path& file)
         fail(where, has_p ? "gives both pressure and strain" : "gives neither pressure nor strain",
              "an anchor prescribes one of them");
       if (has_p) {
-        PressureUnit unit = PressureUnit::pa;
-        if (a.contains("unit")) {
-          const auto u = parse_pressure_unit(get_string(a["unit"], where + ".unit"));
-          if (!u) fail(where + ".unit", "is " + a["unit"].dump() + ", not Pa or mmHg", "1 mmHg = 133.322 Pa");
-          unit = *u;
-        }
         spec.target = AnchorTarget::pressure;
-        spec.value = get_number(a["pressure"], where + ".pressure", 0.0, to_string(unit).data()) * pascals_per(unit);
+        spec.value = get_pressure(a, where);
       } else {
         if (a.contains("unit")) fail(where + ".unit", "is given with a strain", "a strain has no unit; drop \"unit\"");
         spec.target = AnchorTarget::strain;
@@ -363,6 +369,62 @@ Scene parse_scene(const json& j, const fs::path& base_dir, const fs::path& file)
         check_piece(*spec.piece, where + ".piece");
       }
       scene.anchors.push_back(std::move(spec));
+    }
+  }
+
+  if (j.contains("pressure_regions")) {
+    const auto& regions = j["pressure_regions"];
+    const char* example = "give [{\"name\": \"calf\", \"heights\": [from, to], \"pressure\": 20, \"unit\": \"mmHg\"}] "
+                          "or [{\"name\": \"scar\", \"point\": [x, y, z], \"radius\": r, \"pressure\": 3000}]";
+    if (!regions.is_array()) fail("pressure_regions", "must be a list", example);
+    for (size_t i = 0; i < regions.size(); ++i) {
+      const std::string where = "pressure_regions[" + std::to_string(i) + "]";
+      const auto& r = regions[i];
+      if (!r.is_object()) fail(where, "is " + type_of(r) + ", not an object", example);
+      refuse_unknown(r, where, {"name", "heights", "point", "radius", "pressure", "unit", "evenness"});
+      PressureRegion region;
+      region.name = get_string(require(r, "name", where, "name the region, e.g. \"calf\": the report and warnings use it"),
+                               where + ".name");
+      if (region.name.empty()) fail(where + ".name", "is empty", "name the region, e.g. \"calf\"");
+      for (const auto& other : scene.pressure_regions)
+        if (other.name == region.name)
+          fail(where + ".name", "\"" + region.name + "\" is used by two pressure regions", "give each region its own name");
+      const bool band = r.contains("heights"), ball = r.contains("point") || r.contains("radius");
+      if (band == ball)
+        fail(where, band ? "gives both heights and a point or radius" : "gives neither heights nor a point and radius",
+             "a region is a band between two heights along \"up\" ({\"heights\": [from, to]}) or a ball "
+             "({\"point\": [x, y, z], \"radius\": r}), in the scene's units");
+      if (band) {
+        const auto& h = r["heights"];
+        const char* hint = "give [from, to]: heights along the scene's \"up\" (the mesh coordinates' p . up), in the "
+                           "scene's units, from below to above";
+        if (!h.is_array() || h.size() != 2) fail(where + ".heights", "is " + h.dump() + ", not a pair [from, to]", hint);
+        double v[2];
+        for (int k = 0; k < 2; ++k) {
+          const std::string key = where + ".heights[" + std::to_string(k) + "]";
+          if (!h[k].is_number() || !std::isfinite(h[k].get<double>()))
+            fail(key, "is " + h[k].dump() + ", not a finite number", hint);
+          v[k] = h[k].get<double>() * scale;
+        }
+        if (!(v[0] < v[1])) fail(where + ".heights", "is " + h.dump() + ": from must be below to", hint);
+        region.shape = RegionShape::band;
+        region.up = scene.up;
+        region.from = v[0];
+        region.to = v[1];
+      } else {
+        region.shape = RegionShape::ball;
+        region.center = get_point(require(r, "point", where, "give the ball's centre [x, y, z] in the scene's units"),
+                                  where + ".point", scale);
+        region.radius = get_number(require(r, "radius", where, "give the ball's radius in the scene's units"),
+                                   where + ".radius", 0.0, "the scene's units") * scale;
+        if (!(region.radius > 0)) fail(where + ".radius", "is 0", "give a radius > 0 in the scene's units");
+      }
+      require(r, "pressure", where, "give the mean pressure asked over the region, in Pa or with \"unit\": \"mmHg\"");
+      region.value = get_pressure(r, where);
+      if (r.contains("evenness"))
+        region.evenness = get_number(r["evenness"], where + ".evenness", 0.0,
+                                     "evenness (0: the mean only; 1: every vertex asked as much as the mean)");
+      scene.pressure_regions.push_back(std::move(region));
     }
   }
 

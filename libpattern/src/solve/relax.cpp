@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -13,6 +14,7 @@
 #include "pattern/format.h"
 #include "pattern/solve/area_stretch_bound.h"
 #include "pattern/solve/cetm.h"
+#include "pattern/solve/low_rank_update.h"
 #include "solve/relax_default.h"
 #include "solve/restore_flatness.h"
 
@@ -59,6 +61,14 @@ void solve_paper(const RelaxModel& model, const RelaxOptions& options, const Dea
         }
       }
     }
+    for (const auto& r : model.regions) {
+      double c = 0;
+      for (const auto& [b, v] : r.pressure_coeffs) c += model.sewn[b] ? 0.0 : v;
+      if (r.has_row && c > 0 && r.value > 0) {
+        sum += r.value / c;
+        ++count;
+      }
+    }
     if (count > 0 && sum > 0) eps0 = sum / count;
   }
   if (!(eps0 > 0) || !std::isfinite(eps0)) eps0 = 0.05;
@@ -75,10 +85,36 @@ void solve_paper(const RelaxModel& model, const RelaxOptions& options, const Dea
     }
     const RowEvaluation ev = evaluate_rows(model, x, RelaxVariables::root);
     const Vec wr = ev.weight.cwiseProduct(ev.residual);
-    const SpMat n = weighted_normal_matrix(ev.jacobian, ev.weight);
     const Vec rhs = -(SpMat(ev.jacobian.transpose()) * ev.weight.cwiseProduct(wr));
-    cholesky.factorize(n, "paper-mode normal equations (eq. 20)");
-    const Vec delta = cholesky.solve(rhs);
+    // A region's mean row is dense: its outer product joins by Woodbury (low_rank_update.h),
+    // the normal matrix holding the other rows (the damping rows keep it positive definite).
+    std::vector<int> dense;
+    std::vector<std::uint8_t> is_dense(ev.kinds.size(), 0);
+    for (size_t i = 0; i < ev.kinds.size(); ++i)
+      if (ev.kinds[i] == RowKind::region_pressure && model.linear_rows[ev.where[i]].node < 0) {
+        dense.push_back(static_cast<int>(i));
+        is_dense[i] = 1;
+      }
+    if (dense.empty()) {
+      cholesky.factorize(weighted_normal_matrix(ev.jacobian, ev.weight), "paper-mode normal equations (eq. 20)");
+    } else {
+      // The dense rows' entries removed, not zeroed: a zero kept in the pattern would keep the
+      // dense block in the product's.
+      SpMat sparse_rows = ev.jacobian;
+      sparse_rows.prune([&](Eigen::Index r, Eigen::Index, double) { return !is_dense[static_cast<size_t>(r)]; });
+      cholesky.factorize(weighted_normal_matrix(sparse_rows, ev.weight), "paper-mode normal equations (eq. 20)");
+    }
+    LowRankUpdate dense_rows;
+    if (!dense.empty()) {
+      const SpMat jt = ev.jacobian.transpose();
+      Eigen::MatrixXd u(nb, static_cast<int>(dense.size()));
+      for (size_t j = 0; j < dense.size(); ++j) u.col(static_cast<int>(j)) = Vec(jt.col(dense[j])) * ev.weight[dense[j]];
+      if (!dense_rows.prepare(u, [&](const Vec& v) { return cholesky.solve(v); }))
+        throw Error(ErrorCode::solver_failed,
+                    "paper-mode normal equations (eq. 20) with the pressure regions' mean rows are not positive definite",
+                    "check the regions' pressures are finite, or solve in default mode");
+    }
+    const Vec delta = dense_rows.correct(cholesky.solve(rhs));
     RelaxIteration rec;
     rec.residual_norm2 = wr.squaredNorm();
     rec.delta_norm2 = delta.squaredNorm();
@@ -433,11 +469,41 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       const double mean_p0 = p0_sum[p] / ep_count[p];
       if (mean_p0 > 0) mt.E_P_relative = *mt.E_P / mean_p0;
     }
+  // Pressure regions: the mean the solve gives.
+  for (const auto& info : model.regions) {
+    const PressureRegion& region = garment.pressure_regions[info.region];
+    RegionResult rr;
+    rr.index = info.region;
+    rr.name = region.name;
+    rr.value = info.value;
+    rr.nodes = info.nodes;
+    rr.undefined_nodes = info.undefined_nodes;
+    rr.area = info.area;
+    if (info.has_row) {
+      double p = 0;
+      for (const auto& [b, c] : info.pressure_coeffs) p += c * eps[b];
+      if (std::isfinite(p)) rr.achieved = p;
+      // With evenness the mean is traded for an even spread on purpose: only a miss beyond that
+      // trade (2 %: the graduated liner's is 0.4 to 0.8 %) is worth a warning.
+      const double allowed = region.evenness > 0 ? 2e-2 : 1e-3;
+      if (std::isfinite(p) && std::abs(p - info.value) > allowed * std::max(std::abs(info.value), 1e-9) &&
+          options.mode == RelaxMode::standard)
+        result.diagnoses.push_back(
+            {"region_not_reached", -1, -1, -1,
+             "pressure region '" + region.name + "': asks a mean of " + format_number(info.value) + " Pa, the solve gives " +
+                 format_number(p) + " Pa, its best compromise with balance" +
+                 (region.evenness > 0 ? std::string(" and evenness") : std::string()) +
+                 " (tension cannot press into a hollow: see the region's share pulling away)",
+             info.region});
+    }
+    result.regions.push_back(std::move(rr));
+  }
   // Where tension alone cannot balance: the nodes with the largest equilibrium residual.
   if (options.mode == RelaxMode::standard) {
     double pscale = 0;
     for (const auto& a : model.anchors)
       if (a.target == AnchorTarget::pressure) pscale = std::max(pscale, std::abs(a.value));
+    for (const auto& r : model.regions) pscale = std::max(pscale, std::abs(r.value));
     std::vector<std::pair<double, int>> worst;
     for (size_t i = 0; i < model.nodes.size(); ++i) {
       double sq = 0;

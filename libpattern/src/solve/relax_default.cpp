@@ -16,6 +16,7 @@
 #include "pattern/solve/cetm.h"
 #include "pattern/solve/dependent_rows.h"
 #include "pattern/solve/held_set_cholesky.h"
+#include "pattern/solve/low_rank_update.h"
 
 namespace pattern::relax_detail {
 namespace {
@@ -133,11 +134,11 @@ struct Step {
   bool pen = false;  // a penalty-phase iteration
   Vec grad;
   Vec lambda;  // the multipliers of the working set's rows
-  SpMat hl;    // the Lagrangian's Hessian, damped
+  SpMat hl;    // the Lagrangian's Hessian, damped, without the dense rows' u u' (hl_times adds it)
   double gscale = 0;
   double rho = 0;
   SpMat gtg;  // G^T G
-  SpMat m0;   // hl + rho G^T G
+  SpMat m0;   // hl + rho G^T G, without u u' (solve_free adds it)
   SpMat gt;
   // The last step's multipliers of the working set's rows, and the flatness rows' curvature
   // they weight (linearise; not in the penalty phase).
@@ -221,6 +222,8 @@ class DefaultSolve {
   Step linearise(int it);
   void assemble(Step& s, double negative_kept);
   Vec solve_free(const Vec& v);
+  // H_L v, the dense rows' term u u' v included (s.hl holds the sparse rows' part).
+  Vec hl_times(const Step& s, const Vec& v) const;
   bool schur_cg(const Step& s, const Vec& rhs, Vec& x, const std::vector<std::uint8_t>& dropped);
   int schur_solve(const Step& s, const Vec& rhs, Vec& x);
   bool solve_with_held(Step& s);
@@ -273,6 +276,12 @@ class DefaultSolve {
   Vec w2;
   SpMat h;
   Vec hdiag;
+  // The dense rows' part of the Hessian, h_dense = u u': a pressure region's mean row has a
+  // coefficient on every bar of the region, and its outer product in h would be a dense block
+  // (on the graduated liner, 74 iterations took 475 s so). h holds the sparse rows only, and
+  // solve_free applies the rank-k term by Woodbury's identity.
+  Eigen::MatrixXd u;
+  LowRankUpdate dense_rows;  // for the last prepare: u with the held rows zeroed
   double scale = 0;
   double ridge = 0;
   Vec start_eps;
@@ -389,7 +398,7 @@ bool DefaultSolve::set_start(bool cap_start, const Vec& given_start) {
                                   " of a sewn bar; sewn bars stay unstretched (Assumption 5)");
       eps[b] = 0;
     }
-  // Start: the uniform strain that meets the pressure anchors on average (0 without anchors).
+  // Start: the uniform strain that meets the pressure anchors and regions on average (0 without).
   double sum = 0;
   int count = 0;
   for (const auto& an : model.anchors)
@@ -403,6 +412,14 @@ bool DefaultSolve::set_start(bool cap_start, const Vec& given_start) {
         ++count;
       }
     }
+  for (const auto& r : model.regions) {
+    double c = 0;
+    for (const auto& [b, v] : r.pressure_coeffs) c += model.sewn[b] ? 0.0 : v;
+    if (r.has_row && c > 0 && r.value > 0 && r.value / c < 2.0) {
+      sum += r.value / c;
+      ++count;
+    }
+  }
   double start_strain = count > 0 ? sum / count : 0.0;
   if (cap_start) {
     const double cap = largest_start_keeping_triangles(model, fixed, eps);
@@ -428,13 +445,25 @@ bool DefaultSolve::set_start(bool cap_start, const Vec& given_start) {
 }
 
 void DefaultSolve::set_objective() {
-  // Objective rows: equilibrium and pressure.
-  std::vector<Eigen::Triplet<double>> at;
-  std::vector<double> target, weight;
+  // Objective rows: equilibrium and pressure; a region's mean row is dense (u).
+  std::vector<Eigen::Triplet<double>> at, at_sparse;
+  std::vector<double> target, weight, weight_sparse;
+  std::vector<int> dense;
+  std::vector<const std::vector<std::pair<int, double>>*> dense_coeffs;
   for (const auto& row : model.linear_rows) {
     if (row.kind == RowKind::strain_anchor) continue;
     const int r = static_cast<int>(target.size());
-    for (const auto& [b, c] : row.coeffs) at.emplace_back(r, b, c);
+    const bool is_dense = row.kind == RowKind::region_pressure && row.node < 0;
+    const int rs = static_cast<int>(weight_sparse.size());
+    for (const auto& [b, c] : row.coeffs) {
+      at.emplace_back(r, b, c);
+      if (!is_dense) at_sparse.emplace_back(rs, b, c);
+    }
+    if (is_dense) {
+      dense.push_back(r);
+      dense_coeffs.push_back(&row.coeffs);
+    } else
+      weight_sparse.push_back(row.weight);
     target.push_back(row.target);
     weight.push_back(row.weight);
   }
@@ -442,9 +471,20 @@ void DefaultSolve::set_objective() {
   a.setFromTriplets(at.begin(), at.end());
   t = Eigen::Map<Vec>(target.data(), static_cast<int>(target.size()));
   w2 = Eigen::Map<Vec>(weight.data(), static_cast<int>(weight.size())).cwiseAbs2();
-  h = SpMat(a.transpose()) * w2.asDiagonal() * a;
+  if (dense.empty()) {
+    h = SpMat(a.transpose()) * w2.asDiagonal() * a;
+    u.resize(nb, 0);
+  } else {
+    SpMat a_sparse(static_cast<int>(weight_sparse.size()), nb);
+    a_sparse.setFromTriplets(at_sparse.begin(), at_sparse.end());
+    const Vec ws2 = Eigen::Map<Vec>(weight_sparse.data(), static_cast<int>(weight_sparse.size())).cwiseAbs2();
+    h = SpMat(a_sparse.transpose()) * ws2.asDiagonal() * a_sparse;
+    u = Eigen::MatrixXd::Zero(nb, static_cast<int>(dense.size()));
+    for (size_t j = 0; j < dense.size(); ++j)
+      for (const auto& [b, c] : *dense_coeffs[j]) u(b, static_cast<int>(j)) += std::sqrt(w2[dense[j]]) * c;
+  }
   scale = 0;
-  for (int b = 0; b < nb; ++b) scale += h.coeff(b, b);
+  for (int b = 0; b < nb; ++b) scale += h.coeff(b, b) + u.row(b).squaredNorm();
   scale = scale > 0 ? scale / nb : 1.0;
   // No bias towards any particular strain: a vanishing ridge only keeps H positive definite;
   // directions that no row determines are held by the Levenberg-Marquardt damping, whose floor
@@ -459,6 +499,7 @@ void DefaultSolve::set_objective() {
   start_eps = eps;
   h.makeCompressed();
   hdiag = h.diagonal();
+  for (int b = 0; b < nb && u.cols() > 0; ++b) hdiag[b] += u.row(b).squaredNorm();
   a_t = a.transpose();
 }
 
@@ -469,7 +510,8 @@ void DefaultSolve::start_from_flat() {
   // Without pressure anchors (a free or sewn-rim piece that only has to be flattened), start
   // from the conformal projection. With anchors the penalty phase's path was measured to be
   // better (the projection's start put hundreds of bars on the bound on the FEA cylinders).
-  for (const auto& row : model.linear_rows) has_pressure_rows |= row.kind == RowKind::pressure;
+  for (const auto& row : model.linear_rows)
+    has_pressure_rows |= row.kind == RowKind::pressure || row.kind == RowKind::region_pressure;
   if (!has_pressure_rows && con.max_defect > 1e-4 && project_flat(eps, con)) {
     start_eps = eps;
     // A given start's bar on the bound (set_start) that the projection lifted is free again.
@@ -667,7 +709,16 @@ void DefaultSolve::assemble(Step& s, double negative_kept) {
 
 // With the current factorisation of M (held bars eliminated): v's held entries are ignored
 // and x's are zero (HeldSetCholesky::solve).
-Vec DefaultSolve::solve_free(const Vec& v) { return cholesky.solve(v); }
+// With dense rows, M = M_s + u u' and M_s is what the Cholesky holds (low_rank_update.h).
+Vec DefaultSolve::solve_free(const Vec& v) {
+  return dense_rows.correct(cholesky.solve(v));
+}
+
+Vec DefaultSolve::hl_times(const Step& s, const Vec& v) const {
+  Vec out = s.hl * v;
+  if (u.cols() > 0) out += u * (u.transpose() * v);
+  return out;
+}
 
 // (G M^-1 G') x = rhs by conjugate gradients, from x, over the rows not marked in `dropped`
 // (empty: all rows; the dropped rows' entries of x are set to zero): true where x ends finite
@@ -740,11 +791,17 @@ bool DefaultSolve::solve_with_held(Step& s) {
   for (int b = 0; b < nb; ++b) held_bars[b] = held(b);
   if (!cholesky.prepare(s.m0, held_bars)) return false;
   result.backend = cholesky.backend_name();
+  if (u.cols() > 0) {
+    Eigen::MatrixXd u_free = u;
+    for (int b = 0; b < nb; ++b)
+      if (held_bars[b]) u_free.row(b).setZero();
+    if (!dense_rows.prepare(u_free, [&](const Vec& v) { return cholesky.solve(v); })) return false;
+  }
   // Held bars move to their bound (or stay); the free ones see that move in grad and c.
   Vec fixed_step = Vec::Zero(nb);
   for (int b = 0; b < nb; ++b)
     if (at_bound[b]) fixed_step[b] = -eps[b];
-  const Vec grad_f = s.grad + s.hl * fixed_step;
+  const Vec grad_f = s.grad + hl_times(s, fixed_step);
   const Vec c_f = con.c + con.g * fixed_step;
   // delta_f = -M^-1 (grad + rho G' c + G' lambda), lambda from the Schur complement
   // (G M^-1 G') lambda = c - G M^-1 (grad + rho G' c) by conjugate gradients.
@@ -795,8 +852,8 @@ void DefaultSolve::solve_step(Step& s) {
       pivot_bounds(at_bound, [&](const std::vector<std::uint8_t>&, std::vector<int>& infeasible) {
         if (!solve_with_held(s)) return false;
         // The bounds' multipliers: the QP's stationarity on the held bars.
-        const Vec z = s.pen ? Vec(s.hl * s.delta + s.grad + s.rho * (s.gt * (con.c + con.g * s.delta)))
-                            : Vec(s.hl * s.delta + s.grad + s.gt * s.lambda);
+        const Vec z = s.pen ? Vec(hl_times(s, s.delta) + s.grad + s.rho * (s.gt * (con.c + con.g * s.delta)))
+                            : Vec(hl_times(s, s.delta) + s.grad + s.gt * s.lambda);
         for (int b = 0; b < nb; ++b)
           if (!fixed[b] && (at_bound[b] ? z[b] < -tol : past_bound(b))) infeasible.push_back(b);
         return true;

@@ -10,6 +10,7 @@
 #include "pattern/error.h"
 #include "pattern/mesh/geometry.h"
 #include "pattern/solve/pressure.h"
+#include "pattern/solve/pressure_regions.h"
 
 namespace pattern {
 namespace {
@@ -131,6 +132,7 @@ std::string_view to_string(RowKind kind) {
     case RowKind::equilibrium: return "equilibrium";
     case RowKind::pressure: return "pressure";
     case RowKind::strain_anchor: return "strain_anchor";
+    case RowKind::region_pressure: return "region_pressure";
     case RowKind::developability: return "developability";
     case RowKind::boundary_angle: return "boundary_angle";
     case RowKind::triangle: return "triangle";
@@ -358,6 +360,8 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
     total_vertices += piece.mesh.vertex_count();
     anchor_count += static_cast<int>(piece.anchors.size());
   }
+  // A pressure region weighs as one anchor: its row asks one figure, the region's mean.
+  anchor_count += static_cast<int>(garment.pressure_regions.size());
   m.anchor_weight = anchor_count > 0 ? static_cast<double>(total_vertices) / anchor_count : 1.0;
   for (int p = 0; p < np; ++p) {
     const Piece& piece = garment.pieces[p];
@@ -408,6 +412,72 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
       }
       m.anchors.push_back(std::move(info));
     }
+  }
+
+  // Pressure regions: the mean of the nodes' pressures over the region, each node weighted by
+  // the areas of its members the region holds (a sewn node's members all lie at one point), so
+  // that the row asks exactly the mean the pressure map measures over the region.
+  for (int r = 0; r < static_cast<int>(garment.pressure_regions.size()); ++r) {
+    const PressureRegion& region = garment.pressure_regions[r];
+    const auto in_region = region_vertices(garment, region);
+    std::vector<double> weight(nn, 0.0);
+    for (int p = 0; p < np; ++p)
+      for (int v = 0; v < garment.pieces[p].mesh.vertex_count(); ++v)
+        if (in_region[p][v] && m.node_of[p][v] >= 0) weight[m.node_of[p][v]] += geometry[p].vertex_areas[v];
+    RelaxModel::RegionInfo info;
+    info.region = r;
+    info.value = region.value;
+    std::vector<std::pair<int, double>> coeffs;
+    std::vector<std::pair<int, std::vector<std::pair<int, double>>>> held;  // (node, its pressure's coefficients)
+    for (int i = 0; i < nn; ++i) {
+      if (!(weight[i] > 0)) continue;
+      auto node_coeffs = pressure_coeffs_at(i, membrane ? std::vector<BarAt>{} : bars_at(i));
+      if (!node_coeffs) {
+        ++info.undefined_nodes;
+        continue;
+      }
+      ++info.nodes;
+      info.area += weight[i];
+      for (const auto& [bar, c] : *node_coeffs) coeffs.emplace_back(bar, weight[i] * c);
+      if (region.evenness > 0) held.emplace_back(i, std::move(*node_coeffs));
+    }
+    const std::string where = "pressure region '" + region.name + "'";
+    if (info.nodes == 0) {
+      info.has_row = false;
+      m.warnings.push_back(
+          info.undefined_nodes > 0
+              ? where + ": the pressure model is undefined at every vertex it holds (" +
+                    std::to_string(info.undefined_nodes) + "), so it is ignored" +
+                    (membrane ? std::string() : ": eq. 5 divides by the mean curvature, 0 there")
+              : where + ": it holds no vertex with area off the openings, so it is ignored");
+    } else {
+      for (auto& [bar, c] : coeffs) c /= info.area;
+      info.pressure_coeffs = merged(coeffs);
+      if (info.undefined_nodes > 0)
+        m.warnings.push_back(where + ": " + std::to_string(info.undefined_nodes) + " of its " +
+                             std::to_string(info.undefined_nodes + info.nodes) +
+                             " vertices are left out of its mean, where eq. 5 is undefined (mean curvature about 0)");
+      RelaxModel::LinearRow row;
+      row.kind = RowKind::region_pressure;
+      row.coeffs = info.pressure_coeffs;
+      row.target = region.value;
+      row.weight = m.anchor_weight;
+      row.region = r;
+      m.linear_rows.push_back(std::move(row));
+      // Evenness: every node asked the region's pressure, the squares of the weights summing to
+      // the mean row's times evenness^2, shared by area.
+      for (auto& [node, node_coeffs] : held) {
+        RelaxModel::LinearRow even;
+        even.kind = RowKind::region_pressure;
+        even.coeffs = std::move(node_coeffs);
+        even.target = region.value;
+        even.weight = m.anchor_weight * region.evenness * std::sqrt(weight[node] / info.area);
+        even.node = node;
+        even.region = r;
+        m.linear_rows.push_back(std::move(even));
+      }
+    }
+    m.regions.push_back(std::move(info));
   }
 
   // Angle rows, one per vertex with faces.

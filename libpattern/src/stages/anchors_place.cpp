@@ -1,9 +1,12 @@
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include "pattern/error.h"
 #include "pattern/format.h"
 #include "pattern/mesh/geometry.h"
+#include "pattern/solve/pressure_regions.h"
 #include "stages/stages.h"
 
 namespace pattern::stages {
@@ -23,7 +26,7 @@ class AnchorsPlaceStage final : public Stage {
  public:
   AnchorsPlaceStage() {
     info_.name = "anchors.place";
-    info_.summary = "snap each anchor of the scene to the nearest vertex of its piece";
+    info_.summary = "snap each anchor of the scene to the nearest vertex of its piece; check each pressure region holds vertices";
     info_.section = "anchoring";
     info_.options = {
         {.name = "max_distance",
@@ -37,14 +40,17 @@ class AnchorsPlaceStage final : public Stage {
   }
   const StageInfo& info() const override { return info_; }
 
-  // Always planned, so that solve.relax can need its fact; with no anchors it skips at run time.
+  // Always planned, so that solve.relax can need its fact; with no anchors and no pressure
+  // regions it skips at run time.
   void run(StageContext& ctx) const override {
     Garment& garment = ctx.garment;
-    if (ctx.scene.anchors.empty()) {
+    garment.pressure_regions.clear();
+    if (ctx.scene.anchors.empty() && ctx.scene.pressure_regions.empty()) {
       for (auto& piece : garment.pieces) piece.anchors.clear();
-      ctx.skip("the scene has no anchors: no pressure or strain rows");
+      ctx.skip("the scene has no anchors and no pressure regions: no pressure or strain rows");
       return;
     }
+    place_regions(ctx);
     std::vector<double> mean_edge(garment.pieces.size(), 0.0);
     for (size_t p = 0; p < garment.pieces.size(); ++p) {
       garment.pieces[p].anchors.clear();
@@ -105,6 +111,50 @@ class AnchorsPlaceStage final : public Stage {
   }
 
  private:
+  // Each pressure region must hold a vertex the pressure map counts (off the openings): an
+  // empty one would ask a mean over nothing.
+  static void place_regions(StageContext& ctx) {
+    Garment& garment = ctx.garment;
+    nlohmann::json regions = nlohmann::json::array();
+    for (size_t i = 0; i < ctx.scene.pressure_regions.size(); ++i) {
+      const PressureRegion& region = ctx.scene.pressure_regions[i];
+      const auto in_region = region_vertices(garment, region);
+      int vertices = 0;
+      nlohmann::json pieces = nlohmann::json::array();
+      for (size_t p = 0; p < garment.pieces.size(); ++p) {
+        int n = 0;
+        for (std::uint8_t in : in_region[p]) n += in;
+        if (n > 0) pieces.push_back(garment.pieces[p].name);
+        vertices += n;
+      }
+      if (vertices == 0) {
+        const std::string where = "pressure_regions[" + std::to_string(i) + "] ('" + region.name + "')";
+        if (region.shape == RegionShape::band) {
+          double lo = INFINITY, hi = -INFINITY;
+          for (const Piece& piece : garment.pieces)
+            for (const Vec3& x : piece.mesh.positions) {
+              lo = std::min(lo, x.dot(region.up));
+              hi = std::max(hi, x.dot(region.up));
+            }
+          throw Error(ErrorCode::bad_scene,
+                      where + ": no vertex of the garment off its openings lies between heights " + format_mm(region.from) +
+                          " and " + format_mm(region.to) + " along up; the garment spans " + format_mm(lo) + " to " +
+                          format_mm(hi),
+                      "heights are the mesh coordinates along the scene's \"up\", in the scene's units: move the band "
+                      "onto the garment, or widen it past an edge length");
+        }
+        throw Error(ErrorCode::bad_scene,
+                    where + ": no vertex of the garment off its openings lies within " + format_mm(region.radius) + " of " +
+                        format_point(region.center),
+                    "the point is in the scene's units: move the ball onto the garment, or give it a radius past an "
+                    "edge length");
+      }
+      garment.pressure_regions.push_back(region);
+      regions.push_back({{"name", region.name}, {"pressure_pa", region.value}, {"vertices", vertices}, {"pieces", pieces}});
+    }
+    if (!regions.empty()) ctx.record.figures["pressure_regions"] = regions;
+  }
+
   StageInfo info_;
 };
 

@@ -67,6 +67,31 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
       options.markers.push_back({piece.mesh.positions[a.vertex], normals[a.vertex], text});
     }
   }
+  // Each pressure region's edge, with what it asked and what the patterns give over it.
+  for (const PressureRegion& region : garment.pressure_regions) {
+    const PressureMapSummary map = summarize_region_pressure_map(garment, wear, region);
+    char text[200];
+    if (map.vertices > 0)
+      std::snprintf(text, sizeof text, "region %s: asked a mean of %.4g Pa, the patterns give %.4g Pa (%.4g to %.4g Pa over 90 %% of it)",
+                    region.name.c_str(), region.value, map.mean, map.p05, map.p95);
+    else
+      std::snprintf(text, sizeof text, "region %s: asked a mean of %.4g Pa", region.name.c_str(), region.value);
+    MapOutline outline{{}, text};
+    for (int p = 0; p < np; ++p) {
+      if (!wear[p]) continue;
+      const TriangleMesh& mesh = garment.pieces[p].mesh;
+      std::vector<double> field(mesh.vertex_count());
+      if (region.shape == RegionShape::band) {
+        for (int v = 0; v < mesh.vertex_count(); ++v) field[v] = mesh.positions[v].dot(region.up);
+        for (const double level : {region.from, region.to})
+          for (const auto& seg : level_segments(mesh, field, level)) outline.segments.push_back(seg);
+      } else {
+        for (int v = 0; v < mesh.vertex_count(); ++v) field[v] = (mesh.positions[v] - region.center).norm();
+        for (const auto& seg : level_segments(mesh, field, region.radius)) outline.segments.push_back(seg);
+      }
+    }
+    options.outlines.push_back(std::move(outline));
+  }
   options.title = "Pressure on the body under the patterns as cut (" +
                   std::string(garment.material.pressure_model == PressureModel::membrane ? "membrane model" : "eq. 5") +
                   ")";
@@ -82,6 +107,7 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
   options.hi = strain_range.second;
   options.also_unit.clear();
   options.markers.clear();
+  options.outlines.clear();
   write("strain_map.svg", garment_map_svg(garment, strains, options));
 }
 
@@ -141,6 +167,25 @@ class IoExportStage final : public Stage {
     // rest one colour.
     const PressureMapSummary garment_map = summarize_garment_pressure_map(garment, our_wear);
     ctx.record.figures["pressure_map"] = to_json(garment_map);
+    // Each pressure region's mean as the patterns give it (what the solve's region row asked),
+    // and as the baselines' give it, for compare.md.
+    std::vector<CompareRegion> compare_regions;
+    if (!garment.pressure_regions.empty()) {
+      nlohmann::json regions = nlohmann::json::array();
+      for (const PressureRegion& region : garment.pressure_regions) {
+        CompareRegion cmp{region.name, region.value, {}};
+        cmp.methods.emplace_back("ours", summarize_region_pressure_map(garment, our_wear, region));
+        for (const auto& [name, wear] : baseline_wear)
+          cmp.methods.emplace_back(name, summarize_region_pressure_map(garment, wear, region));
+        nlohmann::json entry = to_json(cmp.methods.front().second);
+        entry["name"] = region.name;
+        entry["asked_pa"] = region.value;
+        entry["asked_mmhg"] = region.value / pascal_per_mmhg;
+        regions.push_back(std::move(entry));
+        compare_regions.push_back(std::move(cmp));
+      }
+      ctx.record.figures["pressure_regions"] = regions;
+    }
     const std::pair<double, double> pressure_range =
         garment_map.vertices > 0 ? std::pair(std::min(0.0, garment_map.p05), std::max(0.0, garment_map.p95))
                                  : std::pair(0.0, 0.0);
@@ -236,7 +281,7 @@ class IoExportStage final : public Stage {
       dxf.outline = outline;
       write("pattern.dxf", pattern_dxf(garment, dxf_pieces, dxf));
     }
-    if (!comparisons.empty()) write("compare.md", compare_markdown(comparisons, garment.material));
+    if (!comparisons.empty()) write("compare.md", compare_markdown(comparisons, garment.material, compare_regions));
     ctx.record.figures["files"] = written;
   }
 

@@ -178,6 +178,7 @@ class SolveRelaxStage final : public Stage {
     for (const RelaxDiagnosis& d : r.diagnoses) {
       std::string piece = d.piece >= 0 ? ctx.garment.pieces[d.piece].name : std::string();
       diagnoses.push_back({{"kind", d.kind}, {"piece", piece}, {"vertex", d.vertex}, {"anchor", d.anchor}, {"message", d.message}});
+      if (d.region >= 0) diagnoses.back()["region"] = ctx.garment.pressure_regions[d.region].name;
       ctx.warn(d.message);
     }
     ctx.record.figures = {
@@ -210,6 +211,17 @@ class SolveRelaxStage final : public Stage {
         {"history", history},
         {"diagnoses", diagnoses},
     };
+    if (!r.regions.empty()) {
+      nlohmann::json regions = nlohmann::json::array();
+      for (const RegionResult& rr : r.regions)
+        regions.push_back({{"name", rr.name},
+                           {"asked_pa", rr.value},
+                           {"achieved_pa", optional_number(rr.achieved)},
+                           {"nodes", rr.nodes},
+                           {"undefined_nodes", rr.undefined_nodes},
+                           {"area_mm2", rr.area}});
+      ctx.record.figures["pressure_regions"] = regions;
+    }
     for (const std::string& w : r.warnings) ctx.warn(w);
     if (r.stalled)
       ctx.warn("solve.relax stalled after " + std::to_string(r.iterations) +

@@ -90,4 +90,12 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
 PressureMapSummary summarize_garment_pressure_map(const Garment& garment,
                                                   const std::vector<std::optional<WearFigures>>& wear);
 
+// The map's summary over the vertices a pressure region holds (region_vertices), every piece
+// at once as summarize_garment_pressure_map: its `mean` is the area-weighted mean pressure the
+// region asks of the solve, measured on the patterns as cut. A region's vertex on a piece
+// without figures counts as undefined.
+PressureMapSummary summarize_region_pressure_map(const Garment& garment,
+                                                 const std::vector<std::optional<WearFigures>>& wear,
+                                                 const PressureRegion& region);
+
 }  // namespace pattern

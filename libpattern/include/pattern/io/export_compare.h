@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pattern/flatten/wear.h"
@@ -25,7 +26,16 @@ struct ComparePiece {
   std::vector<CompareRow> rows;
 };
 
-// The Markdown text of compare.md. `material` says which pressure model E_P used.
-std::string compare_markdown(const std::vector<ComparePiece>& pieces, const Material& material);
+// A pressure region's map as each method's patterns give it (summarize_region_pressure_map).
+struct CompareRegion {
+  std::string name;
+  double asked = 0.0;  // Pa
+  std::vector<std::pair<std::string, PressureMapSummary>> methods;  // "ours" first
+};
+
+// The Markdown text of compare.md. `material` says which pressure model E_P used. With
+// `regions`, a table of them leads: the mean each asks against each method's.
+std::string compare_markdown(const std::vector<ComparePiece>& pieces, const Material& material,
+                             const std::vector<CompareRegion>& regions = {});
 
 }  // namespace pattern

@@ -27,6 +27,23 @@ struct MapMarker {
   std::string label;
 };
 
+// A line to draw over the faces (a pressure region's edge): 3D segments, each drawn in the views
+// its face faces (normal . view direction > 0), dashed, with `label` as its tooltip.
+struct MapOutline {
+  struct Segment {
+    Vec3 a, b;
+    Vec3 normal;  // unit, outward: the face's it crosses
+  };
+  std::vector<Segment> segments;
+  std::string label;
+};
+
+// The segments where `values` (#V, one per vertex of `mesh`) crosses `level` inside the faces of
+// `mesh`: a face whose corners lie on both sides gets the segment between the two points on its
+// edges where the linear interpolation meets the level (a corner exactly at the level counts
+// above it, so that no segment is drawn twice).
+std::vector<MapOutline::Segment> level_segments(const TriangleMesh& mesh, const std::vector<double>& values, double level);
+
 struct MapSvgOptions {
   Vec3 up = Vec3::UnitZ();  // unit length: the scene's up
   std::string title;        // the picture's title, above the views
@@ -39,6 +56,7 @@ struct MapSvgOptions {
   int decimals = 1;  // of the legend's numbers
   double view_height = 120.0;  // mm
   std::vector<MapMarker> markers;
+  std::vector<MapOutline> outlines;
 };
 
 struct MapView {

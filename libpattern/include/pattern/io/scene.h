@@ -55,6 +55,8 @@ struct Scene {
   std::vector<SeamSpec> seams;  // when seam_mode == listed
   std::vector<BandSpec> bands;  // free openings sewn to elastic bands, by seams.tag
   std::vector<AnchorSpec> anchors;
+  // Mean pressures asked over a band or a ball, in mm and Pa; a band's `up` is the scene's.
+  std::vector<PressureRegion> pressure_regions;
   Material material;
   std::vector<std::string> baselines;  // "lscm", "arap", "shrink"
   std::filesystem::path output;        // absolute

@@ -150,12 +150,25 @@ struct PieceRelaxResult {
   std::vector<AnchorResult> anchors;
 };
 
+// A pressure region (Garment::pressure_regions) as solved.
+struct RegionResult {
+  int index = -1;  // into Garment::pressure_regions
+  std::string name;
+  double value = 0;                // Pa asked, the region's mean
+  std::optional<double> achieved;  // Pa, the mean under the solve's strains; absent if undefined
+  int nodes = 0;                   // the nodes the mean is over (a sewn node once)
+  int undefined_nodes = 0;         // left out, where eq. 5 is undefined
+  double area = 0;                 // mm^2
+};
+
 // Where no tensile solution exists, or an anchor cannot be honoured.
 struct RelaxDiagnosis {
-  // "undefined_pressure", "pressure_not_reached", "concave_anchor", "needs_compression", "needs_cut"
+  // "undefined_pressure", "pressure_not_reached", "concave_anchor", "region_not_reached",
+  // "needs_compression", "needs_cut"
   std::string kind;
   int piece = -1, vertex = -1, anchor = -1;
   std::string message;
+  int region = -1;  // region_not_reached: into Garment::pressure_regions
 };
 
 struct RelaxResult {
@@ -201,6 +214,7 @@ struct RelaxResult {
   std::string backend;  // which sparse Cholesky ran
   std::vector<std::string> warnings;
   std::vector<RelaxDiagnosis> diagnoses;
+  std::vector<RegionResult> regions;  // one per Garment::pressure_regions
 };
 
 // Solves the whole garment at once (sewn nodes couple pieces). Throws Error(bad_mesh) or

@@ -31,6 +31,7 @@ enum class RowKind {
   equilibrium,     // eq. 12-13 (and eq. 6 at sewn nodes): a tangent component of the net bar force
   pressure,        // eq. 14: pressure at a pressure anchor minus its target
   strain_anchor,   // eps of a bar at a strain anchor minus its target
+  region_pressure, // the area-weighted mean pressure over a pressure region minus its target
   developability,  // eq. 15: angle sum of relaxed lengths minus 2 pi at an interior vertex
   boundary_angle,  // eq. 8 violated: angle sum minus (2 pi - margin) at a boundary vertex (active set)
   triangle,        // eq. 16: l0_i + l0_j - l0_k - margin * l0_k for the longest side k (active set)
@@ -88,6 +89,7 @@ struct RelaxModel {
     double weight = 1.0;
     int node = -1;
     int anchor_piece = -1, anchor_index = -1;  // for anchor rows
+    int region = -1;                           // for region rows: into Garment::pressure_regions
   };
   std::vector<LinearRow> linear_rows;
   // Unit-weight (paper eq. 22) equilibrium coefficients, for E_F in every mode: 2 per node.
@@ -109,11 +111,21 @@ struct RelaxModel {
     std::vector<std::pair<int, double>> pressure_coeffs;  // p = sum coeff * eps (model's pressure)
   };
   std::vector<AnchorInfo> anchors;
+  struct RegionInfo {
+    int region = -1;     // into Garment::pressure_regions
+    double value = 0.0;  // Pa asked
+    bool has_row = true; // false where the model is undefined at every vertex it holds
+    int nodes = 0;       // the nodes its mean is over
+    int undefined_nodes = 0;  // the nodes it holds where the model is undefined (eq. 5 at kappa_H ~ 0)
+    double area = 0.0;   // mm^2, the areas its mean is weighted by
+    std::vector<std::pair<int, double>> pressure_coeffs;  // mean pressure = sum coeff * eps
+  };
+  std::vector<RegionInfo> regions;  // one per Garment::pressure_regions, in order
   // With RelaxModelOptions::node_pressures, #nodes: the node's pressure under the model as
   // (bar, coefficient) on the strains, as an anchor's; nullopt where the model is undefined
   // there (eq. 5 at kappa_H about 0, or a node without area). Empty otherwise.
   std::vector<std::optional<std::vector<std::pair<int, double>>>> node_pressure_coeffs;
-  double anchor_weight = 1.0;        // N_v(M) / N_v(Gamma)
+  double anchor_weight = 1.0;        // N_v(M) / N_v(Gamma), each pressure region counted as one anchor
   double developability_weight = 5.0;
   double triangle_margin = 1e-3;
   double boundary_angle_margin = 1e-3;  // rad
