@@ -93,6 +93,14 @@ void print_summary(const RunResult& result) {
     // The garment's pressure map, every piece at once (io.export's figures).
     if (s.name == "io.export" && f.is_object() && f.contains("pressure_map") && f["pressure_map"].contains("median_pa"))
       std::cout << "    " << pressure_line(f["pressure_map"]) << " (the whole garment)\n";
+    // The friction the skin must supply where the balance is not met (report: friction_needed).
+    if (s.name == "io.export" && f.is_object() && f.contains("friction_needed") && f["friction_needed"].contains("median")) {
+      const auto& fr = f["friction_needed"];
+      std::ostringstream line;
+      line << std::setprecision(3) << "friction needed (tangential traction / pressure): median " << fr["median"].get<double>()
+           << ", 95 % of the pressing area below " << fr["p95"].get<double>() << " (the whole garment)";
+      std::cout << "    " << line.str() << "\n";
+    }
     // Each pressure region: the mean asked, and what the patterns give there.
     if (s.name == "io.export" && f.is_object() && f.contains("pressure_regions"))
       for (const auto& r : f["pressure_regions"]) {

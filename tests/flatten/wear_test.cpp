@@ -102,6 +102,9 @@ TEST(wear, under_eq_5_a_seam_anchor_presses_as_one_off_the_seam) {
   EXPECT_NEAR(*anchors[0].pressure, *anchors[1].pressure, 1e-9 * *anchors[1].pressure);
   const WearFigures alone = wear_figures(g.pieces[0], g.material, layouts[0]);
   EXPECT_EQ(*alone.anchors[1].pressure, *anchors[1].pressure);
+  // Eq. 5's balance has no unit of pressure: no friction figure under it.
+  EXPECT_TRUE(worn[0]->vertex_tractions.empty());
+  EXPECT_EQ(worn[0]->friction.vertices, 0);
 }
 
 // A garment the solver's model cannot take (here edge kinds out of date with the topology)
@@ -188,6 +191,18 @@ TEST(wear, a_uniformly_stretched_tube_presses_by_laplaces_law_at_every_vertex_of
     EXPECT_NEAR(summary.p95, laplace, 1e-9 * laplace);
     EXPECT_EQ(summary.negative_area_fraction, 0.0);
   }
+  // Balanced by Laplace's law: no friction needed anywhere, seams included.
+  for (int p = 0; p < 2; ++p) {
+    const auto& tractions = worn[p]->vertex_tractions;
+    ASSERT_EQ(tractions.size(), worn[p]->vertex_pressures.size());
+    for (const int v : off_the_openings(g.pieces[p])) {
+      ASSERT_TRUE(tractions[v]) << g.pieces[p].name << " vertex " << v;
+      EXPECT_LE(*tractions[v], 1e-9 * laplace) << g.pieces[p].name << " vertex " << v;
+    }
+    EXPECT_EQ(worn[p]->friction.vertices, static_cast<int>(off_the_openings(g.pieces[p]).size()));
+    EXPECT_LE(worn[p]->friction.p95, 1e-9);
+  }
+  EXPECT_LE(summarize_garment_friction(g, worn).max, 1e-9);
   int seam_vertices = 0;
   for (const auto& node : g.sewn_nodes) {
     ASSERT_GE(node.size(), 2u);

@@ -195,7 +195,7 @@ TEST(pressure_regions, two_bands_on_a_tube_get_their_means_from_the_cut_patterns
 // tube the spread inside each band (5 % to 95 % of its area) all but vanishes, the axial strains
 // letting the hoop strain step between the bands, and the means stay within 0.1 %.
 TEST(pressure_regions, evenness_narrows_the_spread_inside_each_band) {
-  double spread[2][2] = {};
+  double spread[2][2] = {}, friction[2] = {};
   for (int even = 0; even < 2; ++even) {
     Garment g = testing::sewn_half_shells(tube(10.0));
     // Apart by a ring of vertices, which two bands sharing it would ask 60 and 30 Pa at once.
@@ -205,6 +205,9 @@ TEST(pressure_regions, evenness_narrows_the_spread_inside_each_band) {
     const RelaxResult r = solve(g);
     ASSERT_TRUE(r.converged) << "evenness " << even;
     const auto worn = worn_patterns(g);
+    const FrictionSummary f = summarize_garment_friction(g, worn);
+    EXPECT_GT(f.vertices, 0);
+    friction[even] = f.p95;
     for (int k = 0; k < 2; ++k) {
       const PressureMapSummary map = summarize_region_pressure_map(g, worn, g.pressure_regions[k]);
       spread[even][k] = map.p95 - map.p05;
@@ -213,6 +216,11 @@ TEST(pressure_regions, evenness_narrows_the_spread_inside_each_band) {
   }
   // Measured: 12.0 Pa in both bands without, 0.024 and 0.074 Pa with.
   for (int k = 0; k < 2; ++k) EXPECT_LT(spread[1][k], 0.02 * spread[0][k]) << "band " << k;
+  // What it costs: the balance. Without evenness the tube balances (the friction the skin
+  // must supply, tangential traction over pressure, is rounding); with it, the step between
+  // the bands needs friction.
+  EXPECT_LT(friction[0], 1e-9);
+  EXPECT_GT(friction[1], 1e-3);
 }
 
 // The paper's mode solves a region under eq. 5 as it solves an anchor, approximately (its stop

@@ -192,6 +192,11 @@ TEST(solve_stage, pressure_bands_get_their_mean_pressures_in_the_report) {
     EXPECT_NEAR(worn[r]["asked_mmhg"].get<double>(), asked[r] / 133.322, 1e-12);
   }
   EXPECT_GT(worn[0]["median_pa"].get<double>(), worn[1]["median_pa"].get<double>());
+  // The friction the skin must supply, over the garment's pressing vertices: the tube balances.
+  const auto& friction = figures["io.export"]["friction_needed"];
+  EXPECT_GT(friction["vertices"].get<int>(), 0);
+  EXPECT_LT(friction["median"].get<double>(), 1e-6);
+  EXPECT_TRUE(report["pieces"]["front"]["pattern"].contains("friction_needed"));
   EXPECT_EQ(report["pieces"]["front"]["solve"]["converged"], true);
 }
 

@@ -1,6 +1,7 @@
 #include "pattern/flatten/wear.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -90,7 +91,46 @@ PressureMapSummary summarize_samples(std::vector<std::pair<double, double>> samp
   return out;
 }
 
+// (tau / p, area) at the piece's map vertices that press, with |tau| summed by area into
+// `traction` and the area into `area`.
+void collect_friction_samples(const Piece& piece, const WearFigures& w, std::vector<std::pair<double, double>>& samples,
+                              double& traction, double& area) {
+  if (w.vertex_tractions.size() != w.vertex_pressures.size()) return;
+  const std::vector<std::uint8_t> counted = pressure_map_vertices(piece);
+  for (size_t v = 0; v < counted.size(); ++v) {
+    const auto& p = w.vertex_pressures[v];
+    const auto& tau = w.vertex_tractions[v];
+    if (!counted[v] || !p || !tau || !(*p > lifting_floor_pa) || !std::isfinite(*tau)) continue;
+    const double a = std::isfinite(w.vertex_areas[v]) ? std::max(w.vertex_areas[v], 0.0) : 0.0;
+    samples.emplace_back(*tau / *p, a);
+    traction += a * *tau;
+    area += a;
+  }
+}
+
+FrictionSummary summarize_friction_samples(std::vector<std::pair<double, double>> samples, double traction, double area) {
+  FrictionSummary out;
+  out.vertices = static_cast<int>(samples.size());
+  if (samples.empty()) return out;
+  const PressureMapSummary ratio = summarize_samples(std::move(samples), 0);
+  out.median = ratio.median;
+  out.p95 = ratio.p95;
+  out.max = ratio.max;
+  out.mean_traction = area > 0 ? traction / area : 0.0;
+  return out;
+}
+
 }  // namespace
+
+FrictionSummary summarize_garment_friction(const Garment& garment, const std::vector<std::optional<WearFigures>>& wear) {
+  if (wear.size() != garment.pieces.size())
+    throw Error(ErrorCode::internal, "summarize_garment_friction: one figure per piece expected", "report this as a bug");
+  std::vector<std::pair<double, double>> samples;
+  double traction = 0.0, area = 0.0;
+  for (size_t p = 0; p < wear.size(); ++p)
+    if (wear[p]) collect_friction_samples(garment.pieces[p], *wear[p], samples, traction, area);
+  return summarize_friction_samples(std::move(samples), traction, area);
+}
 
 PressureMapSummary summarize_pressure_map(const Piece& piece, const std::vector<std::optional<double>>& pressures,
                                           const std::vector<double>& areas) {
@@ -193,12 +233,21 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
         ap.pressure.reset();
       }
   }
-  if (changed.empty()) return out;
+  // Under the membrane model every vertex's traction comes from the model's balance rows.
+  const bool membrane = garment.material.pressure_model == PressureModel::membrane;
+  if (changed.empty() && !membrane) return out;
   const auto recompute_summaries = [&] {
     for (const int p : changed) {
       out[p]->pressure_error = pressure_error(out[p]->anchors);
       out[p]->pressure_map = summarize_pressure_map(garment.pieces[p], out[p]->vertex_pressures, out[p]->vertex_areas);
     }
+    for (int p = 0; p < np; ++p)
+      if (out[p] && !out[p]->vertex_tractions.empty()) {
+        std::vector<std::pair<double, double>> samples;
+        double traction = 0.0, area = 0.0;
+        collect_friction_samples(garment.pieces[p], *out[p], samples, traction, area);
+        out[p]->friction = summarize_friction_samples(std::move(samples), traction, area);
+      }
   };
 
   // The solver's own node sums. A garment it cannot take (a stale topology, an unsnapped
@@ -237,6 +286,26 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
     if (const std::optional<double> p = node_pressure(info.node, info.pressure_coeffs))
       for (AnchorPressure& ap : out[info.piece]->anchors)
         if (ap.anchor == info.index) ap.pressure = p;
+  }
+  // The tangential traction: the node's two balance rows (tangent force over area, Pa), where
+  // its pressure is known.
+  if (membrane) {
+    for (int p = 0; p < np; ++p)
+      if (out[p]) out[p]->vertex_tractions.assign(out[p]->vertex_pressures.size(), std::nullopt);
+    std::vector<std::array<const RelaxModel::LinearRow*, 2>> balance(model.nodes.size(), {nullptr, nullptr});
+    for (const auto& row : model.linear_rows)
+      if (row.kind == RowKind::equilibrium && row.node >= 0) {
+        auto& slot = balance[row.node];
+        (slot[0] ? slot[1] : slot[0]) = &row;
+      }
+    for (int node = 0; node < static_cast<int>(model.nodes.size()); ++node) {
+      if (!balance[node][0] || !balance[node][1]) continue;
+      const auto t0 = node_pressure(node, balance[node][0]->coeffs), t1 = node_pressure(node, balance[node][1]->coeffs);
+      if (!t0 || !t1) continue;
+      const double tau = std::hypot(*t0, *t1);
+      for (const VertexRef& r : model.nodes[node])
+        if (out[r.piece]->vertex_pressures[r.vertex]) out[r.piece]->vertex_tractions[r.vertex] = tau;
+    }
   }
   recompute_summaries();
   return out;

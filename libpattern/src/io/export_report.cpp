@@ -65,6 +65,16 @@ nlohmann::json to_json(const PressureMapSummary& m) {
   return j;
 }
 
+nlohmann::json to_json(const FrictionSummary& f) {
+  nlohmann::json j = {{"vertices", f.vertices}};
+  if (f.vertices == 0) return j;
+  j["median"] = f.median;
+  j["p95"] = f.p95;
+  j["max"] = f.max;
+  j["mean_traction_pa"] = f.mean_traction;
+  return j;
+}
+
 nlohmann::json to_json(const WearFigures& w, double seconds) {
   nlohmann::json anchors = nlohmann::json::array();
   for (const auto& a : w.anchors)
@@ -80,6 +90,7 @@ nlohmann::json to_json(const WearFigures& w, double seconds) {
                       {"anchors", anchors},
                       {"pressure_map", to_json(w.pressure_map)},
                       {"validity", to_json(w.validity)}};
+  if (!w.vertex_tractions.empty()) j["friction_needed"] = to_json(w.friction);
   if (seconds >= 0) j["seconds"] = seconds;
   return j;
 }

@@ -167,6 +167,8 @@ class IoExportStage final : public Stage {
     // rest one colour.
     const PressureMapSummary garment_map = summarize_garment_pressure_map(garment, our_wear);
     ctx.record.figures["pressure_map"] = to_json(garment_map);
+    if (garment.material.pressure_model == PressureModel::membrane)
+      ctx.record.figures["friction_needed"] = to_json(summarize_garment_friction(garment, our_wear));
     // Each pressure region's mean as the patterns give it (what the solve's region row asked),
     // and as the baselines' give it, for compare.md.
     std::vector<CompareRegion> compare_regions;

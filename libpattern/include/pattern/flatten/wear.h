@@ -52,6 +52,19 @@ inline constexpr double lifting_floor_pa = 1e-3;
 PressureMapSummary summarize_pressure_map(const Piece& piece, const std::vector<std::optional<double>>& pressures,
                                           const std::vector<double>& areas);
 
+// The friction the skin must supply under the patterns: at each vertex the tangential traction
+// (the tangent components of the bars' net force over the vertex's area, which is the solve's
+// equilibrium residual there, Pa) over the pressure. The balance the solve asks is frictionless
+// (tangent force 0); where it is not met, the garment stays put only if the skin holds
+// |tau| <= mu p. Taken, area-weighted, over the map's vertices that press (p above
+// lifting_floor_pa): where the fabric pulls away no friction holds it (negative_area_fraction).
+// Membrane model only: eq. 5's balance rows have no unit of pressure.
+struct FrictionSummary {
+  int vertices = 0;                       // the pressing vertices it is over
+  double median = 0.0, p95 = 0.0, max = 0.0;  // of tau / p
+  double mean_traction = 0.0;             // Pa, the area-weighted mean of |tau| over them
+};
+
 struct WearFigures {
   std::vector<double> strains;  // #E, 3D length / flat length - 1
   StrainSummary strain;
@@ -71,6 +84,11 @@ struct WearFigures {
   std::vector<std::optional<double>> vertex_pressures;
   std::vector<double> vertex_areas;  // #V, mm^2: the mixed Voronoi areas the map is weighted by
   PressureMapSummary pressure_map;
+  // #V, Pa: the tangential traction at every vertex (FrictionSummary), a sewn vertex its node's;
+  // filled by garment_wear_figures under the membrane model (empty otherwise), nullopt where
+  // the pressure is.
+  std::vector<std::optional<double>> vertex_tractions;
+  FrictionSummary friction;
   PatternValidity validity;
 };
 
@@ -89,6 +107,9 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
 // pieces' own would let the most extreme piece speak for all.
 PressureMapSummary summarize_garment_pressure_map(const Garment& garment,
                                                   const std::vector<std::optional<WearFigures>>& wear);
+
+// The friction summary over every piece with figures at once, as summarize_garment_pressure_map.
+FrictionSummary summarize_garment_friction(const Garment& garment, const std::vector<std::optional<WearFigures>>& wear);
 
 // The map's summary over the vertices a pressure region holds (region_vertices), every piece
 // at once as summarize_garment_pressure_map: its `mean` is the area-weighted mean pressure the

@@ -27,4 +27,6 @@ namespace pattern {
 nlohmann::json to_json(const WearFigures& wear, double seconds = -1.0);
 // The pressure map's summary, in Pa and mmHg (no min, mean, max where no vertex has a pressure).
 nlohmann::json to_json(const PressureMapSummary& summary);
+// {vertices, median, p95, max, mean_traction_pa}: the friction needed, tau / p (wear.h).
+nlohmann::json to_json(const FrictionSummary& summary);
 }  // namespace pattern
