@@ -49,6 +49,10 @@ TEST(ExportCli, demo_run_writes_contract_files_and_a_comparison_of_every_method)
   EXPECT_TRUE(std::filesystem::exists(out / "pattern.dxf"));
   EXPECT_TRUE(std::filesystem::exists(out / "pressure_map.svg"));
   EXPECT_TRUE(std::filesystem::exists(out / "strain_map.svg"));
+  // The friction map: written, finite.
+  const std::string friction = read_file(out / "friction_map.svg");
+  EXPECT_NE(friction.find("Friction the skin must supply"), std::string::npos);
+  EXPECT_EQ(friction.find("nan"), std::string::npos);
   // The anchor (at +y, on the front) is marked once, in the view from +y, with what it got.
   const std::string map = read_file(out / "pressure_map.svg");
   size_t rings = 0;
@@ -60,6 +64,9 @@ TEST(ExportCli, demo_run_writes_contract_files_and_a_comparison_of_every_method)
   for (const char* row : {"| ours |", "| lscm |", "| arap |", "| shrink |"}) EXPECT_NE(md.find(row), std::string::npos) << row;
 
   const auto report = nlohmann::json::parse(read_file(out / "report.json"));
+  // The sewn cylinder balances: no friction needed (measured 2e-13).
+  for (const auto& stage : report["stages"])
+    if (stage["name"] == "io.export") EXPECT_LT(stage["figures"]["friction_needed"]["p95"].get<double>(), 1e-6);
   const auto& cmp = report["pieces"]["front"]["compare"];
   for (const char* method : {"ours", "lscm", "arap", "shrink"}) {
     ASSERT_TRUE(cmp.contains(method)) << method;
@@ -89,7 +96,7 @@ TEST(ExportCli, two_runs_write_bit_identical_pattern_files) {
   ASSERT_EQ(run_tool({"run", "-q", (dir / "scene.json").string(), "-o", (dir / "b").string()}).exit_code, 0);
   for (const char* file : {"front/pattern.obj", "front/edges.csv", "front/pattern.svg", "back/mesh.obj", "pattern.dxf",
                            "baselines/lscm/back/pattern.obj", "baselines/arap/back/pattern.obj", "front/overlay.svg",
-                           "front/pressure.ply", "back/strain.ply", "pressure_map.svg", "strain_map.svg"}) {
+                           "front/pressure.ply", "back/strain.ply", "pressure_map.svg", "strain_map.svg", "friction_map.svg"}) {
     const std::string a = read_file(dir / "a" / file), b = read_file(dir / "b" / file);
     EXPECT_FALSE(a.empty()) << file;
     EXPECT_TRUE(a == b) << file << " differs between two runs";

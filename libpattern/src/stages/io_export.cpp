@@ -109,6 +109,28 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
   options.markers.clear();
   options.outlines.clear();
   write("strain_map.svg", garment_map_svg(garment, strains, options));
+
+  // The friction needed (wear.h, FrictionSummary) on one fixed ramp, 0 to 1, so that runs compare:
+  // a fabric's friction on skin is below 1; grey where the fabric does not press.
+  if (garment.material.pressure_model != PressureModel::membrane) return;
+  std::vector<std::vector<std::optional<double>>> friction_values(np);
+  std::vector<const std::vector<std::optional<double>>*> friction(np, nullptr);
+  for (int p = 0; p < np; ++p) {
+    if (!wear[p] || wear[p]->vertex_tractions.size() != wear[p]->vertex_pressures.size()) continue;
+    for (size_t v = 0; v < wear[p]->vertex_pressures.size(); ++v) {
+      const auto& pressure = wear[p]->vertex_pressures[v];
+      const auto& tau = wear[p]->vertex_tractions[v];
+      friction_values[p].push_back(pressure && tau && *pressure > lifting_floor_pa ? std::optional<double>(*tau / *pressure)
+                                                                                   : std::nullopt);
+    }
+    friction[p] = &friction_values[p];
+  }
+  options.title = "Friction the skin must supply under the patterns as cut (tangential traction / pressure)";
+  options.quantity = "friction needed, tangential traction / pressure, undefined where the fabric does not press";
+  options.lo = 0.0;
+  options.hi = 1.0;
+  options.decimals = 2;
+  write("friction_map.svg", garment_map_svg(garment, friction, options));
 }
 
 class IoExportStage final : public Stage {
