@@ -146,6 +146,7 @@ std::string describe(GaveUp why) {
   switch (why) {
     case GaveUp::unfactorisable: return "no damping factorised its system";
     case GaveUp::no_progress: return "the interior-point method's steps died out short of flatness";
+    case GaveUp::refused_at_cap: return "every step was refused at the damping's cap";
     case GaveUp::start_not_lowered: return "the capped start was no lower";
     case GaveUp::no: break;
   }

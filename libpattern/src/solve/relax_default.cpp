@@ -1496,6 +1496,23 @@ Next DefaultSolve::handle_stall(const Step& s) {
 // got two of them flat fewer (95 flat instead of 97).
 Next DefaultSolve::give_up_without_progress(const Step& s) {
   const int n = static_cast<int>(result.history.size());
+  // Every step refused at the damping's cap: the iterate, the gradient and the damping no
+  // longer change, so neither will the next step (in the penalty phase nothing else moves; the
+  // KKT phase goes back to it after four refusals). The graduated tights' second pass with
+  // evenness 0.2 spent 475 of its 500 iterations so, then was projected flat.
+  if (n >= stall_window) {
+    bool refused = true;
+    for (auto entry = result.history.end() - stall_window; entry != result.history.end() && refused; ++entry)
+      refused = entry->step_length == 0 && entry->step >= 1e8;
+    if (refused) {
+      result.warnings.push_back("default mode: every step was refused at the damping's cap (1e8) for " +
+                                std::to_string(stall_window) + " iterations in a row (largest flatness violation " +
+                                format_number(largest_violation(con)) + " rad); stopped at iteration " +
+                                std::to_string(s.it + 1));
+      gave_up = GaveUp::refused_at_cap;
+      return Next::stop;
+    }
+  }
   if (!barrier || flat_enough(con) || n < stall_window || result.interior_point_from > n - stall_window)
     return Next::go_on;
   for (auto entry = result.history.end() - stall_window; entry != result.history.end(); ++entry)

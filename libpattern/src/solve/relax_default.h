@@ -14,6 +14,7 @@ enum class GaveUp {
   start_not_lowered,  // with `cap_start`: the cap would not lower the start (no iteration; `eps` is the start)
   unfactorisable,     // no damping up to its cap factorised the step's system
   no_progress,        // the interior-point method's steps died out short of flatness
+  refused_at_cap,     // every step was refused at the damping's cap for stall_window iterations
 };
 
 // Default mode: minimise the weighted equilibrium and pressure rows (linear in eps) subject to
