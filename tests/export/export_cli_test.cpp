@@ -66,7 +66,11 @@ TEST(ExportCli, demo_run_writes_contract_files_and_a_comparison_of_every_method)
   const auto report = nlohmann::json::parse(read_file(out / "report.json"));
   // The sewn cylinder balances: no friction needed (measured 2e-13).
   for (const auto& stage : report["stages"])
-    if (stage["name"] == "io.export") EXPECT_LT(stage["figures"]["friction_needed"]["p95"].get<double>(), 1e-6);
+    if (stage["name"] == "io.export") {
+      ASSERT_TRUE(stage["figures"].contains("friction_needed"));
+      ASSERT_TRUE(stage["figures"]["friction_needed"].contains("p95"));
+      EXPECT_LT(stage["figures"]["friction_needed"]["p95"].get<double>(), 1e-6);
+    }
   const auto& cmp = report["pieces"]["front"]["compare"];
   for (const char* method : {"ours", "lscm", "arap", "shrink"}) {
     ASSERT_TRUE(cmp.contains(method)) << method;

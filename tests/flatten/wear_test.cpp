@@ -121,6 +121,9 @@ TEST(wear, a_seam_anchor_is_unknown_not_one_sided_where_the_model_cannot_be_buil
   EXPECT_FALSE(worn[0]->anchors[0].pressure);
   ASSERT_TRUE(worn[0]->anchors[1].pressure);
   EXPECT_EQ(*worn[0]->pressure_error, std::abs(*worn[0]->anchors[1].pressure - 50));
+  // Without the model no traction is known: no friction figure, rather than a one-sided one.
+  EXPECT_TRUE(worn[0]->vertex_tractions.empty());
+  EXPECT_EQ(worn[0]->friction.vertices, 0);
 }
 
 // A tube cut open along one generator is sewn to itself: its anchor there counts both sides too.

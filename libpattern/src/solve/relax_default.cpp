@@ -321,6 +321,8 @@ class DefaultSolve {
   bool penalty_phase = false;
   double rho_p = -1;
   int rejections_in_a_row = 0;
+  // Steps refused in a row at the damping's cap with their QP solved (give_up_without_progress).
+  int refused_at_cap = 0;
   int breakdowns_in_a_row = 0;  // KKT iterations whose multiplier solve broke down
   std::optional<SavedIterate> saved;
   int next_stall_check = 0;
@@ -363,6 +365,7 @@ void DefaultSolve::run(bool cap_start, const Vec& given_start) {
     if (ls.blocked_at_start) {
       forget_choices_of(s);
       add_to_working_set(*ls.blocking);
+      refused_at_cap = 0;  // the working set changed: the next step is another
       s.rec.blocked = true;
       record_without_step(s.rec, it);
       continue;
@@ -1319,6 +1322,7 @@ void DefaultSolve::take_step(Step& s, LineSearch& ls) {
   }
   con = ct;
   rejections_in_a_row = 0;
+  refused_at_cap = 0;
   damping = ls.first_trial ? std::max(damping / 4.0, damping_floor(pen, rec.residual_norm2)) : std::min(damping * 4.0, 1e8);
   if (damping < options.regularization && !objective_fell(rec.residual_norm2)) damping = options.regularization;
   // The barrier is lowered once its own problem is nearly solved (first-order optimal to
@@ -1396,6 +1400,7 @@ void DefaultSolve::forget_choices_of(const Step& s) {
 void DefaultSolve::reject_step(Step& s) {
   s.rec.delta_norm2 = 0;
   forget_choices_of(s);
+  refused_at_cap = damping >= 1e8 && s.qp_solved ? refused_at_cap + 1 : 0;
   damping = std::min(damping * 30.0, 1e8);
   if (!s.pen && ++rejections_in_a_row >= 4 && con.max_defect > 1e-9) {
     // The KKT phase is stuck away from flatness: back to the penalty phase, stiffer.
@@ -1496,14 +1501,14 @@ Next DefaultSolve::handle_stall(const Step& s) {
 // got two of them flat fewer (95 flat instead of 97).
 Next DefaultSolve::give_up_without_progress(const Step& s) {
   const int n = static_cast<int>(result.history.size());
-  // Every step refused at the damping's cap: the iterate, the gradient and the damping no
-  // longer change, so neither will the next step (in the penalty phase nothing else moves; the
-  // KKT phase goes back to it after four refusals). The graduated tights' second pass with
-  // evenness 0.2 spent 475 of its 500 iterations so, then was projected flat.
-  if (n >= stall_window) {
-    bool refused = true;
-    for (auto entry = result.history.end() - stall_window; entry != result.history.end() && refused; ++entry)
-      refused = entry->step_length == 0 && entry->step >= 1e8;
+  // Every step refused at the damping's cap, its QP solved: the iterate, the gradient and the
+  // damping no longer change, so neither will the next step (in the penalty phase nothing else
+  // moves; the KKT phase goes back to it after four refusals while not flat). The graduated
+  // tights' second pass with evenness 0.2 spent 475 of its 500 iterations so, then was
+  // projected flat. Anything that lowers the damping (a barrier lowered, a phase switched)
+  // ends the count's hold, and an accepted step resets it.
+  {
+    const bool refused = refused_at_cap >= stall_window && damping >= 1e8;
     if (refused) {
       result.warnings.push_back("default mode: every step was refused at the damping's cap (1e8) for " +
                                 std::to_string(stall_window) + " iterations in a row (largest flatness violation " +

@@ -5,6 +5,7 @@
 //   DIR/pattern.dxf                                    one block per flat piece
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <utility>
@@ -19,6 +20,7 @@
 #include "pattern/io/export_report.h"
 #include "pattern/io/export_svg.h"
 #include "pattern/mesh/geometry.h"
+#include "pattern/solve/pressure_regions.h"
 #include "pattern/units.h"
 #include "stages/stages.h"
 
@@ -113,20 +115,27 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
   // The friction needed (wear.h, FrictionSummary) on one fixed ramp, 0 to 1, so that runs compare:
   // a fabric's friction on skin is below 1; grey where the fabric does not press.
   if (garment.material.pressure_model != PressureModel::membrane) return;
+  // Over the vertices friction_needed counts: off the openings, where a ring open on one side
+  // cannot balance and the summary leaves them out.
   std::vector<std::vector<std::optional<double>>> friction_values(np);
   std::vector<const std::vector<std::optional<double>>*> friction(np, nullptr);
+  bool any = false;
   for (int p = 0; p < np; ++p) {
     if (!wear[p] || wear[p]->vertex_tractions.size() != wear[p]->vertex_pressures.size()) continue;
+    const std::vector<std::uint8_t> counted = pressure_map_vertices(garment.pieces[p]);
     for (size_t v = 0; v < wear[p]->vertex_pressures.size(); ++v) {
       const auto& pressure = wear[p]->vertex_pressures[v];
       const auto& tau = wear[p]->vertex_tractions[v];
-      friction_values[p].push_back(pressure && tau && *pressure > lifting_floor_pa ? std::optional<double>(*tau / *pressure)
-                                                                                   : std::nullopt);
+      friction_values[p].push_back(counted[v] && pressure && tau && *pressure > lifting_floor_pa
+                                       ? std::optional<double>(*tau / *pressure)
+                                       : std::nullopt);
     }
     friction[p] = &friction_values[p];
+    any = true;
   }
+  if (!any) return;
   options.title = "Friction the skin must supply under the patterns as cut (tangential traction / pressure)";
-  options.quantity = "friction needed, tangential traction / pressure, undefined where the fabric does not press";
+  options.quantity = "friction needed, tangential traction / pressure, undefined where the fabric does not press and at the openings";
   options.lo = 0.0;
   options.hi = 1.0;
   options.decimals = 2;
