@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <random>
 #include <vector>
@@ -221,6 +223,47 @@ TEST(pressure_regions, evenness_narrows_the_spread_inside_each_band) {
   // the bands needs friction.
   EXPECT_LT(friction[0], 1e-9);
   EXPECT_GT(friction[1], 1e-3);
+}
+
+// The traction the friction figure divides is the membrane's own: at a vertex off the seams
+// and openings, the tangential part of sum_e 1000 k w_e eps_e t_e over the vertex's area (w_e
+// the cotan width, t_e the unit direction away from the vertex, the worn strains), computed
+// here from the geometry alone, on the unbalanced graduated tube.
+TEST(pressure_regions, the_traction_is_the_tangential_part_of_the_membranes_net_force) {
+  Garment g = testing::sewn_half_shells(tube(10.0));
+  testing::add_band(g, "lower", 0.0, 45.0, 60.0);
+  testing::add_band(g, "upper", 55.0, 100.0, 30.0);
+  for (auto& r : g.pressure_regions) r.evenness = 1.0;
+  ASSERT_TRUE(solve(g).converged);
+  const auto worn = worn_patterns(g);
+  int checked = 0;
+  double largest = 0;
+  for (size_t p = 0; p < g.pieces.size(); ++p) {
+    const Piece& piece = g.pieces[p];
+    const Topology& topo = piece.topology;
+    const PressureGeometry geometry = pressure_geometry(piece.mesh, topo);
+    std::vector<std::uint8_t> on_boundary(piece.mesh.vertex_count(), 0);
+    for (int e = 0; e < topo.edge_count(); ++e)
+      if (topo.is_boundary_edge(e)) on_boundary[topo.edges[e][0]] = on_boundary[topo.edges[e][1]] = 1;
+    ASSERT_TRUE(worn[p]);
+    ASSERT_EQ(worn[p]->vertex_tractions.size(), static_cast<size_t>(piece.mesh.vertex_count()));
+    for (int v = 0; v < piece.mesh.vertex_count(); ++v) {
+      if (on_boundary[v]) continue;
+      Vec3 force = Vec3::Zero();
+      for (const int* e = topo.vertex_edges.begin(v); e != topo.vertex_edges.end(v); ++e) {
+        const Vec3 d = piece.mesh.positions[topo.other_vertex(*e, v)] - piece.mesh.positions[v];
+        force += 1000.0 * g.material.stiffness * geometry.widths[*e] * worn[p]->strains[*e] * d.normalized();
+      }
+      const Vec3& n = geometry.normals[v];
+      const double tau = (force - force.dot(n) * n).norm() / geometry.vertex_areas[v];
+      ASSERT_TRUE(worn[p]->vertex_tractions[v]) << piece.name << " vertex " << v;
+      EXPECT_NEAR(*worn[p]->vertex_tractions[v], tau, 1e-9 * std::max(1.0, tau)) << piece.name << " vertex " << v;
+      largest = std::max(largest, tau);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_GT(largest, 1.0);  // unbalanced, so the check is of something: Pa
 }
 
 // The paper's mode solves a region under eq. 5 as it solves an anchor, approximately (its stop
