@@ -181,17 +181,19 @@ WearFigures wear_figures(const Piece& piece, const Material& material, const std
   w.pressure_model = material.pressure_model;
 
   std::vector<std::optional<double>>& pressures = w.vertex_pressures;
+  PressureGeometry geometry = pressure_geometry(piece.mesh, topo);
   switch (material.pressure_model) {
     case PressureModel::membrane:
-      for (double p : membrane_pressures(piece.mesh, topo, w.strains, material.stiffness)) pressures.emplace_back(p);
+      for (double p : membrane_pressures(piece.mesh, topo, geometry, w.strains, material.stiffness))
+        pressures.emplace_back(p);
       break;
     case PressureModel::paper:
-      pressures = paper_pressures(piece.mesh, topo, w.strains, material.s);
+      pressures = paper_pressures(piece.mesh, topo, geometry, w.strains, material.s);
       break;
   }
   // A vertex without area (only degenerate faces around it) has no pressure to speak of, and
   // an infinite strain (a layout edge of length 0) none that is finite.
-  w.vertex_areas = pressure_geometry(piece.mesh, topo).vertex_areas;
+  w.vertex_areas = std::move(geometry.vertex_areas);
   for (int v = 0; v < piece.mesh.vertex_count(); ++v)
     if (!(w.vertex_areas[v] > 0) || (pressures[v] && !std::isfinite(*pressures[v]))) pressures[v].reset();
   w.pressure_map = summarize_pressure_map(piece, pressures, w.vertex_areas);
@@ -280,13 +282,12 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
     if (const std::optional<double> p = node_pressure(node, *model.node_pressure_coeffs[node]))
       for (const VertexRef& r : members) out[r.piece]->vertex_pressures[r.vertex] = p;
   }
-  for (const RelaxModel::AnchorInfo& info : model.anchors) {
-    if (info.target != AnchorTarget::pressure || model.nodes[info.node].size() < 2 || !out[info.piece] || !info.has_row)
-      continue;
-    if (const std::optional<double> p = node_pressure(info.node, info.pressure_coeffs))
-      for (AnchorPressure& ap : out[info.piece]->anchors)
-        if (ap.anchor == info.index) ap.pressure = p;
-  }
+  // An anchor on a seam has its node's pressure, as the map there (its row's coefficients are
+  // the node's, RelaxModel::anchors[i].pressure_coeffs).
+  for (int p = 0; p < np; ++p)
+    if (out[p])
+      for (AnchorPressure& ap : out[p]->anchors)
+        if (ap.sewn_vertices > 1) ap.pressure = out[p]->vertex_pressures[ap.vertex];
   // The tangential traction: the node's two balance rows (tangent force over area, Pa), where
   // its pressure is known.
   if (membrane) {

@@ -89,7 +89,12 @@ double paper_theta(const TriangleMesh& mesh, const Topology& topo, int edge, int
 std::vector<double> membrane_pressures(const TriangleMesh& mesh, const Topology& topo,
                                        const std::vector<double>& strains, double stiffness,
                                        const std::vector<double>* areas) {
-  const PressureGeometry g = pressure_geometry(mesh, topo);
+  return membrane_pressures(mesh, topo, pressure_geometry(mesh, topo), strains, stiffness, areas);
+}
+
+std::vector<double> membrane_pressures(const TriangleMesh& mesh, const Topology& topo, const PressureGeometry& g,
+                                       const std::vector<double>& strains, double stiffness,
+                                       const std::vector<double>* areas) {
   const std::vector<double>& a = areas ? *areas : g.vertex_areas;
   std::vector<Vec3> force(mesh.vertex_count(), Vec3::Zero());
   for (int e = 0; e < topo.edge_count(); ++e) {
@@ -110,7 +115,12 @@ std::vector<double> membrane_pressures(const TriangleMesh& mesh, const Topology&
 
 std::vector<std::optional<double>> paper_pressures(const TriangleMesh& mesh, const Topology& topo,
                                                    const std::vector<double>& strains, double s) {
-  const PressureGeometry g = pressure_geometry(mesh, topo);
+  return paper_pressures(mesh, topo, pressure_geometry(mesh, topo), strains, s);
+}
+
+std::vector<std::optional<double>> paper_pressures(const TriangleMesh& mesh, const Topology& topo,
+                                                   const PressureGeometry& g,
+                                                   const std::vector<double>& strains, double s) {
   const auto lengths = edge_lengths(mesh, topo);
   double mean_edge = 0;
   for (double l : lengths) mean_edge += l;

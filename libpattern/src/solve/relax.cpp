@@ -30,6 +30,8 @@ using relax_detail::flatness_row_violation;
 using relax_detail::GaveUp;
 using relax_detail::slack_strain;
 using relax_detail::solve_default;
+using relax_detail::uniform_reach;
+using relax_detail::without_rows;
 
 SpMat weighted_normal_matrix(const SpMat& j, const Vec& w) {
   const SpMat wj = w.asDiagonal() * j;
@@ -52,23 +54,16 @@ void solve_paper(const RelaxModel& model, const RelaxOptions& options, const Dea
       if (a.target == AnchorTarget::strain) {
         sum += a.value;
         ++count;
-      } else if (a.has_row) {
-        double c = 0;
-        for (const auto& [b, v] : a.pressure_coeffs) c += model.sewn[b] ? 0.0 : v;
-        if (c > 0 && a.value > 0) {
-          sum += a.value / c;
-          ++count;
-        }
-      }
-    }
-    for (const auto& r : model.regions) {
-      double c = 0;
-      for (const auto& [b, v] : r.pressure_coeffs) c += model.sewn[b] ? 0.0 : v;
-      if (r.has_row && c > 0 && r.value > 0) {
-        sum += r.value / c;
+      } else if (const double c = uniform_reach(model, a.pressure_coeffs); a.has_row && c > 0 && a.value > 0) {
+        sum += a.value / c;
         ++count;
       }
     }
+    for (const auto& r : model.regions)
+      if (const double c = uniform_reach(model, r.pressure_coeffs); r.has_row && c > 0 && r.value > 0) {
+        sum += r.value / c;
+        ++count;
+      }
     if (count > 0 && sum > 0) eps0 = sum / count;
   }
   if (!(eps0 > 0) || !std::isfinite(eps0)) eps0 = 0.05;
@@ -91,19 +86,15 @@ void solve_paper(const RelaxModel& model, const RelaxOptions& options, const Dea
     std::vector<int> dense;
     std::vector<std::uint8_t> is_dense(ev.kinds.size(), 0);
     for (size_t i = 0; i < ev.kinds.size(); ++i)
-      if (ev.kinds[i] == RowKind::region_pressure && model.linear_rows[ev.where[i]].node < 0) {
+      if (ev.kinds[i] == RowKind::region_pressure && model.linear_rows[ev.where[i]].dense()) {
         dense.push_back(static_cast<int>(i));
         is_dense[i] = 1;
       }
-    if (dense.empty()) {
+    if (dense.empty())
       cholesky.factorize(weighted_normal_matrix(ev.jacobian, ev.weight), "paper-mode normal equations (eq. 20)");
-    } else {
-      // The dense rows' entries removed, not zeroed: a zero kept in the pattern would keep the
-      // dense block in the product's.
-      SpMat sparse_rows = ev.jacobian;
-      sparse_rows.prune([&](Eigen::Index r, Eigen::Index, double) { return !is_dense[static_cast<size_t>(r)]; });
-      cholesky.factorize(weighted_normal_matrix(sparse_rows, ev.weight), "paper-mode normal equations (eq. 20)");
-    }
+    else
+      cholesky.factorize(weighted_normal_matrix(without_rows(ev.jacobian, is_dense), ev.weight),
+                         "paper-mode normal equations (eq. 20)");
     LowRankUpdate dense_rows;
     if (!dense.empty()) {
       const SpMat jt = ev.jacobian.transpose();

@@ -8,6 +8,8 @@
 #include <optional>
 #include <vector>
 
+#include <Eigen/SparseCore>
+
 #include "pattern/solve/relax_model.h"
 
 namespace pattern::relax_detail {
@@ -27,6 +29,21 @@ inline std::vector<std::uint8_t> held_bars(const RelaxModel& model) {
   for (const auto& row : model.linear_rows)
     if (row.kind == RowKind::strain_anchor) held[static_cast<size_t>(row.coeffs[0].first)] = 1;
   return held;
+}
+
+// The pressure a uniform strain of 1 on every bar that is not sewn would give a pressure row
+// (an anchor's, a region's), Pa: a uniform start meets its target at target / reach.
+inline double uniform_reach(const RelaxModel& model, const std::vector<std::pair<int, double>>& coeffs) {
+  double c = 0;
+  for (const auto& [b, v] : coeffs) c += model.sewn[b] ? 0.0 : v;
+  return c;
+}
+
+// `m` with the rows `drop` marks removed from its pattern, not zeroed: a zero kept in the pattern
+// would keep a dense row's block in the normal equations' product (LinearRow::dense).
+inline Eigen::SparseMatrix<double> without_rows(Eigen::SparseMatrix<double> m, const std::vector<std::uint8_t>& drop) {
+  m.prune([&](Eigen::Index r, Eigen::Index, double) { return !drop[static_cast<size_t>(r)]; });
+  return m;
 }
 
 // A bar below this strain counts as slack: paper mode's x^2 and the interior-point method's

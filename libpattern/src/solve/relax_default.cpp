@@ -404,25 +404,18 @@ bool DefaultSolve::set_start(bool cap_start, const Vec& given_start) {
   // Start: the uniform strain that meets the pressure anchors and regions on average (0 without).
   double sum = 0;
   int count = 0;
-  for (const auto& an : model.anchors)
-    if (an.target == AnchorTarget::pressure && an.has_row) {
-      double c = 0;
-      for (const auto& [b, v] : an.pressure_coeffs) c += model.sewn[b] ? 0.0 : v;
-      // Only where a few bars under tension can give the pressure (not at a flat or concave
-      // point, where the estimate would be huge).
-      if (c > 0 && an.value > 0 && an.value / c < 2.0) {
-        sum += an.value / c;
-        ++count;
-      }
-    }
-  for (const auto& r : model.regions) {
-    double c = 0;
-    for (const auto& [b, v] : r.pressure_coeffs) c += model.sewn[b] ? 0.0 : v;
-    if (r.has_row && c > 0 && r.value > 0 && r.value / c < 2.0) {
-      sum += r.value / c;
+  // Only where a few bars under tension can give the pressure (not at a flat or concave point,
+  // where the estimate would be huge).
+  const auto add = [&](bool has_row, double value, const std::vector<std::pair<int, double>>& coeffs) {
+    const double c = uniform_reach(model, coeffs);
+    if (has_row && c > 0 && value > 0 && value / c < 2.0) {
+      sum += value / c;
       ++count;
     }
-  }
+  };
+  for (const auto& an : model.anchors)
+    if (an.target == AnchorTarget::pressure) add(an.has_row, an.value, an.pressure_coeffs);
+  for (const auto& r : model.regions) add(r.has_row, r.value, r.pressure_coeffs);
   double start_strain = count > 0 ? sum / count : 0.0;
   if (cap_start) {
     const double cap = largest_start_keeping_triangles(model, fixed, eps);
@@ -448,43 +441,33 @@ bool DefaultSolve::set_start(bool cap_start, const Vec& given_start) {
 }
 
 void DefaultSolve::set_objective() {
-  // Objective rows: equilibrium and pressure; a region's mean row is dense (u).
-  std::vector<Eigen::Triplet<double>> at, at_sparse;
-  std::vector<double> target, weight, weight_sparse;
-  std::vector<int> dense;
-  std::vector<const std::vector<std::pair<int, double>>*> dense_coeffs;
+  // Objective rows: equilibrium and pressure. A region's mean row (LinearRow::dense) stays in
+  // a, for the objective and the gradient, but goes to the Hessian as a column of u.
+  std::vector<Eigen::Triplet<double>> at;
+  std::vector<double> target, weight;
+  std::vector<std::uint8_t> is_dense;
+  std::vector<const RelaxModel::LinearRow*> dense;
   for (const auto& row : model.linear_rows) {
     if (row.kind == RowKind::strain_anchor) continue;
     const int r = static_cast<int>(target.size());
-    const bool is_dense = row.kind == RowKind::region_pressure && row.node < 0;
-    const int rs = static_cast<int>(weight_sparse.size());
-    for (const auto& [b, c] : row.coeffs) {
-      at.emplace_back(r, b, c);
-      if (!is_dense) at_sparse.emplace_back(rs, b, c);
-    }
-    if (is_dense) {
-      dense.push_back(r);
-      dense_coeffs.push_back(&row.coeffs);
-    } else
-      weight_sparse.push_back(row.weight);
+    for (const auto& [b, c] : row.coeffs) at.emplace_back(r, b, c);
     target.push_back(row.target);
     weight.push_back(row.weight);
+    is_dense.push_back(row.dense());
+    if (row.dense()) dense.push_back(&row);
   }
   a = SpMat(static_cast<int>(target.size()), nb);
   a.setFromTriplets(at.begin(), at.end());
   t = Eigen::Map<Vec>(target.data(), static_cast<int>(target.size()));
   w2 = Eigen::Map<Vec>(weight.data(), static_cast<int>(weight.size())).cwiseAbs2();
+  u = Eigen::MatrixXd::Zero(nb, static_cast<int>(dense.size()));
   if (dense.empty()) {
     h = SpMat(a.transpose()) * w2.asDiagonal() * a;
-    u.resize(nb, 0);
   } else {
-    SpMat a_sparse(static_cast<int>(weight_sparse.size()), nb);
-    a_sparse.setFromTriplets(at_sparse.begin(), at_sparse.end());
-    const Vec ws2 = Eigen::Map<Vec>(weight_sparse.data(), static_cast<int>(weight_sparse.size())).cwiseAbs2();
-    h = SpMat(a_sparse.transpose()) * ws2.asDiagonal() * a_sparse;
-    u = Eigen::MatrixXd::Zero(nb, static_cast<int>(dense.size()));
+    const SpMat a_sparse = without_rows(a, is_dense);
+    h = SpMat(a_sparse.transpose()) * w2.asDiagonal() * a_sparse;
     for (size_t j = 0; j < dense.size(); ++j)
-      for (const auto& [b, c] : *dense_coeffs[j]) u(b, static_cast<int>(j)) += std::sqrt(w2[dense[j]]) * c;
+      for (const auto& [b, c] : dense[j]->coeffs) u(b, static_cast<int>(j)) += std::abs(dense[j]->weight) * c;
   }
   scale = 0;
   for (int b = 0; b < nb; ++b) scale += h.coeff(b, b) + u.row(b).squaredNorm();

@@ -348,6 +348,11 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
       coeffs.emplace_back(b.bar, garment.material.s * (-b.t.dot(m.node_normal[node])) * b.theta / (two_pi * kappa));
     return merged(coeffs);
   };
+  // A node's pressure coefficients; with node_pressures, computed once for all here.
+  const auto node_pressure_at = [&](int node) -> std::optional<std::vector<std::pair<int, double>>> {
+    if (options.node_pressures) return m.node_pressure_coeffs[node];
+    return pressure_coeffs_at(node, membrane ? std::vector<BarAt>{} : bars_at(node));
+  };
   if (options.node_pressures) {
     m.node_pressure_coeffs.resize(nn);
     for (int i = 0; i < nn; ++i)
@@ -380,7 +385,7 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
       const auto bars = bars_at(info.node);
       const std::string where = "piece '" + piece.name + "', anchor " + std::to_string(a) + " (vertex " +
                                 std::to_string(anchor.vertex) + ")";
-      if (auto coeffs = pressure_coeffs_at(info.node, bars)) {
+      if (auto coeffs = node_pressure_at(info.node)) {
         info.pressure_coeffs = std::move(*coeffs);
       } else if (!membrane && anchor.target == AnchorTarget::pressure) {
         info.has_row = false;
@@ -431,7 +436,7 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
     std::vector<std::pair<int, std::vector<std::pair<int, double>>>> held;  // (node, its pressure's coefficients)
     for (int i = 0; i < nn; ++i) {
       if (!(weight[i] > 0)) continue;
-      auto node_coeffs = pressure_coeffs_at(i, membrane ? std::vector<BarAt>{} : bars_at(i));
+      auto node_coeffs = node_pressure_at(i);
       if (!node_coeffs) {
         ++info.undefined_nodes;
         continue;

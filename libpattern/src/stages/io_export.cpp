@@ -28,9 +28,11 @@ namespace pattern::stages {
 namespace {
 
 // The garment as worn, from four sides (export_map_svg.h): the pressure map and the strain
-// (per vertex, the mean of its bars'), for every piece with a pattern.
+// (per vertex, the mean of its bars'), for every piece with a pattern. `regions`: each pressure
+// region's map as our patterns give it (the first of its methods).
 template <class Write>
 void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearFigures>>& wear,
+                        const std::vector<CompareRegion>& regions,
                         const std::pair<double, double>& pressure_range, Write& write) {
   const Garment& garment = ctx.garment;
   const int np = static_cast<int>(garment.pieces.size());
@@ -70,8 +72,9 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
     }
   }
   // Each pressure region's edge, with what it asked and what the patterns give over it.
-  for (const PressureRegion& region : garment.pressure_regions) {
-    const PressureMapSummary map = summarize_region_pressure_map(garment, wear, region);
+  for (size_t r = 0; r < garment.pressure_regions.size(); ++r) {
+    const PressureRegion& region = garment.pressure_regions[r];
+    const PressureMapSummary& map = regions[r].methods.front().second;
     char text[200];
     if (map.vertices > 0)
       std::snprintf(text, sizeof text, "region %s: asked a mean of %.4g Pa, the patterns give %.4g Pa (%.4g to %.4g Pa over 90 %% of it)",
@@ -308,7 +311,7 @@ class IoExportStage final : public Stage {
       write(dir + "overlay.svg", overlay_svg(garment, p, overlay));
       comparisons.push_back(std::move(cmp));
     }
-    write_garment_maps(ctx, our_wear, pressure_range, write);
+    write_garment_maps(ctx, our_wear, compare_regions, pressure_range, write);
     if (!dxf_pieces.empty()) {
       DxfOptions dxf;
       dxf.outline = outline;

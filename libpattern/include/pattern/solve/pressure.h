@@ -53,10 +53,17 @@ double paper_theta(const TriangleMesh& mesh, const Topology& topo, int edge, int
 std::vector<double> membrane_pressures(const TriangleMesh& mesh, const Topology& topo,
                                        const std::vector<double>& strains, double stiffness,
                                        const std::vector<double>* areas = nullptr);
+// The same with the piece's geometry already at hand (pressure_geometry(mesh, topo)).
+std::vector<double> membrane_pressures(const TriangleMesh& mesh, const Topology& topo, const PressureGeometry& geometry,
+                                       const std::vector<double>& strains, double stiffness,
+                                       const std::vector<double>* areas = nullptr);
 
 // #V pressures (Pa) of eq. 5 with coefficient s, kappa_H = curvature_vectors . n / (2 A).
 // nullopt at a vertex whose |kappa_H| * (mean edge length) < 1e-9: eq. 5 is undefined there.
 std::vector<std::optional<double>> paper_pressures(const TriangleMesh& mesh, const Topology& topo,
+                                                   const std::vector<double>& strains, double s);
+std::vector<std::optional<double>> paper_pressures(const TriangleMesh& mesh, const Topology& topo,
+                                                   const PressureGeometry& geometry,
                                                    const std::vector<double>& strains, double s);
 
 // Relative mean curvature below which eq. 5 is declared undefined (|kappa_H| * mean edge < this).

@@ -90,6 +90,10 @@ struct RelaxModel {
     int node = -1;
     int anchor_piece = -1, anchor_index = -1;  // for anchor rows
     int region = -1;                           // for region rows: into Garment::pressure_regions
+    // A region's mean row: a coefficient on every bar of the region, whose outer product would
+    // make the normal equations dense there; the solves add it as a low-rank term instead
+    // (low_rank_update.h). A region's evenness rows have a node and are sparse.
+    bool dense() const { return kind == RowKind::region_pressure && node < 0; }
   };
   std::vector<LinearRow> linear_rows;
   // Unit-weight (paper eq. 22) equilibrium coefficients, for E_F in every mode: 2 per node.
