@@ -33,3 +33,11 @@ add_executable(bench_sewn_saddles bench_sewn_saddles.cpp)
 target_link_libraries(bench_sewn_saddles PRIVATE pattern)
 target_include_directories(bench_sewn_saddles PRIVATE "${PATTERN_TEST_FIXTURES}")
 set_target_properties(bench_sewn_saddles PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+
+# What the fabric's friction on skin changes: a tapered sleeve and the graduated liner solved
+# frictionless and with friction, judged at one reference friction (docs/performance.md).
+add_executable(bench_friction bench_friction.cpp)
+target_link_libraries(bench_friction PRIVATE pattern)
+target_include_directories(bench_friction PRIVATE "${PATTERN_TEST_FIXTURES}")
+target_compile_definitions(bench_friction PRIVATE PATTERN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(bench_friction PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -47,6 +47,7 @@
 
 #include "bench_child.h"
 #include "bench_clock.h"
+#include "bench_scene.h"
 #include "bench_text.h"
 #include "pattern/error.h"
 #include "pattern/garment.h"
@@ -210,40 +211,20 @@ RealCase prepare_leg(const Args& args) {
   return c;
 }
 
-// The scene's pieces after the stages up to seams.tag (io.import, mesh.validate, seams.cut,
-// mesh.remesh, seams.tag), planned and run as `pattern run --only seams.tag` would: the
-// garment exactly as solve.relax would get it, without the scene's own anchors.
+// The scene's pieces after the stages up to seams.tag, as `pattern run --only seams.tag` would
+// leave them: the garment exactly as solve.relax would get it, without the scene's own anchors.
 RealCase prepare_scene(const std::string& name, const Args& args) {
   RealCase c;
   c.name = name;
-  const fs::path file = args.scenes / (name + ".json");
-  Scene scene = load_scene(file);
-  for (const PieceSpec& spec : scene.pieces)
-    if (!fs::exists(spec.mesh)) {
-      c.skipped = spec.mesh.string() + " is missing (the shared meshes, ../shared/meshes/SOURCES.md); " + name + " was not run";
-      return c;
-    }
-  const double start = now_seconds();
   // Stages may stage files; the folder is never committed, so nothing is left behind.
-  scene.output = fs::absolute(args.out).parent_path() / ("acceptance_scene_" + name);
-  RunOptions run;
-  run.only = {"seams.tag"};
-  const Plan plan = plan_run(builtin_registry(), scene, run);
-  OutputDir output(scene.output);
-  Garment& g = c.garment;
-  g.material = scene.material;
-  RunReport report;
-  try {
-    run_planned_stages(plan, scene, g, output, report);
-  } catch (const Error& e) {
-    throw e.with_context(name + ".json");
-  }
-  std::string ran;
-  for (const StageRecord& record : report.stages)
-    if (record.status == StageStatus::ran) ran += (ran.empty() ? "" : ", ") + record.name;
-  for (Piece& piece : g.pieces) piece.anchors.clear();  // ours replace the scene's
-  c.source = "meshes/scenes/" + name + ".json through " + ran;
-  c.prepare_seconds = now_seconds() - start;
+  bench::SceneGarment s = bench::scene_garment(args.scenes / (name + ".json"),
+                                               fs::absolute(args.out).parent_path() / ("acceptance_scene_" + name), {"seams.tag"});
+  c.skipped = s.skipped;
+  if (!c.skipped.empty()) return c;
+  c.garment = std::move(s.garment);
+  for (Piece& piece : c.garment.pieces) piece.anchors.clear();  // ours replace the scene's
+  c.source = s.source;
+  c.prepare_seconds = s.seconds;
   return c;
 }
 

@@ -98,7 +98,11 @@ void print_summary(const RunResult& result) {
       const auto& fr = f["friction_needed"];
       std::ostringstream line;
       line << std::setprecision(3) << "friction needed (tangential traction / pressure): median " << fr["median"].get<double>()
-           << ", 95 % of the pressing area below " << fr["p95"].get<double>() << " (the whole garment)";
+           << ", 95 % of the pressing area below " << fr["p95"].get<double>();
+      if (fr.contains("beyond_friction_area_fraction"))
+        line << "; " << 100.0 * fr["beyond_friction_area_fraction"].get<double>() << " % of it needs more than the fabric's "
+             << fr["friction"].get<double>();
+      line << " (the whole garment)";
       std::cout << "    " << line.str() << "\n";
     }
     // Each pressure region: the mean asked, and what the patterns give there.

@@ -50,6 +50,14 @@ TEST(scene, minimal_scene_parses_with_defaults_and_converts_units) {
   EXPECT_TRUE(fs::is_regular_file(scene.pieces[0].mesh));
 }
 
+// The fabric's friction on skin: frictionless unless the scene gives it.
+TEST(scene, material_friction_is_read_and_defaults_to_frictionless) {
+  EXPECT_EQ(parse_scene(minimal(), scenes_dir()).material.friction, 0.0);
+  json j = minimal();
+  j["material"] = json::parse(R"({"friction": 0.4})");
+  EXPECT_EQ(parse_scene(j, scenes_dir()).material.friction, 0.4);
+}
+
 // Up on the body, in the mesh's axes: +z unless the scene says otherwise, an axis or a direction.
 TEST(scene, up_is_plus_z_by_default_and_takes_an_axis_or_a_direction) {
   EXPECT_EQ(parse_scene(minimal(), scenes_dir()).up, Vec3::UnitZ());
@@ -123,6 +131,9 @@ TEST(scene, every_bad_scene_names_the_key_that_is_wrong) {
       {R"({"material": {"stiffness": 0}})", "material.stiffness: must be positive"},
       {R"({"material": {"pressure_model": "magic"}})", "material.pressure_model"},
       {R"({"material": {"young": 3}})", "material.young: unknown key"},
+      {R"({"material": {"friction": -0.2}})", "material.friction: is -0.2, outside 0 to 5"},
+      {R"({"material": {"friction": "high"}})", "material.friction: is string, not a number"},
+      {R"({"material": {"pressure_model": "paper", "friction": 0.4}})", "material.friction: needs the membrane pressure model"},
       {R"({"baselines": ["bff"]})", "\"bff\" is not a baseline"},
       {R"({"version": 2})", "version"},
       {R"({"sewing": {"tolerance": -1}})", "sewing.tolerance: is -1, below the minimum"},

@@ -39,6 +39,10 @@ struct Material {
   PressureModel pressure_model = PressureModel::membrane;
   double stiffness = 10.04;  // membrane stiffness, N/m (= N/mm * 1000); used by `membrane`
   double s = 242.56;         // the paper's material coefficient; used by `paper`
+  // The fabric's coefficient of friction on the skin (Coulomb's). Default mode under the
+  // membrane model lets each vertex's tangential traction reach friction x pressure instead of
+  // asking it to vanish (friction_cone.h); 0: the frictionless balance, the paper's.
+  double friction = 0.0;
 };
 
 // A layout of a piece computed by a baseline method (LSCM, ARAP, shrink), kept for comparison.

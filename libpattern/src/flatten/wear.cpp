@@ -91,10 +91,17 @@ PressureMapSummary summarize_samples(std::vector<std::pair<double, double>> samp
   return out;
 }
 
-// (tau / p, area) at the piece's map vertices that press, with |tau| summed by area into
-// `traction` and the area into `area`.
-void collect_friction_samples(const Piece& piece, const WearFigures& w, std::vector<std::pair<double, double>>& samples,
-                              double& traction, double& area) {
+// The friction needed over the pressing vertices of some pieces, gathered before it is summarized.
+struct FrictionSamples {
+  double mu = 0.0;
+  std::vector<std::pair<double, double>> ratios;  // (tau / p, area)
+  double traction = 0.0;                          // sum of area * |tau|
+  double excess = 0.0;                            // sum of area * (|tau| - mu p)_+
+  double area = 0.0;
+};
+
+// The piece's map vertices that press.
+void collect_friction_samples(const Piece& piece, const WearFigures& w, FrictionSamples& out) {
   if (w.vertex_tractions.size() != w.vertex_pressures.size()) return;
   const std::vector<std::uint8_t> counted = pressure_map_vertices(piece);
   for (size_t v = 0; v < counted.size(); ++v) {
@@ -102,21 +109,31 @@ void collect_friction_samples(const Piece& piece, const WearFigures& w, std::vec
     const auto& tau = w.vertex_tractions[v];
     if (!counted[v] || !p || !tau || !(*p > lifting_floor_pa) || !std::isfinite(*tau)) continue;
     const double a = std::isfinite(w.vertex_areas[v]) ? std::max(w.vertex_areas[v], 0.0) : 0.0;
-    samples.emplace_back(*tau / *p, a);
-    traction += a * *tau;
-    area += a;
+    out.ratios.emplace_back(*tau / *p, a);
+    out.traction += a * *tau;
+    out.excess += a * std::max(0.0, *tau - out.mu * *p);
+    out.area += a;
   }
 }
 
-FrictionSummary summarize_friction_samples(std::vector<std::pair<double, double>> samples, double traction, double area) {
+FrictionSummary summarize_friction_samples(FrictionSamples samples) {
   FrictionSummary out;
-  out.vertices = static_cast<int>(samples.size());
-  if (samples.empty()) return out;
-  const PressureMapSummary ratio = summarize_samples(std::move(samples), 0);
+  out.vertices = static_cast<int>(samples.ratios.size());
+  out.friction = samples.mu;
+  if (samples.ratios.empty()) return out;
+  const double area = samples.area;
+  out.mean_traction = area > 0 ? samples.traction / area : 0.0;
+  if (samples.mu > 0 && area > 0) {
+    double beyond = 0.0;
+    for (const auto& [ratio, a] : samples.ratios)
+      if (ratio > samples.mu) beyond += a;
+    out.beyond_friction = beyond / area;
+    out.mean_excess = samples.excess / area;
+  }
+  const PressureMapSummary ratio = summarize_samples(std::move(samples.ratios), 0);
   out.median = ratio.median;
   out.p95 = ratio.p95;
   out.max = ratio.max;
-  out.mean_traction = area > 0 ? traction / area : 0.0;
   return out;
 }
 
@@ -125,11 +142,11 @@ FrictionSummary summarize_friction_samples(std::vector<std::pair<double, double>
 FrictionSummary summarize_garment_friction(const Garment& garment, const std::vector<std::optional<WearFigures>>& wear) {
   if (wear.size() != garment.pieces.size())
     throw Error(ErrorCode::internal, "summarize_garment_friction: one figure per piece expected", "report this as a bug");
-  std::vector<std::pair<double, double>> samples;
-  double traction = 0.0, area = 0.0;
+  FrictionSamples samples;
+  samples.mu = garment.material.friction;
   for (size_t p = 0; p < wear.size(); ++p)
-    if (wear[p]) collect_friction_samples(garment.pieces[p], *wear[p], samples, traction, area);
-  return summarize_friction_samples(std::move(samples), traction, area);
+    if (wear[p]) collect_friction_samples(garment.pieces[p], *wear[p], samples);
+  return summarize_friction_samples(std::move(samples));
 }
 
 PressureMapSummary summarize_pressure_map(const Piece& piece, const std::vector<std::optional<double>>& pressures,
@@ -245,10 +262,10 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
     }
     for (int p = 0; p < np; ++p)
       if (out[p] && !out[p]->vertex_tractions.empty()) {
-        std::vector<std::pair<double, double>> samples;
-        double traction = 0.0, area = 0.0;
-        collect_friction_samples(garment.pieces[p], *out[p], samples, traction, area);
-        out[p]->friction = summarize_friction_samples(std::move(samples), traction, area);
+        FrictionSamples samples;
+        samples.mu = garment.material.friction;
+        collect_friction_samples(garment.pieces[p], *out[p], samples);
+        out[p]->friction = summarize_friction_samples(std::move(samples));
       }
   };
 
@@ -293,15 +310,9 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
   if (membrane) {
     for (int p = 0; p < np; ++p)
       if (out[p]) out[p]->vertex_tractions.assign(out[p]->vertex_pressures.size(), std::nullopt);
-    std::vector<std::array<const RelaxModel::LinearRow*, 2>> balance(model.nodes.size(), {nullptr, nullptr});
-    for (const auto& row : model.linear_rows)
-      if (row.kind == RowKind::equilibrium && row.node >= 0) {
-        auto& slot = balance[row.node];
-        (slot[0] ? slot[1] : slot[0]) = &row;
-      }
     for (int node = 0; node < static_cast<int>(model.nodes.size()); ++node) {
-      if (!balance[node][0] || !balance[node][1]) continue;
-      const auto t0 = node_pressure(node, balance[node][0]->coeffs), t1 = node_pressure(node, balance[node][1]->coeffs);
+      const auto t0 = node_pressure(node, model.balance_row(node, 0).coeffs);
+      const auto t1 = node_pressure(node, model.balance_row(node, 1).coeffs);
       if (!t0 || !t1) continue;
       const double tau = std::hypot(*t0, *t1);
       for (const VertexRef& r : model.nodes[node])

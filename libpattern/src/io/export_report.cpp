@@ -72,6 +72,9 @@ nlohmann::json to_json(const FrictionSummary& f) {
   j["p95"] = f.p95;
   j["max"] = f.max;
   j["mean_traction_pa"] = f.mean_traction;
+  if (f.friction > 0) j["friction"] = f.friction;
+  if (f.beyond_friction) j["beyond_friction_area_fraction"] = *f.beyond_friction;
+  if (f.mean_excess) j["mean_excess_traction_pa"] = *f.mean_excess;
   return j;
 }
 

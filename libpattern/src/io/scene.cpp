@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "pattern/error.h"
+#include "pattern/format.h"
 
 namespace pattern {
 
@@ -431,7 +432,7 @@ Scene parse_scene(const json& j, const fs::path& base_dir, const fs::path& file)
   if (j.contains("material")) {
     const auto& m = j["material"];
     if (!m.is_object()) fail("material", "is " + type_of(m) + ", not an object", "give {\"pressure_model\": \"membrane\", \"stiffness\": 10.04}");
-    refuse_unknown(m, "material", {"pressure_model", "stiffness", "s"});
+    refuse_unknown(m, "material", {"pressure_model", "stiffness", "s", "friction"});
     if (m.contains("pressure_model")) {
       const auto model = get_string(m["pressure_model"], "material.pressure_model");
       if (model == "membrane") scene.material.pressure_model = PressureModel::membrane;
@@ -445,6 +446,20 @@ Scene parse_scene(const json& j, const fs::path& base_dir, const fs::path& file)
     if (m.contains("s")) {
       scene.material.s = get_number(m["s"], "material.s", 0.0, "the paper's units");
       if (scene.material.s <= 0) fail("material.s", "must be positive", "the paper calibrates s = 242.56");
+    }
+    if (m.contains("friction")) {
+      if (!m["friction"].is_number())
+        fail("material.friction", "is " + type_of(m["friction"]) + ", not a number",
+             "give the friction coefficient, a ratio without unit, e.g. 0.4");
+      scene.material.friction = m["friction"].get<double>();
+      if (!(scene.material.friction >= 0 && scene.material.friction <= 5))
+        fail("material.friction", "is " + format_number(scene.material.friction) + ", outside 0 to 5",
+             "the fabric's friction coefficient on skin, which is mostly a few tenths (docs/solver.md, "
+             "\"Friction\"); 0 for a frictionless balance");
+      if (scene.material.friction > 0 && scene.material.pressure_model == PressureModel::paper)
+        fail("material.friction", "needs the membrane pressure model",
+             "under eq. 5 the balance rows are forces, not tractions, and cannot be compared with the pressure: "
+             "drop friction or use \"pressure_model\": \"membrane\"");
     }
   }
 

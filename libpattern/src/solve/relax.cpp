@@ -14,6 +14,7 @@
 #include "pattern/format.h"
 #include "pattern/solve/area_stretch_bound.h"
 #include "pattern/solve/cetm.h"
+#include "pattern/solve/friction_cone.h"
 #include "pattern/solve/low_rank_update.h"
 #include "solve/relax_default.h"
 #include "solve/restore_flatness.h"
@@ -259,11 +260,27 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
   Deadline deadline;
   if (options.max_seconds)
     deadline.at = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*options.max_seconds));
+  // Friction lets the balance rows go up to mu p (friction_cone.h), in default mode only: the
+  // paper's balance is frictionless.
+  const double mu = garment.material.friction;
+  const bool with_friction = mu > 0 && options.mode == RelaxMode::standard;
+  if (with_friction && garment.material.pressure_model != PressureModel::membrane)
+    throw Error(ErrorCode::bad_usage, "material.friction needs the membrane pressure model",
+                "under eq. 5 the balance rows are forces, not tractions, and cannot be compared with the pressure: "
+                "drop friction or use the membrane model");
+  mo.node_pressures = with_friction;
   const RelaxModel model = build_relax_model(garment, mo);
+  const std::optional<FrictionCone> cone =
+      with_friction ? std::optional<FrictionCone>(build_friction_cone(model, mu, options.friction_weight)) : std::nullopt;
   RelaxResult result;
   result.mode = options.mode;
   result.pressure_model = model.pressure_model;
   result.warnings = model.warnings;
+  if (mu > 0 && !with_friction)
+    result.warnings.push_back("paper mode's balance is frictionless, as the paper's: material.friction " +
+                              format_number(mu) + " is not used");
+  const FrictionCone* friction = cone ? &*cone : nullptr;
+  if (friction) result.friction = mu;
   Vec eps;
   if (model.bar_count == 0) {
     eps = Vec();
@@ -272,14 +289,14 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
   } else {
     GaveUp gave_up = GaveUp::no;
     const RelaxResult before = result;
-    solve_default(model, options, deadline, result, eps, false, given_start(garment, model, options), gave_up);
+    solve_default(model, friction, options, deadline, result, eps, false, given_start(garment, model, options), gave_up);
     if (gave_up != GaveUp::no && result.bars_started_from_strains > 0) {
       // A given start that gave up is dropped for the uniform one: from there on the solve
       // goes as a fresh one would, the capped start below included.
       RelaxResult fresh = before;
       Vec eps_fresh;
       GaveUp gave_up_fresh = GaveUp::no;
-      solve_default(model, options, deadline, fresh, eps_fresh, false, Vec(), gave_up_fresh);
+      solve_default(model, friction, options, deadline, fresh, eps_fresh, false, Vec(), gave_up_fresh);
       fresh.warnings.insert(fresh.warnings.begin(),
                             "default mode: from the pieces' strains (" + std::to_string(result.bars_started_from_strains) +
                                 " bars) the solve gave up after " + std::to_string(result.iterations) + " iterations (" +
@@ -294,7 +311,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       RelaxResult again = before;
       Vec eps_again;
       GaveUp gave_up_again = GaveUp::no;
-      solve_default(model, options, deadline, again, eps_again, true, Vec(), gave_up_again);
+      solve_default(model, friction, options, deadline, again, eps_again, true, Vec(), gave_up_again);
       if (gave_up_again == GaveUp::no) {
         again.warnings.insert(again.warnings.begin(),
                               "default mode: from the start strain " + format_number(result.initial_strain) +
@@ -375,7 +392,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
     double msq = 0;
     for (int c = 0; c < 2; ++c) {
       double s = 0;
-      for (const auto& [b, v] : model.linear_rows[2 * i + c].coeffs) s += v * eps[b];
+      for (const auto& [b, v] : model.balance_row(static_cast<int>(i), c).coeffs) s += v * eps[b];
       msq += s * s;
     }
     std::vector<int> seen;
@@ -497,15 +514,23 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       if (a.target == AnchorTarget::pressure) pscale = std::max(pscale, std::abs(a.value));
     for (const auto& r : model.regions) pscale = std::max(pscale, std::abs(r.value));
     std::vector<std::pair<double, int>> worst;
-    for (size_t i = 0; i < model.nodes.size(); ++i) {
-      double sq = 0;
-      for (int c = 0; c < 2; ++c) {
-        double s = 0;
-        for (const auto& [b, v] : model.linear_rows[2 * i + c].coeffs) s += v * eps[b];
-        sq += s * s;
+    const auto note = [&](double mag, int node) {
+      if (mag > 1e-3 * std::max(pscale, 1.0)) worst.emplace_back(-mag, node);
+    };
+    if (friction) {
+      // What is beyond the cone: a traction within mu p is held by the skin.
+      const std::vector<double> beyond = friction_excess(*friction, eps);
+      for (size_t k = 0; k < friction->nodes.size(); ++k) note(beyond[k], friction->nodes[k].node);
+    } else {
+      for (size_t i = 0; i < model.nodes.size(); ++i) {
+        double sq = 0;
+        for (int c = 0; c < 2; ++c) {
+          double s = 0;
+          for (const auto& [b, v] : model.balance_row(static_cast<int>(i), c).coeffs) s += v * eps[b];
+          sq += s * s;
+        }
+        note(std::sqrt(sq), static_cast<int>(i));
       }
-      const double mag = std::sqrt(sq);
-      if (mag > 1e-3 * std::max(pscale, 1.0)) worst.emplace_back(-mag, static_cast<int>(i));
     }
     std::sort(worst.begin(), worst.end());
     for (size_t k = 0; k < std::min<size_t>(5, worst.size()); ++k) {
@@ -514,7 +539,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
           {"needs_compression", ref.piece, ref.vertex, -1,
            "piece '" + garment.pieces[ref.piece].name + "', vertex " + std::to_string(ref.vertex) +
                ": the bars cannot balance in the tangent plane with tension alone (residual " + format_number(-worst[k].first) +
-               " Pa" + (worst.size() > 5 ? ", one of " + std::to_string(worst.size()) + " such vertices" : "") +
+               " Pa" + (friction ? " beyond what friction " + format_number(friction->mu) + " holds" : "") + (worst.size() > 5 ? ", one of " + std::to_string(worst.size()) + " such vertices" : "") +
                "); flatness under the sewn boundary would need compression here"});
     }
   }

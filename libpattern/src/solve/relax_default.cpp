@@ -15,6 +15,7 @@
 #include "pattern/solve/bound_pivoting.h"
 #include "pattern/solve/cetm.h"
 #include "pattern/solve/dependent_rows.h"
+#include "pattern/solve/friction_cone.h"
 #include "pattern/solve/held_set_cholesky.h"
 #include "pattern/solve/low_rank_update.h"
 
@@ -185,9 +186,10 @@ struct LineSearch {
 
 class DefaultSolve {
  public:
-  DefaultSolve(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
-               Vec& eps, GaveUp& gave_up)
+  DefaultSolve(const RelaxModel& model, const FrictionCone* friction, const RelaxOptions& options,
+               const Deadline& deadline, RelaxResult& result, Vec& eps, GaveUp& gave_up)
       : model(model),
+        friction(friction),
         options(options),
         deadline(deadline),
         result(result),
@@ -208,6 +210,12 @@ class DefaultSolve {
   void start_from_flat();
   // What the iteration evaluates.
   double objective(const Vec& e) const;
+  // |A e - t|^2_W2 plus the friction rows' squares: what the records call the residual.
+  double residual_norm2(const Vec& e) const;
+  // The gradient of the rows' squares (without the ridge); with friction, at eps only, whose
+  // rows refresh_friction computed.
+  Vec rows_gradient() const;
+  void refresh_friction();
   double barrier_mu() const { return barrier ? barrier_theta * barrier_unit : 0.0; }
   void lower_barrier();
   double merit_objective(const Vec& e) const;
@@ -260,6 +268,9 @@ class DefaultSolve {
   void restore_saved();
 
   const RelaxModel& model;
+  // The balance rows as friction cones (friction_cone.h), where the garment has friction: then
+  // they are not in `a`, and `h` is refreshed at every iteration (refresh_friction).
+  const FrictionCone* friction;
   const RelaxOptions& options;
   const Deadline& deadline;
   RelaxResult& result;
@@ -276,6 +287,9 @@ class DefaultSolve {
   Vec w2;
   SpMat h;
   Vec hdiag;
+  // With friction: h without the friction rows, and those rows at eps (refresh_friction).
+  SpMat h_fixed;
+  FrictionRows friction_at_eps;
   // The dense rows' part of the Hessian, h_dense = u u': a pressure region's mean row has a
   // coefficient on every bar of the region, and its outer product in h would be a dense block
   // (on the graduated liner, 74 iterations took 475 s so). h holds the sparse rows only, and
@@ -342,7 +356,7 @@ void DefaultSolve::run(bool cap_start, const Vec& given_start) {
   start_from_flat();
   if (options.bounds == BoundMethod::interior_point) {
     // The gradient at the start (the scale of the barrier; `scale` where it is zero).
-    grad_scale = gradient_scale(a_t * (w2.asDiagonal() * (a * eps - t)));
+    grad_scale = gradient_scale(rows_gradient());
     enter_interior_point(-1, 0.1, 0.01);
   }
   for (int it = 0; it < options.max_iterations; ++it) {
@@ -381,8 +395,7 @@ void DefaultSolve::run(bool cap_start, const Vec& given_start) {
     if (next == Next::stop) break;
   }
   restore_saved();
-  const Vec r = a * eps - t;
-  result.final_residual_norm2 = r.dot(w2.asDiagonal() * r);
+  result.final_residual_norm2 = residual_norm2(eps);
   result.final_delta_norm2 = result.history.empty() ? 0.0 : result.history.back().delta_norm2;
 }
 
@@ -449,10 +462,13 @@ void DefaultSolve::set_objective() {
   std::vector<const RelaxModel::LinearRow*> dense;
   for (const auto& row : model.linear_rows) {
     if (row.kind == RowKind::strain_anchor) continue;
+    // Under friction the balance rows stay, lightly weighted (RelaxOptions::friction_margin).
+    const bool balance = friction && row.kind == RowKind::equilibrium;
+    if (balance && options.friction_margin == 0) continue;
     const int r = static_cast<int>(target.size());
     for (const auto& [b, c] : row.coeffs) at.emplace_back(r, b, c);
     target.push_back(row.target);
-    weight.push_back(row.weight);
+    weight.push_back(balance ? options.friction_margin * row.weight : row.weight);
     is_dense.push_back(row.dense());
     if (row.dense()) dense.push_back(&row);
   }
@@ -471,6 +487,11 @@ void DefaultSolve::set_objective() {
   }
   scale = 0;
   for (int b = 0; b < nb; ++b) scale += h.coeff(b, b) + u.row(b).squaredNorm();
+  // The damping's scale is that of the frictionless rows, whatever the cones hold.
+  if (friction)
+    for (const FrictionCone::Node& n : friction->nodes)
+      for (const auto& row : n.balance)
+        for (const auto& [b, c] : row) scale += n.weight * n.weight * c * c;
   scale = scale > 0 ? scale / nb : 1.0;
   // No bias towards any particular strain: a vanishing ridge only keeps H positive definite;
   // directions that no row determines are held by the Levenberg-Marquardt damping, whose floor
@@ -487,6 +508,21 @@ void DefaultSolve::set_objective() {
   hdiag = h.diagonal();
   for (int b = 0; b < nb && u.cols() > 0; ++b) hdiag[b] += u.row(b).squaredNorm();
   a_t = a.transpose();
+  if (friction) {
+    h_fixed = h;
+    refresh_friction();
+  }
+}
+
+// The friction rows at eps and the Hessian with their Gauss-Newton term, exact where the cones
+// are smooth (friction_cone.h).
+void DefaultSolve::refresh_friction() {
+  friction_at_eps = friction_rows(*friction, eps, nb, true);
+  const SpMat& j = friction_at_eps.jacobian;
+  h = h_fixed + SpMat(j.transpose()) * j;
+  h.makeCompressed();
+  hdiag = h.diagonal();
+  for (int b = 0; b < nb && u.cols() > 0; ++b) hdiag[b] += u.row(b).squaredNorm();
 }
 
 // The working set at the start, the start projected onto flat lengths where that is better,
@@ -514,8 +550,20 @@ void DefaultSolve::start_from_flat() {
 }
 
 double DefaultSolve::objective(const Vec& e) const {
+  return 0.5 * residual_norm2(e) + 0.5 * ridge * (e - start_eps).squaredNorm();
+}
+
+double DefaultSolve::residual_norm2(const Vec& e) const {
   const Vec r = a * e - t;
-  return 0.5 * r.dot(w2.asDiagonal() * r) + 0.5 * ridge * (e - start_eps).squaredNorm();
+  const double linear = r.dot(w2.asDiagonal() * r);
+  return friction ? linear + 2.0 * friction_rows(*friction, e, nb, false).value : linear;
+}
+
+Vec DefaultSolve::rows_gradient() const {
+  // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
+  Vec g = a_t * (w2.asDiagonal() * (a * eps - t));
+  if (friction) g += friction_at_eps.jacobian.transpose() * friction_at_eps.residual;
+  return g;
 }
 
 void DefaultSolve::lower_barrier() {
@@ -642,8 +690,8 @@ Step DefaultSolve::linearise(int it) {
   Step s;
   s.it = it;
   s.pen = penalty_phase;
-  // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
-  s.grad = a_t * (w2.asDiagonal() * (a * eps - t)) + ridge * (eps - start_eps);
+  if (friction) refresh_friction();
+  s.grad = rows_gradient() + ridge * (eps - start_eps);
   if (barrier)
     for (int b = 0; b < nb; ++b)
       if (!fixed[b]) s.grad[b] -= barrier_mu() / eps[b];
@@ -990,8 +1038,7 @@ double DefaultSolve::stationarity(const Step& s, const Vec& lambda) const {
 }
 
 void DefaultSolve::describe_iterate(Step& s) {
-  const Vec r0 = a * eps - t;
-  s.rec.residual_norm2 = r0.dot(w2.asDiagonal() * r0);
+  s.rec.residual_norm2 = residual_norm2(eps);
   s.rec.max_angle_defect = con.max_defect;
   s.rec.step = damping;
   s.rec.barrier = barrier_theta;
@@ -1364,8 +1411,7 @@ double DefaultSolve::damping_floor(bool pen, double objective_now) const {
 // test never saw below its tolerance (the 4 mm cylinder stepped 8e-12 for 480 iterations at
 // its objective's floor, 4e-14).
 bool DefaultSolve::objective_fell(double before) const {
-  const Vec r = a * eps - t;
-  const double after = r.dot(w2.asDiagonal() * r);
+  const double after = residual_norm2(eps);
   const double start = result.history.empty() ? before : result.history.front().residual_norm2;
   return before - after > 1e-12 * before + 1e-20 * start;
 }
@@ -1535,9 +1581,10 @@ void DefaultSolve::restore_saved() {
 
 }  // namespace
 
-void solve_default(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
-                   Vec& eps, bool cap_start, const Vec& given_start, GaveUp& gave_up) {
-  DefaultSolve(model, options, deadline, result, eps, gave_up).run(cap_start, given_start);
+void solve_default(const RelaxModel& model, const FrictionCone* friction, const RelaxOptions& options,
+                   const Deadline& deadline, RelaxResult& result, Vec& eps, bool cap_start, const Vec& given_start,
+                   GaveUp& gave_up) {
+  DefaultSolve(model, friction, options, deadline, result, eps, gave_up).run(cap_start, given_start);
 }
 
 }  // namespace pattern::relax_detail

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include "pattern/solve/friction_cone.h"
 #include "pattern/solve/relax.h"
 #include "solve/relax_common.h"
 
@@ -27,7 +28,9 @@ enum class GaveUp {
 // With `cap_start`, the uniform start is capped by largest_start_keeping_triangles. A non-empty
 // `given_start` (one strain per bar, NaN where there is none) is the start of the bars that are
 // not fixed (RelaxStart::piece_strains), the uniform one where it is NaN.
-void solve_default(const RelaxModel& model, const RelaxOptions& options, const Deadline& deadline, RelaxResult& result,
-                   Eigen::VectorXd& eps, bool cap_start, const Eigen::VectorXd& given_start, GaveUp& gave_up);
+// With `friction`, the balance rows are the garment's friction cones instead (friction_cone.h).
+void solve_default(const RelaxModel& model, const FrictionCone* friction, const RelaxOptions& options,
+                   const Deadline& deadline, RelaxResult& result, Eigen::VectorXd& eps, bool cap_start,
+                   const Eigen::VectorXd& given_start, GaveUp& gave_up);
 
 }  // namespace pattern::relax_detail

@@ -46,6 +46,12 @@ class SolveRelaxStage final : public Stage {
         {"smoothing", OptionType::number, 0.1, 0.0, 1e3, {}, "",
          "default mode: weight of the rows asking neighbouring vertices for the same pressure, relative to "
          "equilibrium; it picks the most even pressure where balance and flatness leave the strain open (0: off)"},
+        {"friction_weight", OptionType::number, 10.0, 1e-6, 1e6, {}, "",
+         "default mode, where material.friction is set: weight of the friction cones' rows (each vertex's tangential "
+         "traction beyond friction x pressure), relative to the frictionless balance's 1"},
+        {"friction_margin", OptionType::number, 0.1, 0.0, 1e3, {}, "",
+         "default mode, where material.friction is set: weight of the frictionless balance kept beside the cones; "
+         "it prefers smaller tractions inside them, a margin against slipping (0: the cones alone)"},
         {"flatness_tolerance", OptionType::number, 1e-11, 1e-15, 1.0, {}, "rad",
          "default mode: largest angle defect at which the relaxed lengths count as flat"},
         {"max_seconds", OptionType::number, nullptr, 1e-3, 1e7, {}, "s",
@@ -77,6 +83,8 @@ class SolveRelaxStage final : public Stage {
     ro.regularization = o.number("damping_floor");
     ro.flatness_tolerance = o.number("flatness_tolerance");
     ro.smoothing = o.number("smoothing");
+    ro.friction_weight = o.number("friction_weight");
+    ro.friction_margin = o.number("friction_margin");
     if (o.has("max_seconds")) ro.max_seconds = o.number("max_seconds");
     // A second pass solves the garment the first one solved, but for the new seams of a split:
     // it starts at the first optimum, the split's parts carrying its strains (split_piece.h).
@@ -184,6 +192,7 @@ class SolveRelaxStage final : public Stage {
     ctx.record.figures = {
         {"mode", std::string(to_string(r.mode))},
         {"pressure_model", std::string(to_string(r.pressure_model))},
+        {"friction", r.friction},
         {"backend", r.backend},
         {"iterations", r.iterations},
         {"converged", r.converged},

@@ -54,15 +54,20 @@ PressureMapSummary summarize_pressure_map(const Piece& piece, const std::vector<
 
 // The friction the skin must supply under the patterns: at each vertex the tangential traction
 // (the tangent components of the bars' net force over the vertex's area, which is the solve's
-// equilibrium residual there, Pa) over the pressure. The balance the solve asks is frictionless
-// (tangent force 0); where it is not met, the garment stays put only if the skin holds
-// |tau| <= mu p. Taken, area-weighted, over the map's vertices that press (p above
+// equilibrium residual there, Pa) over the pressure. Without friction the balance the solve asks
+// is frictionless (tangent force 0); with the material's friction mu it asks |tau| <= mu p
+// (friction_cone.h). Either way the garment stays put only where the skin holds |tau| <= mu p. Taken, area-weighted, over the map's vertices that press (p above
 // lifting_floor_pa): where the fabric pulls away no friction holds it (negative_area_fraction).
 // Membrane model only: eq. 5's balance rows have no unit of pressure.
 struct FrictionSummary {
   int vertices = 0;                       // the pressing vertices it is over
   double median = 0.0, p95 = 0.0, max = 0.0;  // of tau / p
   double mean_traction = 0.0;             // Pa, the area-weighted mean of |tau| over them
+  double friction = 0.0;                  // the material's coefficient, mu
+  // With friction: the share of their area that needs more than mu (where the garment slips),
+  // and the area-weighted mean of the traction beyond mu p, Pa.
+  std::optional<double> beyond_friction;
+  std::optional<double> mean_excess;
 };
 
 struct WearFigures {

@@ -69,6 +69,17 @@ struct RelaxOptions {
   // flatness do not determine the strain everywhere (a tube with one anchor balances with any
   // hoop strain linear along its axis); the smoothing picks the most even pressure. 0 turns it off.
   double smoothing = 0.1;
+  // Default mode, where the garment's material has friction: the weight of the friction cones'
+  // rows (friction_cone.h), relative to the frictionless balance rows' 1. The balance with
+  // friction is physics, where evenness and the smoothing are wishes: weighted above them, the
+  // cones hold where they can and evenness goes as far as the skin holds.
+  double friction_weight = 10.0;
+  // Default mode, with friction: the weight of the frictionless balance rows kept beside the
+  // cones. Inside a cone nothing else asks the traction to be small, so without them the solve
+  // spends all the friction there is (every vertex ends on its cone's edge, at the point of
+  // slipping) and, the cone being round, leaves the traction's direction free there, which
+  // stalled the solves of a tapered sleeve at 500 iterations. 0: the cones alone.
+  double friction_margin = 0.1;
   // Default mode: the largest angle defect (rad) at which the relaxed lengths count as flat.
   double flatness_tolerance = 1e-11;
   // Stop iterating after this many seconds of wall time (result.time_limited). A time-limited
@@ -174,6 +185,8 @@ struct RelaxDiagnosis {
 struct RelaxResult {
   RelaxMode mode = RelaxMode::standard;
   PressureModel pressure_model = PressureModel::membrane;
+  // The friction coefficient the balance was solved with (friction_cone.h); 0: frictionless.
+  double friction = 0.0;
   std::vector<PieceRelaxResult> pieces;  // in garment order
   std::vector<RelaxIteration> history;
   int iterations = 0;

@@ -96,6 +96,9 @@ struct RelaxModel {
     bool dense() const { return kind == RowKind::region_pressure && node < 0; }
   };
   std::vector<LinearRow> linear_rows;
+  // Node i's balance rows (tangent components c = 0, 1): build_relax_model puts them first, two
+  // per node in the nodes' order.
+  const LinearRow& balance_row(int node, int c) const { return linear_rows[2 * node + c]; }
   // Unit-weight (paper eq. 22) equilibrium coefficients, for E_F in every mode: 2 per node.
   std::vector<std::array<std::vector<std::pair<int, double>>, 2>> paper_equilibrium;
 

@@ -1,0 +1,274 @@
+// What the fabric's friction on skin changes (material.friction, pattern/solve/friction_cone.h):
+// garments asked a pressure over an area, solved frictionless and with friction, each judged on
+// its patterns as cut at one reference friction, so that every row answers the same question:
+// where would this garment slip on a skin that holds mu_ref?
+//
+// Cases: a tapered sleeve (a truncated cone cut along one generator and sewn, radii 60 and
+// 45 mm over 100 mm, tan(alpha) = 0.15, 8 mm edges) asked 50 Pa over all of it; and the
+// graduated liner (meshes/scenes/liner_graduated.json: 60, 45 and 30 Pa bands) with its
+// evenness (1) and with none.
+//
+// Usage: bench_friction [--frictions 0,0.2,0.4,0.6] [--reference 0.4] [--cases sleeve,liner]
+//                       [--time-limit 300] [--out friction.json] [--scenes DIR]
+// Every solve runs in a forked child (bench_child.h). Prints a table last; docs/performance.md
+// explains the fields.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bench_child.h"
+#include "bench_clock.h"
+#include "bench_scene.h"
+#include "bench_text.h"
+#include "pattern/error.h"
+#include "pattern/flatten/from_lengths.h"
+#include "pattern/flatten/wear.h"
+#include "pattern/garment.h"
+#include "pattern/mesh/generate.h"
+#include "pattern/report.h"
+#include "pattern/solve/relax.h"
+#include "support/garment_fixtures.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace pattern;
+
+namespace {
+
+using bench::cpu_now;
+using bench::fmt;
+using bench::in_child;
+using bench::number;
+using bench::split;
+
+struct Args {
+  std::vector<double> frictions{0.0, 0.2, 0.4, 0.6};
+  double reference = 0.4;
+  std::vector<std::string> cases{"sleeve", "liner"};
+  int time_limit = 300;
+  fs::path out = "friction.json";
+  fs::path scenes = fs::path(PATTERN_SOURCE_DIR) / "meshes" / "scenes";
+};
+
+struct Case {
+  std::string name;
+  std::string source;
+  Garment garment;
+  std::string skipped;
+};
+
+Case tapered_sleeve() {
+  ConeSpec spec;
+  spec.bottom_radius = 60.0;
+  spec.top_radius = 45.0;
+  spec.height = 100.0;
+  spec.edge_length = 8.0;
+  spec.cut_open = true;
+  Case c;
+  c.name = "sleeve";
+  c.source = "truncated cone r 60 -> 45 mm over 100 mm (tan alpha 0.15), 8 mm, cut and sewn on one generator, 50 Pa band";
+  c.garment = testing::make_garment({make_truncated_cone(spec)});
+  testing::add_band(c.garment, "all", -1.0, 101.0, 50.0);
+  return c;
+}
+
+Case graduated_liner(const Args& args, double evenness) {
+  Case c;
+  c.name = evenness > 0 ? "liner" : "liner_even0";
+  bench::SceneGarment s = bench::scene_garment(args.scenes / "liner_graduated.json",
+                                               fs::absolute(args.out).parent_path() / "friction_scene_liner",
+                                               {"seams.tag", "anchors.place"});
+  c.skipped = s.skipped;
+  if (!c.skipped.empty()) return c;
+  c.garment = std::move(s.garment);
+  for (PressureRegion& r : c.garment.pressure_regions) r.evenness = evenness;
+  c.source = s.source + (evenness > 0 ? "" : ", evenness 0");
+  return c;
+}
+
+json summary_json(const PressureMapSummary& m) {
+  return {{"mean_pa", number(m.mean)}, {"p05_pa", number(m.p05)}, {"median_pa", number(m.median)}, {"p95_pa", number(m.p95)},
+          {"negative_area_fraction", number(m.negative_area_fraction)}};
+}
+
+// One solve at friction `mu`, its patterns judged at the reference friction.
+json run(const Case& c, double mu, const Args& args) {
+  return in_child(
+      [&] {
+        Garment g = c.garment;
+        g.material.friction = mu;
+        RelaxOptions o;
+        o.max_seconds = args.time_limit;
+        const double cpu_start = cpu_now();
+        const RelaxResult r = relax_lengths(g, o);
+        json row = {{"iterations", r.iterations}, {"converged", r.converged}, {"stalled", r.stalled},
+                    {"time_limited", r.time_limited}, {"solve_cpu_seconds", cpu_now() - cpu_start}};
+        double theta_max = 0, strain_min = 1e300;
+        std::vector<std::vector<Vec2>> layouts;
+        for (size_t p = 0; p < g.pieces.size(); ++p) {
+          theta_max = std::max(theta_max, r.pieces[p].metrics.E_theta_max);
+          strain_min = std::min(strain_min, r.pieces[p].metrics.strain_min);
+          g.pieces[p].rest_lengths = r.pieces[p].rest_lengths;
+          g.pieces[p].strains = r.pieces[p].strains;
+          const FlattenResult flat = flatten_from_lengths(g.pieces[p].mesh, g.pieces[p].topology, g.pieces[p].rest_lengths);
+          row["length_error_max"] = std::max(row.value("length_error_max", 0.0), flat.length_error);
+          layouts.push_back(flat.positions);
+        }
+        row["E_theta_max"] = number(theta_max);
+        row["strain_min"] = number(strain_min);
+        // Judged on one skin, whatever friction the solve was told.
+        g.material.friction = args.reference;
+        std::vector<const std::vector<Vec2>*> pointers;
+        for (const auto& l : layouts) pointers.push_back(&l);
+        const auto wear = garment_wear_figures(g, pointers);
+        const FrictionSummary f = summarize_garment_friction(g, wear);
+        row["friction_needed"] = {{"median", number(f.median)}, {"p95", number(f.p95)}, {"max", number(f.max)},
+                                  {"beyond_reference_area_fraction", number(f.beyond_friction.value_or(0.0))},
+                                  {"mean_excess_traction_pa", number(f.mean_excess.value_or(0.0))},
+                                  {"mean_traction_pa", number(f.mean_traction)}};
+        json regions = json::array();
+        for (const PressureRegion& region : g.pressure_regions) {
+          json e = summary_json(summarize_region_pressure_map(g, wear, region));
+          e["name"] = region.name;
+          e["asked_pa"] = region.value;
+          regions.push_back(e);
+        }
+        row["regions"] = regions;
+        return row;
+      },
+      3 * args.time_limit + 60);
+}
+
+void print_table(const json& results, const Args& args) {
+  std::printf("\nfriction: solved at mu, judged at mu_ref = %.2f on the patterns as cut (default mode)\n", args.reference);
+  for (const json& c : results["cases"])
+    std::printf("  %-12s %s\n", c["case"].get<std::string>().c_str(),
+                c.contains("skipped") ? ("SKIPPED: " + c["skipped"].get<std::string>()).c_str()
+                                      : c["source"].get<std::string>().c_str());
+  std::printf("%-12s %5s %4s %4s %7s %7s %7s %7s %8s %8s %9s  %s\n", "case", "mu", "it", "conv", "cpu_s", "fr_med", "fr_p95",
+              "beyond", "excess", "Eth_max", "eps_min", "regions: mean (5 % .. 95 %) Pa");
+  for (const json& r : results["runs"]) {
+    std::string regions;
+    for (const json& e : r.value("regions", json::array()))
+      regions += fmt(e["mean_pa"], "%.1f") + " (" + fmt(e["p05_pa"], "%.1f") + ".." + fmt(e["p95_pa"], "%.1f") + ") ";
+    const json f = r.value("friction_needed", json::object());
+    std::printf("%-12s %5.2f %4s %4s %7s %7s %7s %7s %8s %8s %9s  %s%s\n", r["case"].get<std::string>().c_str(),
+                r["friction"].get<double>(), fmt(r.value("iterations", json()), "%.0f").c_str(),
+                r.value("converged", false) ? "yes" : "no", fmt(r.value("solve_cpu_seconds", json()), "%.1f").c_str(),
+                fmt(f.value("median", json())).c_str(), fmt(f.value("p95", json())).c_str(),
+                fmt(f.value("beyond_reference_area_fraction", json()), "%.3f").c_str(),
+                fmt(f.value("mean_excess_traction_pa", json())).c_str(), fmt(r.value("E_theta_max", json()), "%.1e").c_str(),
+                fmt(r.value("strain_min", json())).c_str(), regions.c_str(),
+                r.contains("error") ? ("  " + r["error"].get<std::string>()).c_str() : "");
+  }
+  std::printf("(fr_med, fr_p95: the friction needed, tangential traction / pressure, area-weighted over the pressing\n"
+              " vertices off the openings; beyond: their area's share needing more than mu_ref; excess: the area-\n"
+              " weighted mean traction beyond mu_ref p, Pa)\nresults: %s\n",
+              fs::absolute(args.out).string().c_str());
+}
+
+[[noreturn]] void usage_error(const std::string& text) {
+  std::cerr << "bench_friction: " << text << " (see the header of benchmarks/bench_friction.cpp)\n";
+  std::exit(2);
+}
+
+Args parse_args(int argc, char** argv) {
+  Args args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) usage_error(a + " needs a value");
+      return argv[++i];
+    };
+    auto non_negative = [&](const std::string& text) {
+      const std::optional<double> v = bench::positive_number(text, true);
+      if (!v) usage_error(a + " " + text + ": not a non-negative number");
+      return *v;
+    };
+    if (a == "--help") {
+      std::cout << "bench_friction [--frictions 0,0.2,0.4,0.6] [--reference 0.4] [--cases sleeve,liner]\n"
+                   "               [--time-limit 300] [--out friction.json] [--scenes DIR]\n";
+      std::exit(0);
+    } else if (a == "--frictions") {
+      args.frictions.clear();
+      for (const auto& s : split(value())) args.frictions.push_back(non_negative(s));
+    } else if (a == "--reference") {
+      args.reference = non_negative(value());
+    } else if (a == "--cases") {
+      args.cases = split(value());
+      for (const auto& c : args.cases)
+        if (c != "sleeve" && c != "liner") usage_error("--cases " + c + ": unknown; allowed: sleeve,liner");
+    } else if (a == "--time-limit") {
+      const std::optional<int> v = bench::whole_number(value(), 1);
+      if (!v) usage_error("--time-limit: not a positive integer");
+      args.time_limit = *v;
+    } else if (a == "--out") {
+      args.out = value();
+    } else if (a == "--scenes") {
+      args.scenes = value();
+    } else {
+      usage_error("unknown argument " + a);
+    }
+  }
+  return args;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse_args(argc, argv);
+  json results = {{"benchmark", "friction: the balance held by the fabric's friction on skin"},
+                  {"versions", library_versions()},
+                  {"machine", bench::machine_info()},
+                  {"settings", {{"frictions", args.frictions}, {"reference", args.reference}, {"cases", args.cases},
+                                {"time_limit_seconds", args.time_limit}}},
+                  {"cases", json::array()},
+                  {"runs", json::array()}};
+  auto save = [&] { bench::write_json_or_exit("bench_friction", args.out, results); };
+  try {
+    std::vector<Case> cases;
+    for (const auto& name : args.cases) {
+      if (name == "sleeve") cases.push_back(tapered_sleeve());
+      if (name == "liner") {
+        std::cerr << "liner: preparing\n";
+        cases.push_back(graduated_liner(args, 1.0));
+        cases.push_back(graduated_liner(args, 0.0));
+      }
+    }
+    for (const Case& c : cases) {
+      json entry = {{"case", c.name}};
+      if (!c.skipped.empty()) {
+        entry["skipped"] = c.skipped;
+        std::cerr << c.skipped << "\n";
+        results["cases"].push_back(entry);
+        continue;
+      }
+      entry["source"] = c.source;
+      results["cases"].push_back(entry);
+      for (double mu : args.frictions) {
+        std::cerr << c.name << " friction " << mu << "\n";
+        json row;
+        try {
+          row = run(c, mu, args);
+        } catch (const Error& e) {
+          row = {{"error", bench::error_text(e)}};
+        }
+        row["case"] = c.name;
+        row["friction"] = mu;
+        results["runs"].push_back(row);
+        save();
+      }
+    }
+  } catch (const Error& e) {
+    save();
+    std::cerr << "bench_friction: " << to_string(e.code()) << ": " << e.message() << "\n  " << e.hint() << "\n";
+    return 1;
+  }
+  save();
+  print_table(results, args);
+  return 0;
+}
