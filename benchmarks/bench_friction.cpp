@@ -8,8 +8,11 @@
 // graduated liner (meshes/scenes/liner_graduated.json: 60, 45 and 30 Pa bands) with its
 // evenness (1) and with none.
 //
-// Usage: bench_friction [--frictions 0,0.2,0.4,0.6] [--reference 0.4] [--cases sleeve,liner]
+// Usage: bench_friction [--frictions 0,1e-6,0.2,0.4,0.6] [--reference 0.4] [--cases sleeve,liner]
+//                       [--friction-weight 10] [--friction-margin 0.1]
 //                       [--time-limit 300] [--out friction.json] [--scenes DIR]
+// The friction 1e-6 is the control: cones that hold nothing, i.e. the frictionless balance at
+// the cones' weight, which separates what friction does from what the weight does.
 // Every solve runs in a forked child (bench_child.h). Prints a table last; docs/performance.md
 // explains the fields.
 #include <algorithm>
@@ -46,8 +49,10 @@ using bench::number;
 using bench::split;
 
 struct Args {
-  std::vector<double> frictions{0.0, 0.2, 0.4, 0.6};
+  std::vector<double> frictions{0.0, 1e-6, 0.2, 0.4, 0.6};
   double reference = 0.4;
+  double friction_weight = RelaxOptions{}.friction_weight;
+  double friction_margin = RelaxOptions{}.friction_margin;
   std::vector<std::string> cases{"sleeve", "liner"};
   int time_limit = 300;
   fs::path out = "friction.json";
@@ -103,6 +108,8 @@ json run(const Case& c, double mu, const Args& args) {
         g.material.friction = mu;
         RelaxOptions o;
         o.max_seconds = args.time_limit;
+        o.friction_weight = args.friction_weight;
+        o.friction_margin = args.friction_margin;
         const double cpu_start = cpu_now();
         const RelaxResult r = relax_lengths(g, o);
         json row = {{"iterations", r.iterations}, {"converged", r.converged}, {"stalled", r.stalled},
@@ -156,7 +163,7 @@ void print_table(const json& results, const Args& args) {
     for (const json& e : r.value("regions", json::array()))
       regions += fmt(e["mean_pa"], "%.1f") + " (" + fmt(e["p05_pa"], "%.1f") + ".." + fmt(e["p95_pa"], "%.1f") + ") ";
     const json f = r.value("friction_needed", json::object());
-    std::printf("%-12s %5.2f %4s %4s %7s %7s %7s %7s %8s %8s %9s  %s%s\n", r["case"].get<std::string>().c_str(),
+    std::printf("%-12s %5.2g %4s %4s %7s %7s %7s %7s %8s %8s %9s  %s%s\n", r["case"].get<std::string>().c_str(),
                 r["friction"].get<double>(), fmt(r.value("iterations", json()), "%.0f").c_str(),
                 r.value("converged", false) ? "yes" : "no", fmt(r.value("solve_cpu_seconds", json()), "%.1f").c_str(),
                 fmt(f.value("median", json())).c_str(), fmt(f.value("p95", json())).c_str(),
@@ -190,7 +197,8 @@ Args parse_args(int argc, char** argv) {
       return *v;
     };
     if (a == "--help") {
-      std::cout << "bench_friction [--frictions 0,0.2,0.4,0.6] [--reference 0.4] [--cases sleeve,liner]\n"
+      std::cout << "bench_friction [--frictions 0,1e-6,0.2,0.4,0.6] [--reference 0.4] [--cases sleeve,liner]\n"
+                   "               [--friction-weight 10] [--friction-margin 0.1]\n"
                    "               [--time-limit 300] [--out friction.json] [--scenes DIR]\n";
       std::exit(0);
     } else if (a == "--frictions") {
@@ -198,6 +206,11 @@ Args parse_args(int argc, char** argv) {
       for (const auto& s : split(value())) args.frictions.push_back(non_negative(s));
     } else if (a == "--reference") {
       args.reference = non_negative(value());
+    } else if (a == "--friction-weight") {
+      args.friction_weight = non_negative(value());
+      if (args.friction_weight == 0) usage_error("--friction-weight: must be positive");
+    } else if (a == "--friction-margin") {
+      args.friction_margin = non_negative(value());
     } else if (a == "--cases") {
       args.cases = split(value());
       for (const auto& c : args.cases)
@@ -225,6 +238,7 @@ int main(int argc, char** argv) {
                   {"versions", library_versions()},
                   {"machine", bench::machine_info()},
                   {"settings", {{"frictions", args.frictions}, {"reference", args.reference}, {"cases", args.cases},
+                                {"friction_weight", args.friction_weight}, {"friction_margin", args.friction_margin},
                                 {"time_limit_seconds", args.time_limit}}},
                   {"cases", json::array()},
                   {"runs", json::array()}};

@@ -98,7 +98,41 @@ TEST(tool, generated_meshes_in_the_repository_are_what_generate_writes) {
     const std::string name = std::string("cylinder_r54.75_") + side + ".obj";
     EXPECT_EQ(read_file(dir / name), read_file(source_dir() / "meshes/generated" / name)) << name;
   }
+  const auto cone = run_tool({"generate", "cone-cut", "--radius", "60", "--top-radius", "45", "--height", "100",
+                              "--edge-length", "8", "-o", (dir / "cone.obj").string()});
+  ASSERT_EQ(cone.exit_code, 0) << cone.err;
+  EXPECT_EQ(read_file(dir / "cone.obj"), read_file(source_dir() / "meshes/generated/cone_r60_r45_h100_cut.obj"));
   EXPECT_EQ(run_tool({"generate", "cap", "--radius", "-1", "-o", (dir / "x.obj").string()}).exit_code, 2);
+}
+
+// meshes/scenes/tapered_sleeve.json: a cone's hoop tension pulls along its generators with
+// tau / p = tan(alpha) = 0.15, which no tension balances with both ends free; on skin holding 0.3
+// the patterns as cut need the taper's friction, nowhere more than the skin holds, and press the
+// 50 Pa asked within 10 % (measured: median 0.148, 46.2 to 54.1 Pa).
+TEST(tool, tapered_sleeve_scene_is_held_by_friction_as_its_taper_needs) {
+  testing::TempDir dir;
+  const auto r = run_tool({"run", (source_dir() / "meshes/scenes/tapered_sleeve.json").string(), "--output",
+                           (dir / "out").string(), "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto report = nlohmann::json::parse(read_file(dir / "out" / "report.json"));
+  nlohmann::json solve, exported;
+  for (const auto& stage : report["stages"]) {
+    if (stage["name"] == "solve.relax") solve = stage["figures"];
+    if (stage["name"] == "io.export") exported = stage["figures"];
+  }
+  ASSERT_TRUE(solve.contains("friction") && exported.contains("friction_needed") && exported.contains("pressure_regions"));
+  EXPECT_EQ(solve["friction"].get<double>(), 0.3);
+  EXPECT_TRUE(solve["converged"].get<bool>());
+  const auto& f = exported["friction_needed"];
+  ASSERT_TRUE(f.contains("median") && f.contains("beyond_friction_area_fraction"));
+  EXPECT_NEAR(f["median"].get<double>(), 0.15, 0.01);
+  EXPECT_EQ(f["beyond_friction_area_fraction"].get<double>(), 0.0);
+  const auto& region = exported["pressure_regions"][0];
+  EXPECT_GE(region["p05_pa"].get<double>(), 45.0);
+  EXPECT_LE(region["p95_pa"].get<double>(), 55.0);
+  const auto& piece = report["pieces"]["sleeve"];
+  EXPECT_LE(piece["solve"]["E_theta_max"].get<double>(), 1e-9);
+  EXPECT_TRUE(piece["pattern"]["validity"]["valid"].get<bool>());
 }
 
 // The output contract that later checks rely on, on the demo scene.

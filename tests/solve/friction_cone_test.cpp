@@ -76,14 +76,24 @@ TEST(friction_cone, the_rows_give_the_exact_gradient_and_hessian_of_their_square
   const Garment g = tapered_sleeve();
   const RelaxModel model = model_with_pressures(g);
   const FrictionCone cone = build_friction_cone(model, 0.3, 2.0);
-  // Strains whose tractions leave some nodes inside their cone and some outside.
-  const Vec eps = random_strains(model.bar_count, 11, 0.05, 0.15);
+  // Strains whose tractions leave some nodes inside their cone, some outside, and some not
+  // pressing (the frictionless branch: on a convex surface that takes some negative strains,
+  // which the rows take as any others).
+  const Vec eps = random_strains(model.bar_count, 11, -0.1, 0.3);
   const FrictionRows rows = friction_rows(cone, eps, model.bar_count, true);
   const auto value = [&](const Vec& x) { return friction_rows(cone, x, model.bar_count, false).value; };
-  int inside = 0, outside = 0;
-  for (size_t k = 0; k < cone.nodes.size(); ++k) (rows.residual[2 * k] == 0 ? inside : outside) += 1;
+  int inside = 0, outside = 0, not_pressing = 0;
+  for (size_t k = 0; k < cone.nodes.size(); ++k) {
+    double p = 0;
+    for (const auto& [b, c] : cone.nodes[k].pressure) p += c * eps[b];
+    if (p <= 0)
+      ++not_pressing;
+    else
+      (rows.residual[2 * k] == 0 ? inside : outside) += 1;
+  }
   ASSERT_GT(inside, 0);
   ASSERT_GT(outside, 0);
+  ASSERT_GT(not_pressing, 0);
   const Vec gradient = rows.jacobian.transpose() * rows.residual;
   const Eigen::SparseMatrix<double> hessian = rows.jacobian.transpose() * rows.jacobian;
   std::mt19937 rng(3);
@@ -105,6 +115,22 @@ TEST(friction_cone, the_rows_give_the_exact_gradient_and_hessian_of_their_square
     const Vec expected = hessian * d;
     EXPECT_LE((curvature - expected).norm(), 1e-5 * expected.norm()) << "trial " << trial;
   }
+}
+
+// As mu goes to 0 the rows outside the cone (radial and tangential) tend to the balance rows:
+// the Hessian is continuous at mu = 0.
+TEST(friction_cone, a_vanishing_friction_gives_the_frictionless_hessian) {
+  const Garment g = tapered_sleeve();
+  const RelaxModel model = model_with_pressures(g);
+  const Vec eps = random_strains(model.bar_count, 5, 0.05, 0.15);
+  const auto hessian = [&](double mu) {
+    const FrictionRows rows = friction_rows(build_friction_cone(model, mu), eps, model.bar_count, true);
+    return Eigen::MatrixXd(Eigen::SparseMatrix<double>(rows.jacobian.transpose() * rows.jacobian));
+  };
+  const Eigen::MatrixXd frictionless = hessian(0.0), nearly = hessian(1e-9);
+  EXPECT_LE((nearly - frictionless).cwiseAbs().maxCoeff(), 1e-6 * frictionless.cwiseAbs().maxCoeff());
+  // And they differ where friction is real.
+  EXPECT_GT((hessian(0.1) - frictionless).cwiseAbs().maxCoeff(), 1e-3 * frictionless.cwiseAbs().maxCoeff());
 }
 
 TEST(friction_cone, a_negative_friction_coefficient_is_refused) {
@@ -129,15 +155,12 @@ struct SleeveRun {
   std::vector<double> pressure;
 };
 
-SleeveRun run_sleeve(double mu, RelaxMode mode = RelaxMode::standard, int max_iterations = 500) {
+SleeveRun run_sleeve(double mu, RelaxOptions o = {}) {
   SleeveRun run;
   Garment& g = run.garment;
   g = tapered_sleeve();
   g.material.friction = mu;
   testing::add_band(g, "all", -1.0, 101.0, 50.0);
-  RelaxOptions o;
-  o.mode = mode;
-  o.max_iterations = max_iterations;
   run.result = relax_lengths(g, o);
   const RelaxModel model = model_with_pressures(g);
   const FrictionCone cone = build_friction_cone(model, 0.0);
@@ -234,9 +257,38 @@ TEST(friction_cone, friction_short_of_the_taper_is_diagnosed_and_measured) {
   EXPECT_LT(*summary.mean_excess, 5.0);
 }
 
+// Without the margin's balance rows the cones alone still give flat lengths in tension.
+TEST(friction_cone, the_cones_alone_give_flat_tensile_lengths) {
+  RelaxOptions o;
+  o.friction_margin = 0.0;
+  const SleeveRun run = run_sleeve(0.1, o);
+  EXPECT_LE(run.result.pieces[0].metrics.E_theta_max, 1e-9);
+  EXPECT_GE(run.result.pieces[0].metrics.strain_min, 0.0);
+  EXPECT_TRUE(std::isfinite(run.result.final_residual_norm2));
+  EXPECT_TRUE(diagnosed_beyond_friction(run.result));
+}
+
+TEST(friction_cone, friction_under_eq_5_or_not_a_number_is_refused) {
+  Garment g = tapered_sleeve();
+  testing::add_band(g, "all", -1.0, 101.0, 50.0);
+  g.material.friction = 0.3;
+  g.material.pressure_model = PressureModel::paper;
+  EXPECT_THROW(relax_lengths(g, {}), Error);
+  g.material.pressure_model = PressureModel::membrane;
+  g.material.friction = std::nan("");
+  EXPECT_THROW(relax_lengths(g, {}), Error);
+  g.material.friction = 0.3;
+  RelaxOptions o;
+  o.friction_margin = -1.0;
+  EXPECT_THROW(relax_lengths(g, o), Error);
+}
+
 TEST(friction_cone, paper_mode_keeps_the_papers_frictionless_balance) {
-  const SleeveRun with = run_sleeve(0.3, RelaxMode::paper, 20);
-  const SleeveRun without = run_sleeve(0.0, RelaxMode::paper, 20);
+  RelaxOptions paper;
+  paper.mode = RelaxMode::paper;
+  paper.max_iterations = 20;
+  const SleeveRun with = run_sleeve(0.3, paper);
+  const SleeveRun without = run_sleeve(0.0, paper);
   EXPECT_EQ(with.result.friction, 0.0);
   EXPECT_TRUE(std::any_of(with.result.warnings.begin(), with.result.warnings.end(),
                           [](const std::string& w) { return w.find("material.friction") != std::string::npos; }));

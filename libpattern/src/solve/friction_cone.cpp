@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "pattern/error.h"
 
@@ -24,7 +25,10 @@ NodeState state_at(const FrictionCone& cone, const FrictionCone::Node& n, const 
   s.tau0 = dot(n.balance[0], eps);
   s.tau1 = dot(n.balance[1], eps);
   s.tau = std::hypot(s.tau0, s.tau1);
-  if (cone.mu > 0 && !n.pressure.empty()) s.capacity = cone.mu * std::max(0.0, dot(n.pressure, eps));
+  if (cone.mu > 0 && !n.pressure.empty()) {
+    const double p = dot(n.pressure, eps);
+    s.capacity = std::isfinite(p) ? cone.mu * std::max(0.0, p) : p;
+  }
   return s;
 }
 
@@ -67,6 +71,12 @@ FrictionRows friction_rows(const FrictionCone& cone, const Eigen::VectorXd& eps,
     const FrictionCone::Node& node = cone.nodes[k];
     const NodeState s = state_at(cone, node, eps);
     const double w = node.weight;
+    if (!std::isfinite(s.tau) || !std::isfinite(s.capacity)) {
+      // Not finite strains: a non-finite objective, which the line search refuses (inside the
+      // cone it would read as 0).
+      out.residual[2 * k] = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
     const auto add = [&](int row, const std::vector<std::pair<int, double>>& coeffs, double factor) {
       if (factor != 0)
         for (const auto& [b, c] : coeffs) triplets.emplace_back(row, b, factor * c);

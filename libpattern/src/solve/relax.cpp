@@ -263,6 +263,13 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
   // Friction lets the balance rows go up to mu p (friction_cone.h), in default mode only: the
   // paper's balance is frictionless.
   const double mu = garment.material.friction;
+  if (!(mu >= 0 && std::isfinite(mu)))
+    throw Error(ErrorCode::bad_usage, "material.friction is " + format_number(mu) + ", not a non-negative number",
+                "give the fabric's friction coefficient on skin, e.g. 0.3, or 0 for a frictionless balance");
+  if (!(options.friction_weight > 0 && std::isfinite(options.friction_weight)) ||
+      !(options.friction_margin >= 0 && std::isfinite(options.friction_margin)))
+    throw Error(ErrorCode::bad_usage, "solver: friction_weight must be positive and friction_margin non-negative",
+                "leave them at their defaults (10 and 0.1) or give finite numbers");
   const bool with_friction = mu > 0 && options.mode == RelaxMode::standard;
   if (with_friction && garment.material.pressure_model != PressureModel::membrane)
     throw Error(ErrorCode::bad_usage, "material.friction needs the membrane pressure model",

@@ -354,6 +354,7 @@ void DefaultSolve::run(bool cap_start, const Vec& given_start) {
   if (!set_start(cap_start, given_start)) return;
   set_objective();
   start_from_flat();
+  if (friction) refresh_friction();
   if (options.bounds == BoundMethod::interior_point) {
     // The gradient at the start (the scale of the barrier; `scale` where it is zero).
     grad_scale = gradient_scale(rows_gradient());
@@ -487,7 +488,11 @@ void DefaultSolve::set_objective() {
   }
   scale = 0;
   for (int b = 0; b < nb; ++b) scale += h.coeff(b, b) + u.row(b).squaredNorm();
-  // The damping's scale is that of the frictionless rows, whatever the cones hold.
+  // With friction, the cones' rows count at their weight as if every node were outside its
+  // cone (their Hessian there, E'E): a scale of the objective's own rows that does not depend
+  // on the start. With the cones at weight 10, the frictionless rows' scale took 107
+  // iterations where this one takes 33 (the tapered sleeve at mu 0.2), and 101 where it takes
+  // 54 (the graduated liner without evenness at mu 0.6).
   if (friction)
     for (const FrictionCone::Node& n : friction->nodes)
       for (const auto& row : n.balance)
@@ -508,10 +513,8 @@ void DefaultSolve::set_objective() {
   hdiag = h.diagonal();
   for (int b = 0; b < nb && u.cols() > 0; ++b) hdiag[b] += u.row(b).squaredNorm();
   a_t = a.transpose();
-  if (friction) {
-    h_fixed = h;
-    refresh_friction();
-  }
+  // The cones' part joins at the start's strains, once start_from_flat has settled them (run).
+  if (friction) h_fixed = h;
 }
 
 // The friction rows at eps and the Hessian with their Gauss-Newton term, exact where the cones

@@ -46,7 +46,7 @@ class SolveRelaxStage final : public Stage {
         {"smoothing", OptionType::number, 0.1, 0.0, 1e3, {}, "",
          "default mode: weight of the rows asking neighbouring vertices for the same pressure, relative to "
          "equilibrium; it picks the most even pressure where balance and flatness leave the strain open (0: off)"},
-        {"friction_weight", OptionType::number, 10.0, 1e-6, 1e6, {}, "",
+        {"friction_weight", OptionType::number, 1.0, 1e-6, 1e6, {}, "",
          "default mode, where material.friction is set: weight of the friction cones' rows (each vertex's tangential "
          "traction beyond friction x pressure), relative to the frictionless balance's 1"},
         {"friction_margin", OptionType::number, 0.1, 0.0, 1e3, {}, "",

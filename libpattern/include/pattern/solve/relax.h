@@ -70,10 +70,10 @@ struct RelaxOptions {
   // hoop strain linear along its axis); the smoothing picks the most even pressure. 0 turns it off.
   double smoothing = 0.1;
   // Default mode, where the garment's material has friction: the weight of the friction cones'
-  // rows (friction_cone.h), relative to the frictionless balance rows' 1. The balance with
-  // friction is physics, where evenness and the smoothing are wishes: weighted above them, the
-  // cones hold where they can and evenness goes as far as the skin holds.
-  double friction_weight = 10.0;
+  // rows (friction_cone.h), relative to the frictionless balance rows' 1. At 1 a friction that
+  // tends to 0 gives the frictionless garment back; raised, the cones outweigh evenness and the
+  // smoothing, but so would the frictionless balance weighted alike (docs/solver.md, "Friction").
+  double friction_weight = 1.0;
   // Default mode, with friction: the weight of the frictionless balance rows kept beside the
   // cones. Inside a cone nothing else asks the traction to be small, so without them the solve
   // spends all the friction there is (every vertex ends on its cone's edge, at the point of
