@@ -22,4 +22,22 @@ std::string format_point(const Vec3& p) {
   return buffer;
 }
 
+std::string format_fixed(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+std::string format_significant(double value, int digits) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  return buffer;
+}
+
+std::string format_percent(double fraction, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f%%", decimals, 100.0 * fraction);
+  return buffer;
+}
+
 }  // namespace pattern

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -923,6 +924,53 @@ TEST(import_mesh, assimp_reads_a_file_as_the_format_its_extension_names_or_not_a
   TempDir dir;
   write_file(dir / "obj.gltf", obj_text(octahedron()));
   expect_error([&] { import_mesh(dir / "obj.gltf"); }, ErrorCode::bad_mesh, {"obj.gltf: assimp cannot read it"});
+}
+
+// assimp 5.2.4 takes an embedded image's format after the '/' of its MIME type without testing
+// that there is one: fuzz_import found BoxTextured.glb with "image?png" reading address 0x1.
+TEST(import_mesh, a_gltf_image_whose_mime_type_names_no_subtype_is_refused_before_assimp) {
+  const auto with_images = [](const std::string& images) {
+    std::string text = gltf_octahedron(0.0);
+    text.insert(text.rfind('}'), ", \"images\": " + images);
+    return text;
+  };
+  // A GLB (version 2): header, then the JSON chunk padded to 4 bytes with spaces.
+  const auto glb = [](std::string json) {
+    while (json.size() % 4) json += ' ';
+    std::string out = "glTF";
+    put(out, static_cast<std::uint32_t>(2), false);
+    put(out, static_cast<std::uint32_t>(20 + json.size()), false);
+    put(out, static_cast<std::uint32_t>(json.size()), false);
+    out += "JSON" + json;
+    return out;
+  };
+  const std::string bad_type = with_images(R"([{"bufferView": 1, "mimeType": "image?png"}])");
+  expect_error([&] { import_mesh_from_memory(bad_type, MeshFormat::gltf, {}, "bad.gltf"); }, ErrorCode::bad_mesh,
+               {"bad.gltf: glTF image 0", "\"image?png\""});
+  expect_error([&] { import_mesh_from_memory(glb(bad_type), MeshFormat::glb, {}, "bad.glb"); }, ErrorCode::bad_mesh,
+               {"bad.glb: glTF image 0"});
+  const std::string bad_uri = with_images(R"([{"uri": "data:image/png;base64,AAAA"}, {"uri": "data:imagepng;base64,AAAA"}])");
+  expect_error([&] { import_mesh_from_memory(bad_uri, MeshFormat::gltf, {}, "uri.gltf"); }, ErrorCode::bad_mesh,
+               {"uri.gltf: glTF image 1", "\"imagepng\""});
+  // Through a file, as `pattern run` reads one.
+  TempDir dir;
+  write_file(dir / "bad.glb", glb(bad_type));
+  expect_error([&] { import_mesh(dir / "bad.glb"); }, ErrorCode::bad_mesh, {"glTF image 0"});
+  // A type with its subtype is read as before.
+  expect_octahedron(import_mesh_from_memory(with_images(R"([{"bufferView": 1, "mimeType": "image/png"}])"),
+                                            MeshFormat::gltf, {}, "good.gltf"));
+}
+
+TEST(import_mesh, the_fuzzers_glb_is_refused_and_its_source_still_imports) {
+  PATTERN_SHARED_MESH_OR_SKIP(path, "assimp/BoxTextured.glb");
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = bytes.find("image/png");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(import_mesh_from_memory(bytes, MeshFormat::glb, {}, "BoxTextured.glb").mesh.face_count(), 12);
+  bytes[at + 5] = '?';
+  expect_error([&] { import_mesh_from_memory(bytes, MeshFormat::glb, {}, "BoxTextured.glb"); }, ErrorCode::bad_mesh,
+               {"glTF image 0", "image?png"});
 }
 
 TEST(import_mesh, three_ds_chunks_nested_200000_deep_end_in_an_error_not_a_stack_overflow) {

@@ -131,6 +131,7 @@ TEST(tool, tapered_sleeve_scene_is_held_by_friction_as_its_taper_needs) {
   EXPECT_GE(region["p05_pa"].get<double>(), 45.0);
   EXPECT_LE(region["p95_pa"].get<double>(), 55.0);
   const auto& piece = report["pieces"]["sleeve"];
+  EXPECT_NE(read_file(dir / "out" / "friction_map.svg").find("the skin holds 0.3"), std::string::npos);
   EXPECT_LE(piece["solve"]["E_theta_max"].get<double>(), 1e-9);
   EXPECT_TRUE(piece["pattern"]["validity"]["valid"].get<bool>());
 }

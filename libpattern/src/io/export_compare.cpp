@@ -1,21 +1,13 @@
 #include "pattern/io/export_compare.h"
 
-#include <cstdio>
+#include "pattern/format.h"
 
 namespace pattern {
 namespace {
 
-std::string g4(double v) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.4g", v);
-  return buffer;
-}
+std::string g4(double v) { return format_significant(v, 4); }
 
-std::string pct(double v) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.2f%%", 100.0 * v);
-  return buffer;
-}
+std::string pct(double v) { return format_percent(v, 2); }
 
 }  // namespace
 

@@ -10,6 +10,7 @@
 
 #include "io/svg_text.h"
 #include "pattern/error.h"
+#include "pattern/format.h"
 #include "pattern/io/export_mesh.h"
 #include "pattern/io/export_svg.h"
 
@@ -17,17 +18,11 @@ namespace pattern {
 namespace {
 
 // A picture, not a cut file: 3 decimals of a mm are finer than any screen or printer.
-std::string num(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.3f", v);
-  return buffer;
-}
+std::string num(double v) { return format_fixed(v, 3); }
 
 std::string legend_number(double v, int decimals) {
   if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0.0;  // no "-0.0"
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
-  return buffer;
+  return format_fixed(v, decimals);
 }
 
 std::string axis_name(const Vec3& d) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "pattern/format.h"
 #include "pattern/io/export_mesh.h"
 #include "pattern/io/output_dir.h"
 #include "io/svg_text.h"
@@ -34,11 +35,7 @@ std::string points_attr(const Page& page, const std::vector<Vec2>& points) {
 }
 
 
-std::string percent(double strain) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.2f%%", 100.0 * strain);
-  return buffer;
-}
+std::string percent(double strain) { return format_percent(strain, 2); }
 
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "io/assimp_precheck.h"
+#include "io/gltf_precheck.h"
 #include "io/import_mesh_internal.h"
 #include "io/read_whole_file.h"
 #include "pattern/error.h"
@@ -219,6 +220,7 @@ std::string read_mesh_file(const std::filesystem::path& file) {
 void check_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what) {
   if (!has_own_reader(format)) {
     detail::check_sizes_before_assimp(bytes, format, what);  // COLLADA and 3DS
+    detail::check_gltf_before_assimp(bytes, format, what);   // glTF and GLB
     return;
   }
   const std::string note = " (" + std::string(to_string(format)) + " files are checked by our reader before assimp reads them)";
@@ -278,6 +280,9 @@ ImportResult import_mesh(const std::filesystem::path& file, const ImportOptions&
   const std::uintmax_t size = std::filesystem::is_regular_file(file, ec) ? std::filesystem::file_size(file, ec) : 0;
   if (size == 0)
     throw Error(ErrorCode::bad_mesh, what + ": the file is empty", "export the mesh again; the file holds no data");
+  // glTF's JSON, read here as assimp will read it (its side files hold buffers, not images' types).
+  if (format == MeshFormat::gltf || format == MeshFormat::glb)
+    detail::check_gltf_before_assimp(read_mesh_file(file), format, what);
   if (format == MeshFormat::stl) {
     std::ifstream in(file, std::ios::binary);
     std::string head(84, '\0');

@@ -13,6 +13,7 @@
 #include "pattern/error.h"
 
 #include "pattern/flatten/wear.h"
+#include "pattern/format.h"
 #include "pattern/io/export_compare.h"
 #include "pattern/io/export_dxf.h"
 #include "pattern/io/export_map_svg.h"
@@ -138,6 +139,9 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
   }
   if (!any) return;
   options.title = "Friction the skin must supply under the patterns as cut (tangential traction / pressure)";
+  // What it is to be read against: the friction the solve was told the skin holds.
+  if (garment.material.friction > 0)
+    options.title += "; the skin holds " + format_number(garment.material.friction) + " (material.friction)";
   options.quantity = "friction needed, tangential traction / pressure, undefined where the fabric does not press and at the openings";
   options.lo = 0.0;
   options.hi = 1.0;
