@@ -210,7 +210,13 @@ TEST_F(ExportStage, comparison_table_and_overlay_put_ours_beside_the_baseline) {
   };
   char ours[64];
   std::snprintf(ours, sizeof ours, "| %.4g (", cmp["ours"]["pressure_map"]["median_pa"].get<double>());
-  EXPECT_NE(row("ours").find(ours), std::string::npos) << row("ours") << " lacks " << ours;
+  const size_t pressure_at = row("ours").find(ours);
+  EXPECT_NE(pressure_at, std::string::npos) << row("ours") << " lacks " << ours;
+  // The friction the patterns need, in the next column.
+  ASSERT_TRUE(cmp["ours"].contains("friction_needed") && cmp["ours"]["friction_needed"].contains("median"));
+  char friction[64];
+  std::snprintf(friction, sizeof friction, "| %.4g (", cmp["ours"]["friction_needed"]["median"].get<double>());
+  EXPECT_NE(row("ours").find(friction, pressure_at + 1), std::string::npos) << row("ours") << " lacks " << friction;
 }
 
 // The baselines are turned as ours are, the body's up (+z here) up on the sheet: the LSCM

@@ -22,7 +22,9 @@ std::string compare_markdown(const std::vector<ComparePiece>& pieces, const Mate
   }
   out += "; E_L = mean |l0 - l*| / l0 (paper eq. 25) against the relaxed lengths (against the 3D lengths when the ";
   out += "piece has none). The pressure map is that model at every vertex off the openings: its area-weighted ";
-  out += "median, and in brackets the 5 % and 95 % quantiles. \"ours\" is flatten.lengths; its seconds are the ";
+  out += "median, and in brackets the 5 % and 95 % quantiles. The friction needed is the tangential traction over the "
+         "pressure there (membrane model), the skin's share of holding the patterns in place: its median, and in brackets "
+         "its 95 % quantile. \"ours\" is flatten.lengths; its seconds are the ";
   out += "flattening's only.\n";
   if (!regions.empty()) {
     out += "\n## Pressure regions\n\n";
@@ -40,17 +42,20 @@ std::string compare_markdown(const std::vector<ComparePiece>& pieces, const Mate
   }
   for (const auto& piece : pieces) {
     out += "\n## " + piece.piece + "\n\n";
-    out += "| method | E_P (Pa) | pressure median (5 % to 95 %), Pa | strain min | strain mean | strain max | bars in compression | E_L | flipped | boundary crossings | seconds |\n";
-    out += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+    out += "| method | E_P (Pa) | pressure median (5 % to 95 %), Pa | friction needed median (95 %) | strain min | strain mean | strain max | bars in compression | E_L | flipped | boundary crossings | seconds |\n";
+    out += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& row : piece.rows) {
       if (row.missing) {
-        out += "| " + row.method + " | " + row.note + " | | | | | | | | | |\n";
+        out += "| " + row.method + " | " + row.note + " | | | | | | | | | | |\n";
         continue;
       }
       const auto& w = row.wear;
       const PressureMapSummary& map = w.pressure_map;
       out += "| " + row.method + " | " + (w.pressure_error ? g4(*w.pressure_error) : std::string("-")) + " | " +
              (map.vertices > 0 ? g4(map.median) + " (" + g4(map.p05) + " to " + g4(map.p95) + ")" : std::string("-")) +
+             " | " +
+             // Tangential traction over pressure (wear.h): what the skin must hold for the patterns to stay put.
+             (w.friction.vertices > 0 ? g4(w.friction.median) + " (" + g4(w.friction.p95) + ")" : std::string("-")) +
              " | " + pct(w.strain.min) + " | " + pct(w.strain.mean) + " | " + pct(w.strain.max) + " | " +
              pct(w.strain.compressed_fraction) + " | " + g4(w.length_error) + " | " +
              std::to_string(w.validity.flipped_triangles) + " | " + std::to_string(w.validity.boundary_crossings) + " | " +
