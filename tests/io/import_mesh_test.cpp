@@ -927,12 +927,13 @@ TEST(import_mesh, assimp_reads_a_file_as_the_format_its_extension_names_or_not_a
 }
 
 // assimp 5.2.4 takes an embedded image's format after the '/' of its MIME type without testing
-// that there is one: fuzz_import found BoxTextured.glb with "image?png" reading address 0x1.
-TEST(import_mesh, a_gltf_image_whose_mime_type_names_no_subtype_is_refused_before_assimp) {
-  const auto with_images = [](const std::string& images) {
+// that there is one: fuzz_import found BoxTextured.glb with "image?png" reading address 0x1. Its
+// data-URI parser trusts char offsets and a leading 0x10, and its JSON parser recurses.
+TEST(import_mesh, a_gltf_that_would_crash_assimp_is_refused_before_assimp_reads_it) {
+  const auto with_images = [](const std::string& images, const std::string& tail = "") {
     std::string text = gltf_octahedron(0.0);
     text.insert(text.rfind('}'), ", \"images\": " + images);
-    return text;
+    return text + tail;
   };
   // A GLB (version 2): header, then the JSON chunk padded to 4 bytes with spaces.
   const auto glb = [](std::string json) {
@@ -944,19 +945,39 @@ TEST(import_mesh, a_gltf_image_whose_mime_type_names_no_subtype_is_refused_befor
     out += "JSON" + json;
     return out;
   };
+  const auto refused = [](const std::string& bytes, MeshFormat format, std::initializer_list<std::string> parts) {
+    SCOPED_TRACE(std::string(to_string(format)) + ": " + bytes.substr(bytes.find("\"images\"")));
+    expect_error([&] { import_mesh_from_memory(bytes, format, {}, "bad." + std::string(to_string(format))); },
+                 ErrorCode::bad_mesh, parts);
+  };
   const std::string bad_type = with_images(R"([{"bufferView": 1, "mimeType": "image?png"}])");
-  expect_error([&] { import_mesh_from_memory(bad_type, MeshFormat::gltf, {}, "bad.gltf"); }, ErrorCode::bad_mesh,
-               {"bad.gltf: glTF image 0", "\"image?png\""});
-  expect_error([&] { import_mesh_from_memory(glb(bad_type), MeshFormat::glb, {}, "bad.glb"); }, ErrorCode::bad_mesh,
-               {"bad.glb: glTF image 0"});
-  const std::string bad_uri = with_images(R"([{"uri": "data:image/png;base64,AAAA"}, {"uri": "data:imagepng;base64,AAAA"}])");
-  expect_error([&] { import_mesh_from_memory(bad_uri, MeshFormat::gltf, {}, "uri.gltf"); }, ErrorCode::bad_mesh,
-               {"uri.gltf: glTF image 1", "\"imagepng\""});
+  refused(bad_type, MeshFormat::gltf, {"bad.gltf: the glTF \"mimeType\" at byte", "\"image?png\"", "without a subtype"});
+  refused(glb(bad_type), MeshFormat::glb, {"bad.glb: the glTF \"mimeType\""});
+  // Every way past a JSON reader that is not assimp's: a duplicated key (assimp keeps the first),
+  // an escaped key, a NUL inside the type (assimp copies C strings), text after a NUL (assimp
+  // stops there), a byte that is not UTF-8.
+  refused(with_images(R"([{"bufferView": 1, "mimeType": "image?png", "mimeType": "image/png"}])"), MeshFormat::gltf,
+          {"\"image?png\""});
+  refused(with_images(R"([{"bufferView": 1, "mime\u0054ype": "image?png"}])"), MeshFormat::gltf, {"\"image?png\""});
+  refused(with_images(R"([{"bufferView": 1, "mimeType": "image\u0000/png"}])"), MeshFormat::gltf, {"image\\x00/png"});
+  refused(glb(with_images(R"([{"bufferView": 1, "mimeType": "image?png"}])", std::string("\0{", 2))), MeshFormat::glb,
+          {"\"image?png\""});
+  refused(with_images(R"([{"name": "caf)" + std::string(1, '\xe9') + R"(", "bufferView": 1, "mimeType": "image?png"}])"),
+          MeshFormat::gltf, {"image?png"});
+  // Data URIs: a media type without '/', a leading 0x10, data past byte 127.
+  refused(with_images(R"([{"uri": "data:image/png;base64,AAAA"}, {"uri": "data:imagepng;base64,AAAA"}])"), MeshFormat::gltf,
+          {"the glTF \"uri\"", "\"data:imagepng;base64,AAAA\""});
+  refused(with_images(R"([{"uri": "\u0010data:image/png;base64,AAAA"}])"), MeshFormat::gltf, {"starts with the byte 0x10"});
+  refused(with_images(R"([{"uri": "data:image/)" + std::string(130, 'p') + R"(;base64,AAAA"}])"), MeshFormat::gltf,
+          {"puts its data past byte 127"});
+  // Nesting that would overflow assimp's recursive parser.
+  refused(with_images("[]", "") .insert(1, ", \"extras\": " + std::string(2000, '[') + std::string(2000, ']')),
+          MeshFormat::gltf, {"nests more than 1000 deep"});
   // Through a file, as `pattern run` reads one.
   TempDir dir;
   write_file(dir / "bad.glb", glb(bad_type));
-  expect_error([&] { import_mesh(dir / "bad.glb"); }, ErrorCode::bad_mesh, {"glTF image 0"});
-  // A type with its subtype is read as before.
+  expect_error([&] { import_mesh(dir / "bad.glb"); }, ErrorCode::bad_mesh, {"bad.glb: the glTF \"mimeType\""});
+  // A type with its subtype, and data URIs of the usual form, are read as before.
   expect_octahedron(import_mesh_from_memory(with_images(R"([{"bufferView": 1, "mimeType": "image/png"}])"),
                                             MeshFormat::gltf, {}, "good.gltf"));
 }
@@ -970,7 +991,7 @@ TEST(import_mesh, the_fuzzers_glb_is_refused_and_its_source_still_imports) {
   EXPECT_EQ(import_mesh_from_memory(bytes, MeshFormat::glb, {}, "BoxTextured.glb").mesh.face_count(), 12);
   bytes[at + 5] = '?';
   expect_error([&] { import_mesh_from_memory(bytes, MeshFormat::glb, {}, "BoxTextured.glb"); }, ErrorCode::bad_mesh,
-               {"glTF image 0", "image?png"});
+               {"BoxTextured.glb: the glTF \"mimeType\"", "\"image?png\""});
 }
 
 TEST(import_mesh, three_ds_chunks_nested_200000_deep_end_in_an_error_not_a_stack_overflow) {

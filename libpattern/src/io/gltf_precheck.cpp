@@ -1,10 +1,13 @@
 #include "io/gltf_precheck.h"
 
+#include <algorithm>
 #include <cstdint>
+#include <fstream>
+#include <iterator>
 #include <optional>
 #include <string>
-#include <vector>
-#include <nlohmann/json.hpp>
+#include <system_error>
+#include <utility>
 
 #include "pattern/error.h"
 
@@ -17,63 +20,202 @@ std::uint32_t read_u32(std::string_view bytes, size_t at) {
   return v;
 }
 
-// The JSON of a binary glTF: version 2's first chunk, or version 1's content; nothing where the
-// header does not say where it is (assimp then refuses the file itself).
-std::optional<std::string_view> glb_json(std::string_view bytes) {
-  if (bytes.size() < 20 || bytes.substr(0, 4) != "glTF") return std::nullopt;
-  // Version 1: magic, version, length, content length, content format (0: JSON), content.
-  // Version 2: magic, version, length, then chunks of length, type ("JSON" first), data.
-  const bool json = read_u32(bytes, 4) == 1 ? read_u32(bytes, 16) == 0 : bytes.substr(16, 4) == "JSON";
-  const std::uint64_t length = read_u32(bytes, 12);
-  if (!json || length > bytes.size() - 20) return std::nullopt;
-  return bytes.substr(20, length);
+// Where a binary glTF's JSON is: version 2's first chunk, or version 1's content, as (offset,
+// length); nothing where the header does not say (assimp then refuses the file itself).
+// Version 1: magic, version, length, content length, content format (0: JSON), content.
+// Version 2: magic, version, length, then chunks of length, type ("JSON" first), data.
+std::optional<std::pair<size_t, std::uint64_t>> glb_json_place(std::string_view header) {
+  if (header.size() < 20 || header.substr(0, 4) != "glTF") return std::nullopt;
+  const bool json = read_u32(header, 4) == 1 ? read_u32(header, 16) == 0 : header.substr(16, 4) == "JSON";
+  if (!json) return std::nullopt;
+  return std::make_pair(size_t{20}, std::uint64_t{read_u32(header, 12)});
 }
 
-// The media type of a data URI ("image/png" of "data:image/png;base64,..."), or nothing.
-std::string_view data_uri_type(std::string_view uri) {
-  if (uri.substr(0, 5) != "data:") return {};
-  uri.remove_prefix(5);
-  return uri.substr(0, uri.find_first_of(";,"));
-}
+// assimp's JSON parser (RapidJSON, in place) reads up to the first NUL and decodes escapes;
+// this lexer reads the same strings the same way, keys and values alike, wherever they are, so
+// that neither a duplicated key, an escaped one ("mime\u0054ype") nor bytes it does not validate
+// (UTF-8) hide a value from the check. It does not validate the JSON: what RapidJSON refuses
+// never reaches an image.
+class Scan {
+ public:
+  Scan(std::string_view text, const std::string& what) : text_(text.substr(0, text.find('\0'))), what_(what) {}
+
+  void run() {
+    std::string last_key;
+    bool key_pending = false;
+    std::string value;
+    while (at_ < text_.size()) {
+      const char c = text_[at_];
+      if (c == '"') {
+        const size_t start = at_;
+        if (!read_string(value)) return;  // not JSON: RapidJSON refuses it too
+        // A string followed by ':' is a key.
+        size_t next = at_;
+        while (next < text_.size() && is_space(text_[next])) ++next;
+        if (next < text_.size() && text_[next] == ':') {
+          last_key = value;
+          key_pending = true;
+        } else {
+          if (key_pending) check_value(last_key, value, start);
+          key_pending = false;
+        }
+        continue;
+      }
+      if (c == '{' || c == '[') {
+        if (++depth_ > max_depth)
+          throw Error(ErrorCode::bad_mesh,
+                      what_ + ": its glTF JSON nests more than " + std::to_string(max_depth) + " deep at byte " +
+                          std::to_string(at_) + "; assimp 5.2.4's parser would overflow its stack",
+                      "the file is corrupt; export it again");
+      } else if (c == '}' || c == ']') {
+        if (depth_ > 0) --depth_;
+        key_pending = false;
+      } else if (c == ',') {
+        key_pending = false;
+      }
+      ++at_;
+    }
+  }
+
+ private:
+  static constexpr int max_depth = 1000;  // a real glTF nests under 20 deep
+
+  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+  static int hex(char c) {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  }
+
+  // The string at at_ (its opening quote), decoded: a code point above 0x7f becomes 'x' (only
+  // ASCII and NUL matter here). False where it does not end or holds a bad escape.
+  bool read_string(std::string& out) {
+    out.clear();
+    ++at_;
+    while (at_ < text_.size()) {
+      const char c = text_[at_++];
+      if (c == '"') return true;
+      if (c != '\\') {
+        out += c;
+        continue;
+      }
+      if (at_ >= text_.size()) return false;
+      const char e = text_[at_++];
+      switch (e) {
+        case '"': case '\\': case '/': out += e; break;
+        case 'b': out += '\b'; break;
+        case 'f': out += '\f'; break;
+        case 'n': out += '\n'; break;
+        case 'r': out += '\r'; break;
+        case 't': out += '\t'; break;
+        case 'u': {
+          if (at_ + 4 > text_.size()) return false;
+          int code = 0;
+          for (int k = 0; k < 4; ++k) {
+            const int h = hex(text_[at_ + k]);
+            if (h < 0) return false;
+            code = code * 16 + h;
+          }
+          at_ += 4;
+          out += code < 0x80 ? static_cast<char>(code) : 'x';
+          break;
+        }
+        default: return false;
+      }
+    }
+    return false;
+  }
+
+  // A string as assimp copies it, as a C string: up to its first NUL.
+  static std::string c_string(const std::string& s) { return s.substr(0, s.find('\0')); }
+
+  // Up to 40 characters, non-printable bytes as \xNN.
+  static std::string shown(const std::string& s) {
+    std::string out;
+    for (size_t i = 0; i < s.size() && i < 40; ++i) {
+      const auto c = static_cast<unsigned char>(s[i]);
+      if (c >= 0x20 && c < 0x7f && c != '"' && c != '\\') {
+        out += static_cast<char>(c);
+      } else {
+        static const char* digits = "0123456789abcdef";
+        out += "\\x";
+        out += digits[c >> 4];
+        out += digits[c & 15];
+      }
+    }
+    return s.size() > 40 ? out + "..." : out;
+  }
+
+  [[noreturn]] void refuse(const std::string& key, const std::string& value, size_t start, const std::string& why) const {
+    throw Error(ErrorCode::bad_mesh,
+                what_ + ": the glTF \"" + shown(key) + "\" at byte " + std::to_string(start) + ", \"" + shown(value) + "\", " +
+                    why + "; assimp 5.2.4 crashes on it",
+                "give images the MIME type image/png or image/jpeg and data URIs the form data:<type>/<subtype>;base64,"
+                "...; or export the file again");
+  }
+
+  void check_type(const std::string& key, const std::string& value, const std::string& type, size_t start) const {
+    const std::string t = c_string(type);
+    if (!t.empty() && t.find('/') == std::string::npos) refuse(key, value, start, "names a MIME type without a subtype");
+  }
+
+  void check_value(const std::string& key, const std::string& value, size_t start) const {
+    if (key == "mimeType") check_type(key, value, value, start);
+    if (key != "uri") return;
+    const std::string uri = c_string(value);
+    // assimp takes a URI starting with 0x10 as one it parsed already, and reads offsets from it.
+    if (!uri.empty() && uri[0] == '\x10') refuse(key, value, start, "starts with the byte 0x10");
+    if (uri.compare(0, 5, "data:") != 0) return;
+    // assimp keeps the offsets of a data URI's parts in chars: past 127 they turn negative.
+    const size_t comma = uri.find(',');
+    if (comma != std::string::npos && comma > 127) refuse(key, value, start, "puts its data past byte 127");
+    check_type(key, value, uri.substr(5, uri.find_first_of(";,", 5) - 5), start);
+  }
+
+  std::string_view text_;
+  const std::string& what_;
+  size_t at_ = 0;
+  int depth_ = 0;
+};
 
 }  // namespace
 
 void check_gltf_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what) {
   if (format != MeshFormat::gltf && format != MeshFormat::glb) return;
-  std::optional<std::string_view> found = format == MeshFormat::glb ? glb_json(bytes) : std::optional(bytes);
-  if (!found) return;
-  std::string_view text = *found;
-  // A GLB's JSON chunk is padded (with spaces, by some exporters with NULs), which assimp's
-  // parser stops at.
-  while (!text.empty() && (text.back() == '\0' || text.back() == ' ')) text.remove_suffix(1);
-  const nlohmann::json j = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
-  // JSON that does not parse here does not parse in assimp either, which refuses the file.
-  if (j.is_discarded() || !j.is_object() || !j.contains("images")) return;
-  // glTF 2 lists its images; glTF 1 keys them by id, and gives a binary one's type in its
-  // KHR_binary_glTF extension.
-  const auto check = [&](const nlohmann::json& image, const std::string& name) {
-    if (!image.is_object()) return;
-    std::vector<std::string> types;
-    const auto add = [&](const nlohmann::json& object, const char* key) {
-      if (object.is_object() && object.contains(key) && object[key].is_string()) types.push_back(object[key].get<std::string>());
-    };
-    add(image, "mimeType");
-    if (image.contains("extensions") && image["extensions"].is_object() && image["extensions"].contains("KHR_binary_glTF"))
-      add(image["extensions"]["KHR_binary_glTF"], "mimeType");
-    if (image.contains("uri") && image["uri"].is_string())
-      types.emplace_back(data_uri_type(image["uri"].get<std::string>()));
-    for (const std::string& type : types)
-      if (!type.empty() && type.find('/') == std::string::npos)
-        throw Error(ErrorCode::bad_mesh,
-                    what + ": glTF image " + name + " has the MIME type \"" + type +
-                        "\", which names no subtype (image/png or image/jpeg); assimp 5.2.4 crashes on it",
-                    "give the image the MIME type image/png or image/jpeg, or export the file again");
-  };
-  const nlohmann::json& images = j["images"];
-  if (images.is_array())
-    for (size_t i = 0; i < images.size(); ++i) check(images[i], std::to_string(i));
-  else if (images.is_object())
-    for (const auto& [id, image] : images.items()) check(image, "\"" + id + "\"");
+  std::string_view text = bytes;
+  if (format == MeshFormat::glb) {
+    const auto place = glb_json_place(bytes);
+    if (!place || place->second > bytes.size() - place->first) return;
+    text = bytes.substr(place->first, place->second);
+  }
+  Scan(text, what).run();
+}
+
+void check_gltf_file_before_assimp(const std::filesystem::path& file, MeshFormat format, const std::string& what) {
+  if (format != MeshFormat::gltf && format != MeshFormat::glb) return;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return;  // assimp says why it cannot read it
+  std::string bytes;
+  if (format == MeshFormat::gltf) {
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    check_gltf_before_assimp(bytes, format, what);
+    return;
+  }
+  // A GLB's header and JSON chunk only: its binary chunk may be most of the file.
+  std::string header(20, '\0');
+  in.read(header.data(), 20);
+  header.resize(static_cast<size_t>(in.gcount()));
+  const auto place = glb_json_place(header);
+  if (!place) return;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (ec || place->second > size - std::min<std::uintmax_t>(size, place->first)) return;
+  std::string json(static_cast<size_t>(place->second), '\0');
+  in.read(json.data(), static_cast<std::streamsize>(json.size()));
+  json.resize(static_cast<size_t>(in.gcount()));
+  Scan(json, what).run();
 }
 
 }  // namespace pattern::detail

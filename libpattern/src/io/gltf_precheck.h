@@ -1,12 +1,20 @@
 // A check made before assimp 5.2.4 reads a glTF or GLB file. Its glTF importers take an embedded
 // image's format from the part of its MIME type after '/' as strchr(type, '/') + 1, never
 // testing for no '/': fuzz_import found a GLB whose "image?png" made it read address 0x1 (SEGV).
-// The check parses the file's JSON (a GLB's JSON chunk, or a .gltf's whole text) and refuses
-// (Error bad_mesh, naming the image) a MIME type without '/', given as "mimeType" or in a data
-// URI. JSON it cannot find or parse it leaves to assimp, whose parser refuses it too (strict
-// JSON, as nlohmann's), before any image is read.
+// Its data-URI parser keeps the offsets of a URI's parts in chars (negative past byte 127) and
+// takes a URI starting with 0x10 as parsed already, reading offsets from it; and its JSON
+// parser recurses once per nesting level.
+//
+// The check reads the file's JSON (a GLB's JSON chunk, or a .gltf's whole text) as assimp's
+// parser does, up to the first NUL and with escapes decoded, and refuses (Error bad_mesh, naming
+// the key, its byte offset and its value): a "mimeType" whose value, as a C string, has no '/';
+// a "uri" starting with 0x10, or a data URI whose data starts past byte 127 or whose media type
+// has no '/'; and nesting over 1000 deep. It looks at every such key, wherever it is and
+// however often. JSON it cannot read (a string that does not end, a bad escape) it leaves to
+// assimp, whose parser refuses it too, before any image or URI is read.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 
@@ -14,7 +22,9 @@
 
 namespace pattern::detail {
 
-// Does nothing for formats other than glTF and GLB.
+// Both do nothing for formats other than glTF and GLB.
 void check_gltf_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what);
+// Reads what it checks from `file`: a .gltf whole, a GLB's header and JSON chunk only.
+void check_gltf_file_before_assimp(const std::filesystem::path& file, MeshFormat format, const std::string& what);
 
 }  // namespace pattern::detail

@@ -281,8 +281,7 @@ ImportResult import_mesh(const std::filesystem::path& file, const ImportOptions&
   if (size == 0)
     throw Error(ErrorCode::bad_mesh, what + ": the file is empty", "export the mesh again; the file holds no data");
   // glTF's JSON, read here as assimp will read it (its side files hold buffers, not images' types).
-  if (format == MeshFormat::gltf || format == MeshFormat::glb)
-    detail::check_gltf_before_assimp(read_mesh_file(file), format, what);
+  detail::check_gltf_file_before_assimp(file, format, what);
   if (format == MeshFormat::stl) {
     std::ifstream in(file, std::ios::binary);
     std::string head(84, '\0');
