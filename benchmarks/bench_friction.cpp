@@ -81,18 +81,21 @@ Case tapered_sleeve() {
   return c;
 }
 
-Case graduated_liner(const Args& args, double evenness) {
+// The graduated liner as its scene asks it (evenness 1), and the same garment with evenness 0.
+std::vector<Case> graduated_liners(const Args& args) {
   Case c;
-  c.name = evenness > 0 ? "liner" : "liner_even0";
+  c.name = "liner";
   bench::SceneGarment s = bench::scene_garment(args.scenes / "liner_graduated.json",
                                                fs::absolute(args.out).parent_path() / "friction_scene_liner",
                                                {"seams.tag", "anchors.place"});
   c.skipped = s.skipped;
-  if (!c.skipped.empty()) return c;
   c.garment = std::move(s.garment);
-  for (PressureRegion& r : c.garment.pressure_regions) r.evenness = evenness;
-  c.source = s.source + (evenness > 0 ? "" : ", evenness 0");
-  return c;
+  c.source = s.source;
+  Case even0 = c;
+  even0.name = "liner_even0";
+  even0.source += ", evenness 0";
+  for (PressureRegion& r : even0.garment.pressure_regions) r.evenness = 0.0;
+  return {c, even0};
 }
 
 json summary_json(const PressureMapSummary& m) {
@@ -249,8 +252,7 @@ int main(int argc, char** argv) {
       if (name == "sleeve") cases.push_back(tapered_sleeve());
       if (name == "liner") {
         std::cerr << "liner: preparing\n";
-        cases.push_back(graduated_liner(args, 1.0));
-        cases.push_back(graduated_liner(args, 0.0));
+        for (Case& c : graduated_liners(args)) cases.push_back(std::move(c));
       }
     }
     for (const Case& c : cases) {

@@ -102,16 +102,14 @@ struct FrictionSamples {
 
 // The piece's map vertices that press.
 void collect_friction_samples(const Piece& piece, const WearFigures& w, FrictionSamples& out) {
-  if (w.vertex_tractions.size() != w.vertex_pressures.size()) return;
-  const std::vector<std::uint8_t> counted = pressure_map_vertices(piece);
-  for (size_t v = 0; v < counted.size(); ++v) {
-    const auto& p = w.vertex_pressures[v];
-    const auto& tau = w.vertex_tractions[v];
-    if (!counted[v] || !p || !tau || !(*p > lifting_floor_pa) || !std::isfinite(*tau)) continue;
+  const std::vector<std::optional<double>> needed = friction_needed_at_vertices(piece, w);
+  for (size_t v = 0; v < needed.size(); ++v) {
+    if (!needed[v]) continue;
+    const double p = *w.vertex_pressures[v], tau = *w.vertex_tractions[v];
     const double a = std::isfinite(w.vertex_areas[v]) ? std::max(w.vertex_areas[v], 0.0) : 0.0;
-    out.ratios.emplace_back(*tau / *p, a);
-    out.traction += a * *tau;
-    out.excess += a * std::max(0.0, *tau - out.mu * *p);
+    out.ratios.emplace_back(*needed[v], a);
+    out.traction += a * tau;
+    out.excess += a * std::max(0.0, tau - out.mu * p);
     out.area += a;
   }
 }
@@ -138,6 +136,18 @@ FrictionSummary summarize_friction_samples(FrictionSamples samples) {
 }
 
 }  // namespace
+
+std::vector<std::optional<double>> friction_needed_at_vertices(const Piece& piece, const WearFigures& w) {
+  if (w.vertex_tractions.size() != w.vertex_pressures.size()) return {};
+  const std::vector<std::uint8_t> counted = pressure_map_vertices(piece);
+  std::vector<std::optional<double>> out(w.vertex_pressures.size());
+  for (size_t v = 0; v < counted.size() && v < out.size(); ++v) {
+    const auto& p = w.vertex_pressures[v];
+    const auto& tau = w.vertex_tractions[v];
+    if (counted[v] && p && tau && *p > lifting_floor_pa && std::isfinite(*tau)) out[v] = *tau / *p;
+  }
+  return out;
+}
 
 FrictionSummary summarize_garment_friction(const Garment& garment, const std::vector<std::optional<WearFigures>>& wear) {
   if (wear.size() != garment.pieces.size())
@@ -288,8 +298,7 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
   const auto node_pressure = [&](int node, const std::vector<std::pair<int, double>>& coeffs) -> std::optional<double> {
     for (const VertexRef& r : model.nodes[node])
       if (!out[r.piece]) return std::nullopt;
-    double p = 0.0;
-    for (const auto& [bar, coeff] : coeffs) p += coeff * eps[bar];
+    const double p = linear_value(coeffs, eps);
     if (!std::isfinite(p)) return std::nullopt;
     return p;
   };
@@ -311,10 +320,11 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
     for (int p = 0; p < np; ++p)
       if (out[p]) out[p]->vertex_tractions.assign(out[p]->vertex_pressures.size(), std::nullopt);
     for (int node = 0; node < static_cast<int>(model.nodes.size()); ++node) {
-      const auto t0 = node_pressure(node, model.balance_row(node, 0).coeffs);
-      const auto t1 = node_pressure(node, model.balance_row(node, 1).coeffs);
-      if (!t0 || !t1) continue;
-      const double tau = std::hypot(*t0, *t1);
+      bool known = true;
+      for (const VertexRef& r : model.nodes[node]) known &= out[r.piece].has_value();
+      const auto [t0, t1] = model.traction(node, eps);
+      const double tau = std::hypot(t0, t1);
+      if (!known || !std::isfinite(tau)) continue;
       for (const VertexRef& r : model.nodes[node])
         if (out[r.piece]->vertex_pressures[r.vertex]) out[r.piece]->vertex_tractions[r.vertex] = tau;
     }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <fstream>
-#include <iterator>
 #include <optional>
 #include <string>
 #include <system_error>
@@ -193,16 +192,9 @@ void check_gltf_before_assimp(std::string_view bytes, MeshFormat format, const s
   Scan(text, what).run();
 }
 
-void check_gltf_file_before_assimp(const std::filesystem::path& file, MeshFormat format, const std::string& what) {
-  if (format != MeshFormat::gltf && format != MeshFormat::glb) return;
+void check_glb_file_before_assimp(const std::filesystem::path& file, const std::string& what) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return;  // assimp says why it cannot read it
-  std::string bytes;
-  if (format == MeshFormat::gltf) {
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    check_gltf_before_assimp(bytes, format, what);
-    return;
-  }
   // A GLB's header and JSON chunk only: its binary chunk may be most of the file.
   std::string header(20, '\0');
   in.read(header.data(), 20);

@@ -22,9 +22,9 @@
 
 namespace pattern::detail {
 
-// Both do nothing for formats other than glTF and GLB.
+// Does nothing for formats other than glTF and GLB.
 void check_gltf_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what);
-// Reads what it checks from `file`: a .gltf whole, a GLB's header and JSON chunk only.
-void check_gltf_file_before_assimp(const std::filesystem::path& file, MeshFormat format, const std::string& what);
+// A GLB file, from its header and JSON chunk only (its binary chunk may be most of the file).
+void check_glb_file_before_assimp(const std::filesystem::path& file, const std::string& what);
 
 }  // namespace pattern::detail

@@ -281,7 +281,8 @@ ImportResult import_mesh(const std::filesystem::path& file, const ImportOptions&
   if (size == 0)
     throw Error(ErrorCode::bad_mesh, what + ": the file is empty", "export the mesh again; the file holds no data");
   // glTF's JSON, read here as assimp will read it (its side files hold buffers, not images' types).
-  detail::check_gltf_file_before_assimp(file, format, what);
+  if (format == MeshFormat::gltf) detail::check_gltf_before_assimp(read_mesh_file(file), format, what);
+  if (format == MeshFormat::glb) detail::check_glb_file_before_assimp(file, what);
   if (format == MeshFormat::stl) {
     std::ifstream in(file, std::ios::binary);
     std::string head(84, '\0');

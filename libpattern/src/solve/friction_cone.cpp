@@ -9,12 +9,6 @@
 namespace pattern {
 namespace {
 
-double dot(const std::vector<std::pair<int, double>>& coeffs, const Eigen::VectorXd& eps) {
-  double s = 0.0;
-  for (const auto& [b, c] : coeffs) s += c * eps[b];
-  return s;
-}
-
 struct NodeState {
   double tau0 = 0.0, tau1 = 0.0, tau = 0.0;  // the traction and its magnitude
   double capacity = 0.0;                     // mu max(p, 0)
@@ -22,11 +16,11 @@ struct NodeState {
 
 NodeState state_at(const FrictionCone& cone, const FrictionCone::Node& n, const Eigen::VectorXd& eps) {
   NodeState s;
-  s.tau0 = dot(n.balance[0], eps);
-  s.tau1 = dot(n.balance[1], eps);
+  s.tau0 = linear_value(n.balance[0], eps);
+  s.tau1 = linear_value(n.balance[1], eps);
   s.tau = std::hypot(s.tau0, s.tau1);
   if (cone.mu > 0 && !n.pressure.empty()) {
-    const double p = dot(n.pressure, eps);
+    const double p = linear_value(n.pressure, eps);
     s.capacity = std::isfinite(p) ? cone.mu * std::max(0.0, p) : p;
   }
   return s;
@@ -40,7 +34,7 @@ FrictionCone build_friction_cone(const RelaxModel& model, double mu, double weig
                 "give the fabric's friction coefficient on skin, e.g. 0.4, or 0 for a frictionless balance");
   if (!(weight > 0) || !std::isfinite(weight))
     throw Error(ErrorCode::bad_usage, "friction weight " + std::to_string(weight) + " is not a positive number",
-                "give a positive weight, e.g. 10");
+                "give a positive weight, e.g. 1");
   if (model.pressure_model != PressureModel::membrane)
     throw Error(ErrorCode::internal, "the friction cone needs the membrane model's balance rows (Pa)",
                 "report this as a bug");
@@ -71,38 +65,40 @@ FrictionRows friction_rows(const FrictionCone& cone, const Eigen::VectorXd& eps,
     const FrictionCone::Node& node = cone.nodes[k];
     const NodeState s = state_at(cone, node, eps);
     const double w = node.weight;
+    // Row 0 is a0 E0 + a1 E1 + ap P, row 1 is b0 E0 + b1 E1; every node writes all their
+    // entries, zeros too, so that the Hessian keeps one sparsity pattern from one iteration to
+    // the next and its factorisation keeps its analysis.
+    double a0 = 0, a1 = 0, ap = 0, b0 = 0, b1 = 0;
     if (!std::isfinite(s.tau) || !std::isfinite(s.capacity)) {
       // Not finite strains: a non-finite objective, which the line search refuses (inside the
       // cone it would read as 0).
       out.residual[2 * k] = std::numeric_limits<double>::quiet_NaN();
-      continue;
-    }
-    const auto add = [&](int row, const std::vector<std::pair<int, double>>& coeffs, double factor) {
-      if (factor != 0)
-        for (const auto& [b, c] : coeffs) triplets.emplace_back(row, b, factor * c);
-    };
-    if (s.capacity == 0) {
+    } else if (s.capacity == 0) {
       // The frictionless rows: where the fabric does not press, nothing holds it but balance.
       out.residual[2 * k] = w * s.tau0;
       out.residual[2 * k + 1] = w * s.tau1;
-      if (jacobian) {
-        add(2 * k, node.balance[0], w);
-        add(2 * k + 1, node.balance[1], w);
-      }
-      continue;
-    }
-    const double excess = s.tau - s.capacity;
-    if (!(excess > 0)) continue;  // inside the cone (tau > capacity > 0 here, so r is defined)
-    const double r0 = s.tau0 / s.tau, r1 = s.tau1 / s.tau;
-    out.residual[2 * k] = w * excess;
-    if (jacobian) {
-      add(2 * k, node.balance[0], w * r0);
-      add(2 * k, node.balance[1], w * r1);
-      add(2 * k, node.pressure, -w * cone.mu);
+      a0 = w;
+      b1 = w;
+    } else if (const double excess = s.tau - s.capacity; excess > 0) {
+      // Outside the cone (tau > capacity > 0, so r is defined); inside it both rows are zero.
+      const double r0 = s.tau0 / s.tau, r1 = s.tau1 / s.tau;
+      out.residual[2 * k] = w * excess;
+      a0 = w * r0;
+      a1 = w * r1;
+      ap = -w * cone.mu;
       const double wt = w * std::sqrt(excess / s.tau);
-      add(2 * k + 1, node.balance[0], -wt * r1);
-      add(2 * k + 1, node.balance[1], wt * r0);
+      b0 = -wt * r1;
+      b1 = wt * r0;
     }
+    if (!jacobian) continue;
+    const auto add = [&](int row, const std::vector<std::pair<int, double>>& coeffs, double factor) {
+      for (const auto& [b, c] : coeffs) triplets.emplace_back(row, b, factor * c);
+    };
+    add(2 * k, node.balance[0], a0);
+    add(2 * k, node.balance[1], a1);
+    add(2 * k, node.pressure, ap);
+    add(2 * k + 1, node.balance[0], b0);
+    add(2 * k + 1, node.balance[1], b1);
   }
   out.value = 0.5 * out.residual.squaredNorm();
   if (jacobian) {

@@ -269,7 +269,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
   if (!(options.friction_weight > 0 && std::isfinite(options.friction_weight)) ||
       !(options.friction_margin >= 0 && std::isfinite(options.friction_margin)))
     throw Error(ErrorCode::bad_usage, "solver: friction_weight must be positive and friction_margin non-negative",
-                "leave them at their defaults (10 and 0.1) or give finite numbers");
+                "leave them at their defaults (1 and 0.1) or give finite numbers");
   const bool with_friction = mu > 0 && options.mode == RelaxMode::standard;
   if (with_friction && garment.material.pressure_model != PressureModel::membrane)
     throw Error(ErrorCode::bad_usage, "material.friction needs the membrane pressure model",
@@ -396,12 +396,8 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       sq += s * s;
     }
     result.E_F += sq;
-    double msq = 0;
-    for (int c = 0; c < 2; ++c) {
-      double s = 0;
-      for (const auto& [b, v] : model.balance_row(static_cast<int>(i), c).coeffs) s += v * eps[b];
-      msq += s * s;
-    }
+    const auto [t0, t1] = model.traction(static_cast<int>(i), eps);
+    const double msq = t0 * t0 + t1 * t1;
     std::vector<int> seen;
     for (const VertexRef& ref : model.nodes[i]) {
       if (std::find(seen.begin(), seen.end(), ref.piece) != seen.end()) continue;
@@ -496,8 +492,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
     rr.undefined_nodes = info.undefined_nodes;
     rr.area = info.area;
     if (info.has_row) {
-      double p = 0;
-      for (const auto& [b, c] : info.pressure_coeffs) p += c * eps[b];
+      const double p = linear_value(info.pressure_coeffs, eps);
       if (std::isfinite(p)) rr.achieved = p;
       // With evenness the mean is traded for an even spread on purpose: only a miss beyond that
       // trade (2 %: the graduated liner's is 0.4 to 0.8 %) is worth a warning.
@@ -530,13 +525,8 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       for (size_t k = 0; k < friction->nodes.size(); ++k) note(beyond[k], friction->nodes[k].node);
     } else {
       for (size_t i = 0; i < model.nodes.size(); ++i) {
-        double sq = 0;
-        for (int c = 0; c < 2; ++c) {
-          double s = 0;
-          for (const auto& [b, v] : model.balance_row(static_cast<int>(i), c).coeffs) s += v * eps[b];
-          sq += s * s;
-        }
-        note(std::sqrt(sq), static_cast<int>(i));
+        const auto [t0, t1] = model.traction(static_cast<int>(i), eps);
+        note(std::sqrt(t0 * t0 + t1 * t1), static_cast<int>(i));
       }
     }
     std::sort(worst.begin(), worst.end());

@@ -212,6 +212,8 @@ class DefaultSolve {
   double objective(const Vec& e) const;
   // |A e - t|^2_W2 plus the friction rows' squares: what the records call the residual.
   double residual_norm2(const Vec& e) const;
+  // The same at eps, taking the friction rows refresh_friction computed there.
+  double residual_norm2_at_eps() const;
   // The gradient of the rows' squares (without the ridge); with friction, at eps only, whose
   // rows refresh_friction computed.
   Vec rows_gradient() const;
@@ -490,7 +492,7 @@ void DefaultSolve::set_objective() {
   for (int b = 0; b < nb; ++b) scale += h.coeff(b, b) + u.row(b).squaredNorm();
   // With friction, the cones' rows count at their weight as if every node were outside its
   // cone (their Hessian there, E'E): a scale of the objective's own rows that does not depend
-  // on the start. With the cones at weight 10, the frictionless rows' scale took 107
+  // on the start. With the cones at weight 10 (friction_weight), the frictionless rows' scale took 107
   // iterations where this one takes 33 (the tapered sleeve at mu 0.2), and 101 where it takes
   // 54 (the graduated liner without evenness at mu 0.6).
   if (friction)
@@ -560,6 +562,12 @@ double DefaultSolve::residual_norm2(const Vec& e) const {
   const Vec r = a * e - t;
   const double linear = r.dot(w2.asDiagonal() * r);
   return friction ? linear + 2.0 * friction_rows(*friction, e, nb, false).value : linear;
+}
+
+double DefaultSolve::residual_norm2_at_eps() const {
+  const Vec r = a * eps - t;
+  const double linear = r.dot(w2.asDiagonal() * r);
+  return friction ? linear + 2.0 * friction_at_eps.value : linear;
 }
 
 Vec DefaultSolve::rows_gradient() const {
@@ -1041,7 +1049,8 @@ double DefaultSolve::stationarity(const Step& s, const Vec& lambda) const {
 }
 
 void DefaultSolve::describe_iterate(Step& s) {
-  s.rec.residual_norm2 = residual_norm2(eps);
+  // At eps, whose friction rows linearise just evaluated.
+  s.rec.residual_norm2 = residual_norm2_at_eps();
   s.rec.max_angle_defect = con.max_defect;
   s.rec.step = damping;
   s.rec.barrier = barrier_theta;

@@ -76,12 +76,10 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
   for (size_t r = 0; r < garment.pressure_regions.size(); ++r) {
     const PressureRegion& region = garment.pressure_regions[r];
     const PressureMapSummary& map = regions[r].methods.front().second;
-    char text[200];
+    std::string text = "region " + region.name + ": asked a mean of " + format_significant(region.value, 4) + " Pa";
     if (map.vertices > 0)
-      std::snprintf(text, sizeof text, "region %s: asked a mean of %.4g Pa, the patterns give %.4g Pa (%.4g to %.4g Pa over 90 %% of it)",
-                    region.name.c_str(), region.value, map.mean, map.p05, map.p95);
-    else
-      std::snprintf(text, sizeof text, "region %s: asked a mean of %.4g Pa", region.name.c_str(), region.value);
+      text += ", the patterns give " + format_significant(map.mean, 4) + " Pa (" + format_significant(map.p05, 4) + " to " +
+              format_significant(map.p95, 4) + " Pa over 90 % of it)";
     MapOutline outline{{}, text};
     for (int p = 0; p < np; ++p) {
       if (!wear[p]) continue;
@@ -126,14 +124,7 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
   bool any = false;
   for (int p = 0; p < np; ++p) {
     if (!wear[p] || wear[p]->vertex_tractions.size() != wear[p]->vertex_pressures.size()) continue;
-    const std::vector<std::uint8_t> counted = pressure_map_vertices(garment.pieces[p]);
-    for (size_t v = 0; v < wear[p]->vertex_pressures.size(); ++v) {
-      const auto& pressure = wear[p]->vertex_pressures[v];
-      const auto& tau = wear[p]->vertex_tractions[v];
-      friction_values[p].push_back(counted[v] && pressure && tau && *pressure > lifting_floor_pa
-                                       ? std::optional<double>(*tau / *pressure)
-                                       : std::nullopt);
-    }
+    friction_values[p] = friction_needed_at_vertices(garment.pieces[p], *wear[p]);
     friction[p] = &friction_values[p];
     any = true;
   }

@@ -70,6 +70,11 @@ struct FrictionSummary {
   std::optional<double> mean_excess;
 };
 
+struct WearFigures;
+// Per vertex of the piece, tau / p where friction_needed counts it (off the openings, pressing
+// above lifting_floor_pa, traction finite), nothing elsewhere; empty without tractions.
+std::vector<std::optional<double>> friction_needed_at_vertices(const Piece& piece, const WearFigures& w);
+
 struct WearFigures {
   std::vector<double> strains;  // #E, 3D length / flat length - 1
   StrainSummary strain;

@@ -43,6 +43,15 @@ std::string_view to_string(RowKind kind);
 
 enum class RelaxVariables { strain, root };
 
+// sum coeff * values[bar]: a row linear in the strains (a LinearRow's, a node's pressure) at
+// `values` (one per bar, any indexable type).
+template <typename Values>
+double linear_value(const std::vector<std::pair<int, double>>& coeffs, const Values& values) {
+  double s = 0.0;
+  for (const auto& [bar, c] : coeffs) s += c * values[bar];
+  return s;
+}
+
 struct RelaxModelOptions {
   RelaxMode mode = RelaxMode::standard;
   double developability_weight = 5.0;  // paper: 5.0 on eq. 15 rows (and on active eq. 8 rows)
@@ -99,6 +108,11 @@ struct RelaxModel {
   // Node i's balance rows (tangent components c = 0, 1): build_relax_model puts them first, two
   // per node in the nodes' order.
   const LinearRow& balance_row(int node, int c) const { return linear_rows[2 * node + c]; }
+  // The node's tangential traction (its two balance rows' values) at the strains `values`.
+  template <typename Values>
+  std::array<double, 2> traction(int node, const Values& values) const {
+    return {linear_value(balance_row(node, 0).coeffs, values), linear_value(balance_row(node, 1).coeffs, values)};
+  }
   // Unit-weight (paper eq. 22) equilibrium coefficients, for E_F in every mode: 2 per node.
   std::vector<std::array<std::vector<std::pair<int, double>>, 2>> paper_equilibrium;
 
