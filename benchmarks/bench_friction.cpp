@@ -9,10 +9,12 @@
 // evenness (1) and with none.
 //
 // Usage: bench_friction [--frictions 0,1e-6,0.2,0.4,0.6] [--reference 0.4] [--cases sleeve,liner]
-//                       [--friction-weight 10] [--friction-margin 0.1]
+//                       [--friction-weight 10] [--friction-margin 0.1] [--rest-metric 0.005]
 //                       [--time-limit 300] [--out friction.json] [--scenes DIR]
 // The friction 1e-6 is the control: cones that hold nothing, i.e. the frictionless balance at
-// the cones' weight, which separates what friction does from what the weight does.
+// the cones' weight, which separates what friction does from what the weight does (since the
+// twenty-sixth session it also has the rest metric's rows, on by default with friction:
+// --rest-metric sets their weight for every run, 0 the frictionless solve's none).
 // Every solve runs in a forked child (bench_child.h). Prints a table last; docs/performance.md
 // explains the fields.
 #include <algorithm>
@@ -20,6 +22,7 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +56,7 @@ struct Args {
   double reference = 0.4;
   double friction_weight = RelaxOptions{}.friction_weight;
   double friction_margin = RelaxOptions{}.friction_margin;
+  std::optional<double> rest_metric;  // unset: the solver's default
   std::vector<std::string> cases{"sleeve", "liner"};
   int time_limit = 300;
   fs::path out = "friction.json";
@@ -113,9 +117,11 @@ json run(const Case& c, double mu, const Args& args) {
         o.max_seconds = args.time_limit;
         o.friction_weight = args.friction_weight;
         o.friction_margin = args.friction_margin;
+        o.rest_metric_smoothing = args.rest_metric;
         const double cpu_start = cpu_now();
         const RelaxResult r = relax_lengths(g, o);
         json row = {{"iterations", r.iterations}, {"converged", r.converged}, {"stalled", r.stalled},
+                    {"rest_metric_smoothing", r.rest_metric_smoothing},
                     {"time_limited", r.time_limited}, {"solve_cpu_seconds", cpu_now() - cpu_start}};
         double theta_max = 0, strain_min = 1e300;
         std::vector<std::vector<Vec2>> layouts;
@@ -201,7 +207,7 @@ Args parse_args(int argc, char** argv) {
     };
     if (a == "--help") {
       std::cout << "bench_friction [--frictions 0,1e-6,0.2,0.4,0.6] [--reference 0.4] [--cases sleeve,liner]\n"
-                   "               [--friction-weight 10] [--friction-margin 0.1]\n"
+                   "               [--friction-weight 10] [--friction-margin 0.1] [--rest-metric 0.005]\n"
                    "               [--time-limit 300] [--out friction.json] [--scenes DIR]\n";
       std::exit(0);
     } else if (a == "--frictions") {
@@ -214,6 +220,8 @@ Args parse_args(int argc, char** argv) {
       if (args.friction_weight == 0) usage_error("--friction-weight: must be positive");
     } else if (a == "--friction-margin") {
       args.friction_margin = non_negative(value());
+    } else if (a == "--rest-metric") {
+      args.rest_metric = non_negative(value());
     } else if (a == "--cases") {
       args.cases = split(value());
       for (const auto& c : args.cases)
@@ -242,6 +250,7 @@ int main(int argc, char** argv) {
                   {"machine", bench::machine_info()},
                   {"settings", {{"frictions", args.frictions}, {"reference", args.reference}, {"cases", args.cases},
                                 {"friction_weight", args.friction_weight}, {"friction_margin", args.friction_margin},
+                                {"rest_metric_smoothing", args.rest_metric ? json(*args.rest_metric) : json(nullptr)},
                                 {"time_limit_seconds", args.time_limit}}},
                   {"cases", json::array()},
                   {"runs", json::array()}};

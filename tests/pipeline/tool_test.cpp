@@ -108,7 +108,8 @@ TEST(tool, generated_meshes_in_the_repository_are_what_generate_writes) {
 // meshes/scenes/tapered_sleeve.json: a cone's hoop tension pulls along its generators with
 // tau / p = tan(alpha) = 0.15, which no tension balances with both ends free; on skin holding 0.3
 // the patterns as cut need the taper's friction, nowhere more than the skin holds, and press the
-// 50 Pa asked within 10 % (measured: median 0.148, 46.2 to 54.1 Pa).
+// 50 Pa asked within 10 % (measured: median 0.148, 45.4 to 53.8 Pa), in tens of iterations
+// (measured: 11, with the rest metric's rows that friction turns on; 47 without them).
 TEST(tool, tapered_sleeve_scene_is_held_by_friction_as_its_taper_needs) {
   testing::TempDir dir;
   const auto r = run_tool({"run", (source_dir() / "meshes/scenes/tapered_sleeve.json").string(), "--output",
@@ -122,7 +123,9 @@ TEST(tool, tapered_sleeve_scene_is_held_by_friction_as_its_taper_needs) {
   }
   ASSERT_TRUE(solve.contains("friction") && exported.contains("friction_needed") && exported.contains("pressure_regions"));
   EXPECT_EQ(solve["friction"].get<double>(), 0.3);
+  EXPECT_EQ(solve["rest_metric_smoothing"].get<double>(), 0.005);
   EXPECT_TRUE(solve["converged"].get<bool>());
+  EXPECT_LE(solve["iterations"].get<int>(), 40);
   const auto& f = exported["friction_needed"];
   ASSERT_TRUE(f.contains("median") && f.contains("beyond_friction_area_fraction"));
   EXPECT_NEAR(f["median"].get<double>(), 0.15, 0.01);

@@ -24,17 +24,7 @@ namespace {
 
 using Vec = Eigen::VectorXd;
 
-// A truncated cone cut open along one generator and sewn there: a sleeve on a tapered limb,
-// open at both ends. Its taper: tan(alpha) = (bottom - top) / height.
-Garment tapered_sleeve(double bottom = 60.0, double top = 45.0, double height = 100.0, double edge = 8.0) {
-  ConeSpec spec;
-  spec.bottom_radius = bottom;
-  spec.top_radius = top;
-  spec.height = height;
-  spec.edge_length = edge;
-  spec.cut_open = true;
-  return testing::make_garment({make_truncated_cone(spec)});
-}
+using testing::tapered_sleeve;
 
 RelaxModel model_with_pressures(const Garment& g) {
   RelaxModelOptions o;
@@ -56,7 +46,7 @@ TEST(friction_cone, without_friction_the_rows_are_the_balance_rows_squares_and_h
   const RelaxModel model = model_with_pressures(g);
   const FrictionCone cone = build_friction_cone(model, 0.0);
   const Vec eps = random_strains(model.bar_count, 7);
-  const FrictionRows rows = friction_rows(cone, eps, model.bar_count, true);
+  const NonlinearRows rows = friction_rows(cone, eps, model.bar_count, true);
   // The balance rows as a matrix E.
   std::vector<Eigen::Triplet<double>> t;
   for (size_t k = 0; k < cone.nodes.size(); ++k)
@@ -80,7 +70,7 @@ TEST(friction_cone, the_rows_give_the_exact_gradient_and_hessian_of_their_square
   // pressing (the frictionless branch: on a convex surface that takes some negative strains,
   // which the rows take as any others).
   const Vec eps = random_strains(model.bar_count, 11, -0.1, 0.3);
-  const FrictionRows rows = friction_rows(cone, eps, model.bar_count, true);
+  const NonlinearRows rows = friction_rows(cone, eps, model.bar_count, true);
   const auto value = [&](const Vec& x) { return friction_rows(cone, x, model.bar_count, false).value; };
   int inside = 0, outside = 0, not_pressing = 0;
   for (size_t k = 0; k < cone.nodes.size(); ++k) {
@@ -108,7 +98,7 @@ TEST(friction_cone, the_rows_give_the_exact_gradient_and_hessian_of_their_square
     // edge between the two points (a small step).
     const double hh = 1e-7;
     const auto gradient_at = [&](const Vec& x) {
-      const FrictionRows r = friction_rows(cone, x, model.bar_count, true);
+      const NonlinearRows r = friction_rows(cone, x, model.bar_count, true);
       return Vec(r.jacobian.transpose() * r.residual);
     };
     const Vec curvature = (gradient_at(eps + hh * d) - gradient_at(eps - hh * d)) / (2 * hh);
@@ -124,7 +114,7 @@ TEST(friction_cone, a_vanishing_friction_gives_the_frictionless_hessian) {
   const RelaxModel model = model_with_pressures(g);
   const Vec eps = random_strains(model.bar_count, 5, 0.05, 0.15);
   const auto hessian = [&](double mu) {
-    const FrictionRows rows = friction_rows(build_friction_cone(model, mu), eps, model.bar_count, true);
+    const NonlinearRows rows = friction_rows(build_friction_cone(model, mu), eps, model.bar_count, true);
     return Eigen::MatrixXd(Eigen::SparseMatrix<double>(rows.jacobian.transpose() * rows.jacobian));
   };
   const Eigen::MatrixXd frictionless = hessian(0.0), nearly = hessian(1e-9);

@@ -77,4 +77,16 @@ inline Garment sewn_half_shells(const CylinderSpec& spec = {}) {
   return g;
 }
 
+// A truncated cone cut open along one generator and sewn there: a sleeve on a tapered limb,
+// open at both ends. Its taper: tan(alpha) = (bottom - top) / height.
+inline Garment tapered_sleeve(double bottom = 60.0, double top = 45.0, double height = 100.0, double edge = 8.0) {
+  ConeSpec spec;
+  spec.bottom_radius = bottom;
+  spec.top_radius = top;
+  spec.height = height;
+  spec.edge_length = edge;
+  spec.cut_open = true;
+  return make_garment({make_truncated_cone(spec)});
+}
+
 }  // namespace pattern::testing

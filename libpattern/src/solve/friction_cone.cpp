@@ -56,9 +56,9 @@ FrictionCone build_friction_cone(const RelaxModel& model, double mu, double weig
   return cone;
 }
 
-FrictionRows friction_rows(const FrictionCone& cone, const Eigen::VectorXd& eps, int bar_count, bool jacobian) {
+NonlinearRows friction_rows(const FrictionCone& cone, const Eigen::VectorXd& eps, int bar_count, bool jacobian) {
   const int n = static_cast<int>(cone.nodes.size());
-  FrictionRows out;
+  NonlinearRows out;
   out.residual = Eigen::VectorXd::Zero(2 * n);
   std::vector<Eigen::Triplet<double>> triplets;
   for (int k = 0; k < n; ++k) {

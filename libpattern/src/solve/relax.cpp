@@ -29,6 +29,7 @@ using relax_detail::Clock;
 using relax_detail::Deadline;
 using relax_detail::flatness_row_violation;
 using relax_detail::GaveUp;
+using relax_detail::NonlinearTerms;
 using relax_detail::slack_strain;
 using relax_detail::solve_default;
 using relax_detail::uniform_reach;
@@ -270,6 +271,10 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       !(options.friction_margin >= 0 && std::isfinite(options.friction_margin)))
     throw Error(ErrorCode::bad_usage, "solver: friction_weight must be positive and friction_margin non-negative",
                 "leave them at their defaults (1 and 0.1) or give finite numbers");
+  if (options.rest_metric_smoothing &&
+      !(*options.rest_metric_smoothing >= 0 && std::isfinite(*options.rest_metric_smoothing)))
+    throw Error(ErrorCode::bad_usage, "solver: rest_metric_smoothing must be a non-negative number",
+                "leave it unset (0.005 with friction, 0 without) or give e.g. 0.005, or 0 for none");
   const bool with_friction = mu > 0 && options.mode == RelaxMode::standard;
   if (with_friction && garment.material.pressure_model != PressureModel::membrane)
     throw Error(ErrorCode::bad_usage, "material.friction needs the membrane pressure model",
@@ -288,6 +293,15 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
                               format_number(mu) + " is not used");
   const FrictionCone* friction = cone ? &*cone : nullptr;
   if (friction) result.friction = mu;
+  const double metric_weight = options.rest_metric_smoothing.value_or(friction ? 0.005 : 0.0);
+  const RestMetricSmoothing rest_metric = options.mode == RelaxMode::standard
+                                              ? build_rest_metric_smoothing(model, metric_weight)
+                                              : RestMetricSmoothing();
+  const NonlinearTerms terms{friction, rest_metric.pairs.empty() ? nullptr : &rest_metric};
+  if (terms.rest_metric) result.rest_metric_smoothing = metric_weight;
+  if (options.mode == RelaxMode::paper && options.rest_metric_smoothing.value_or(0.0) > 0)
+    result.warnings.push_back("paper mode has no rest metric rows, as the paper: rest_metric_smoothing " +
+                              format_number(*options.rest_metric_smoothing) + " is not used");
   Vec eps;
   if (model.bar_count == 0) {
     eps = Vec();
@@ -296,14 +310,14 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
   } else {
     GaveUp gave_up = GaveUp::no;
     const RelaxResult before = result;
-    solve_default(model, friction, options, deadline, result, eps, false, given_start(garment, model, options), gave_up);
+    solve_default(model, terms, options, deadline, result, eps, false, given_start(garment, model, options), gave_up);
     if (gave_up != GaveUp::no && result.bars_started_from_strains > 0) {
       // A given start that gave up is dropped for the uniform one: from there on the solve
       // goes as a fresh one would, the capped start below included.
       RelaxResult fresh = before;
       Vec eps_fresh;
       GaveUp gave_up_fresh = GaveUp::no;
-      solve_default(model, friction, options, deadline, fresh, eps_fresh, false, Vec(), gave_up_fresh);
+      solve_default(model, terms, options, deadline, fresh, eps_fresh, false, Vec(), gave_up_fresh);
       fresh.warnings.insert(fresh.warnings.begin(),
                             "default mode: from the pieces' strains (" + std::to_string(result.bars_started_from_strains) +
                                 " bars) the solve gave up after " + std::to_string(result.iterations) + " iterations (" +
@@ -318,7 +332,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       RelaxResult again = before;
       Vec eps_again;
       GaveUp gave_up_again = GaveUp::no;
-      solve_default(model, friction, options, deadline, again, eps_again, true, Vec(), gave_up_again);
+      solve_default(model, terms, options, deadline, again, eps_again, true, Vec(), gave_up_again);
       if (gave_up_again == GaveUp::no) {
         again.warnings.insert(again.warnings.begin(),
                               "default mode: from the start strain " + format_number(result.initial_strain) +

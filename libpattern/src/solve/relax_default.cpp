@@ -186,10 +186,11 @@ struct LineSearch {
 
 class DefaultSolve {
  public:
-  DefaultSolve(const RelaxModel& model, const FrictionCone* friction, const RelaxOptions& options,
+  DefaultSolve(const RelaxModel& model, const NonlinearTerms& terms, const RelaxOptions& options,
                const Deadline& deadline, RelaxResult& result, Vec& eps, GaveUp& gave_up)
       : model(model),
-        friction(friction),
+        friction(terms.friction),
+        rest_metric(terms.rest_metric),
         options(options),
         deadline(deadline),
         result(result),
@@ -210,14 +211,15 @@ class DefaultSolve {
   void start_from_flat();
   // What the iteration evaluates.
   double objective(const Vec& e) const;
-  // |A e - t|^2_W2 plus the friction rows' squares: what the records call the residual.
+  // |A e - t|^2_W2 plus the nonlinear rows' squares: what the records call the residual.
   double residual_norm2(const Vec& e) const;
-  // The same at eps, taking the friction rows refresh_friction computed there.
+  // The same at eps, taking the nonlinear rows refresh_nonlinear_rows computed there.
   double residual_norm2_at_eps() const;
-  // The gradient of the rows' squares (without the ridge); with friction, at eps only, whose
-  // rows refresh_friction computed.
+  // The gradient of the rows' squares (without the ridge); with nonlinear rows, at eps only,
+  // whose rows refresh_nonlinear_rows computed.
   Vec rows_gradient() const;
-  void refresh_friction();
+  bool has_nonlinear_rows() const { return friction || rest_metric; }
+  void refresh_nonlinear_rows();
   double barrier_mu() const { return barrier ? barrier_theta * barrier_unit : 0.0; }
   void lower_barrier();
   double merit_objective(const Vec& e) const;
@@ -271,8 +273,11 @@ class DefaultSolve {
 
   const RelaxModel& model;
   // The balance rows as friction cones (friction_cone.h), where the garment has friction: then
-  // they are not in `a`, and `h` is refreshed at every iteration (refresh_friction).
+  // they are not in `a`, and `h` is refreshed at every iteration (refresh_nonlinear_rows).
   const FrictionCone* friction;
+  // Rows asking neighbouring triangles for the same rest metric (rest_metric_smoothing.h), in h
+  // as the friction rows are.
+  const RestMetricSmoothing* rest_metric;
   const RelaxOptions& options;
   const Deadline& deadline;
   RelaxResult& result;
@@ -289,9 +294,11 @@ class DefaultSolve {
   Vec w2;
   SpMat h;
   Vec hdiag;
-  // With friction: h without the friction rows, and those rows at eps (refresh_friction).
+  // With nonlinear rows: h without them, and those rows at eps (refresh_nonlinear_rows).
   SpMat h_fixed;
-  FrictionRows friction_at_eps;
+  NonlinearRows friction_at_eps;
+  NonlinearRows rest_metric_at_eps;
+  Vec refreshed_at;  // the eps they were last evaluated at
   // The dense rows' part of the Hessian, h_dense = u u': a pressure region's mean row has a
   // coefficient on every bar of the region, and its outer product in h would be a dense block
   // (on the graduated liner, 74 iterations took 475 s so). h holds the sparse rows only, and
@@ -356,7 +363,7 @@ void DefaultSolve::run(bool cap_start, const Vec& given_start) {
   if (!set_start(cap_start, given_start)) return;
   set_objective();
   start_from_flat();
-  if (friction) refresh_friction();
+  if (has_nonlinear_rows()) refresh_nonlinear_rows();
   if (options.bounds == BoundMethod::interior_point) {
     // The gradient at the start (the scale of the barrier; `scale` where it is zero).
     grad_scale = gradient_scale(rows_gradient());
@@ -515,16 +522,41 @@ void DefaultSolve::set_objective() {
   hdiag = h.diagonal();
   for (int b = 0; b < nb && u.cols() > 0; ++b) hdiag[b] += u.row(b).squaredNorm();
   a_t = a.transpose();
-  // The cones' part joins at the start's strains, once start_from_flat has settled them (run).
-  if (friction) h_fixed = h;
+  // The nonlinear rows' part joins at the start's strains, once start_from_flat has settled
+  // them (run).
+  if (has_nonlinear_rows()) h_fixed = h;
 }
 
-// The friction rows at eps and the Hessian with their Gauss-Newton term, exact where the cones
-// are smooth (friction_cone.h).
-void DefaultSolve::refresh_friction() {
-  friction_at_eps = friction_rows(*friction, eps, nb, true);
-  const SpMat& j = friction_at_eps.jacobian;
-  h = h_fixed + SpMat(j.transpose()) * j;
+// The nonlinear rows at eps and the Hessian with their Gauss-Newton term, exact where the
+// cones are smooth (friction_cone.h).
+void DefaultSolve::refresh_nonlinear_rows() {
+  // linearise runs again at the same eps when a row joins the working set or the working set
+  // is restored, and once more at the start: the rows, and h, are what they were.
+  if (refreshed_at.size() == eps.size() && refreshed_at == eps) return;
+  refreshed_at = eps;
+  h = h_fixed;
+  if (friction) {
+    friction_at_eps = friction_rows(*friction, eps, nb, true);
+    const SpMat& j = friction_at_eps.jacobian;
+    h += SpMat(j.transpose()) * j;
+  }
+  if (rest_metric) {
+    rest_metric_at_eps = rest_metric_rows(*rest_metric, eps, nb, true);
+    const SpMat& j = rest_metric_at_eps.jacobian;
+    // With the rows' own curvature, the exact Hessian: their residuals do not vanish at the
+    // optimum, and Gauss-Newton alone converged only linearly there. Where that curvature is
+    // negative it takes at most half of the bar's Gauss-Newton diagonal: on a force-free
+    // diagonal (membrane width 0) that is all of the bar's diagonal beside the ridge, and a
+    // negative hdiag would turn the Levenberg-Marquardt term damping (hdiag + scale) negative,
+    // so that raising the damping made the matrix less positive (a review found -52 on the
+    // sleeve's sheared ring). The 16 real-mesh cases with these rows took 251 iterations so,
+    // 243 uncut and 267 with the negative curvature cut at 0.
+    const SpMat jtj = SpMat(j.transpose()) * j;
+    SpMat curvature(nb, nb);
+    curvature.setIdentity();
+    curvature.diagonal() = rest_metric_at_eps.curvature.cwiseMax(-0.5 * Vec(jtj.diagonal()));
+    h += jtj + curvature;
+  }
   h.makeCompressed();
   hdiag = h.diagonal();
   for (int b = 0; b < nb && u.cols() > 0; ++b) hdiag[b] += u.row(b).squaredNorm();
@@ -561,19 +593,21 @@ double DefaultSolve::objective(const Vec& e) const {
 double DefaultSolve::residual_norm2(const Vec& e) const {
   const Vec r = a * e - t;
   const double linear = r.dot(w2.asDiagonal() * r);
-  return friction ? linear + 2.0 * friction_rows(*friction, e, nb, false).value : linear;
+  return linear + (friction ? 2.0 * friction_rows(*friction, e, nb, false).value : 0.0) +
+         (rest_metric ? 2.0 * rest_metric_rows(*rest_metric, e, nb, false).value : 0.0);
 }
 
 double DefaultSolve::residual_norm2_at_eps() const {
   const Vec r = a * eps - t;
   const double linear = r.dot(w2.asDiagonal() * r);
-  return friction ? linear + 2.0 * friction_at_eps.value : linear;
+  return linear + (friction ? 2.0 * friction_at_eps.value : 0.0) + (rest_metric ? 2.0 * rest_metric_at_eps.value : 0.0);
 }
 
 Vec DefaultSolve::rows_gradient() const {
   // From the residual, not as H eps - A^T W t: the two terms are large and nearly cancel.
   Vec g = a_t * (w2.asDiagonal() * (a * eps - t));
   if (friction) g += friction_at_eps.jacobian.transpose() * friction_at_eps.residual;
+  if (rest_metric) g += rest_metric_at_eps.jacobian.transpose() * rest_metric_at_eps.residual;
   return g;
 }
 
@@ -701,7 +735,7 @@ Step DefaultSolve::linearise(int it) {
   Step s;
   s.it = it;
   s.pen = penalty_phase;
-  if (friction) refresh_friction();
+  if (has_nonlinear_rows()) refresh_nonlinear_rows();
   s.grad = rows_gradient() + ridge * (eps - start_eps);
   if (barrier)
     for (int b = 0; b < nb; ++b)
@@ -1593,10 +1627,10 @@ void DefaultSolve::restore_saved() {
 
 }  // namespace
 
-void solve_default(const RelaxModel& model, const FrictionCone* friction, const RelaxOptions& options,
+void solve_default(const RelaxModel& model, const NonlinearTerms& terms, const RelaxOptions& options,
                    const Deadline& deadline, RelaxResult& result, Vec& eps, bool cap_start, const Vec& given_start,
                    GaveUp& gave_up) {
-  DefaultSolve(model, friction, options, deadline, result, eps, gave_up).run(cap_start, given_start);
+  DefaultSolve(model, terms, options, deadline, result, eps, gave_up).run(cap_start, given_start);
 }
 
 }  // namespace pattern::relax_detail

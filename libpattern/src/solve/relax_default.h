@@ -5,6 +5,7 @@
 
 #include "pattern/solve/friction_cone.h"
 #include "pattern/solve/relax.h"
+#include "pattern/solve/rest_metric_smoothing.h"
 #include "solve/relax_common.h"
 
 namespace pattern::relax_detail {
@@ -18,6 +19,12 @@ enum class GaveUp {
   refused_at_cap,     // every step was refused at the damping's cap for stall_window iterations
 };
 
+// The rows default mode's solve evaluates again at every iteration, where the garment has them.
+struct NonlinearTerms {
+  const FrictionCone* friction = nullptr;  // the balance rows as friction cones instead (friction_cone.h)
+  const RestMetricSmoothing* rest_metric = nullptr;  // rest_metric_smoothing.h
+};
+
 // Default mode: minimise the weighted equilibrium and pressure rows (linear in eps) subject to
 // exact flatness (developability, active eq. 8 and eq. 9 rows as equalities), sewn bars and
 // strain anchors fixed, and eps >= 0 by an active set (by a primal-dual barrier where that
@@ -28,8 +35,8 @@ enum class GaveUp {
 // With `cap_start`, the uniform start is capped by largest_start_keeping_triangles. A non-empty
 // `given_start` (one strain per bar, NaN where there is none) is the start of the bars that are
 // not fixed (RelaxStart::piece_strains), the uniform one where it is NaN.
-// With `friction`, the balance rows are the garment's friction cones instead (friction_cone.h).
-void solve_default(const RelaxModel& model, const FrictionCone* friction, const RelaxOptions& options,
+// `terms` adds the rows that are not linear in eps, evaluated again at every iteration.
+void solve_default(const RelaxModel& model, const NonlinearTerms& terms, const RelaxOptions& options,
                    const Deadline& deadline, RelaxResult& result, Eigen::VectorXd& eps, bool cap_start,
                    const Eigen::VectorXd& given_start, GaveUp& gave_up);
 

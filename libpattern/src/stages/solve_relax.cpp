@@ -46,6 +46,11 @@ class SolveRelaxStage final : public Stage {
         {"smoothing", OptionType::number, 0.1, 0.0, 1e3, {}, "",
          "default mode: weight of the rows asking neighbouring vertices for the same pressure, relative to "
          "equilibrium; it picks the most even pressure where balance and flatness leave the strain open (0: off)"},
+        {"rest_metric_smoothing", OptionType::number, nullptr, 0.0, 1e3, {}, "",
+         "default mode: weight of the rows asking each two triangles that share a bar for the same rest metric; "
+         "bars of membrane width 0 carry no force, and these rows pick the least sheared rest shape where balance "
+         "and pressure leave it open (a uniformly stretched garment makes them zero); unset: 0.005 where "
+         "material.friction is set, 0 otherwise"},
         {"friction_weight", OptionType::number, 1.0, 1e-6, 1e6, {}, "",
          "default mode, where material.friction is set: weight of the friction cones' rows (each vertex's tangential "
          "traction beyond friction x pressure), relative to the frictionless balance's 1"},
@@ -83,6 +88,7 @@ class SolveRelaxStage final : public Stage {
     ro.regularization = o.number("damping_floor");
     ro.flatness_tolerance = o.number("flatness_tolerance");
     ro.smoothing = o.number("smoothing");
+    if (o.has("rest_metric_smoothing")) ro.rest_metric_smoothing = o.number("rest_metric_smoothing");
     ro.friction_weight = o.number("friction_weight");
     ro.friction_margin = o.number("friction_margin");
     if (o.has("max_seconds")) ro.max_seconds = o.number("max_seconds");
@@ -193,6 +199,7 @@ class SolveRelaxStage final : public Stage {
         {"mode", std::string(to_string(r.mode))},
         {"pressure_model", std::string(to_string(r.pressure_model))},
         {"friction", r.friction},
+        {"rest_metric_smoothing", r.rest_metric_smoothing},
         {"backend", r.backend},
         {"iterations", r.iterations},
         {"converged", r.converged},

@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "pattern/solve/nonlinear_rows.h"
 #include "pattern/solve/relax_model.h"
 
 namespace pattern {
@@ -43,13 +44,8 @@ struct FrictionCone {
 // Error(bad_usage) for a negative or non-finite mu or weight.
 FrictionCone build_friction_cone(const RelaxModel& model, double mu, double weight = 1.0);
 
-struct FrictionRows {
-  Eigen::VectorXd residual;              // 2 per cone node, weighted
-  Eigen::SparseMatrix<double> jacobian;  // weighted, 2 per cone node by #bars; empty unless asked
-  double value = 0.0;                    // 1/2 |residual|^2
-};
-
-FrictionRows friction_rows(const FrictionCone& cone, const Eigen::VectorXd& eps, int bar_count, bool jacobian);
+// Two rows per cone node, weighted.
+NonlinearRows friction_rows(const FrictionCone& cone, const Eigen::VectorXd& eps, int bar_count, bool jacobian);
 
 // Per cone node, the traction beyond what friction holds, (|tau| - mu max(p, 0))_+, Pa.
 std::vector<double> friction_excess(const FrictionCone& cone, const Eigen::VectorXd& eps);

@@ -69,6 +69,14 @@ struct RelaxOptions {
   // flatness do not determine the strain everywhere (a tube with one anchor balances with any
   // hoop strain linear along its axis); the smoothing picks the most even pressure. 0 turns it off.
   double smoothing = 0.1;
+  // Default mode: weight of the rows asking each two triangles that share a bar for the same
+  // rest metric (rest_metric_smoothing.h), relative to the traction a strain jump as large
+  // would leave. Bars of membrane width 0 carry no force, so balance and pressure leave their
+  // triangles' shear open; these rows pick the least sheared rest shape. A uniformly stretched
+  // garment (Laplace's law) makes them zero. Unset: 0.005 where the garment has friction
+  // (whose cones hold the tangential balance only weakly, so that the shear is nearly free),
+  // 0 otherwise (docs/solver.md, "The rest metric's smoothness"). 0 turns them off.
+  std::optional<double> rest_metric_smoothing;
   // Default mode, where the garment's material has friction: the weight of the friction cones'
   // rows (friction_cone.h), relative to the frictionless balance rows' 1. At 1 a friction that
   // tends to 0 gives the frictionless garment back; raised, the cones outweigh evenness and the
@@ -187,6 +195,8 @@ struct RelaxResult {
   PressureModel pressure_model = PressureModel::membrane;
   // The friction coefficient the balance was solved with (friction_cone.h); 0: frictionless.
   double friction = 0.0;
+  // The weight of the rest metric's rows the solve used (rest_metric_smoothing.h); 0: none.
+  double rest_metric_smoothing = 0.0;
   std::vector<PieceRelaxResult> pieces;  // in garment order
   std::vector<RelaxIteration> history;
   int iterations = 0;
