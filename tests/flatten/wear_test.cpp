@@ -77,6 +77,33 @@ TEST(wear, a_seam_anchor_presses_as_an_anchor_off_the_seam_when_every_sewn_piece
   EXPECT_EQ(*alone.anchors[1].pressure, off_seam);  // off the seam both agree, bit for bit
 }
 
+// One model of the garment serves every layout (io.export wears ours and each baseline's with
+// it): the figures are those of a model built per call, bit for bit; without a model the seam
+// vertices are unknown, not one-sided.
+TEST(wear, a_model_built_once_gives_the_figures_of_one_built_per_call) {
+  Garment g = testing::sewn_half_shells(spec());
+  testing::add_anchor(g, 0, {radius, 0, 50}, 50.0);  // on a seam
+  const auto layouts = uniform_strain_layouts(g);
+  const std::optional<RelaxModel> model = wear_model(g);
+  ASSERT_TRUE(model);
+  const auto per_call = garment_wear_figures(g, pointers(layouts));
+  const auto once = garment_wear_figures(g, pointers(layouts), &*model);
+  const auto without = garment_wear_figures(g, pointers(layouts), nullptr);
+  for (int p = 0; p < 2; ++p) {
+    ASSERT_TRUE(per_call[p] && once[p] && without[p]);
+    EXPECT_EQ(per_call[p]->vertex_pressures, once[p]->vertex_pressures);
+    EXPECT_EQ(per_call[p]->vertex_tractions, once[p]->vertex_tractions);
+  }
+  ASSERT_EQ(once[0]->anchors.size(), 1u);
+  ASSERT_TRUE(once[0]->anchors[0].pressure);
+  EXPECT_EQ(per_call[0]->anchors[0].pressure, once[0]->anchors[0].pressure);
+  EXPECT_FALSE(without[0]->anchors[0].pressure);
+  // A garment the model cannot be built from: no model, and no throw.
+  Garment stale = g;
+  stale.pieces[0].topology.edges.clear();
+  EXPECT_FALSE(wear_model(stale));
+}
+
 // Under the paper's eq. 5 too: at a uniform strain the seam vertex's node presses as an
 // interior vertex with the same triangulation around it does (two columns on, the alternating
 // diagonals' period; eq. 5 is not Laplace's law, so a vertex of other valence differs), and

@@ -233,8 +233,28 @@ WearFigures wear_figures(const Piece& piece, const Material& material, const std
   return w;
 }
 
+std::optional<RelaxModel> wear_model(const Garment& garment) {
+  bool sewn = false;
+  for (const auto& node : garment.sewn_nodes) sewn |= node.size() > 1;
+  if (!sewn && garment.material.pressure_model != PressureModel::membrane) return std::nullopt;
+  try {
+    RelaxModelOptions options;
+    options.node_pressures = true;
+    return build_relax_model(garment, options);
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+}
+
 std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garment,
                                                              const std::vector<const std::vector<Vec2>*>& layouts) {
+  const std::optional<RelaxModel> model = wear_model(garment);
+  return garment_wear_figures(garment, layouts, model ? &*model : nullptr);
+}
+
+std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garment,
+                                                             const std::vector<const std::vector<Vec2>*>& layouts,
+                                                             const RelaxModel* built) {
   const int np = static_cast<int>(garment.pieces.size());
   if (static_cast<int>(layouts.size()) != np)
     throw Error(ErrorCode::internal, "garment_wear_figures: one layout per piece expected", "report this as a bug");
@@ -279,14 +299,9 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
       }
   };
 
-  // The solver's own node sums. A garment it cannot take (a stale topology, an unsnapped
-  // anchor: nothing the pipeline hands over) leaves those vertices unknown rather than one-sided.
-  std::optional<RelaxModel> built;
-  try {
-    RelaxModelOptions options;
-    options.node_pressures = true;
-    built = build_relax_model(garment, options);
-  } catch (const Error&) {
+  // The solver's own node sums; without its model (wear_model) those vertices stay unknown
+  // rather than one-sided.
+  if (!built) {
     recompute_summaries();
     return out;
   }

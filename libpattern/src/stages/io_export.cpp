@@ -185,9 +185,13 @@ class IoExportStage final : public Stage {
         layouts[p] = &b.flat_positions;
       }
     }
-    const auto our_wear = garment_wear_figures(garment, our_layouts);
+    // One model of the garment for every method's layouts.
+    const std::optional<RelaxModel> model = wear_model(garment);
+    const RelaxModel* model_ptr = model ? &*model : nullptr;
+    const auto our_wear = garment_wear_figures(garment, our_layouts, model_ptr);
     std::map<std::string, std::vector<std::optional<WearFigures>>> baseline_wear;
-    for (const auto& [name, layouts] : baseline_layouts) baseline_wear[name] = garment_wear_figures(garment, layouts);
+    for (const auto& [name, layouts] : baseline_layouts)
+      baseline_wear[name] = garment_wear_figures(garment, layouts, model_ptr);
     // One colour ramp for every piece's pressure map, so that the pieces compare: from 0 Pa (or
     // the garment's 5 % quantile, where the fabric pulls away) to its 95 % quantile, by area off
     // the openings; beyond, the ramp's end colours. From 0, so that a pressure uniform to

@@ -13,6 +13,7 @@
 #include "pattern/flatten/pattern_metrics.h"
 #include "pattern/flatten/pattern_validity.h"
 #include "pattern/garment.h"
+#include "pattern/solve/relax_model.h"
 
 namespace pattern {
 
@@ -111,6 +112,19 @@ WearFigures wear_figures(const Piece& piece, const Material& material, const std
 // (RelaxModel::node_pressure_coeffs): every vertex of a node has the node's pressure.
 std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garment,
                                                              const std::vector<const std::vector<Vec2>*>& layouts);
+
+// The solver's model of `garment` (RelaxModelOptions::node_pressures) that garment_wear_figures
+// takes the sewn nodes' pressures and every node's traction from: built once, it serves every
+// layout of the same garment (ours and each baseline's). nullopt where the garment needs none
+// (no vertex sewn to another, and not the membrane model) or where it cannot be built (a stale
+// topology, an unsnapped anchor: nothing the pipeline hands over), and then those vertices stay
+// unknown rather than one-sided.
+std::optional<RelaxModel> wear_model(const Garment& garment);
+
+// As above, with the model wear_model built for `garment` (nullptr: none).
+std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garment,
+                                                             const std::vector<const std::vector<Vec2>*>& layouts,
+                                                             const RelaxModel* model);
 
 // The pressure map's summary over every piece with figures at once (the vertices of a sewn node
 // count once per piece, each with its own area): the garment's median and quantiles, where the
