@@ -188,6 +188,21 @@ TEST(rest_metric_smoothing, weight_zero_gives_no_rows_and_a_negative_weight_is_r
                           [](const std::string& w) { return w.find("rest_metric_smoothing") != std::string::npos; }));
 }
 
+bool diagnosed(const RelaxResult& r, const std::string& kind) {
+  return std::any_of(r.diagnoses.begin(), r.diagnoses.end(), [&](const RelaxDiagnosis& d) { return d.kind == kind; });
+}
+
+// A tube that balances (Laplace's law, one anchor) keeps its force-free diagonals at the
+// strains flatness gives them, near the hoop strain: nothing sheared, nothing diagnosed.
+TEST(rest_metric_smoothing, a_balanced_tube_is_not_diagnosed_as_sheared) {
+  Garment g = testing::sewn_half_shells();
+  testing::add_anchor(g, 0, {0, 50, 50}, 50.0);
+  const RelaxResult r = relax_lengths(g, {});
+  ASSERT_TRUE(r.converged);
+  EXPECT_EQ(r.rest_metric_smoothing, 0.0);
+  EXPECT_FALSE(diagnosed(r, "force_free_shear"));
+}
+
 // The tapered sleeve asked 50 Pa over all of it: no tension balances its taper with both ends
 // free, and the frictionless compromise without these rows stretched a ring of force-free
 // diagonals (membrane width 0) to strains over 3.
@@ -209,6 +224,9 @@ TEST(rest_metric_smoothing, the_frictionless_taper_no_longer_stretches_a_ring_of
   EXPECT_EQ(with.rest_metric_smoothing, 0.005);
   EXPECT_GT(without.pieces[0].metrics.strain_max, 3.0);
   EXPECT_LT(with.pieces[0].metrics.strain_max, 0.5);
+  // Without the rows the solve says where it sheared; with them there is nothing to say.
+  EXPECT_TRUE(diagnosed(without, "force_free_shear"));
+  EXPECT_FALSE(diagnosed(with, "force_free_shear"));
   EXPECT_LE(with.iterations, 30);
   EXPECT_LE(with.pieces[0].metrics.E_theta_max, 1e-9);
   EXPECT_GE(with.pieces[0].metrics.strain_min, 0.0);

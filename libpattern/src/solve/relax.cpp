@@ -246,6 +246,43 @@ Vec given_start(const Garment& garment, const RelaxModel& model, const RelaxOpti
   return start;
 }
 
+// Bars of membrane width 0 carry no force, so only flatness holds their strain; where the
+// balance cannot be met, the least-squares compromise may stretch them far beyond every other
+// bar, shearing their triangles (the frictionless tapered sleeve: a ring of grid diagonals at
+// strains up to 6.2 where the other bars' 95 % quantile is 0.28). Per piece, where the largest
+// such strain is over 1 and over 3 times that quantile, a diagnosis names the bar's first vertex.
+void diagnose_force_free_shear(const Garment& garment, const RelaxModel& model, const Vec& eps,
+                               RelaxResult& result) {
+  for (size_t p = 0; p < garment.pieces.size(); ++p) {
+    std::vector<double> carrying;
+    int worst = -1, count = 0;
+    for (int b = model.bar_offset[p]; b < model.bar_offset[p + 1]; ++b) {
+      if (model.sewn[b]) continue;
+      if (model.widths[b] > 1e-6 * model.lengths[b]) {
+        carrying.push_back(eps[b]);
+        continue;
+      }
+      if (worst < 0 || eps[b] > eps[worst]) worst = b;
+      ++count;
+    }
+    if (worst < 0 || carrying.empty()) continue;
+    const size_t k = static_cast<size_t>(0.95 * static_cast<double>(carrying.size() - 1));
+    std::nth_element(carrying.begin(), carrying.begin() + static_cast<std::ptrdiff_t>(k), carrying.end());
+    const double q95 = carrying[k];
+    if (!(eps[worst] > 1.0 && eps[worst] > 3.0 * q95)) continue;
+    const Piece& piece = garment.pieces[p];
+    const int vertex = piece.topology.edges[worst - model.bar_offset[p]][0];
+    result.diagnoses.push_back(
+        {"force_free_shear", static_cast<int>(p), vertex, -1,
+         "piece '" + piece.name + "': " + std::to_string(count) +
+             " bars carry no force (membrane width 0, as the diagonals of a grid of rectangles), and one at vertex " +
+             std::to_string(vertex) + " ended at strain " + format_number(eps[worst]) +
+             " where 95 % of the other bars are below " + format_number(q95) +
+             ": the compromise sheared its triangles, and the pattern has a kinked band there; give "
+             "solver.rest_metric_smoothing (e.g. 0.005) to hold their shape"});
+  }
+}
+
 }  // namespace
 
 RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
@@ -376,6 +413,8 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
       if (s < slack_strain) ++mt.bars_at_zero;
     }
   }
+  if (options.mode == RelaxMode::standard && !terms.rest_metric && model.pressure_model == PressureModel::membrane)
+    diagnose_force_free_shear(garment, model, eps, result);
   for (int p = 0; p < np; ++p) {
     const std::optional<AreaStretchBound> bound = area_stretch_bound(garment.pieces[p]);
     if (!bound) continue;

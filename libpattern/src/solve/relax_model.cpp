@@ -184,6 +184,7 @@ RelaxModel build_relax_model(const Garment& garment, const RelaxModelOptions& op
     for (int f = 0; f < piece.mesh.face_count(); ++f)
       for (int k = 0; k < 3; ++k) m.face_bars[m.face_offset[p] + f][k] = m.bar_offset[p] + piece.topology.face_edges[f][k];
     geometry.push_back(pressure_geometry(piece.mesh, piece.topology));
+    m.widths.insert(m.widths.end(), geometry.back().widths.begin(), geometry.back().widths.end());
     if (geometry.back().clamped_widths > 0)
       m.warnings.push_back("piece '" + piece.name + "': " + std::to_string(geometry.back().clamped_widths) +
                            " non-Delaunay edges (opposite angles summing to more than pi) got membrane width 0");

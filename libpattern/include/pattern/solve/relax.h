@@ -183,7 +183,7 @@ struct RegionResult {
 // Where no tensile solution exists, or an anchor cannot be honoured.
 struct RelaxDiagnosis {
   // "undefined_pressure", "pressure_not_reached", "concave_anchor", "region_not_reached",
-  // "needs_compression", "needs_cut"
+  // "needs_compression", "needs_cut", "force_free_shear"
   std::string kind;
   int piece = -1, vertex = -1, anchor = -1;
   std::string message;

@@ -79,6 +79,9 @@ struct RelaxModel {
   int bar_count = 0;
   std::vector<int> bar_offset;      // #pieces + 1
   std::vector<double> lengths;      // #bars, 3D lengths l_b, mm
+  // #bars, the membrane widths (cotan dual lengths, 0 where clamped; PressureGeometry::widths),
+  // mm: a bar of width 0 carries no force under the membrane model.
+  std::vector<double> widths;
   std::vector<std::uint8_t> sewn;   // #bars
   std::vector<int> face_offset;     // #pieces + 1
   std::vector<std::array<int, 3>> face_bars;  // #faces (global): bar opposite corner k
