@@ -7,11 +7,14 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
+#include <utility>
 
 #include "pattern/error.h"
 #include "pattern/flatten/from_lengths.h"
 #include "pattern/mesh/generate.h"
 #include "pattern/mesh/geometry.h"
+#include "pattern/solve/relax_model.h"
 #include "support/garment_fixtures.h"
 
 namespace pattern {
@@ -78,26 +81,38 @@ TEST(wear, a_seam_anchor_presses_as_an_anchor_off_the_seam_when_every_sewn_piece
 }
 
 // One model of the garment serves every layout (io.export wears ours and each baseline's with
-// it): the figures are those of a model built per call, bit for bit; without a model the seam
-// vertices are unknown, not one-sided.
-TEST(wear, a_model_built_once_gives_the_figures_of_one_built_per_call) {
+// it): two layouts at different strains through the one model give each the figures of a
+// model built for it alone, bit for bit; without a model the seam vertices are unknown, not
+// one-sided; a model of another garment is refused.
+TEST(wear, one_model_serves_every_layout_of_the_garment) {
   Garment g = testing::sewn_half_shells(spec());
   testing::add_anchor(g, 0, {radius, 0, 50}, 50.0);  // on a seam
   const auto layouts = uniform_strain_layouts(g);
-  const std::optional<RelaxModel> model = wear_model(g);
+  // A second layout: each piece's rest lengths shortened by a further 5 %.
+  std::vector<std::vector<Vec2>> shorter = layouts;
+  for (auto& l : shorter)
+    for (Vec2& v : l) v *= 0.95;
+  const std::unique_ptr<RelaxModel> model = wear_model(g);
   ASSERT_TRUE(model);
-  const auto per_call = garment_wear_figures(g, pointers(layouts));
-  const auto once = garment_wear_figures(g, pointers(layouts), &*model);
-  const auto without = garment_wear_figures(g, pointers(layouts), nullptr);
-  for (int p = 0; p < 2; ++p) {
-    ASSERT_TRUE(per_call[p] && once[p] && without[p]);
-    EXPECT_EQ(per_call[p]->vertex_pressures, once[p]->vertex_pressures);
-    EXPECT_EQ(per_call[p]->vertex_tractions, once[p]->vertex_tractions);
+  for (const std::vector<std::vector<Vec2>>* set : {&layouts, &std::as_const(shorter)}) {
+    const auto per_call = garment_wear_figures(g, pointers(*set));
+    const auto once = garment_wear_figures(g, pointers(*set), model.get());
+    for (int p = 0; p < 2; ++p) {
+      ASSERT_TRUE(per_call[p] && once[p]);
+      EXPECT_EQ(per_call[p]->vertex_pressures, once[p]->vertex_pressures);
+      EXPECT_EQ(per_call[p]->vertex_tractions, once[p]->vertex_tractions);
+    }
+    ASSERT_EQ(once[0]->anchors.size(), 1u);
+    ASSERT_TRUE(once[0]->anchors[0].pressure);
+    EXPECT_EQ(per_call[0]->anchors[0].pressure, once[0]->anchors[0].pressure);
   }
-  ASSERT_EQ(once[0]->anchors.size(), 1u);
-  ASSERT_TRUE(once[0]->anchors[0].pressure);
-  EXPECT_EQ(per_call[0]->anchors[0].pressure, once[0]->anchors[0].pressure);
-  EXPECT_FALSE(without[0]->anchors[0].pressure);
+  // The shorter layout presses harder: the model carried no strain over from the first.
+  const auto first = garment_wear_figures(g, pointers(layouts), model.get());
+  const auto second = garment_wear_figures(g, pointers(shorter), model.get());
+  EXPECT_GT(*second[0]->anchors[0].pressure, 1.5 * *first[0]->anchors[0].pressure);
+  EXPECT_FALSE(garment_wear_figures(g, pointers(layouts), nullptr)[0]->anchors[0].pressure);
+  const Garment other = g;
+  EXPECT_THROW(garment_wear_figures(other, pointers(layouts), model.get()), Error);
   // A garment the model cannot be built from: no model, and no throw.
   Garment stale = g;
   stale.pieces[0].topology.edges.clear();

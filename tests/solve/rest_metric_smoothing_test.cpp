@@ -224,9 +224,15 @@ TEST(rest_metric_smoothing, the_frictionless_taper_no_longer_stretches_a_ring_of
   EXPECT_EQ(with.rest_metric_smoothing, 0.005);
   EXPECT_GT(without.pieces[0].metrics.strain_max, 3.0);
   EXPECT_LT(with.pieces[0].metrics.strain_max, 0.5);
-  // Without the rows the solve says where it sheared; with them there is nothing to say.
-  EXPECT_TRUE(diagnosed(without, "force_free_shear"));
-  EXPECT_FALSE(diagnosed(with, "force_free_shear"));
+  // Without the rows the solve says where it sheared: the ring's most stretched diagonal, at
+  // vertex 187 (z = 30.8 mm), one of the sleeve's 55 force-free bars.
+  const auto shear = std::find_if(without.diagnoses.begin(), without.diagnoses.end(),
+                                  [](const RelaxDiagnosis& d) { return d.kind == "force_free_shear"; });
+  ASSERT_NE(shear, without.diagnoses.end());
+  EXPECT_EQ(shear->piece, 0);
+  EXPECT_EQ(shear->vertex, 187);
+  EXPECT_NE(shear->message.find("55 bars carry no force"), std::string::npos) << shear->message;
+  EXPECT_NE(shear->message.find("rest_metric_smoothing"), std::string::npos);
   EXPECT_LE(with.iterations, 30);
   EXPECT_LE(with.pieces[0].metrics.E_theta_max, 1e-9);
   EXPECT_GE(with.pieces[0].metrics.strain_min, 0.0);
@@ -245,6 +251,7 @@ TEST(rest_metric_smoothing, with_friction_the_default_solve_converges_in_tens_of
   EXPECT_LE(by_default.pieces[0].metrics.E_theta_max, 1e-9);
   EXPECT_GE(by_default.pieces[0].metrics.strain_min, 0.0);
   EXPECT_GT(without.pieces[0].metrics.strain_max, 1.0);
+  EXPECT_TRUE(diagnosed(without, "force_free_shear"));  // 1.68 against the others' 0.35
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <set>
 #include <utility>
 
@@ -233,23 +234,22 @@ WearFigures wear_figures(const Piece& piece, const Material& material, const std
   return w;
 }
 
-std::optional<RelaxModel> wear_model(const Garment& garment) {
+std::unique_ptr<RelaxModel> wear_model(const Garment& garment) {
   bool sewn = false;
   for (const auto& node : garment.sewn_nodes) sewn |= node.size() > 1;
-  if (!sewn && garment.material.pressure_model != PressureModel::membrane) return std::nullopt;
+  if (!sewn && garment.material.pressure_model != PressureModel::membrane) return nullptr;
   try {
     RelaxModelOptions options;
     options.node_pressures = true;
-    return build_relax_model(garment, options);
+    return std::make_unique<RelaxModel>(build_relax_model(garment, options));
   } catch (const Error&) {
-    return std::nullopt;
+    return nullptr;
   }
 }
 
 std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garment,
                                                              const std::vector<const std::vector<Vec2>*>& layouts) {
-  const std::optional<RelaxModel> model = wear_model(garment);
-  return garment_wear_figures(garment, layouts, model ? &*model : nullptr);
+  return garment_wear_figures(garment, layouts, wear_model(garment).get());
 }
 
 std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garment,
@@ -258,6 +258,8 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
   const int np = static_cast<int>(garment.pieces.size());
   if (static_cast<int>(layouts.size()) != np)
     throw Error(ErrorCode::internal, "garment_wear_figures: one layout per piece expected", "report this as a bug");
+  if (built && (built->garment != &garment || static_cast<int>(built->bar_offset.size()) != np + 1))
+    throw Error(ErrorCode::internal, "garment_wear_figures: the model is of another garment", "report this as a bug");
   std::vector<std::optional<WearFigures>> out(np);
   for (int p = 0; p < np; ++p)
     if (layouts[p]) out[p] = wear_figures(garment.pieces[p], garment.material, *layouts[p]);

@@ -249,15 +249,20 @@ Vec given_start(const Garment& garment, const RelaxModel& model, const RelaxOpti
 // Bars of membrane width 0 carry no force, so only flatness holds their strain; where the
 // balance cannot be met, the least-squares compromise may stretch them far beyond every other
 // bar, shearing their triangles (the frictionless tapered sleeve: a ring of grid diagonals at
-// strains up to 6.2 where the other bars' 95 % quantile is 0.28). Per piece, where the largest
-// such strain is over 1 and over 3 times that quantile, a diagnosis names the bar's first vertex.
+// strains up to 6.2 where the other bars' 95 % quantile is 0.368). Per piece, over the bars
+// neither sewn nor held by a strain anchor, where the largest such strain is over 1 and over 3
+// times that quantile, a diagnosis names the bar's first vertex.
 void diagnose_force_free_shear(const Garment& garment, const RelaxModel& model, const Vec& eps,
                                RelaxResult& result) {
+  std::vector<std::uint8_t> anchored(model.bar_count, 0);
+  for (const auto& row : model.linear_rows)
+    if (row.kind == RowKind::strain_anchor)
+      for (const auto& [b, c] : row.coeffs) anchored[b] = 1;
   for (size_t p = 0; p < garment.pieces.size(); ++p) {
     std::vector<double> carrying;
     int worst = -1, count = 0;
     for (int b = model.bar_offset[p]; b < model.bar_offset[p + 1]; ++b) {
-      if (model.sewn[b]) continue;
+      if (model.sewn[b] || anchored[b]) continue;
       if (model.widths[b] > 1e-6 * model.lengths[b]) {
         carrying.push_back(eps[b]);
         continue;
@@ -277,8 +282,8 @@ void diagnose_force_free_shear(const Garment& garment, const RelaxModel& model, 
          "piece '" + piece.name + "': " + std::to_string(count) +
              " bars carry no force (membrane width 0, as the diagonals of a grid of rectangles), and one at vertex " +
              std::to_string(vertex) + " ended at strain " + format_number(eps[worst]) +
-             " where 95 % of the other bars are below " + format_number(q95) +
-             ": the compromise sheared its triangles, and the pattern has a kinked band there; give "
+             " where 95 % of the other bars are at or below " + format_number(q95) +
+             ": the compromise sheared its triangles, and the pattern with them; give "
              "solver.rest_metric_smoothing (e.g. 0.005) to hold their shape"});
   }
 }

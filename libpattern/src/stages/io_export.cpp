@@ -13,6 +13,7 @@
 #include "pattern/error.h"
 
 #include "pattern/flatten/wear.h"
+#include "pattern/solve/relax_model.h"
 #include "pattern/format.h"
 #include "pattern/io/export_compare.h"
 #include "pattern/io/export_dxf.h"
@@ -186,8 +187,8 @@ class IoExportStage final : public Stage {
       }
     }
     // One model of the garment for every method's layouts.
-    const std::optional<RelaxModel> model = wear_model(garment);
-    const RelaxModel* model_ptr = model ? &*model : nullptr;
+    const std::unique_ptr<RelaxModel> model = wear_model(garment);
+    const RelaxModel* model_ptr = model.get();
     const auto our_wear = garment_wear_figures(garment, our_layouts, model_ptr);
     std::map<std::string, std::vector<std::optional<WearFigures>>> baseline_wear;
     for (const auto& [name, layouts] : baseline_layouts)

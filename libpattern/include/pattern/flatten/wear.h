@@ -7,15 +7,17 @@
 // the pieces' layouts at once; wear_figures, which sees one piece, counts that piece's bars.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "pattern/flatten/pattern_metrics.h"
 #include "pattern/flatten/pattern_validity.h"
 #include "pattern/garment.h"
-#include "pattern/solve/relax_model.h"
 
 namespace pattern {
+
+struct RelaxModel;  // pattern/solve/relax_model.h
 
 struct AnchorPressure {
   int vertex = -1;
@@ -115,13 +117,14 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
 
 // The solver's model of `garment` (RelaxModelOptions::node_pressures) that garment_wear_figures
 // takes the sewn nodes' pressures and every node's traction from: built once, it serves every
-// layout of the same garment (ours and each baseline's). nullopt where the garment needs none
+// layout of the same garment (ours and each baseline's). Null where the garment needs none
 // (no vertex sewn to another, and not the membrane model) or where it cannot be built (a stale
 // topology, an unsnapped anchor: nothing the pipeline hands over), and then those vertices stay
 // unknown rather than one-sided.
-std::optional<RelaxModel> wear_model(const Garment& garment);
+std::unique_ptr<RelaxModel> wear_model(const Garment& garment);
 
-// As above, with the model wear_model built for `garment` (nullptr: none).
+// As above, with the model wear_model built for `garment` (nullptr: none). Throws
+// Error(internal) for a model of another garment.
 std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garment,
                                                              const std::vector<const std::vector<Vec2>*>& layouts,
                                                              const RelaxModel* model);
