@@ -4,11 +4,7 @@
 
 namespace pattern {
 
-std::string format_number(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.6g", value);
-  return buffer;
-}
+std::string format_number(double value) { return format_significant(value, 6); }
 
 std::string format_mm(double value) {
   char buffer[48];

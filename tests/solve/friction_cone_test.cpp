@@ -74,8 +74,7 @@ TEST(friction_cone, the_rows_give_the_exact_gradient_and_hessian_of_their_square
   const auto value = [&](const Vec& x) { return friction_rows(cone, x, model.bar_count, false).value; };
   int inside = 0, outside = 0, not_pressing = 0;
   for (size_t k = 0; k < cone.nodes.size(); ++k) {
-    double p = 0;
-    for (const auto& [b, c] : cone.nodes[k].pressure) p += c * eps[b];
+    const double p = linear_value(cone.nodes[k].pressure, eps);
     if (p <= 0)
       ++not_pressing;
     else
@@ -169,10 +168,8 @@ SleeveRun run_sleeve(double mu, RelaxOptions o = {}) {
     bool on_opening = false;
     for (const VertexRef& r : model.nodes[n.node]) on_opening |= opening[r.vertex] != 0;
     if (on_opening || n.pressure.empty()) continue;
-    double t0 = 0, t1 = 0, p = 0;
-    for (const auto& [b, c] : n.balance[0]) t0 += c * eps[b];
-    for (const auto& [b, c] : n.balance[1]) t1 += c * eps[b];
-    for (const auto& [b, c] : n.pressure) p += c * eps[b];
+    const double t0 = linear_value(n.balance[0], eps), t1 = linear_value(n.balance[1], eps);
+    const double p = linear_value(n.pressure, eps);
     EXPECT_GT(p, 0.0) << "node " << n.node;
     run.pressure.push_back(p);
     run.needed.push_back(std::hypot(t0, t1) / p);

@@ -72,23 +72,21 @@ TEST(rest_metric_smoothing, rows_vanish_for_a_folded_pair_whose_unfolded_rest_sh
     const RestMetricSmoothing s = build_rest_metric_smoothing(model, 1.0);
     ASSERT_EQ(s.pairs.size(), 1u);
     const Piece& piece = g.pieces[0];
-    Vec eps(model.bar_count);
-    for (int e = 0; e < piece.topology.edge_count(); ++e) {
-      const auto& ends = piece.topology.edges[e];
-      const double rest = (affine * (unfolded[ends[1]] - unfolded[ends[0]])).norm();
-      eps[model.bar_offset[0] + e] = (m.positions[ends[1]] - m.positions[ends[0]]).norm() / rest - 1.0;
-    }
-    const NonlinearRows rows = rest_metric_rows(s, eps, model.bar_count, false);
+    // Each bar's strain where the rest shape is `affine` applied to the pair laid out at `at`.
+    const auto strains_from_layout = [&](const std::vector<Eigen::Vector2d>& at) {
+      Vec out(model.bar_count);
+      for (int e = 0; e < piece.topology.edge_count(); ++e) {
+        const auto& ends = piece.topology.edges[e];
+        const double rest = (affine * (at[ends[1]] - at[ends[0]])).norm();
+        out[model.bar_offset[0] + e] = (m.positions[ends[1]] - m.positions[ends[0]]).norm() / rest - 1.0;
+      }
+      return out;
+    };
+    const NonlinearRows rows = rest_metric_rows(s, strains_from_layout(unfolded), model.bar_count, false);
     EXPECT_LT(rows.residual.lpNorm<Eigen::Infinity>(), 1e-9) << "fold " << fold;
     // The affine image of the pair with its second triangle mirrored across the bar (v3 at
     // (a3, +h3)), which is not an affine image of the pair unfolded.
-    Vec mirrored = eps;
-    const std::vector<Eigen::Vector2d> other = {{0, 0}, {len, 0}, {a2, h2}, {a3, h3}};
-    for (int e = 0; e < piece.topology.edge_count(); ++e) {
-      const auto& ends = piece.topology.edges[e];
-      const double rest = (affine * (other[ends[1]] - other[ends[0]])).norm();
-      mirrored[model.bar_offset[0] + e] = (m.positions[ends[1]] - m.positions[ends[0]]).norm() / rest - 1.0;
-    }
+    const Vec mirrored = strains_from_layout({{0, 0}, {len, 0}, {a2, h2}, {a3, h3}});
     EXPECT_GT(rest_metric_rows(s, mirrored, model.bar_count, false).residual.norm(), 1.0) << "fold " << fold;
   }
 }

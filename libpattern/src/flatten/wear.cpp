@@ -312,9 +312,13 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
   for (int p = 0; p < np; ++p)
     if (out[p])
       for (size_t e = 0; e < out[p]->strains.size(); ++e) eps[model.bar_offset[p] + e] = out[p]->strains[e];
-  const auto node_pressure = [&](int node, const std::vector<std::pair<int, double>>& coeffs) -> std::optional<double> {
+  const auto every_member_worn = [&](int node) {
     for (const VertexRef& r : model.nodes[node])
-      if (!out[r.piece]) return std::nullopt;
+      if (!out[r.piece]) return false;
+    return true;
+  };
+  const auto node_pressure = [&](int node, const std::vector<std::pair<int, double>>& coeffs) -> std::optional<double> {
+    if (!every_member_worn(node)) return std::nullopt;
     const double p = linear_value(coeffs, eps);
     if (!std::isfinite(p)) return std::nullopt;
     return p;
@@ -337,11 +341,10 @@ std::vector<std::optional<WearFigures>> garment_wear_figures(const Garment& garm
     for (int p = 0; p < np; ++p)
       if (out[p]) out[p]->vertex_tractions.assign(out[p]->vertex_pressures.size(), std::nullopt);
     for (int node = 0; node < static_cast<int>(model.nodes.size()); ++node) {
-      bool known = true;
-      for (const VertexRef& r : model.nodes[node]) known &= out[r.piece].has_value();
+      if (!every_member_worn(node)) continue;
       const auto [t0, t1] = model.traction(node, eps);
       const double tau = std::hypot(t0, t1);
-      if (!known || !std::isfinite(tau)) continue;
+      if (!std::isfinite(tau)) continue;
       for (const VertexRef& r : model.nodes[node])
         if (out[r.piece]->vertex_pressures[r.vertex]) out[r.piece]->vertex_tractions[r.vertex] = tau;
     }

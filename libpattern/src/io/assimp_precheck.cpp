@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "io/little_endian.h"
 #include "pattern/error.h"
 
 namespace pattern::detail {
@@ -427,12 +428,6 @@ class ColladaScan {
 // 3DS: chunks of a 2-byte id and a 4-byte length (header included), little-endian.
 
 constexpr size_t chunk_header = 6;
-
-std::uint32_t little_endian(std::string_view bytes, size_t at, int width) {
-  std::uint32_t v = 0;
-  for (int k = 0; k < width; ++k) v |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[at + k])) << (8 * k);
-  return v;
-}
 
 // What assimp's 3DSLoader does with a chunk's body (following its parse functions).
 enum class ChunkBody {

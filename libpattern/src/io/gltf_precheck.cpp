@@ -8,16 +8,11 @@
 #include <system_error>
 #include <utility>
 
+#include "io/little_endian.h"
 #include "pattern/error.h"
 
 namespace pattern::detail {
 namespace {
-
-std::uint32_t read_u32(std::string_view bytes, size_t at) {
-  std::uint32_t v = 0;
-  for (int k = 3; k >= 0; --k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
-  return v;
-}
 
 // Where a binary glTF's JSON is: version 2's first chunk, or version 1's content, as (offset,
 // length); nothing where the header does not say (assimp then refuses the file itself).
@@ -25,9 +20,9 @@ std::uint32_t read_u32(std::string_view bytes, size_t at) {
 // Version 2: magic, version, length, then chunks of length, type ("JSON" first), data.
 std::optional<std::pair<size_t, std::uint64_t>> glb_json_place(std::string_view header) {
   if (header.size() < 20 || header.substr(0, 4) != "glTF") return std::nullopt;
-  const bool json = read_u32(header, 4) == 1 ? read_u32(header, 16) == 0 : header.substr(16, 4) == "JSON";
+  const bool json = little_endian(header, 4, 4) == 1 ? little_endian(header, 16, 4) == 0 : header.substr(16, 4) == "JSON";
   if (!json) return std::nullopt;
-  return std::make_pair(size_t{20}, std::uint64_t{read_u32(header, 12)});
+  return std::make_pair(size_t{20}, std::uint64_t{little_endian(header, 12, 4)});
 }
 
 // assimp's JSON parser (RapidJSON, in place) reads up to the first NUL and decodes escapes;

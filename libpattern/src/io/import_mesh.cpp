@@ -271,8 +271,9 @@ ImportResult import_mesh(const std::filesystem::path& file, const ImportOptions&
     check_before_assimp(bytes, format, what);
     return assemble(detail::read_with_assimp_memory(bytes, format, what), format, options, what);
   }
-  // OBJ may name .mtl files beside it, so assimp reads it from the path, after the check.
-  if (has_own_reader(format)) check_before_assimp(read_mesh_file(file), format, what);
+  // OBJ may name .mtl files beside it, and glTF its buffers, so assimp reads them from the path,
+  // after the check (glTF's: its JSON, read as assimp will read it).
+  if (has_own_reader(format) || format == MeshFormat::gltf) check_before_assimp(read_mesh_file(file), format, what);
   // assimp reads the file itself (glTF needs its side files); check emptiness first for a clear message.
   std::error_code ec;
   if (!std::filesystem::exists(file, ec))
@@ -280,8 +281,7 @@ ImportResult import_mesh(const std::filesystem::path& file, const ImportOptions&
   const std::uintmax_t size = std::filesystem::is_regular_file(file, ec) ? std::filesystem::file_size(file, ec) : 0;
   if (size == 0)
     throw Error(ErrorCode::bad_mesh, what + ": the file is empty", "export the mesh again; the file holds no data");
-  // glTF's JSON, read here as assimp will read it (its side files hold buffers, not images' types).
-  if (format == MeshFormat::gltf) detail::check_gltf_before_assimp(read_mesh_file(file), format, what);
+  // A GLB file's JSON chunk, read from its header on (the file need not be read whole).
   if (format == MeshFormat::glb) detail::check_glb_file_before_assimp(file, what);
   if (format == MeshFormat::stl) {
     std::ifstream in(file, std::ios::binary);

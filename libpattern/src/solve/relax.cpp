@@ -29,6 +29,7 @@ using relax_detail::Clock;
 using relax_detail::Deadline;
 using relax_detail::flatness_row_violation;
 using relax_detail::GaveUp;
+using relax_detail::held_bars;
 using relax_detail::NonlinearTerms;
 using relax_detail::slack_strain;
 using relax_detail::solve_default;
@@ -254,15 +255,12 @@ Vec given_start(const Garment& garment, const RelaxModel& model, const RelaxOpti
 // times that quantile, a diagnosis names the bar's first vertex.
 void diagnose_force_free_shear(const Garment& garment, const RelaxModel& model, const Vec& eps,
                                RelaxResult& result) {
-  std::vector<std::uint8_t> anchored(model.bar_count, 0);
-  for (const auto& row : model.linear_rows)
-    if (row.kind == RowKind::strain_anchor)
-      for (const auto& [b, c] : row.coeffs) anchored[b] = 1;
+  const std::vector<std::uint8_t> held = held_bars(model);
   for (size_t p = 0; p < garment.pieces.size(); ++p) {
     std::vector<double> carrying;
     int worst = -1, count = 0;
     for (int b = model.bar_offset[p]; b < model.bar_offset[p + 1]; ++b) {
-      if (model.sewn[b] || anchored[b]) continue;
+      if (held[b]) continue;
       if (model.widths[b] > 1e-6 * model.lengths[b]) {
         carrying.push_back(eps[b]);
         continue;
@@ -284,7 +282,8 @@ void diagnose_force_free_shear(const Garment& garment, const RelaxModel& model, 
              std::to_string(vertex) + " ended at strain " + format_number(eps[worst]) +
              " where 95 % of the other bars are at or below " + format_number(q95) +
              ": the compromise sheared its triangles, and the pattern with them; give "
-             "solver.rest_metric_smoothing (e.g. 0.005) to hold their shape"});
+             "solver.rest_metric_smoothing (e.g. " +
+             format_number(rest_metric_smoothing_with_friction) + ") to hold their shape"});
   }
 }
 
@@ -316,7 +315,8 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
   if (options.rest_metric_smoothing &&
       !(*options.rest_metric_smoothing >= 0 && std::isfinite(*options.rest_metric_smoothing)))
     throw Error(ErrorCode::bad_usage, "solver: rest_metric_smoothing must be a non-negative number",
-                "leave it unset (0.005 with friction, 0 without) or give e.g. 0.005, or 0 for none");
+                "leave it unset (" + format_number(rest_metric_smoothing_with_friction) +
+                    " with friction, 0 without) or give a weight such as that, or 0 for none");
   const bool with_friction = mu > 0 && options.mode == RelaxMode::standard;
   if (with_friction && garment.material.pressure_model != PressureModel::membrane)
     throw Error(ErrorCode::bad_usage, "material.friction needs the membrane pressure model",
@@ -335,7 +335,7 @@ RelaxResult relax_lengths(const Garment& garment, const RelaxOptions& options) {
                               format_number(mu) + " is not used");
   const FrictionCone* friction = cone ? &*cone : nullptr;
   if (friction) result.friction = mu;
-  const double metric_weight = options.rest_metric_smoothing.value_or(friction ? 0.005 : 0.0);
+  const double metric_weight = options.rest_metric_smoothing.value_or(friction ? rest_metric_smoothing_with_friction : 0.0);
   const RestMetricSmoothing rest_metric = options.mode == RelaxMode::standard
                                               ? build_rest_metric_smoothing(model, metric_weight)
                                               : RestMetricSmoothing();

@@ -211,10 +211,9 @@ class DefaultSolve {
   void start_from_flat();
   // What the iteration evaluates.
   double objective(const Vec& e) const;
-  // |A e - t|^2_W2 plus the nonlinear rows' squares: what the records call the residual.
+  // |A e - t|^2_W2 plus the nonlinear rows' squares: what the records call the residual. At
+  // the eps refresh_nonlinear_rows last evaluated them at, it takes their values from there.
   double residual_norm2(const Vec& e) const;
-  // The same at eps, taking the nonlinear rows refresh_nonlinear_rows computed there.
-  double residual_norm2_at_eps() const;
   // The gradient of the rows' squares (without the ridge); with nonlinear rows, at eps only,
   // whose rows refresh_nonlinear_rows computed.
   Vec rows_gradient() const;
@@ -593,14 +592,13 @@ double DefaultSolve::objective(const Vec& e) const {
 double DefaultSolve::residual_norm2(const Vec& e) const {
   const Vec r = a * e - t;
   const double linear = r.dot(w2.asDiagonal() * r);
-  return linear + (friction ? 2.0 * friction_rows(*friction, e, nb, false).value : 0.0) +
-         (rest_metric ? 2.0 * rest_metric_rows(*rest_metric, e, nb, false).value : 0.0);
-}
-
-double DefaultSolve::residual_norm2_at_eps() const {
-  const Vec r = a * eps - t;
-  const double linear = r.dot(w2.asDiagonal() * r);
-  return linear + (friction ? 2.0 * friction_at_eps.value : 0.0) + (rest_metric ? 2.0 * rest_metric_at_eps.value : 0.0);
+  if (!has_nonlinear_rows()) return linear;
+  const bool refreshed = refreshed_at.size() == e.size() && refreshed_at == e;
+  const double f = !friction ? 0.0 : refreshed ? friction_at_eps.value : friction_rows(*friction, e, nb, false).value;
+  const double m = !rest_metric   ? 0.0
+                   : refreshed    ? rest_metric_at_eps.value
+                                  : rest_metric_rows(*rest_metric, e, nb, false).value;
+  return linear + 2.0 * f + 2.0 * m;
 }
 
 Vec DefaultSolve::rows_gradient() const {
@@ -1083,8 +1081,7 @@ double DefaultSolve::stationarity(const Step& s, const Vec& lambda) const {
 }
 
 void DefaultSolve::describe_iterate(Step& s) {
-  // At eps, whose friction rows linearise just evaluated.
-  s.rec.residual_norm2 = residual_norm2_at_eps();
+  s.rec.residual_norm2 = residual_norm2(eps);
   s.rec.max_angle_defect = con.max_defect;
   s.rec.step = damping;
   s.rec.barrier = barrier_theta;

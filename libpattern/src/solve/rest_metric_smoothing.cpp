@@ -58,34 +58,38 @@ RestMetricSmoothing build_rest_metric_smoothing(const RelaxModel& model, double 
         const Vec3 across = c - c.dot(x) * x;
         const double height = across.norm();
         area += 0.5 * len * height;
+        if (!(height > 1e-3 * len)) {
+          ok = false;
+          break;
+        }
         // Unfolded: the first triangle above the bar, the second below it.
         const Eigen::Vector2d c2(c.dot(x), s == 0 ? height : -height);
         std::array<Eigen::Vector2d, 3> corner_2d;
         for (int q = 0; q < 3; ++q)
           corner_2d[q] = tri[q] == va ? Eigen::Vector2d(0, 0) : tri[q] == vb ? Eigen::Vector2d(len, 0) : c2;
         const auto inv = metric_from_squared_lengths(corner_2d);
-        if (!inv || !(height > 1e-3 * len)) ok = false;
+        if (!inv) ok = false;
         else inverse[s] = *inv;
-        for (int q = 0; q < 3; ++q) bars[s][q] = model.bar_offset[p] + topo.face_edges[f][q];
+        bars[s] = model.face_bars[model.face_offset[p] + f];
       }
       if (!ok) continue;
       const double h = std::sqrt(area / 2.0);
       const double w = weight * (membrane ? 1000.0 * k / h : 1.0);
       RestMetricSmoothing::Pair pair;
-      pair.shared_bar = model.bar_offset[p] + e;
-      pair.bars[0] = pair.shared_bar;
+      pair.bars[0] = model.bar_offset[p] + e;
+      // The two triangles' other four bars: a bar in both (two triangles sharing two bars)
+      // takes two slots, whose terms add up as they should.
       int next = 1;
       for (int s = 0; s < 2; ++s)
         for (int q = 0; q < 3; ++q) {
           const int bar = bars[s][q];
           int slot = 0;
-          if (bar != pair.shared_bar) pair.bars[slot = next++] = bar;
+          if (bar != pair.bars[0]) pair.bars[slot = next++] = bar;
           const double l2 = model.lengths[bar] * model.lengths[bar];
           const double sign = s == 0 ? 1.0 : -1.0;
           for (int c = 0; c < 3; ++c)
             pair.coeffs[slot][c] += sign * w * (c == 1 ? sqrt2 : 1.0) * inverse[s](c, q) * l2;
         }
-      if (next != 5) continue;  // two triangles sharing two bars: not a pair of distinct triangles
       out.pairs.push_back(pair);
     }
   }

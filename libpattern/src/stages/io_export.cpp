@@ -64,13 +64,13 @@ void write_garment_maps(StageContext& ctx, const std::vector<std::optional<WearF
     const Piece& piece = garment.pieces[p];
     const std::vector<Vec3> normals = vertex_normals(piece.mesh, piece.topology);
     for (const AnchorPressure& a : wear[p]->anchors) {
-      char text[160];
+      // Built whole, as the regions' labels: a fixed buffer cut long piece names.
+      std::string text = piece.name + ", vertex " + std::to_string(a.vertex) + ": asked " +
+                         format_significant(a.target, 4) + " Pa";
       if (a.pressure)
-        std::snprintf(text, sizeof text, "%s, vertex %d: asked %.4g Pa, the patterns give %.4g Pa (%.3g mmHg)",
-                      piece.name.c_str(), a.vertex, a.target, *a.pressure, *a.pressure / pascal_per_mmhg);
-      else
-        std::snprintf(text, sizeof text, "%s, vertex %d: asked %.4g Pa", piece.name.c_str(), a.vertex, a.target);
-      options.markers.push_back({piece.mesh.positions[a.vertex], normals[a.vertex], text});
+        text += ", the patterns give " + format_significant(*a.pressure, 4) + " Pa (" +
+                format_significant(*a.pressure / pascal_per_mmhg, 3) + " mmHg)";
+      options.markers.push_back({piece.mesh.positions[a.vertex], normals[a.vertex], std::move(text)});
     }
   }
   // Each pressure region's edge, with what it asked and what the patterns give over it.

@@ -40,6 +40,9 @@ enum class RelaxStart {
   piece_strains,
 };
 
+// RelaxOptions::rest_metric_smoothing where it is unset and the garment has friction.
+inline constexpr double rest_metric_smoothing_with_friction = 0.005;
+
 struct RelaxOptions {
   RelaxMode mode = RelaxMode::standard;
   BoundMethod bounds = BoundMethod::active_set;

@@ -37,7 +37,6 @@ namespace pattern {
 
 struct RestMetricSmoothing {
   struct Pair {
-    int shared_bar = -1;
     // The pair's bars (the shared one first, then the four others) and, for each, the three
     // rows' coefficients on l0_b^2 / l_b^2 = 1 / (1 + eps_b)^2, weighted.
     std::array<int, 5> bars{};
