@@ -45,6 +45,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "bench_child.h"
 #include "bench_clock.h"
 #include "bench_scene.h"
@@ -74,10 +75,7 @@ using bench::in_child;
 using bench::now_seconds;
 using bench::fmt;
 using bench::number;
-using bench::positive_number;
 using bench::remesh_to;
-using bench::split;
-using bench::whole_number;
 
 struct Args {
   std::vector<std::string> sections{"paper_result", "real_meshes"};
@@ -549,87 +547,48 @@ void print_tables(const json& results, const Args& args) {
   std::printf("results: %s\n", fs::absolute(args.out).string().c_str());
 }
 
-[[noreturn]] void usage_error(const std::string& text) {
-  std::cerr << "bench_acceptance: " << text << " (see the header of benchmarks/bench_acceptance.cpp)\n";
-  std::exit(2);
-}
-
 Args parse_args(int argc, char** argv) {
   Args args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(a + " needs a value");
-      return argv[++i];
-    };
-    auto integer = [&](const std::string& text) {
-      const std::optional<int> v = whole_number(text, 0);
-      if (!v) usage_error(a + " " + text + ": not a non-negative integer");
-      return *v;
-    };
-    auto real = [&](const std::string& text) {
-      const std::optional<double> v = positive_number(text);
-      if (!v) usage_error(a + " " + text + ": not a positive number");
-      return *v;
-    };
-    auto names = [&](const std::vector<std::string>& allowed) {
-      std::vector<std::string> list = split(value());
-      for (const auto& n : list)
-        if (!wanted(allowed, n)) {
-          std::string known;
-          for (const auto& k : allowed) known += (known.empty() ? "" : ",") + k;
-          usage_error(a + " " + n + ": unknown; allowed: " + known);
-        }
-      return list;
-    };
-    if (a == "--help") {
-      std::cout << "bench_acceptance [--sections paper_result,real_meshes,warm_start] [--radii 54.75,64.75] [--edges 8,4,2]\n"
-                   "                 [--meshes leg,liner,socks,forearm_two_piece,knee_sleeve] [--modes paper,default]\n"
-                   "                 [--anchors 0,1,3,4] [--max-iterations 500] [--time-limit 30] [--paper-time-limit 120]\n"
-                   "                 [--leg-faces 0] [--leg-scale 1000] [--anchor-strain-scale 1] [--initial-strain S]\n"
-                   "                 [--warm-change 1.1] [--out acceptance.json] [--shared DIR]\n"
-                   "docs/performance.md explains the sections, the caps and the fields.\n";
-      std::exit(0);
-    } else if (a == "--sections") {
-      args.sections = names({"paper_result", "real_meshes", "warm_start"});
-    } else if (a == "--radii") {
-      args.radii.clear();
-      for (const auto& s : split(value())) args.radii.push_back(real(s));
-    } else if (a == "--edges") {
-      args.edges.clear();
-      for (const auto& s : split(value())) args.edges.push_back(real(s));
-    } else if (a == "--meshes") {
-      args.meshes = names({"leg", "liner", "socks", "forearm_two_piece", "knee_sleeve"});
-    } else if (a == "--modes") {
-      args.modes = names({"paper", "default"});
-    } else if (a == "--anchors") {
-      args.anchors.clear();
-      for (const auto& s : names({"0", "1", "3", "4"})) args.anchors.push_back(std::stoi(s));
-    } else if (a == "--max-iterations") {
-      args.max_iterations = std::max(1, integer(value()));
-    } else if (a == "--time-limit") {
-      args.time_limit = std::max(1, integer(value()));
-    } else if (a == "--paper-time-limit") {
-      args.paper_time_limit = std::max(1, integer(value()));
-    } else if (a == "--leg-faces") {
-      args.leg_faces = integer(value());
-    } else if (a == "--leg-scale") {
-      args.leg_scale = real(value());
-    } else if (a == "--anchor-strain-scale") {
-      args.anchor_strain_scale = real(value());
-    } else if (a == "--initial-strain") {
-      args.initial_strain = real(value());
-      if (*args.initial_strain > 10) usage_error("--initial-strain: at most 10, as solver.initial_strain");
-    } else if (a == "--warm-change") {
-      args.warm_change = real(value());
-    } else if (a == "--out") {
-      args.out = value();
-    } else if (a == "--shared") {
-      args.shared = value();
-    } else {
-      usage_error("unknown argument " + a);
-    }
-  }
+  CLI::App app{"bench_acceptance: the solver's acceptance figures (issue 6, acceptance 2 and 4); docs/performance.md "
+               "explains the sections, the caps and the fields"};
+  const auto names = [&](const char* name, std::vector<std::string>& values, std::vector<std::string> allowed, const char* help) {
+    app.add_option(name, values, help)->delimiter(',')->check(CLI::IsMember(std::move(allowed)))->capture_default_str();
+  };
+  const auto reals = [&](const char* name, std::vector<double>& values, const char* help) {
+    app.add_option(name, values, help)->delimiter(',')->check(CLI::PositiveNumber)->capture_default_str();
+  };
+  names("--sections", args.sections, {"paper_result", "real_meshes", "warm_start"}, "what to measure");
+  reals("--radii", args.radii, "paper_result's cylinder radii, mm");
+  reals("--edges", args.edges, "paper_result's edge lengths, mm");
+  names("--meshes", args.meshes, {"leg", "liner", "socks", "forearm_two_piece", "knee_sleeve"}, "real_meshes' garments");
+  names("--modes", args.modes, {"paper", "default"}, "the solver's modes");
+  app.add_option("--anchors", args.anchors, "real_meshes' anchor counts")
+      ->delimiter(',')
+      ->check(CLI::IsMember({0, 1, 3, 4}))
+      ->capture_default_str();
+  app.add_option("--max-iterations", args.max_iterations, "per solve")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--time-limit", args.time_limit, "seconds per real-mesh solve")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--paper-time-limit", args.paper_time_limit, "CPU seconds per cylinder solve")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--leg-faces", args.leg_faces, "the leg remeshed to about this many faces (0: as in the file)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--leg-scale", args.leg_scale, "mm per unit of the leg's file")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--anchor-strain-scale", args.anchor_strain_scale, "the anchors ask the pressures of this times their uniform strains")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  double initial_strain = 0;
+  CLI::Option* initial_strain_option =
+      app.add_option("--initial-strain", initial_strain, "paper mode's start (unset: its own)")
+          ->check(CLI::PositiveNumber & CLI::Range(0.0, 10.0));
+  app.add_option("--warm-change", args.warm_change, "warm_start: the factor on every pressure anchor's target")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--out", args.out, "the JSON results")->capture_default_str();
+  app.add_option("--shared", args.shared, "the folder of the shared meshes")->capture_default_str();
+  bench::parse_or_exit(app, argc, argv);
+  if (initial_strain_option->count() > 0) args.initial_strain = initial_strain;
   return args;
 }
 

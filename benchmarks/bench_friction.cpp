@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "bench_child.h"
 #include "bench_clock.h"
 #include "bench_scene.h"
@@ -49,7 +50,6 @@ using bench::cpu_now;
 using bench::fmt;
 using bench::in_child;
 using bench::number;
-using bench::split;
 
 struct Args {
   std::vector<double> frictions{0.0, 1e-6, 0.2, 0.4, 0.6};
@@ -187,57 +187,29 @@ void print_table(const json& results, const Args& args) {
               fs::absolute(args.out).string().c_str());
 }
 
-[[noreturn]] void usage_error(const std::string& text) {
-  std::cerr << "bench_friction: " << text << " (see the header of benchmarks/bench_friction.cpp)\n";
-  std::exit(2);
-}
-
 Args parse_args(int argc, char** argv) {
   Args args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(a + " needs a value");
-      return argv[++i];
-    };
-    auto non_negative = [&](const std::string& text) {
-      const std::optional<double> v = bench::positive_number(text, true);
-      if (!v) usage_error(a + " " + text + ": not a non-negative number");
-      return *v;
-    };
-    if (a == "--help") {
-      std::cout << "bench_friction [--frictions 0,1e-6,0.2,0.4,0.6] [--reference 0.4] [--cases sleeve,liner]\n"
-                   "               [--friction-weight 10] [--friction-margin 0.1] [--rest-metric 0.005]\n"
-                   "               [--time-limit 300] [--out friction.json] [--scenes DIR]\n";
-      std::exit(0);
-    } else if (a == "--frictions") {
-      args.frictions.clear();
-      for (const auto& s : split(value())) args.frictions.push_back(non_negative(s));
-    } else if (a == "--reference") {
-      args.reference = non_negative(value());
-    } else if (a == "--friction-weight") {
-      args.friction_weight = non_negative(value());
-      if (args.friction_weight == 0) usage_error("--friction-weight: must be positive");
-    } else if (a == "--friction-margin") {
-      args.friction_margin = non_negative(value());
-    } else if (a == "--rest-metric") {
-      args.rest_metric = non_negative(value());
-    } else if (a == "--cases") {
-      args.cases = split(value());
-      for (const auto& c : args.cases)
-        if (c != "sleeve" && c != "liner") usage_error("--cases " + c + ": unknown; allowed: sleeve,liner");
-    } else if (a == "--time-limit") {
-      const std::optional<int> v = bench::whole_number(value(), 1);
-      if (!v) usage_error("--time-limit: not a positive integer");
-      args.time_limit = *v;
-    } else if (a == "--out") {
-      args.out = value();
-    } else if (a == "--scenes") {
-      args.scenes = value();
-    } else {
-      usage_error("unknown argument " + a);
-    }
-  }
+  CLI::App app{"bench_friction: garments solved frictionless and with friction, judged at one reference friction "
+               "(docs/performance.md)"};
+  app.add_option("--frictions", args.frictions, "the fabric's friction coefficients on skin, one solve each")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--reference", args.reference, "the friction every run's patterns are judged at")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--cases", args.cases, "which garments")->delimiter(',')->check(CLI::IsMember({"sleeve", "liner"}))->capture_default_str();
+  app.add_option("--friction-weight", args.friction_weight, "solver.friction_weight")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--friction-margin", args.friction_margin, "solver.friction_margin")->check(CLI::NonNegativeNumber)->capture_default_str();
+  double rest_metric = 0;
+  CLI::Option* rest_metric_option =
+      app.add_option("--rest-metric", rest_metric, "solver.rest_metric_smoothing for every run (unset: the solver's default)")
+          ->check(CLI::NonNegativeNumber);
+  app.add_option("--time-limit", args.time_limit, "CPU seconds per solve")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--out", args.out, "the JSON results")->capture_default_str();
+  app.add_option("--scenes", args.scenes, "the folder of the scenes")->capture_default_str();
+  bench::parse_or_exit(app, argc, argv);
+  if (rest_metric_option->count() > 0) args.rest_metric = rest_metric;
   return args;
 }
 

@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "bench_child.h"
 #include "bench_clock.h"
 #include "bench_text.h"
@@ -59,7 +60,6 @@ using bench::in_child;
 using bench::now_seconds;
 using bench::number;
 using bench::remesh_to;
-using bench::split;
 
 struct Args {
   std::vector<int> sizes{1000, 10000, 100000};
@@ -322,40 +322,26 @@ std::optional<double> fit_exponent(const std::vector<std::pair<double, double>>&
 
 int main(int argc, char** argv) {
   Args args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "bench_pattern: " << a << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--sizes") {
-      args.sizes.clear();
-      for (const auto& s : split(value())) args.sizes.push_back(std::stoi(s));
-    } else if (a == "--meshes") {
-      args.meshes = split(value());
-    } else if (a == "--modes") {
-      args.modes = split(value());
-    } else if (a == "--tolerances") {
-      args.tolerances.clear();
-      for (const auto& s : split(value())) args.tolerances.push_back(std::stod(s));
-    } else if (a == "--full-tolerance-max-faces") {
-      args.full_tolerance_max_faces = std::stoi(value());
-    } else if (a == "--max-iterations") {
-      args.max_iterations = std::stoi(value());
-    } else if (a == "--time-limit") {
-      args.time_limit = std::stoi(value());
-    } else if (a == "--out") {
-      args.out = value();
-    } else if (a == "--shared") {
-      args.shared = value();
-    } else {
-      std::cerr << "bench_pattern: unknown argument " << a << "\n";
-      return 2;
-    }
-  }
+  CLI::App app{"bench_pattern: run time against error, both solver modes, on three kinds of mesh (docs/performance.md)"};
+  app.add_option("--sizes", args.sizes, "face counts")->delimiter(',')->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--meshes", args.meshes, "kinds of mesh")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"cylinder", "leg", "body"}))
+      ->capture_default_str();
+  app.add_option("--tolerances", args.tolerances, "the solver's tolerances")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->expected(1, -1)
+      ->capture_default_str();
+  app.add_option("--modes", args.modes, "the solver's modes")->delimiter(',')->check(CLI::IsMember({"default", "paper"}))->capture_default_str();
+  app.add_option("--full-tolerance-max-faces", args.full_tolerance_max_faces, "the largest mesh solved at every tolerance")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--max-iterations", args.max_iterations, "per solve")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--time-limit", args.time_limit, "seconds per child run")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--out", args.out, "the JSON results")->capture_default_str();
+  app.add_option("--shared", args.shared, "the folder of the shared meshes")->capture_default_str();
+  bench::parse_or_exit(app, argc, argv);
   std::sort(args.tolerances.begin(), args.tolerances.end(), std::greater<>());
   const double tightest = args.tolerances.back();
   const auto save = [&](const json& value) { bench::write_json_or_exit("bench_pattern", args.out, value); };

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "bench_child.h"
 #include "bench_clock.h"
 #include "bench_text.h"
@@ -44,55 +45,22 @@ struct Args {
   std::string out = "sewn_saddles.json";
 };
 
-[[noreturn]] void usage_error(const std::string& what) {
-  std::cerr << "bench_sewn_saddles: " << what << "\n  see --help\n";
-  std::exit(2);
-}
-
-std::vector<double> numbers(const std::string& flag, const std::string& text, bool allow_zero) {
-  std::vector<double> out;
-  for (const auto& s : bench::split(text)) {
-    const std::optional<double> v = bench::positive_number(s, allow_zero);
-    if (!v) usage_error(flag + " " + s + (allow_zero ? ": not a non-negative number" : ": not a positive number"));
-    out.push_back(*v);
-  }
-  if (out.empty()) usage_error(flag + ": give at least one value");
-  return out;
-}
-
 Args parse_args(int argc, char** argv) {
   Args args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help") {
-      std::cout << "bench_sewn_saddles [--edges 8,10,12,15] [--curvatures 0.001,0.0015,0.002,0.0025,0.003,0.004]\n"
-                   "                   [--strains 0.02,0.03,0.05,0.08,0.12] [--positions 0,10,20,30]\n"
-                   "                   [--time-limit 60] [--out sewn_saddles.json]\n"
-                   "docs/performance.md (\"Default mode on hard garments\") explains the fields.\n";
-      std::exit(0);
-    } else if (a == "--edges") {
-      args.edges = numbers(a, value(), false);
-    } else if (a == "--curvatures") {
-      args.curvatures = numbers(a, value(), false);
-    } else if (a == "--strains") {
-      args.strains = numbers(a, value(), false);
-    } else if (a == "--positions") {
-      args.positions = numbers(a, value(), true);
-    } else if (a == "--time-limit") {
-      const std::string text = value();
-      const std::optional<int> seconds = bench::whole_number(text, 1);
-      if (!seconds) usage_error("--time-limit " + text + ": not a positive whole number of seconds");
-      args.time_limit = *seconds;
-    } else if (a == "--out") {
-      args.out = value();
-    } else {
-      usage_error("unknown argument " + a);
-    }
-  }
+  CLI::App app{"bench_sewn_saddles: default mode over sewn saddle pairs with one strain anchor "
+               "(docs/performance.md, \"Default mode on hard garments\")"};
+  const auto list = [&](const char* name, std::vector<double>& values, const char* help, const CLI::Validator& check) {
+    app.add_option(name, values, help)->delimiter(',')->check(check)->expected(1, -1)->capture_default_str();
+  };
+  list("--edges", args.edges, "edge lengths, mm", CLI::PositiveNumber);
+  list("--curvatures", args.curvatures, "the saddles' curvatures, 1/mm", CLI::PositiveNumber);
+  list("--strains", args.strains, "the anchor's strains", CLI::PositiveNumber);
+  list("--positions", args.positions, "the anchor's distances from the centre, mm", CLI::NonNegativeNumber);
+  app.add_option("--time-limit", args.time_limit, "CPU seconds per solve, in a forked child")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--out", args.out, "the JSON results")->capture_default_str();
+  bench::parse_or_exit(app, argc, argv);
   return args;
 }
 

@@ -1,5 +1,5 @@
-// Small helpers the benchmark programs share: comma-separated flag values and the numbers in
-// them, table cells, and remeshing a mesh to a face count.
+// Small helpers the benchmark programs share: writing their JSON whole, table cells, and
+// remeshing a mesh to a face count (their command lines: bench_args.h).
 #pragma once
 
 #include <cmath>
@@ -8,46 +8,11 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <optional>
-#include <sstream>
 #include <string>
-#include <vector>
 
 #include "pattern/mesh/remesh.h"
 
 namespace pattern::bench {
-
-// "1000,10000" -> {"1000", "10000"}; empty items are dropped.
-inline std::vector<std::string> split(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-// `text`, whole, as a finite number above zero (or zero too, with `allow_zero`); none where it
-// is anything else.
-inline std::optional<double> positive_number(const std::string& text, bool allow_zero = false) {
-  try {
-    size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(v) && (v > 0 || (allow_zero && v == 0))) return v;
-  } catch (const std::exception&) {
-  }
-  return std::nullopt;
-}
-
-// `text`, whole, as an integer of at least `least`; none where it is anything else.
-inline std::optional<int> whole_number(const std::string& text, int least) {
-  try {
-    size_t used = 0;
-    const int v = std::stoi(text, &used);
-    if (used == text.size() && v >= least) return v;
-  } catch (const std::exception&) {
-  }
-  return std::nullopt;
-}
 
 // `value` written to `path` whole or not at all (a file beside it, then renamed), so that a kill
 // never leaves half a file; false where it could not be written. An unchecked stream had let

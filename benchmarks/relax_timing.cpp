@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bench_args.h"
 #include "bench_clock.h"
 #include "pattern/error.h"
 #include "pattern/flatten/from_lengths.h"
@@ -61,23 +62,13 @@ int main(int argc, char** argv) {
   int faces = 10000, max_iterations = 40;
   bool flatten = true, lscm = true;
   double smoothing = pattern::RelaxOptions{}.smoothing;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--faces" && i + 1 < argc) {
-      faces = std::stoi(argv[++i]);
-    } else if (a == "--max-iterations" && i + 1 < argc) {
-      max_iterations = std::stoi(argv[++i]);
-    } else if (a == "--smoothing" && i + 1 < argc) {
-      smoothing = std::stod(argv[++i]);
-    } else if (a == "--no-flatten") {
-      flatten = false;
-    } else if (a == "--no-lscm") {
-      lscm = false;
-    } else {
-      std::cerr << "relax_timing: unknown argument '" << a << "' (see the header of benchmarks/relax_timing.cpp)\n";
-      return 2;
-    }
-  }
+  CLI::App app{"relax_timing: the default-mode solve on the half-shell cylinder, with LSCM alongside (one JSON line)"};
+  app.add_option("--faces", faces, "about this many faces")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--max-iterations", max_iterations, "the solve's cap")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--smoothing", smoothing, "solver.smoothing")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_flag_callback("--no-flatten", [&] { flatten = false; }, "skip the flattening");
+  app.add_flag_callback("--no-lscm", [&] { lscm = false; }, "skip CGAL's LSCM");
+  pattern::bench::parse_or_exit(app, argc, argv);
   try {
     const Garment g = half_shell_cylinder(faces);
     json out;
