@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
+#include <optional>
 #include <string_view>
 
 #include "pattern/error.h"
@@ -20,7 +21,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // fuzzes all nine since the size checks made before assimp reads COLLADA and 3DS
   // (io/assimp_precheck.h) stopped its multi-GB allocations (docs/robustness.md).
   static const bool own_readers = std::getenv("PATTERN_FUZZ_OWN_READERS") != nullptr;
-  const pattern::MeshFormat format = own_readers ? formats[data[0] % 3] : formats[data[0] % 9];
+  // PATTERN_FUZZ_FORMAT=fbx (any of the nine extensions): every input is read as that format,
+  // for a campaign aimed at one reader; the first byte still picks the reader.
+  static const std::optional<pattern::MeshFormat> forced = [] {
+    const char* name = std::getenv("PATTERN_FUZZ_FORMAT");
+    return name ? pattern::format_from_extension(name) : std::nullopt;
+  }();
+  const pattern::MeshFormat format = forced ? *forced : own_readers ? formats[data[0] % 3] : formats[data[0] % 9];
   pattern::ImportOptions options;
   // Odd values of data[0] / 9 ask for assimp as the reader (`pattern info --reader assimp`). For
   // OBJ, OFF and PLY the importer lets assimp see a file only after our reader imported it,

@@ -1043,5 +1043,98 @@ TEST(import_mesh, collada_skin_weights_past_their_joints_weights_or_vertices_are
                ErrorCode::bad_mesh, {"few.dae: <vertex_weights>", "count=1, but its mesh '#g' has 6 vertices"});
 }
 
+
+// A binary FBX (version 7400: 32-bit record offsets) of nested records, each a name, its
+// properties (already encoded) and its children; a zero record ends the file.
+struct FbxRecord {
+  std::string name;
+  std::string properties;
+  int property_count = 0;
+  std::vector<FbxRecord> children;
+};
+
+void append_u32(std::string& out, std::uint32_t v) {
+  for (int k = 0; k < 4; ++k) out += static_cast<char>((v >> (8 * k)) & 0xff);
+}
+
+// A compressed array property: type code, count, encoding 1 (zlib), and `compressed` bytes.
+std::string fbx_compressed_array(char type, std::uint32_t count, const std::string& compressed) {
+  std::string out(1, type);
+  append_u32(out, count);
+  append_u32(out, 1);
+  append_u32(out, static_cast<std::uint32_t>(compressed.size()));
+  return out + compressed;
+}
+
+void append_fbx_record(std::string& out, const FbxRecord& r) {
+  const size_t start = out.size();
+  out += std::string(12, '\0');  // the end offset, the property count and length, set below
+  out += static_cast<char>(r.name.size());
+  out += r.name;
+  out += r.properties;
+  for (const FbxRecord& c : r.children) append_fbx_record(out, c);
+  if (!r.children.empty()) out += std::string(13, '\0');
+  std::string head;
+  append_u32(head, static_cast<std::uint32_t>(out.size()));
+  append_u32(head, static_cast<std::uint32_t>(r.property_count));
+  append_u32(head, static_cast<std::uint32_t>(r.properties.size()));
+  out.replace(start, 12, head);
+}
+
+std::string fbx_binary(const std::vector<FbxRecord>& records) {
+  std::string out = std::string("Kaydara FBX Binary  ") + '\0' + '\x1a' + '\0';
+  append_u32(out, 7400);
+  for (const FbxRecord& r : records) append_fbx_record(out, r);
+  return out + std::string(13, '\0');
+}
+
+std::string fbx_with_vertices(std::uint32_t count) {
+  const FbxRecord vertices{"Vertices", fbx_compressed_array('d', count, std::string(16, 'x')), 1, {}};
+  return fbx_binary({FbxRecord{"Objects", "", 0, {FbxRecord{"Geometry", "", 0, {vertices}}}}});
+}
+
+// assimp 5.2.4 sizes a compressed array's buffer from its declared count and zeroes it before
+// inflating: fuzz_import's mutated spider.fbx (123 KB) took `pattern info` to 24 GB.
+TEST(import_mesh, fbx_array_declaring_more_than_deflate_can_hold_is_refused_before_assimp) {
+  expect_error([] { import_mesh_from_memory(fbx_with_vertices(1'000'000'000), MeshFormat::fbx, {}, "bomb.fbx"); },
+               ErrorCode::bad_mesh,
+               {"bomb.fbx: the FBX array at byte ", "(in 'Vertices' at byte ", "declares 1000000000 values (8000000000 bytes) in 16"});
+  // 16 compressed bytes can give 16,512 (2,064 doubles): the check leaves that to assimp, which
+  // refuses this file in its own words (its 16 bytes are not zlib).
+  expect_error([] { import_mesh_from_memory(fbx_with_vertices(2064), MeshFormat::fbx, {}, "small.fbx"); },
+               ErrorCode::bad_mesh, {"small.fbx: assimp cannot read it"});
+}
+
+TEST(import_mesh, fbx_records_nested_over_a_thousand_deep_are_refused) {
+  FbxRecord deep{"Leaf", "", 0, {}};
+  for (int i = 0; i < 1000; ++i) deep = FbxRecord{"Level", "", 0, {deep}};
+  expect_error([&] { import_mesh_from_memory(fbx_binary({deep}), MeshFormat::fbx, {}, "deep.fbx"); }, ErrorCode::bad_mesh,
+               {"deep.fbx: its FBX records nest more than 1000 deep at byte ", "('Level')"});
+  // 1000 deep is not refused by the check (assimp then finds no mesh in it).
+  expect_error([&] { import_mesh_from_memory(fbx_binary({deep.children[0]}), MeshFormat::fbx, {}, "deep.fbx"); },
+               ErrorCode::bad_mesh, {"deep.fbx: assimp"});
+}
+
+TEST(import_mesh, the_fuzzers_fbx_is_refused_and_its_source_still_imports_from_the_file) {
+  PATTERN_SHARED_MESH_OR_SKIP(path, "assimp/spider.fbx");
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Its first compressed array: 'd', 69 values, encoding 1, 314 bytes.
+  const size_t at = bytes.find(std::string("Vertices") + 'd');
+  ASSERT_NE(at, std::string::npos);
+  const size_t count_at = at + 9;
+  ASSERT_EQ(std::memcmp(bytes.data() + count_at, "\x45\0\0\0\x01\0\0\0\x3a\x01\0\0", 12), 0);
+  TempDir dir;
+  write_file(dir / "spider.fbx", bytes);
+  const ImportResult whole = import_mesh(dir / "spider.fbx", {});
+  EXPECT_EQ(whole.mesh.vertex_count(), 722);
+  EXPECT_EQ(whole.mesh.face_count(), 1368);
+  bytes.replace(count_at, 4, "\xff\xff\xff\x3f");  // 0x3fffffff doubles in 314 bytes
+  write_file(dir / "mutated.fbx", bytes);
+  expect_error([&] { import_mesh(dir / "mutated.fbx", {}); }, ErrorCode::bad_mesh,
+               {"mutated.fbx: the FBX array at byte " + std::to_string(at + 8), "(in 'Vertices' at byte ",
+                "declares 1073741823 values (8589934584 bytes) in 314 compressed bytes"});
+}
+
 }  // namespace
 }  // namespace pattern

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "io/little_endian.h"
+#include "io/markup_space.h"
 #include "pattern/error.h"
 
 namespace pattern::detail {
@@ -35,20 +36,19 @@ Error corrupt(const std::string& what, const std::string& message, const char* h
 // ---------------------------------------------------------------------------------------------
 // COLLADA
 
-bool is_xml_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
 
 // The value of attribute `name` in the attribute text of a start tag, if it is there.
 std::optional<std::string_view> attribute(std::string_view attributes, std::string_view name) {
   size_t i = 0;
   while (i < attributes.size()) {
-    while (i < attributes.size() && (is_xml_space(attributes[i]) || attributes[i] == '/')) ++i;
+    while (i < attributes.size() && (is_markup_space(attributes[i]) || attributes[i] == '/')) ++i;
     const size_t name_start = i;
-    while (i < attributes.size() && attributes[i] != '=' && !is_xml_space(attributes[i])) ++i;
+    while (i < attributes.size() && attributes[i] != '=' && !is_markup_space(attributes[i])) ++i;
     const std::string_view key = attributes.substr(name_start, i - name_start);
-    while (i < attributes.size() && is_xml_space(attributes[i])) ++i;
+    while (i < attributes.size() && is_markup_space(attributes[i])) ++i;
     if (i >= attributes.size() || attributes[i] != '=') continue;
     ++i;
-    while (i < attributes.size() && is_xml_space(attributes[i])) ++i;
+    while (i < attributes.size() && is_markup_space(attributes[i])) ++i;
     if (i >= attributes.size() || (attributes[i] != '"' && attributes[i] != '\'')) return std::nullopt;
     const char quote = attributes[i++];
     const size_t value_start = i;
@@ -68,7 +68,7 @@ std::uint64_t count_value(std::string_view value, std::string_view element, size
     throw corrupt(what, "<" + std::string(element) + "> at byte " + std::to_string(at) +
                             " spells a count or offset with an XML character reference ('" + std::string(value) + "')");
   size_t i = 0;
-  while (i < value.size() && is_xml_space(value[i])) ++i;
+  while (i < value.size() && is_markup_space(value[i])) ++i;
   bool negative = false;
   if (i < value.size() && (value[i] == '-' || value[i] == '+')) negative = value[i++] == '-';
   int base = 10;
@@ -220,7 +220,7 @@ class ColladaScan {
     const bool closing = !tag.empty() && tag.front() == '/';
     if (closing) tag.remove_prefix(1);
     size_t name_end = 0;
-    while (name_end < tag.size() && !is_xml_space(tag[name_end]) && tag[name_end] != '/') ++name_end;
+    while (name_end < tag.size() && !is_markup_space(tag[name_end]) && tag[name_end] != '/') ++name_end;
     const std::string_view name = tag.substr(0, name_end);
     if (closing) {
       end_element(name);
@@ -571,15 +571,10 @@ class ThreeDsScan {
   const std::string& what_;
 };
 
-void check_collada_sizes(std::string_view bytes, const std::string& what) { ColladaScan(bytes, what).run(); }
-
-void check_3ds_sizes(std::string_view bytes, const std::string& what) { ThreeDsScan(bytes, what).run(); }
-
 }  // namespace
 
-void check_sizes_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what) {
-  if (format == MeshFormat::dae) check_collada_sizes(bytes, what);
-  if (format == MeshFormat::three_ds) check_3ds_sizes(bytes, what);
-}
+void check_collada_before_assimp(std::string_view bytes, const std::string& what) { ColladaScan(bytes, what).run(); }
+
+void check_3ds_before_assimp(std::string_view bytes, const std::string& what) { ThreeDsScan(bytes, what).run(); }
 
 }  // namespace pattern::detail

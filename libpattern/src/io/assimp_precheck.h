@@ -10,8 +10,6 @@
 #include <string>
 #include <string_view>
 
-#include "pattern/io/import_mesh.h"
-
 namespace pattern::detail {
 
 // The checks (sizes against the bytes the file has, indices against their arrays):
@@ -24,7 +22,7 @@ namespace pattern::detail {
 // - 3DS: the length of every chunk inside a chunk assimp descends into, against its parent's
 //   remaining bytes; and the counts of vertex, face, face-material, texture-coordinate and
 //   keyframe-track chunks against their chunk's length.
-// Runs the check of `format` (none for the other formats).
-void check_sizes_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what);
+void check_collada_before_assimp(std::string_view bytes, const std::string& what);
+void check_3ds_before_assimp(std::string_view bytes, const std::string& what);
 
 }  // namespace pattern::detail

@@ -9,20 +9,24 @@
 #include <utility>
 
 #include "io/little_endian.h"
+#include "io/markup_space.h"
 #include "pattern/error.h"
 
 namespace pattern::detail {
 namespace {
 
-// Where a binary glTF's JSON is: version 2's first chunk, or version 1's content, as (offset,
-// length); nothing where the header does not say (assimp then refuses the file itself).
-// Version 1: magic, version, length, content length, content format (0: JSON), content.
-// Version 2: magic, version, length, then chunks of length, type ("JSON" first), data.
-std::optional<std::pair<size_t, std::uint64_t>> glb_json_place(std::string_view header) {
-  if (header.size() < 20 || header.substr(0, 4) != "glTF") return std::nullopt;
+// A binary glTF's JSON starts after its header: version 2's first chunk (magic, version,
+// length, then chunks of length, type "JSON" first, data) or version 1's content (magic,
+// version, length, content length, content format 0 for JSON, content).
+constexpr size_t glb_json_offset = 20;
+
+// The length of that JSON; nothing where the header does not say (assimp then refuses the
+// file itself).
+std::optional<std::uint64_t> glb_json_length(std::string_view header) {
+  if (header.size() < glb_json_offset || header.substr(0, 4) != "glTF") return std::nullopt;
   const bool json = little_endian(header, 4, 4) == 1 ? little_endian(header, 16, 4) == 0 : header.substr(16, 4) == "JSON";
   if (!json) return std::nullopt;
-  return std::make_pair(size_t{20}, std::uint64_t{little_endian(header, 12, 4)});
+  return little_endian(header, 12, 4);
 }
 
 // assimp's JSON parser (RapidJSON, in place) reads up to the first NUL and decodes escapes;
@@ -45,7 +49,7 @@ class Scan {
         if (!read_string(value)) return;  // not JSON: RapidJSON refuses it too
         // A string followed by ':' is a key.
         size_t next = at_;
-        while (next < text_.size() && is_space(text_[next])) ++next;
+        while (next < text_.size() && is_markup_space(text_[next])) ++next;
         if (next < text_.size() && text_[next] == ':') {
           last_key = value;
           key_pending = true;
@@ -73,8 +77,6 @@ class Scan {
 
  private:
   static constexpr int max_depth = 1000;  // a real glTF nests under 20 deep
-
-  static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
 
   static int hex(char c) {
     if (c >= '0' && c <= '9') return c - '0';
@@ -176,33 +178,29 @@ class Scan {
 
 }  // namespace
 
-void check_gltf_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what) {
-  if (format != MeshFormat::gltf && format != MeshFormat::glb) return;
-  std::string_view text = bytes;
-  if (format == MeshFormat::glb) {
-    const auto place = glb_json_place(bytes);
-    if (!place || place->second > bytes.size() - place->first) return;
-    text = bytes.substr(place->first, place->second);
-  }
-  Scan(text, what).run();
+void check_gltf_before_assimp(std::string_view text, const std::string& what) { Scan(text, what).run(); }
+
+void check_glb_before_assimp(std::string_view bytes, const std::string& what) {
+  const auto length = glb_json_length(bytes);
+  if (!length || *length > bytes.size() - glb_json_offset) return;
+  Scan(bytes.substr(glb_json_offset, *length), what).run();
 }
 
 void check_glb_file_before_assimp(const std::filesystem::path& file, const std::string& what) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return;  // assimp says why it cannot read it
-  // A GLB's header and JSON chunk only: its binary chunk may be most of the file.
-  std::string header(20, '\0');
-  in.read(header.data(), 20);
-  header.resize(static_cast<size_t>(in.gcount()));
-  const auto place = glb_json_place(header);
-  if (!place) return;
+  // The header and the JSON only: the binary chunk may be most of the file.
+  std::string head(glb_json_offset, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  const auto length = glb_json_length(head);
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(file, ec);
-  if (ec || place->second > size - std::min<std::uintmax_t>(size, place->first)) return;
-  std::string json(static_cast<size_t>(place->second), '\0');
-  in.read(json.data(), static_cast<std::streamsize>(json.size()));
-  json.resize(static_cast<size_t>(in.gcount()));
-  Scan(json, what).run();
+  if (!length || ec || *length > size - std::min<std::uintmax_t>(size, glb_json_offset)) return;
+  head.resize(glb_json_offset + static_cast<size_t>(*length));
+  in.read(head.data() + glb_json_offset, static_cast<std::streamsize>(*length));
+  head.resize(glb_json_offset + static_cast<size_t>(in.gcount()));
+  check_glb_before_assimp(head, what);
 }
 
 }  // namespace pattern::detail

@@ -18,12 +18,13 @@
 #include <string>
 #include <string_view>
 
-#include "pattern/io/import_mesh.h"
 
 namespace pattern::detail {
 
-// Does nothing for formats other than glTF and GLB.
-void check_gltf_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what);
+// A .gltf file's text.
+void check_gltf_before_assimp(std::string_view text, const std::string& what);
+// A GLB file's bytes: its JSON chunk.
+void check_glb_before_assimp(std::string_view bytes, const std::string& what);
 // A GLB file, from its header and JSON chunk only (its binary chunk may be most of the file).
 void check_glb_file_before_assimp(const std::filesystem::path& file, const std::string& what);
 

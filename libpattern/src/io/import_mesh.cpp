@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "io/assimp_precheck.h"
+#include "io/fbx_precheck.h"
 #include "io/gltf_precheck.h"
 #include "io/import_mesh_internal.h"
 #include "io/read_whole_file.h"
@@ -209,6 +210,8 @@ std::string read_mesh_file(const std::filesystem::path& file) {
                                  "name the mesh file itself");
 }
 
+// The checks made before assimp reads a file's bytes: COLLADA's, 3DS's, glTF's, GLB's and FBX's
+// are in assimp_precheck.h, gltf_precheck.h and fbx_precheck.h.
 // assimp 5.2.4's OBJ, OFF and PLY readers are not safe on malformed input (all found by
 // fuzz_import with the assimp reader): a binary PLY whose header lacks 'end_header' makes it read
 // past its buffer (SEGV), also when a comment mentions end_header; a PLY header with no body makes
@@ -218,10 +221,16 @@ std::string read_mesh_file(const std::filesystem::path& file) {
 // text. Our reader ends a PLY header only at a line of its own `end_header`, as assimp does, so
 // the two agree on where the binary data starts. assimp stays the reader of what it is asked to read.
 void check_before_assimp(std::string_view bytes, MeshFormat format, const std::string& what) {
-  if (!has_own_reader(format)) {
-    detail::check_sizes_before_assimp(bytes, format, what);  // COLLADA and 3DS
-    detail::check_gltf_before_assimp(bytes, format, what);   // glTF and GLB
-    return;
+  switch (format) {
+    case MeshFormat::dae: return detail::check_collada_before_assimp(bytes, what);
+    case MeshFormat::three_ds: return detail::check_3ds_before_assimp(bytes, what);
+    case MeshFormat::gltf: return detail::check_gltf_before_assimp(bytes, what);
+    case MeshFormat::glb: return detail::check_glb_before_assimp(bytes, what);
+    case MeshFormat::stl: return;  // its size against its count: check_stl, on the file
+    case MeshFormat::fbx: return detail::check_fbx_before_assimp(bytes, what);
+    case MeshFormat::obj:
+    case MeshFormat::off:
+    case MeshFormat::ply: break;  // our own reader, below
   }
   const std::string note = " (" + std::string(to_string(format)) + " files are checked by our reader before assimp reads them)";
   try {
@@ -262,11 +271,11 @@ ImportResult import_mesh(const std::filesystem::path& file, const ImportOptions&
   const std::string what = file.string();
   if (options.reader == ImportReader::automatic && has_own_reader(format))
     return assemble(read_own(read_mesh_file(file), format, what), format, options, what);
-  if (format == MeshFormat::ply || format == MeshFormat::dae || format == MeshFormat::three_ds) {
+  if (format == MeshFormat::ply || format == MeshFormat::dae || format == MeshFormat::three_ds || format == MeshFormat::fbx) {
     // The bytes that were checked are the bytes assimp reads: the file is read once, and cannot
     // change between the check and the read. None of these needs a side file for its geometry
-    // (COLLADA and 3DS name only textures); the shared samples give the same groups, triangles
-    // and positions either way.
+    // (COLLADA, 3DS and FBX name only textures); the shared samples give the same groups,
+    // triangles and positions either way.
     const std::string bytes = read_mesh_file(file);
     check_before_assimp(bytes, format, what);
     return assemble(detail::read_with_assimp_memory(bytes, format, what), format, options, what);

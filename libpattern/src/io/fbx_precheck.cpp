@@ -1,0 +1,132 @@
+#include "io/fbx_precheck.h"
+
+#include <cstdint>
+#include <optional>
+
+#include "io/little_endian.h"
+#include "pattern/error.h"
+
+namespace pattern::detail {
+namespace {
+
+// Deflate codes a run of 258 bytes in 2 bits at best, so inflating k bytes gives at most
+// 1032 k (zlib's header and checksum only lower that).
+constexpr std::uint64_t deflate_ratio_max = 1032;
+constexpr int max_depth = 1000;
+
+class FbxScan {
+ public:
+  FbxScan(std::string_view bytes, const std::string& what) : bytes_(bytes), what_(what) {}
+
+  void run() {
+    constexpr std::string_view magic = "Kaydara FBX Binary";
+    constexpr size_t header = 27;  // magic, 5 bytes, the version
+    if (bytes_.size() < header || bytes_.substr(0, magic.size()) != magic) return;
+    wide_ = little_endian(bytes_, 23, 4) >= 7500;  // 64-bit record offsets from version 7500
+    size_t at = header;
+    while (at < bytes_.size()) {
+      const std::optional<bool> more = record(at, bytes_.size(), 1);
+      if (!more || !*more) return;
+    }
+  }
+
+ private:
+  // The word at `at` (4 bytes, or 8 in a wide file), if it ends by `end`; `at` moves past it.
+  std::optional<std::uint64_t> word(size_t& at, size_t end, bool wide) const {
+    const size_t n = wide ? 8 : 4;
+    if (end < at || end - at < n) return std::nullopt;
+    std::uint64_t v = little_endian(bytes_, at, 4);
+    if (wide) v |= static_cast<std::uint64_t>(little_endian(bytes_, at + 4, 4)) << 32;
+    at += n;
+    return v;
+  }
+
+  // The record at `at`, read by assimp's ReadScope within [at, end): true where it was read
+  // (`at` is then its end), false at a zero end offset (the file's footer; `at` past the word),
+  // nothing where the tokenizer refuses it.
+  std::optional<bool> record(size_t& at, size_t end, int depth) {
+    const size_t start = at;
+    const auto end_offset = word(at, end, wide_);
+    if (!end_offset) return std::nullopt;
+    if (*end_offset == 0) return false;
+    if (*end_offset > bytes_.size() || *end_offset < at) return std::nullopt;
+    const auto property_count = word(at, end, wide_);
+    const auto property_length = word(at, end, wide_);
+    if (!property_count || !property_length || at >= end) return std::nullopt;
+    const size_t name_length = static_cast<unsigned char>(bytes_[at++]);
+    if (end - at < name_length) return std::nullopt;
+    const std::string name(bytes_.substr(at, name_length));
+    at += name_length;
+    if (*property_length > end - at) return std::nullopt;
+    const size_t properties_end = at + static_cast<size_t>(*property_length);
+    for (std::uint64_t i = 0; i < *property_count; ++i)
+      if (!property(at, properties_end, name, start)) return std::nullopt;
+    if (at != properties_end) return std::nullopt;
+    const size_t sentinel = wide_ ? 25 : 13;
+    const auto record_end = static_cast<size_t>(*end_offset);
+    if (at < record_end) {
+      if (record_end - at < sentinel) return std::nullopt;
+      if (depth >= max_depth)
+        throw Error(ErrorCode::bad_mesh,
+                    what_ + ": its FBX records nest more than " + std::to_string(max_depth) + " deep at byte " +
+                        std::to_string(start) + " ('" + name + "'); assimp 5.2.4 reads them by recursion, which a deep enough file overflows",
+                    "the file is corrupt; export it again");
+      const size_t children_end = record_end - sentinel;
+      while (at < children_end)
+        if (!record(at, children_end, depth + 1)) return std::nullopt;
+      at = record_end;  // past the sentinel, which the tokenizer checks
+    }
+    return at == record_end ? std::optional<bool>(true) : std::nullopt;
+  }
+
+  // One property of record `name` (at byte `record_at`), as assimp's ReadData reads it: false
+  // where the tokenizer refuses it.
+  bool property(size_t& at, size_t end, const std::string& name, size_t record_at) const {
+    if (at >= end) return false;
+    const char type = bytes_[at++];
+    size_t size = 0;
+    switch (type) {
+      case 'C': size = 1; break;
+      case 'Y': size = 2; break;
+      case 'I': case 'F': size = 4; break;
+      case 'D': case 'L': size = 8; break;
+      case 'b': at = end; return true;  // assimp takes the rest of the list
+      case 'R': case 'S': {
+        const auto length = word(at, end, false);
+        if (!length) return false;
+        size = static_cast<size_t>(*length);
+        break;
+      }
+      case 'f': case 'i': case 'd': case 'l': case 'c': {
+        const size_t array_at = at - 1;
+        const auto count = word(at, end, false), encoding = word(at, end, false), compressed = word(at, end, false);
+        if (!count || !encoding || !compressed) return false;
+        const std::uint64_t stride = type == 'c' ? 1 : type == 'f' || type == 'i' ? 4 : 8;
+        if (*encoding == 1 && *count * stride > deflate_ratio_max * *compressed)
+          throw Error(ErrorCode::bad_mesh,
+                      what_ + ": the FBX array at byte " + std::to_string(array_at) + " (in '" + name + "' at byte " +
+                          std::to_string(record_at) + ") declares " + std::to_string(*count) + " values (" +
+                          std::to_string(*count * stride) + " bytes) in " + std::to_string(*compressed) +
+                          " compressed bytes, more than deflate can hold (1032 to 1); assimp 5.2.4 would reserve "
+                          "and zero them all",
+                      "the file is corrupt or truncated (the sizes it declares do not fit in it); export it again");
+        size = static_cast<size_t>(*compressed);
+        break;
+      }
+      default: return false;
+    }
+    if (end - at < size) return false;
+    at += size;
+    return true;
+  }
+
+  std::string_view bytes_;
+  const std::string& what_;
+  bool wide_ = false;
+};
+
+}  // namespace
+
+void check_fbx_before_assimp(std::string_view bytes, const std::string& what) { FbxScan(bytes, what).run(); }
+
+}  // namespace pattern::detail
