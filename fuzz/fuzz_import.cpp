@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <string_view>
@@ -25,7 +26,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // for a campaign aimed at one reader; the first byte still picks the reader.
   static const std::optional<pattern::MeshFormat> forced = [] {
     const char* name = std::getenv("PATTERN_FUZZ_FORMAT");
-    return name ? pattern::format_from_extension(name) : std::nullopt;
+    if (!name) return std::optional<pattern::MeshFormat>();
+    const auto format = pattern::format_from_extension(name);
+    if (!format) {
+      std::fprintf(stderr, "fuzz_import: PATTERN_FUZZ_FORMAT=%s is not one of %s\n", name,
+                   pattern::supported_mesh_extensions().c_str());
+      std::abort();
+    }
+    return format;
   }();
   const pattern::MeshFormat format = forced ? *forced : own_readers ? formats[data[0] % 3] : formats[data[0] % 9];
   pattern::ImportOptions options;

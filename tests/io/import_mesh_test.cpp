@@ -1045,7 +1045,8 @@ TEST(import_mesh, collada_skin_weights_past_their_joints_weights_or_vertices_are
 
 
 // A binary FBX (version 7400: 32-bit record offsets) of nested records, each a name, its
-// properties (already encoded) and its children; a zero record ends the file.
+// properties (already encoded) and its children; a zero record ends the file unless `footer` is
+// false.
 struct FbxRecord {
   std::string name;
   std::string properties;
@@ -1081,28 +1082,50 @@ void append_fbx_record(std::string& out, const FbxRecord& r) {
   out.replace(start, 12, head);
 }
 
-std::string fbx_binary(const std::vector<FbxRecord>& records) {
+std::string fbx_binary(const std::vector<FbxRecord>& records, bool footer = true) {
   std::string out = std::string("Kaydara FBX Binary  ") + '\0' + '\x1a' + '\0';
   append_u32(out, 7400);
   for (const FbxRecord& r : records) append_fbx_record(out, r);
-  return out + std::string(13, '\0');
+  return footer ? out + std::string(13, '\0') : out;
 }
 
-std::string fbx_with_vertices(std::uint32_t count) {
-  const FbxRecord vertices{"Vertices", fbx_compressed_array('d', count, std::string(16, 'x')), 1, {}};
-  return fbx_binary({FbxRecord{"Objects", "", 0, {FbxRecord{"Geometry", "", 0, {vertices}}}}});
+FbxRecord fbx_objects_with_vertices(std::uint32_t count, const std::string& compressed) {
+  const FbxRecord vertices{"Vertices", fbx_compressed_array('d', count, compressed), 1, {}};
+  return FbxRecord{"Objects", "", 0, {FbxRecord{"Geometry", "", 0, {vertices}}}};
 }
 
 // assimp 5.2.4 sizes a compressed array's buffer from its declared count and zeroes it before
 // inflating: fuzz_import's mutated spider.fbx (123 KB) took `pattern info` to 24 GB.
 TEST(import_mesh, fbx_array_declaring_more_than_deflate_can_hold_is_refused_before_assimp) {
-  expect_error([] { import_mesh_from_memory(fbx_with_vertices(1'000'000'000), MeshFormat::fbx, {}, "bomb.fbx"); },
+  const std::string sixteen(16, 'x');
+  expect_error([&] { import_mesh_from_memory(fbx_binary({fbx_objects_with_vertices(1'000'000'000, sixteen)}), MeshFormat::fbx, {}, "bomb.fbx"); },
                ErrorCode::bad_mesh,
                {"bomb.fbx: the FBX array at byte ", "(in 'Vertices' at byte ", "declares 1000000000 values (8000000000 bytes) in 16"});
   // 16 compressed bytes can give 16,512 (2,064 doubles): the check leaves that to assimp, which
-  // refuses this file in its own words (its 16 bytes are not zlib).
-  expect_error([] { import_mesh_from_memory(fbx_with_vertices(2064), MeshFormat::fbx, {}, "small.fbx"); },
+  // refuses the file in its own words (it has no FBXHeaderExtension); 2,065 are refused.
+  expect_error([&] { import_mesh_from_memory(fbx_binary({fbx_objects_with_vertices(2064, sixteen)}), MeshFormat::fbx, {}, "small.fbx"); },
                ErrorCode::bad_mesh, {"small.fbx: assimp cannot read it"});
+  expect_error([&] { import_mesh_from_memory(fbx_binary({fbx_objects_with_vertices(2065, sixteen)}), MeshFormat::fbx, {}, "over.fbx"); },
+               ErrorCode::bad_mesh, {"over.fbx: the FBX array", "declares 2065 values (16520 bytes) in 16"});
+  // assimp tokenizes the file and a NUL it appends: a last record may end on that NUL (a file
+  // without its footer and its last byte), and a bomb there is found too (a review's case).
+  std::string cut = fbx_binary({fbx_objects_with_vertices(1'000'000'000, sixteen)}, false);
+  cut.pop_back();
+  expect_error([&] { import_mesh_from_memory(cut, MeshFormat::fbx, {}, "cut.fbx"); }, ErrorCode::bad_mesh,
+               {"cut.fbx: the FBX array", "declares 1000000000 values"});
+}
+
+// Within deflate's ratio a file can still declare gigabytes: 100 KB at 1032 to 1 is 103 MB.
+TEST(import_mesh, fbx_arrays_declaring_more_than_64_times_the_file_are_refused) {
+  const std::string compressed(100'000, 'x');
+  const std::uint32_t at_the_ratio = 1032 * 100'000 / 8;
+  expect_error([&] { import_mesh_from_memory(fbx_binary({fbx_objects_with_vertices(at_the_ratio, compressed)}), MeshFormat::fbx, {}, "zip.fbx"); },
+               ErrorCode::bad_mesh,
+               {"zip.fbx: the FBX array", "declares 12900000 values (103200000 bytes), which brings its compressed arrays to "
+                                          "103200000 bytes, more than 64 times the file's"});
+  // A tenth of that is within 64 MiB, and left to assimp.
+  expect_error([&] { import_mesh_from_memory(fbx_binary({fbx_objects_with_vertices(at_the_ratio / 10, compressed)}), MeshFormat::fbx, {}, "tenth.fbx"); },
+               ErrorCode::bad_mesh, {"tenth.fbx: assimp cannot read it"});
 }
 
 TEST(import_mesh, fbx_records_nested_over_a_thousand_deep_are_refused) {
@@ -1110,30 +1133,58 @@ TEST(import_mesh, fbx_records_nested_over_a_thousand_deep_are_refused) {
   for (int i = 0; i < 1000; ++i) deep = FbxRecord{"Level", "", 0, {deep}};
   expect_error([&] { import_mesh_from_memory(fbx_binary({deep}), MeshFormat::fbx, {}, "deep.fbx"); }, ErrorCode::bad_mesh,
                {"deep.fbx: its FBX records nest more than 1000 deep at byte ", "('Level')"});
-  // 1000 deep is not refused by the check (assimp then finds no mesh in it).
+  // 1000 deep is not refused by the check: assimp refuses it in its own words.
   expect_error([&] { import_mesh_from_memory(fbx_binary({deep.children[0]}), MeshFormat::fbx, {}, "deep.fbx"); },
-               ErrorCode::bad_mesh, {"deep.fbx: assimp"});
+               ErrorCode::bad_mesh, {"deep.fbx: assimp cannot read it"});
 }
 
-TEST(import_mesh, the_fuzzers_fbx_is_refused_and_its_source_still_imports_from_the_file) {
+// The fuzzer's file was spider.fbx with PolygonVertexIndex declaring 973,078,822 values in
+// 422 compressed bytes; here spider.fbx's own first index array declares one value more than
+// its 192 compressed bytes can give: without the check assimp reads that file without a word
+// (722 vertices, 1368 faces, as the source), so this fails cleanly where the check is gone.
+TEST(import_mesh, spider_fbx_with_an_index_array_declaring_too_much_is_refused_and_its_source_still_imports) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "assimp/spider.fbx");
   std::ifstream in(path, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  // Its first compressed array: 'd', 69 values, encoding 1, 314 bytes.
-  const size_t at = bytes.find(std::string("Vertices") + 'd');
+  // Its first PolygonVertexIndex: 'i', 126 values, encoding 1, 192 bytes.
+  const size_t at = bytes.find(std::string("PolygonVertexIndex") + 'i');
   ASSERT_NE(at, std::string::npos);
-  const size_t count_at = at + 9;
-  ASSERT_EQ(std::memcmp(bytes.data() + count_at, "\x45\0\0\0\x01\0\0\0\x3a\x01\0\0", 12), 0);
+  const size_t count_at = at + 19;
+  ASSERT_EQ(std::memcmp(bytes.data() + count_at, "\x7e\0\0\0\x01\0\0\0\xc0\0\0\0", 12), 0);
   TempDir dir;
   write_file(dir / "spider.fbx", bytes);
   const ImportResult whole = import_mesh(dir / "spider.fbx", {});
   EXPECT_EQ(whole.mesh.vertex_count(), 722);
   EXPECT_EQ(whole.mesh.face_count(), 1368);
-  bytes.replace(count_at, 4, "\xff\xff\xff\x3f");  // 0x3fffffff doubles in 314 bytes
+  const std::uint32_t over = 1032 * 192 / 4 + 1;  // 49,537
+  std::string count;
+  append_u32(count, over);
+  bytes.replace(count_at, 4, count);
   write_file(dir / "mutated.fbx", bytes);
   expect_error([&] { import_mesh(dir / "mutated.fbx", {}); }, ErrorCode::bad_mesh,
-               {"mutated.fbx: the FBX array at byte " + std::to_string(at + 8), "(in 'Vertices' at byte ",
-                "declares 1073741823 values (8589934584 bytes) in 314 compressed bytes"});
+               {"mutated.fbx: the FBX array at byte " + std::to_string(at + 18), "(in 'PolygonVertexIndex' at byte ",
+                "declares 49537 values (198148 bytes) in 192 compressed bytes"});
+}
+
+
+// assimp 5.2.4 builds the bones of a skinned FBX mesh by name: with two bones of one name it
+// freed a node twice when the scene was deleted, an abort in the Release tool (fuzz_import).
+// Skin weights are not read, so the file imports, with the mesh of its source.
+TEST(import_mesh, fbx_with_two_bones_of_one_name_imports_instead_of_aborting) {
+  PATTERN_SHARED_MESH_OR_SKIP(path, "assimp/animation_with_skeleton.fbx");
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string name = std::string("Bone.010") + '\0' + '\x01' + "Model";
+  const size_t at = bytes.find(name);
+  ASSERT_NE(at, std::string::npos);
+  ASSERT_NE(bytes.find(std::string("Bone.011") + '\0' + '\x01' + "Model"), std::string::npos);
+  const ImportResult source = import_mesh_from_memory(bytes, MeshFormat::fbx, {}, "skeleton.fbx");
+  bytes[at + 7] = '1';
+  const ImportResult renamed = import_mesh_from_memory(bytes, MeshFormat::fbx, {}, "renamed.fbx");
+  EXPECT_EQ(renamed.mesh.vertex_count(), 1058);
+  EXPECT_EQ(renamed.mesh.face_count(), 2112);
+  EXPECT_EQ(renamed.mesh.triangles, source.mesh.triangles);
+  EXPECT_EQ(renamed.mesh.positions, source.mesh.positions);
 }
 
 }  // namespace

@@ -3,7 +3,6 @@
 #include <cstdint>
 #include <optional>
 
-#include "io/little_endian.h"
 #include "pattern/error.h"
 
 namespace pattern::detail {
@@ -12,31 +11,45 @@ namespace {
 // Deflate codes a run of 258 bytes in 2 bits at best, so inflating k bytes gives at most
 // 1032 k (zlib's header and checksum only lower that).
 constexpr std::uint64_t deflate_ratio_max = 1032;
+// Mesh data compresses 2 to 10 times; a file whose compressed arrays declare more than this
+// many times its own size (plus a floor for small files) is a zip bomb, not a mesh.
+constexpr std::uint64_t declared_per_file_byte_max = 64;
+constexpr std::uint64_t declared_floor = 64ull << 20;
 constexpr int max_depth = 1000;
+
+constexpr const char* corrupt_hint = "the file is corrupt or truncated (the sizes it declares do not fit in it); export it again";
 
 class FbxScan {
  public:
-  FbxScan(std::string_view bytes, const std::string& what) : bytes_(bytes), what_(what) {}
+  // assimp reads the file into a buffer one byte longer, a NUL at its end, and tokenizes all of
+  // it: a last record may end on that byte, and is walked as assimp walks it.
+  FbxScan(std::string_view bytes, const std::string& what)
+      : bytes_(bytes), size_(bytes.size() + 1), what_(what),
+        declared_max_(declared_floor + declared_per_file_byte_max * bytes.size()) {}
 
   void run() {
     constexpr std::string_view magic = "Kaydara FBX Binary";
     constexpr size_t header = 27;  // magic, 5 bytes, the version
     if (bytes_.size() < header || bytes_.substr(0, magic.size()) != magic) return;
-    wide_ = little_endian(bytes_, 23, 4) >= 7500;  // 64-bit record offsets from version 7500
+    size_t version_at = 23;
+    wide_ = *word(version_at, size_, false) >= 7500;  // 64-bit record offsets from version 7500
     size_t at = header;
-    while (at < bytes_.size()) {
-      const std::optional<bool> more = record(at, bytes_.size(), 1);
+    while (at < size_) {
+      const std::optional<bool> more = record(at, size_, 1);
       if (!more || !*more) return;
     }
   }
 
  private:
-  // The word at `at` (4 bytes, or 8 in a wide file), if it ends by `end`; `at` moves past it.
+  unsigned char byte(size_t i) const { return i < bytes_.size() ? static_cast<unsigned char>(bytes_[i]) : 0; }
+
+  // The little-endian word at `at` (4 bytes, or 8 where `wide`), if it ends by `end`; `at`
+  // moves past it.
   std::optional<std::uint64_t> word(size_t& at, size_t end, bool wide) const {
     const size_t n = wide ? 8 : 4;
     if (end < at || end - at < n) return std::nullopt;
-    std::uint64_t v = little_endian(bytes_, at, 4);
-    if (wide) v |= static_cast<std::uint64_t>(little_endian(bytes_, at + 4, 4)) << 32;
+    std::uint64_t v = 0;
+    for (size_t k = 0; k < n; ++k) v |= static_cast<std::uint64_t>(byte(at + k)) << (8 * k);
     at += n;
     return v;
   }
@@ -49,13 +62,14 @@ class FbxScan {
     const auto end_offset = word(at, end, wide_);
     if (!end_offset) return std::nullopt;
     if (*end_offset == 0) return false;
-    if (*end_offset > bytes_.size() || *end_offset < at) return std::nullopt;
+    if (*end_offset > size_ || *end_offset < at) return std::nullopt;
     const auto property_count = word(at, end, wide_);
     const auto property_length = word(at, end, wide_);
     if (!property_count || !property_length || at >= end) return std::nullopt;
-    const size_t name_length = static_cast<unsigned char>(bytes_[at++]);
+    const size_t name_length = byte(at++);
     if (end - at < name_length) return std::nullopt;
-    const std::string name(bytes_.substr(at, name_length));
+    std::string name;
+    for (size_t k = 0; k < name_length; ++k) name += static_cast<char>(byte(at + k));
     at += name_length;
     if (*property_length > end - at) return std::nullopt;
     const size_t properties_end = at + static_cast<size_t>(*property_length);
@@ -69,11 +83,14 @@ class FbxScan {
       if (depth >= max_depth)
         throw Error(ErrorCode::bad_mesh,
                     what_ + ": its FBX records nest more than " + std::to_string(max_depth) + " deep at byte " +
-                        std::to_string(start) + " ('" + name + "'); assimp 5.2.4 reads them by recursion, which a deep enough file overflows",
-                    "the file is corrupt; export it again");
+                        std::to_string(start) + " ('" + name +
+                        "'); assimp 5.2.4 reads them by recursion, which a deep enough file overflows",
+                    "the file is corrupt (a real file nests under 20 deep); export it again");
       const size_t children_end = record_end - sentinel;
+      // A child with a zero end offset (false) does not end the list: assimp's loop goes on
+      // past its word, and so does this one; only a child the tokenizer refuses does.
       while (at < children_end)
-        if (!record(at, children_end, depth + 1)) return std::nullopt;
+        if (!record(at, children_end, depth + 1).has_value()) return std::nullopt;
       at = record_end;  // past the sentinel, which the tokenizer checks
     }
     return at == record_end ? std::optional<bool>(true) : std::nullopt;
@@ -81,9 +98,9 @@ class FbxScan {
 
   // One property of record `name` (at byte `record_at`), as assimp's ReadData reads it: false
   // where the tokenizer refuses it.
-  bool property(size_t& at, size_t end, const std::string& name, size_t record_at) const {
+  bool property(size_t& at, size_t end, const std::string& name, size_t record_at) {
     if (at >= end) return false;
-    const char type = bytes_[at++];
+    const char type = static_cast<char>(byte(at++));
     size_t size = 0;
     switch (type) {
       case 'C': size = 1; break;
@@ -102,14 +119,7 @@ class FbxScan {
         const auto count = word(at, end, false), encoding = word(at, end, false), compressed = word(at, end, false);
         if (!count || !encoding || !compressed) return false;
         const std::uint64_t stride = type == 'c' ? 1 : type == 'f' || type == 'i' ? 4 : 8;
-        if (*encoding == 1 && *count * stride > deflate_ratio_max * *compressed)
-          throw Error(ErrorCode::bad_mesh,
-                      what_ + ": the FBX array at byte " + std::to_string(array_at) + " (in '" + name + "' at byte " +
-                          std::to_string(record_at) + ") declares " + std::to_string(*count) + " values (" +
-                          std::to_string(*count * stride) + " bytes) in " + std::to_string(*compressed) +
-                          " compressed bytes, more than deflate can hold (1032 to 1); assimp 5.2.4 would reserve "
-                          "and zero them all",
-                      "the file is corrupt or truncated (the sizes it declares do not fit in it); export it again");
+        if (*encoding == 1) compressed_array(array_at, name, record_at, *count, *count * stride, *compressed);
         size = static_cast<size_t>(*compressed);
         break;
       }
@@ -120,8 +130,34 @@ class FbxScan {
     return true;
   }
 
+  // assimp allocates a compressed array's declared bytes (their count times 4 or 8, taken
+  // modulo 2^32) and zeroes them before it inflates into them.
+  void compressed_array(size_t array_at, const std::string& name, size_t record_at, std::uint64_t count,
+                        std::uint64_t bytes, std::uint64_t compressed) {
+    const std::string here = what_ + ": the FBX array at byte " + std::to_string(array_at) + " (in '" + name +
+                             "' at byte " + std::to_string(record_at) + ") declares " + std::to_string(count) +
+                             " values (" + std::to_string(bytes) + " bytes)";
+    if (bytes > deflate_ratio_max * compressed)
+      throw Error(ErrorCode::bad_mesh,
+                  here + " in " + std::to_string(compressed) +
+                      " compressed bytes, more than deflate can hold (1032 to 1); assimp 5.2.4 would allocate and "
+                      "zero a buffer of that size (up to 4 GB) before inflating",
+                  corrupt_hint);
+    declared_ += bytes;
+    if (declared_ > declared_max_)
+      throw Error(ErrorCode::bad_mesh,
+                  here + ", which brings its compressed arrays to " + std::to_string(declared_) +
+                      " bytes, more than 64 times the file's " + std::to_string(bytes_.size()) +
+                      " bytes and 64 MiB: assimp 5.2.4 would allocate them all before reading a value",
+                  "the file is a zip bomb or corrupt; if it is a real mesh, export it with uncompressed arrays, or "
+                  "as OBJ or PLY");
+  }
+
   std::string_view bytes_;
+  size_t size_;  // the bytes assimp tokenizes: the file's and its NUL
   const std::string& what_;
+  std::uint64_t declared_max_;
+  std::uint64_t declared_ = 0;  // the compressed arrays' declared bytes so far
   bool wide_ = false;
 };
 

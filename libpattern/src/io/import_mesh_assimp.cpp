@@ -146,13 +146,17 @@ void keep_only_importers_of(Assimp::Importer& importer, MeshFormat format) {
 }
 
 // Properties that keep assimp from doing work we throw away, or from changing coordinates:
-// the scene's "units" say what the file's numbers mean, and we keep the file's axes.
+// the scene's "units" say what the file's numbers mean, and we keep the file's axes. FBX skin
+// weights (bones) are not read: with two bones of one name assimp 5.2.4 frees a node twice when
+// the scene is deleted (fuzz_import: animation_with_skeleton.fbx with 'Bone.010' renamed
+// 'Bone.011' aborted `pattern info`), and the mesh is the same without them.
 void configure(Assimp::Importer& importer, MeshFormat format) {
   keep_only_importers_of(importer, format);
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
   importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_ANIMATIONS, false);
   importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_CAMERAS, false);
   importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_LIGHTS, false);
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_WEIGHTS, false);
 }
 
 // assimp's COLLADA reader folds the file's <unit meter="..."> into the root node's transform
