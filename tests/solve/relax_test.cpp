@@ -666,7 +666,9 @@ TEST(relax_default, slack_cylinder_with_one_strain_anchor_converges_flat_and_ten
 // 0.0025, strain 0.05 at (-20, 0)) switched at iteration 14 on the machine it was found on and
 // converges by the active set alone on the AMD EPYC of the fourteenth session. So the test sweeps
 // 27 of them: on that machine two switch (curvature 0.0015, strain 0.03 at (-20, 0), at
-// iteration 4; curvature 0.002, strain 0.08 at (0, 0), at 14). At least one must, every one that
+// iteration 4; curvature 0.002, strain 0.08 at (0, 0), at 14; since the multipliers' CG stops
+// where it stalls, twenty-seventh session, curvature 0.0025, strain 0.03 at (0, 0) switches at 4
+// after a step that was not finite). At least one must, every one that
 // does must show the switch as it is meant to happen, and every one, switched or not, must end
 // converged, exactly flat and tensile, the seams unstretched and the anchor's strain kept.
 TEST(relax_default, three_breakdowns_in_a_row_switch_to_the_interior_point_method_and_end_flat_and_tensile) {
@@ -703,10 +705,13 @@ TEST(relax_default, three_breakdowns_in_a_row_switch_to_the_interior_point_metho
         ++switched;
         ASSERT_GE(from, 3);
         ASSERT_LT(from, static_cast<int>(r.history.size()));
-        // The three iterations up to the switch broke down in the active set, and the last of
-        // them took no step.
+        // The three iterations up to the switch broke down in the active set (multipliers that
+        // do not balance the gradient, stationarity over 1e6, or that are not finite, where it
+        // is not measured: -1), and the last of them took no step. A penalty iteration would
+        // have ended the row, so -1 here is a step that was not finite.
         for (int i = from - 3; i < from; ++i) {
-          EXPECT_GT(r.history[i].stationarity, 1e6) << "iteration " << i;
+          const double stationarity = r.history[i].stationarity;
+          EXPECT_TRUE(stationarity > 1e6 || stationarity == -1.0) << "iteration " << i << ": " << stationarity;
           EXPECT_EQ(r.history[i].barrier, 0.0) << "iteration " << i;
         }
         EXPECT_EQ(r.history[from - 1].delta_norm2, 0.0);

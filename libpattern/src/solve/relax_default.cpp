@@ -800,6 +800,13 @@ Vec DefaultSolve::hl_times(const Step& s, const Vec& v) const {
 // (G M^-1 G') x = rhs by conjugate gradients, from x, over the rows not marked in `dropped`
 // (empty: all rows; the dropped rows' entries of x are set to zero): true where x ends finite
 // with the residual below the right-hand side.
+// Where the working set's rows are dependent on the free bars the system is inconsistent and
+// the residual stops falling: on the liner scene 77 of 222 solves ran all 200 iterations and
+// ended at 0.04 to 17 times the right-hand side, flat from the 50th on (median 0.28 at 50 and
+// 100, 0.32 at 200), 93 % of all the iterations. So the iteration also stops where a window of
+// cg_stall_window iterations has not halved the squared residual: the liner scene's solve took
+// 20.6 s instead of 59.4 s, with the same iterations and bit-identical lengths; where a stalled
+// solve's multipliers are taken, a nonconvex path can move (docs/solver.md item 26).
 bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std::vector<std::uint8_t>& dropped) {
   const SpMat& g = con.g;
   const SpMat& gt = s.gt;
@@ -816,6 +823,8 @@ bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std
   Vec dir = res;
   double rr = res.squaredNorm();
   const double stop = std::max(1e-30, 1e-26 * rhs.squaredNorm());
+  constexpr int cg_stall_window = 20;
+  double rr_window_start = rr;
   for (int k = 0; k < 200 && rr > stop; ++k) {
     Vec sd = g * solve_free(gt * dir);
     drop(sd);
@@ -828,6 +837,10 @@ bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std
     const double rr_new = res.squaredNorm();
     dir = res + (rr_new / rr) * dir;
     rr = rr_new;
+    if ((k + 1) % cg_stall_window == 0) {
+      if (k + 1 >= 2 * cg_stall_window && rr > 0.5 * rr_window_start) break;
+      rr_window_start = rr;
+    }
   }
   return x.allFinite() && rr <= rhs.squaredNorm();
 }
