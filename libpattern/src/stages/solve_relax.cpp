@@ -13,6 +13,24 @@ namespace {
 
 nlohmann::json optional_number(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
 
+// How the solve went, the same in the stage's figures and in every piece's report.
+nlohmann::json solve_outcome(const RelaxResult& r) {
+  return {
+      {"mode", std::string(to_string(r.mode))},
+      {"pressure_model", std::string(to_string(r.pressure_model))},
+      {"iterations", r.iterations},
+      {"converged", r.converged},
+      {"stalled", r.stalled},
+      {"time_limited", r.time_limited},
+      {"projected_flat", r.projected_flat},
+      {"restored_flat", r.restored_flat},
+      {"interior_point_from", r.interior_point_from},
+      {"final_delta_norm2", r.final_delta_norm2},
+      {"final_residual_norm2", r.final_residual_norm2},
+      {"seconds", r.seconds},
+  };
+}
+
 class SolveRelaxStage final : public Stage {
  public:
   SolveRelaxStage() {
@@ -127,9 +145,8 @@ class SolveRelaxStage final : public Stage {
                            {"target", a.target == AnchorTarget::pressure ? "pressure" : "strain"},
                            {"asked", a.value},
                            {"achieved", optional_number(a.achieved)}});
-      ctx.piece_report(piece.name)["solve"] = {
-          {"mode", std::string(to_string(r.mode))},
-          {"pressure_model", std::string(to_string(r.pressure_model))},
+      nlohmann::json solve = solve_outcome(r);
+      solve.update({
           {"E_P", optional_number(m.E_P)},
           {"E_P_relative", optional_number(m.E_P_relative)},
           {"E_F", m.E_F},
@@ -148,18 +165,9 @@ class SolveRelaxStage final : public Stage {
           {"bars_at_zero", m.bars_at_zero},
           {"interior_vertices", m.interior_vertices},
           {"area_stretch_bound", optional_number(m.area_stretch_bound)},
-          {"iterations", r.iterations},
-          {"converged", r.converged},
-          {"stalled", r.stalled},
-          {"time_limited", r.time_limited},
-          {"projected_flat", r.projected_flat},
-          {"restored_flat", r.restored_flat},
-          {"interior_point_from", r.interior_point_from},
-          {"final_delta_norm2", r.final_delta_norm2},
-          {"final_residual_norm2", r.final_residual_norm2},
-          {"seconds", r.seconds},
           {"anchors", anchors},
-      };
+      });
+      ctx.piece_report(piece.name)["solve"] = std::move(solve);
     }
     ctx.report.solver_backend = r.backend;
     // One series per figure of RelaxIteration, an entry per iteration.
@@ -195,19 +203,11 @@ class SolveRelaxStage final : public Stage {
       if (d.region >= 0) diagnoses.back()["region"] = ctx.garment.pressure_regions[d.region].name;
       ctx.warn(d.message);
     }
-    ctx.record.figures = {
-        {"mode", std::string(to_string(r.mode))},
-        {"pressure_model", std::string(to_string(r.pressure_model))},
+    ctx.record.figures = solve_outcome(r);
+    ctx.record.figures.update({
         {"friction", r.friction},
         {"rest_metric_smoothing", r.rest_metric_smoothing},
         {"backend", r.backend},
-        {"iterations", r.iterations},
-        {"converged", r.converged},
-        {"stalled", r.stalled},
-        {"time_limited", r.time_limited},
-        {"projected_flat", r.projected_flat},
-        {"restored_flat", r.restored_flat},
-        {"interior_point_from", r.interior_point_from},
         {"equilibrium_nodes", r.equilibrium_nodes},
         // Over the whole garment, each sewn node once (the pieces' figures count a seam node in
         // each of its pieces).
@@ -221,12 +221,9 @@ class SolveRelaxStage final : public Stage {
                                                     : nlohmann::json("uniform")},
         {"bars_started_from_strains", r.bars_started_from_strains},
         {"pieces_started_from_files", pieces_from_files ? nlohmann::json(*pieces_from_files) : nlohmann::json(nullptr)},
-        {"final_delta_norm2", r.final_delta_norm2},
-        {"final_residual_norm2", r.final_residual_norm2},
-        {"seconds", r.seconds},
         {"history", history},
         {"diagnoses", diagnoses},
-    };
+    });
     if (!r.regions.empty()) {
       nlohmann::json regions = nlohmann::json::array();
       for (const RegionResult& rr : r.regions)
