@@ -667,8 +667,9 @@ TEST(relax_default, slack_cylinder_with_one_strain_anchor_converges_flat_and_ten
 // converges by the active set alone on the AMD EPYC of the fourteenth session. So the test sweeps
 // 27 of them: on that machine two switch (curvature 0.0015, strain 0.03 at (-20, 0), at
 // iteration 4; curvature 0.002, strain 0.08 at (0, 0), at 14; since the multipliers' CG stops
-// where it stalls, twenty-seventh session, curvature 0.0025, strain 0.03 at (0, 0) switches at 4
-// after a step that was not finite). At least one must, every one that
+// where it stalls, twenty-seventh session, curvature 0.0025, strain 0.03 at (0, 0) and
+// curvature 0.0015, strain 0.08 at (-20, 0) switch after a step that was not finite). At least
+// one must, every one that
 // does must show the switch as it is meant to happen, and every one, switched or not, must end
 // converged, exactly flat and tensile, the seams unstretched and the anchor's strain kept.
 TEST(relax_default, three_breakdowns_in_a_row_switch_to_the_interior_point_method_and_end_flat_and_tensile) {
@@ -708,7 +709,8 @@ TEST(relax_default, three_breakdowns_in_a_row_switch_to_the_interior_point_metho
         // The three iterations up to the switch broke down in the active set (multipliers that
         // do not balance the gradient, stationarity over 1e6, or that are not finite, where it
         // is not measured: -1), and the last of them took no step. A penalty iteration would
-        // have ended the row, so -1 here is a step that was not finite.
+        // have ended the row, so -1 here is a step that was not finite (or one whose system was
+        // not factorised, which neither counts nor ends the row).
         for (int i = from - 3; i < from; ++i) {
           const double stationarity = r.history[i].stationarity;
           EXPECT_TRUE(stationarity > 1e6 || stationarity == -1.0) << "iteration " << i << ": " << stationarity;

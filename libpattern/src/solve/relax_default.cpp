@@ -804,9 +804,10 @@ Vec DefaultSolve::hl_times(const Step& s, const Vec& v) const {
 // the residual stops falling: on the liner scene 77 of 222 solves ran all 200 iterations and
 // ended at 0.04 to 17 times the right-hand side, flat from the 50th on (median 0.28 at 50 and
 // 100, 0.32 at 200), 93 % of all the iterations. So the iteration also stops where a window of
-// cg_stall_window iterations has not halved the squared residual: the liner scene's solve took
-// 20.6 s instead of 59.4 s, with the same iterations and bit-identical lengths; where a stalled
-// solve's multipliers are taken, a nonconvex path can move (docs/solver.md item 26).
+// cg_stall_window iterations has not halved the squared residual while it is above 1 % of the
+// right-hand side: the liner scene's solve took 20.6 s instead of 59.4 s, its final solve in the
+// same iterations to bit-identical lengths; where a stalled solve's multipliers are taken, a
+// nonconvex path can move (the sewn saddles, the tights: docs/solver.md item 26).
 bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std::vector<std::uint8_t>& dropped) {
   const SpMat& g = con.g;
   const SpMat& gt = s.gt;
@@ -824,6 +825,11 @@ bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std
   double rr = res.squaredNorm();
   const double stop = std::max(1e-30, 1e-26 * rhs.squaredNorm());
   constexpr int cg_stall_window = 20;
+  // Only a residual still above 1 % of the right-hand side counts as stalled (the liner's
+  // stalled solves ended at 4 % to 17 times it; converging ones were near 1e-6 by the 50th
+  // iteration): a consistent solve on a plateau far below that goes on.
+  constexpr double cg_stalled_above = 1e-4;
+  const double rhs_norm2 = rhs.squaredNorm();
   double rr_window_start = rr;
   for (int k = 0; k < 200 && rr > stop; ++k) {
     Vec sd = g * solve_free(gt * dir);
@@ -838,7 +844,7 @@ bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std
     dir = res + (rr_new / rr) * dir;
     rr = rr_new;
     if ((k + 1) % cg_stall_window == 0) {
-      if (k + 1 >= 2 * cg_stall_window && rr > 0.5 * rr_window_start) break;
+      if (k + 1 >= 2 * cg_stall_window && rr > 0.5 * rr_window_start && rr > cg_stalled_above * rhs_norm2) break;
       rr_window_start = rr;
     }
   }
