@@ -14,6 +14,7 @@
 #include "pattern/format.h"
 #include "pattern/solve/bound_pivoting.h"
 #include "pattern/solve/cetm.h"
+#include "pattern/solve/conjugate_gradients.h"
 #include "pattern/solve/dependent_rows.h"
 #include "pattern/solve/friction_cone.h"
 #include "pattern/solve/held_set_cholesky.h"
@@ -799,18 +800,11 @@ Vec DefaultSolve::hl_times(const Step& s, const Vec& v) const {
 
 // (G M^-1 G') x = rhs by conjugate gradients, from x, over the rows not marked in `dropped`
 // (empty: all rows; the dropped rows' entries of x are set to zero): true where x ends finite
-// with the residual below the right-hand side.
-// Where the working set's rows are dependent on the free bars the system is inconsistent and
-// the residual stops falling: on the liner scene 77 of 222 solves ran all 200 iterations and
-// ended at 0.04 to 17 times the right-hand side, flat from the 50th on (median 0.28 at 50 and
-// 100, 0.32 at 200), 93 % of all the iterations. So the iteration also stops where a window of
-// cg_stall_window iterations has not halved the squared residual while it is above 1 % of the
-// right-hand side: the liner scene's solve took 20.6 s instead of 59.4 s, its final solve in the
-// same iterations to bit-identical lengths; where a stalled solve's multipliers are taken, a
-// nonconvex path can move (the sewn saddles, the tights: docs/solver.md item 26).
+// with the residual below the right-hand side. The iteration stops where it stalls
+// (conjugate_gradients.h): the liner scene's solve took 20.6 s instead of 59.4 s, its final
+// solve in the same iterations to bit-identical lengths; where a stalled solve's multipliers
+// are taken, a nonconvex path can move (the sewn saddles, the tights: docs/solver.md item 26).
 bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std::vector<std::uint8_t>& dropped) {
-  const SpMat& g = con.g;
-  const SpMat& gt = s.gt;
   const auto drop = [&](Vec& v) {
     if (!dropped.empty())
       for (int i = 0; i < v.size(); ++i)
@@ -819,36 +813,15 @@ bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std
   Vec rhs = rhs_all;
   drop(rhs);
   drop(x);
-  Vec res = rhs - g * solve_free(gt * x);
+  const auto apply = [&](const Vec& v) {
+    Vec out = con.g * solve_free(s.gt * v);
+    drop(out);
+    return out;
+  };
+  Vec res = rhs - con.g * solve_free(s.gt * x);
   drop(res);
-  Vec dir = res;
-  double rr = res.squaredNorm();
-  const double stop = std::max(1e-30, 1e-26 * rhs.squaredNorm());
-  constexpr int cg_stall_window = 20;
-  // Only a residual still above 1 % of the right-hand side counts as stalled (the liner's
-  // stalled solves ended at 4 % to 17 times it; converging ones were near 1e-6 by the 50th
-  // iteration): a consistent solve on a plateau far below that goes on.
-  constexpr double cg_stalled_above = 1e-4;
-  const double rhs_norm2 = rhs.squaredNorm();
-  double rr_window_start = rr;
-  for (int k = 0; k < 200 && rr > stop; ++k) {
-    Vec sd = g * solve_free(gt * dir);
-    drop(sd);
-    const double denom = dir.dot(sd);
-    if (!(denom > 0)) break;
-    const double step = rr / denom;
-    if (!std::isfinite(step)) break;
-    x += step * dir;
-    res -= step * sd;
-    const double rr_new = res.squaredNorm();
-    dir = res + (rr_new / rr) * dir;
-    rr = rr_new;
-    if ((k + 1) % cg_stall_window == 0) {
-      if (k + 1 >= 2 * cg_stall_window && rr > 0.5 * rr_window_start && rr > cg_stalled_above * rhs_norm2) break;
-      rr_window_start = rr;
-    }
-  }
-  return x.allFinite() && rr <= rhs.squaredNorm();
+  const ConjugateGradientResult cg = conjugate_gradients(apply, rhs, x, {}, &res);
+  return x.allFinite() && cg.residual_norm2 <= cg.rhs_norm2;
 }
 
 // The multipliers' solve; returns how many rows it dropped. Where conjugate gradients diverge,
