@@ -578,17 +578,14 @@ Args parse_args(int argc, char** argv) {
   app.add_option("--anchor-strain-scale", args.anchor_strain_scale, "the anchors ask the pressures of this times their uniform strains")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  double initial_strain = 0;
-  CLI::Option* initial_strain_option =
-      app.add_option("--initial-strain", initial_strain, "paper mode's start (unset: its own)")
-          ->check(CLI::PositiveNumber & CLI::Range(0.0, 10.0));
+  app.add_option("--initial-strain", args.initial_strain, "paper mode's start (unset: its own)")
+      ->check(CLI::PositiveNumber & CLI::Range(0.0, 10.0));
   app.add_option("--warm-change", args.warm_change, "warm_start: the factor on every pressure anchor's target")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--out", args.out, "the JSON results")->capture_default_str();
   app.add_option("--shared", args.shared, "the folder of the shared meshes")->capture_default_str();
   bench::parse_or_exit(app, argc, argv);
-  if (initial_strain_option->count() > 0) args.initial_strain = initial_strain;
   return args;
 }
 

@@ -9,7 +9,7 @@
 // evenness (1) and with none.
 //
 // Usage: bench_friction [--frictions 0,1e-6,0.2,0.4,0.6] [--reference 0.4] [--cases sleeve,liner]
-//                       [--friction-weight 10] [--friction-margin 0.1] [--rest-metric 0.005]
+//                       [--friction-weight 1] [--friction-margin 0.1] [--rest-metric 0.005]
 //                       [--time-limit 300] [--out friction.json] [--scenes DIR]
 // The friction 1e-6 is the control: cones that hold nothing, i.e. the frictionless balance at
 // the cones' weight, which separates what friction does from what the weight does (since the
@@ -71,16 +71,10 @@ struct Case {
 };
 
 Case tapered_sleeve() {
-  ConeSpec spec;
-  spec.bottom_radius = 60.0;
-  spec.top_radius = 45.0;
-  spec.height = 100.0;
-  spec.edge_length = 8.0;
-  spec.cut_open = true;
   Case c;
   c.name = "sleeve";
   c.source = "truncated cone r 60 -> 45 mm over 100 mm (tan alpha 0.15), 8 mm, cut and sewn on one generator, 50 Pa band";
-  c.garment = testing::make_garment({make_truncated_cone(spec)});
+  c.garment = testing::tapered_sleeve();
   testing::add_band(c.garment, "all", -1.0, 101.0, 50.0);
   return c;
 }
@@ -201,15 +195,12 @@ Args parse_args(int argc, char** argv) {
   app.add_option("--cases", args.cases, "which garments")->delimiter(',')->check(CLI::IsMember({"sleeve", "liner"}))->capture_default_str();
   app.add_option("--friction-weight", args.friction_weight, "solver.friction_weight")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--friction-margin", args.friction_margin, "solver.friction_margin")->check(CLI::NonNegativeNumber)->capture_default_str();
-  double rest_metric = 0;
-  CLI::Option* rest_metric_option =
-      app.add_option("--rest-metric", rest_metric, "solver.rest_metric_smoothing for every run (unset: the solver's default)")
-          ->check(CLI::NonNegativeNumber);
+  app.add_option("--rest-metric", args.rest_metric, "solver.rest_metric_smoothing for every run (unset: the solver's default)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--time-limit", args.time_limit, "CPU seconds per solve")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--out", args.out, "the JSON results")->capture_default_str();
   app.add_option("--scenes", args.scenes, "the folder of the scenes")->capture_default_str();
   bench::parse_or_exit(app, argc, argv);
-  if (rest_metric_option->count() > 0) args.rest_metric = rest_metric;
   return args;
 }
 

@@ -9,7 +9,7 @@
 // Usage: bench_pattern [--sizes 1000,10000,100000] [--meshes cylinder,leg,body]
 //                      [--tolerances 1e-3,1e-6,1e-9,1e-12] [--modes default,paper]
 //                      [--full-tolerance-max-faces 2000] [--max-iterations 40]
-//                      [--time-limit 60] [--out results.json]
+//                      [--time-limit 60] [--out bench_results.json] [--shared DIR]
 // Prints a short table last (CPU seconds: on a shared machine wall times include waiting; the
 // JSON has both). docs/performance.md explains the fields.
 #include <algorithm>
@@ -331,7 +331,6 @@ int main(int argc, char** argv) {
   app.add_option("--tolerances", args.tolerances, "the solver's tolerances")
       ->delimiter(',')
       ->check(CLI::PositiveNumber)
-      ->expected(1, -1)
       ->capture_default_str();
   app.add_option("--modes", args.modes, "the solver's modes")->delimiter(',')->check(CLI::IsMember({"default", "paper"}))->capture_default_str();
   app.add_option("--full-tolerance-max-faces", args.full_tolerance_max_faces, "the largest mesh solved at every tolerance")

@@ -50,7 +50,7 @@ Args parse_args(int argc, char** argv) {
   CLI::App app{"bench_sewn_saddles: default mode over sewn saddle pairs with one strain anchor "
                "(docs/performance.md, \"Default mode on hard garments\")"};
   const auto list = [&](const char* name, std::vector<double>& values, const char* help, const CLI::Validator& check) {
-    app.add_option(name, values, help)->delimiter(',')->check(check)->expected(1, -1)->capture_default_str();
+    app.add_option(name, values, help)->delimiter(',')->check(check)->capture_default_str();
   };
   list("--edges", args.edges, "edge lengths, mm", CLI::PositiveNumber);
   list("--curvatures", args.curvatures, "the saddles' curvatures, 1/mm", CLI::PositiveNumber);

@@ -1,5 +1,5 @@
 // libFuzzer target: mesh import from memory, then validation and topology. The first byte picks
-// the format (and the reader), the rest is the file. Any input must import or end in a
+// the format (unless PATTERN_FUZZ_FORMAT names one, below) and the reader, the rest is the file. Any input must import or end in a
 // pattern::Error; every imported coordinate must be finite.
 #include <cmath>
 #include <cstddef>
@@ -22,7 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // fuzzes all nine since the size checks made before assimp reads COLLADA and 3DS
   // (io/assimp_precheck.h) stopped its multi-GB allocations (docs/robustness.md).
   static const bool own_readers = std::getenv("PATTERN_FUZZ_OWN_READERS") != nullptr;
-  // PATTERN_FUZZ_FORMAT=fbx (any of the nine extensions): every input is read as that format,
+  // PATTERN_FUZZ_FORMAT=fbx (any of the nine extensions; it takes precedence over
+  // PATTERN_FUZZ_OWN_READERS): every input is read as that format,
   // for a campaign aimed at one reader; the first byte still picks the reader.
   static const std::optional<pattern::MeshFormat> forced = [] {
     const char* name = std::getenv("PATTERN_FUZZ_FORMAT");

@@ -774,7 +774,6 @@ TEST(io_import_stage, makehuman_group_piece_in_decimetres) {
   EXPECT_EQ(t["unselected_vertices"], 19158 - 2674);
 }
 
-
 // ---- Size checks before assimp reads COLLADA and 3DS (assimp_precheck.h, issue #5) ----------
 
 // `text` with its first `from` replaced by `to` (the test fails if `from` is not there).
@@ -984,8 +983,7 @@ TEST(import_mesh, a_gltf_that_would_crash_assimp_is_refused_before_assimp_reads_
 
 TEST(import_mesh, the_fuzzers_glb_is_refused_and_its_source_still_imports) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "assimp/BoxTextured.glb");
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string bytes = testing::read_file(path);
   const size_t at = bytes.find("image/png");
   ASSERT_NE(at, std::string::npos);
   EXPECT_EQ(import_mesh_from_memory(bytes, MeshFormat::glb, {}, "BoxTextured.glb").mesh.face_count(), 12);
@@ -1043,10 +1041,9 @@ TEST(import_mesh, collada_skin_weights_past_their_joints_weights_or_vertices_are
                ErrorCode::bad_mesh, {"few.dae: <vertex_weights>", "count=1, but its mesh '#g' has 6 vertices"});
 }
 
-
-// A binary FBX (version 7400: 32-bit record offsets) of nested records, each a name, its
-// properties (already encoded) and its children; a zero record ends the file unless `footer` is
-// false.
+// A binary FBX of nested records, each a name, its properties (already encoded) and its
+// children; a zero record ends the file unless `footer` is false. From version 7500 its record
+// offsets and counts take 8 bytes and its sentinels 25.
 struct FbxRecord {
   std::string name;
   std::string properties;
@@ -1054,9 +1051,7 @@ struct FbxRecord {
   std::vector<FbxRecord> children;
 };
 
-void append_u32(std::string& out, std::uint32_t v) {
-  for (int k = 0; k < 4; ++k) out += static_cast<char>((v >> (8 * k)) & 0xff);
-}
+void append_u32(std::string& out, std::uint32_t v) { put(out, v, false); }
 
 // A compressed array property: type code, count, encoding 1 (zlib), and `compressed` bytes.
 std::string fbx_compressed_array(char type, std::uint32_t count, const std::string& compressed) {
@@ -1067,26 +1062,26 @@ std::string fbx_compressed_array(char type, std::uint32_t count, const std::stri
   return out + compressed;
 }
 
-void append_fbx_record(std::string& out, const FbxRecord& r) {
-  const size_t start = out.size();
-  out += std::string(12, '\0');  // the end offset, the property count and length, set below
+void append_fbx_record(std::string& out, const FbxRecord& r, bool wide) {
+  const size_t word = wide ? 8 : 4, start = out.size();
+  out += std::string(3 * word, '\0');  // the end offset, the property count and length, set below
   out += static_cast<char>(r.name.size());
   out += r.name;
   out += r.properties;
-  for (const FbxRecord& c : r.children) append_fbx_record(out, c);
-  if (!r.children.empty()) out += std::string(13, '\0');
+  for (const FbxRecord& c : r.children) append_fbx_record(out, c, wide);
+  if (!r.children.empty()) out += std::string(3 * word + 1, '\0');
   std::string head;
-  append_u32(head, static_cast<std::uint32_t>(out.size()));
-  append_u32(head, static_cast<std::uint32_t>(r.property_count));
-  append_u32(head, static_cast<std::uint32_t>(r.properties.size()));
-  out.replace(start, 12, head);
+  for (const std::uint64_t v : {std::uint64_t{out.size()}, std::uint64_t(r.property_count), std::uint64_t{r.properties.size()}})
+    wide ? put(head, v, false) : put(head, static_cast<std::uint32_t>(v), false);
+  out.replace(start, 3 * word, head);
 }
 
-std::string fbx_binary(const std::vector<FbxRecord>& records, bool footer = true) {
+std::string fbx_binary(const std::vector<FbxRecord>& records, bool footer = true, std::uint32_t version = 7400) {
   std::string out = std::string("Kaydara FBX Binary  ") + '\0' + '\x1a' + '\0';
-  append_u32(out, 7400);
-  for (const FbxRecord& r : records) append_fbx_record(out, r);
-  return footer ? out + std::string(13, '\0') : out;
+  append_u32(out, version);
+  const bool wide = version >= 7500;
+  for (const FbxRecord& r : records) append_fbx_record(out, r, wide);
+  return footer ? out + std::string(wide ? 25 : 13, '\0') : out;
 }
 
 FbxRecord fbx_objects_with_vertices(std::uint32_t count, const std::string& compressed) {
@@ -1107,6 +1102,11 @@ TEST(import_mesh, fbx_array_declaring_more_than_deflate_can_hold_is_refused_befo
                ErrorCode::bad_mesh, {"small.fbx: assimp cannot read it"});
   expect_error([&] { import_mesh_from_memory(fbx_binary({fbx_objects_with_vertices(2065, sixteen)}), MeshFormat::fbx, {}, "over.fbx"); },
                ErrorCode::bad_mesh, {"over.fbx: the FBX array", "declares 2065 values (16520 bytes) in 16"});
+  // From version 7500, with 8-byte record offsets, the same.
+  expect_error([&] { import_mesh_from_memory(fbx_binary({fbx_objects_with_vertices(2065, sixteen)}, true, 7500), MeshFormat::fbx, {}, "wide.fbx"); },
+               ErrorCode::bad_mesh, {"wide.fbx: the FBX array", "declares 2065 values (16520 bytes) in 16"});
+  expect_error([&] { import_mesh_from_memory(fbx_binary({fbx_objects_with_vertices(2064, sixteen)}, true, 7500), MeshFormat::fbx, {}, "wide.fbx"); },
+               ErrorCode::bad_mesh, {"wide.fbx: assimp cannot read it"});
   // assimp tokenizes the file and a NUL it appends: a last record may end on that NUL (a file
   // without its footer and its last byte), and a bomb there is found too (a review's case).
   std::string cut = fbx_binary({fbx_objects_with_vertices(1'000'000'000, sixteen)}, false);
@@ -1122,7 +1122,7 @@ TEST(import_mesh, fbx_arrays_declaring_more_than_64_times_the_file_are_refused) 
   expect_error([&] { import_mesh_from_memory(fbx_binary({fbx_objects_with_vertices(at_the_ratio, compressed)}), MeshFormat::fbx, {}, "zip.fbx"); },
                ErrorCode::bad_mesh,
                {"zip.fbx: the FBX array", "declares 12900000 values (103200000 bytes), which brings its compressed arrays to "
-                                          "103200000 bytes, more than 64 times the file's"});
+                                          "103200000 bytes, more than 64 MiB plus 64 times the file's"});
   // A tenth of that is within 64 MiB, and left to assimp.
   expect_error([&] { import_mesh_from_memory(fbx_binary({fbx_objects_with_vertices(at_the_ratio / 10, compressed)}), MeshFormat::fbx, {}, "tenth.fbx"); },
                ErrorCode::bad_mesh, {"tenth.fbx: assimp cannot read it"});
@@ -1144,16 +1144,14 @@ TEST(import_mesh, fbx_records_nested_over_a_thousand_deep_are_refused) {
 // (722 vertices, 1368 faces, as the source), so this fails cleanly where the check is gone.
 TEST(import_mesh, spider_fbx_with_an_index_array_declaring_too_much_is_refused_and_its_source_still_imports) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "assimp/spider.fbx");
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string bytes = testing::read_file(path);
   // Its first PolygonVertexIndex: 'i', 126 values, encoding 1, 192 bytes.
   const size_t at = bytes.find(std::string("PolygonVertexIndex") + 'i');
   ASSERT_NE(at, std::string::npos);
   const size_t count_at = at + 19;
   ASSERT_EQ(std::memcmp(bytes.data() + count_at, "\x7e\0\0\0\x01\0\0\0\xc0\0\0\0", 12), 0);
   TempDir dir;
-  write_file(dir / "spider.fbx", bytes);
-  const ImportResult whole = import_mesh(dir / "spider.fbx", {});
+  const ImportResult whole = import_mesh(path, {});
   EXPECT_EQ(whole.mesh.vertex_count(), 722);
   EXPECT_EQ(whole.mesh.face_count(), 1368);
   const std::uint32_t over = 1032 * 192 / 4 + 1;  // 49,537
@@ -1166,14 +1164,12 @@ TEST(import_mesh, spider_fbx_with_an_index_array_declaring_too_much_is_refused_a
                 "declares 49537 values (198148 bytes) in 192 compressed bytes"});
 }
 
-
 // assimp 5.2.4 builds the bones of a skinned FBX mesh by name: with two bones of one name it
 // freed a node twice when the scene was deleted, an abort in the Release tool (fuzz_import).
 // Skin weights are not read, so the file imports, with the mesh of its source.
 TEST(import_mesh, fbx_with_two_bones_of_one_name_imports_instead_of_aborting) {
   PATTERN_SHARED_MESH_OR_SKIP(path, "assimp/animation_with_skeleton.fbx");
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string bytes = testing::read_file(path);
   const std::string name = std::string("Bone.010") + '\0' + '\x01' + "Model";
   const size_t at = bytes.find(name);
   ASSERT_NE(at, std::string::npos);

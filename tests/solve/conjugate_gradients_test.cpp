@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
+#include "support/random_vector.h"
 
 namespace pattern {
 namespace {
@@ -22,13 +22,7 @@ Vec log_spread_diagonal(int n, double decades) {
   return d;
 }
 
-Vec random_vector(int n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Vec v(n);
-  for (int i = 0; i < n; ++i) v[i] = u(rng);
-  return v;
-}
+Vec random_vector(int n, unsigned seed) { return testing::random_vector(n, seed, -1.0, 1.0); }
 
 TEST(conjugate_gradients, a_well_conditioned_system_converges_to_its_tolerance) {
   const int n = 200;
@@ -97,18 +91,22 @@ TEST(conjugate_gradients, a_consistent_system_with_a_condition_number_of_1e4_is_
   EXPECT_GT(r.residual_norm2, 0.1 * r.rhs_norm2);
 }
 
+// Default mode passes its own start residual (its rounding, not rhs - apply(x)'s): the one
+// given is the one iterated. A start residual of rhs + delta - A x solves A x = rhs + delta.
 TEST(conjugate_gradients, a_given_start_residual_is_the_one_iterated) {
   const int n = 50;
   Vec d(n);
   for (int i = 0; i < n; ++i) d[i] = 1.0 + i;
-  const Vec rhs = random_vector(n, 4);
+  const Vec rhs = random_vector(n, 4), delta = 0.1 * random_vector(n, 6);
   Vec x = random_vector(n, 5), y = x;
-  const Vec start = rhs - d.cwiseProduct(x);
+  const Vec start = rhs + delta - d.cwiseProduct(x);
   const ConjugateGradientResult a = conjugate_gradients(diagonal_operator(d), rhs, x);
   const ConjugateGradientResult b = conjugate_gradients(diagonal_operator(d), rhs, y, {}, &start);
-  EXPECT_EQ(a.iterations, b.iterations);
-  EXPECT_EQ(x, y);  // the same start, bit for bit
+  EXPECT_FALSE(a.stalled);
+  EXPECT_FALSE(b.stalled);
   EXPECT_LE((d.cwiseProduct(x) - rhs).norm(), 1e-11 * rhs.norm());
+  EXPECT_LE((d.cwiseProduct(y) - rhs - delta).norm(), 1e-11 * rhs.norm());
+  EXPECT_GT((d.cwiseProduct(y) - rhs).norm(), 0.5 * delta.norm());
 }
 
 }  // namespace

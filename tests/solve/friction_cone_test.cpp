@@ -18,6 +18,7 @@
 #include "pattern/solve/relax.h"
 #include "pattern/solve/relax_model.h"
 #include "support/garment_fixtures.h"
+#include "support/random_vector.h"
 
 namespace pattern {
 namespace {
@@ -33,13 +34,7 @@ RelaxModel model_with_pressures(const Garment& g) {
   return build_relax_model(g, o);
 }
 
-Vec random_strains(int n, unsigned seed, double lo = 0.0, double hi = 0.2) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(lo, hi);
-  Vec eps(n);
-  for (int b = 0; b < n; ++b) eps[b] = u(rng);
-  return eps;
-}
+Vec random_strains(int n, unsigned seed, double lo = 0.0, double hi = 0.2) { return testing::random_vector(n, seed, lo, hi); }
 
 TEST(friction_cone, without_friction_the_rows_are_the_balance_rows_squares_and_hessian) {
   const Garment g = tapered_sleeve();

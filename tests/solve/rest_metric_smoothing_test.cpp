@@ -18,6 +18,7 @@
 #include "pattern/solve/relax.h"
 #include "pattern/solve/relax_model.h"
 #include "support/garment_fixtures.h"
+#include "support/random_vector.h"
 
 namespace pattern {
 namespace {
@@ -141,10 +142,7 @@ TEST(rest_metric_smoothing, the_rows_jacobian_matches_finite_differences) {
   const Garment g = testing::tapered_sleeve();
   const RelaxModel model = build_relax_model(g, {});
   const RestMetricSmoothing s = build_rest_metric_smoothing(model, 0.5);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(0.0, 0.4);
-  Vec eps(model.bar_count);
-  for (int b = 0; b < model.bar_count; ++b) eps[b] = u(rng);
+  const Vec eps = testing::random_vector(model.bar_count, 3, 0.0, 0.4);
   const NonlinearRows rows = rest_metric_rows(s, eps, model.bar_count, true);
   ASSERT_EQ(rows.jacobian.rows(), rows.residual.size());
   const Eigen::MatrixXd jac(rows.jacobian);

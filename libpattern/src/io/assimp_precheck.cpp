@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "io/corrupt_file.h"
 #include "io/little_endian.h"
 #include "io/markup_space.h"
 #include "pattern/error.h"
@@ -26,16 +27,8 @@ std::uint64_t times(std::uint64_t a, std::uint64_t b) {
 
 std::uint64_t plus(std::uint64_t a, std::uint64_t b) { return b > saturated - a ? saturated : a + b; }
 
-constexpr const char* sizes_hint =
-    "the file is corrupt or truncated (the sizes it declares do not fit in it); export it again";
-
-Error corrupt(const std::string& what, const std::string& message, const char* hint = sizes_hint) {
-  return Error(ErrorCode::bad_mesh, what + ": " + message, hint);
-}
-
 // ---------------------------------------------------------------------------------------------
 // COLLADA
-
 
 // The value of attribute `name` in the attribute text of a start tag, if it is there.
 std::optional<std::string_view> attribute(std::string_view attributes, std::string_view name) {

@@ -3,7 +3,8 @@
 #include <cstdint>
 #include <optional>
 
-#include "pattern/error.h"
+#include "io/corrupt_file.h"
+#include "io/little_endian.h"
 
 namespace pattern::detail {
 namespace {
@@ -17,8 +18,6 @@ constexpr std::uint64_t declared_per_file_byte_max = 64;
 constexpr std::uint64_t declared_floor = 64ull << 20;
 constexpr int max_depth = 1000;
 
-constexpr const char* corrupt_hint = "the file is corrupt or truncated (the sizes it declares do not fit in it); export it again";
-
 class FbxScan {
  public:
   // assimp reads the file into a buffer one byte longer, a NUL at its end, and tokenizes all of
@@ -31,8 +30,7 @@ class FbxScan {
     constexpr std::string_view magic = "Kaydara FBX Binary";
     constexpr size_t header = 27;  // magic, 5 bytes, the version
     if (bytes_.size() < header || bytes_.substr(0, magic.size()) != magic) return;
-    size_t version_at = 23;
-    wide_ = *word(version_at, size_, false) >= 7500;  // 64-bit record offsets from version 7500
+    wide_ = little_endian(bytes_, 23, 4) >= 7500;  // 64-bit record offsets from version 7500
     size_t at = header;
     while (at < size_) {
       const std::optional<bool> more = record(at, size_, 1);
@@ -44,7 +42,7 @@ class FbxScan {
   unsigned char byte(size_t i) const { return i < bytes_.size() ? static_cast<unsigned char>(bytes_[i]) : 0; }
 
   // The little-endian word at `at` (4 bytes, or 8 where `wide`), if it ends by `end`; `at`
-  // moves past it.
+  // moves past it. Not little_endian.h's: it reads 8 bytes, and the NUL after the file.
   std::optional<std::uint64_t> word(size_t& at, size_t end, bool wide) const {
     const size_t n = wide ? 8 : 4;
     if (end < at || end - at < n) return std::nullopt;
@@ -81,11 +79,11 @@ class FbxScan {
     if (at < record_end) {
       if (record_end - at < sentinel) return std::nullopt;
       if (depth >= max_depth)
-        throw Error(ErrorCode::bad_mesh,
-                    what_ + ": its FBX records nest more than " + std::to_string(max_depth) + " deep at byte " +
-                        std::to_string(start) + " ('" + name +
-                        "'); assimp 5.2.4 reads them by recursion, which a deep enough file overflows",
-                    "the file is corrupt (a real file nests under 20 deep); export it again");
+        throw corrupt(what_,
+                      "its FBX records nest more than " + std::to_string(max_depth) + " deep at byte " +
+                          std::to_string(start) + " ('" + name +
+                          "'); assimp 5.2.4 reads them by recursion, which a deep enough file overflows",
+                      "the file is corrupt (a real file nests under 20 deep); export it again");
       const size_t children_end = record_end - sentinel;
       // A child with a zero end offset (false) does not end the list: assimp's loop goes on
       // past its word, and so does this one; only a child the tokenizer refuses does.
@@ -130,27 +128,29 @@ class FbxScan {
     return true;
   }
 
-  // assimp allocates a compressed array's declared bytes (their count times 4 or 8, taken
-  // modulo 2^32) and zeroes them before it inflates into them.
+  // assimp allocates a compressed array's declared bytes (its count times the value's size, in
+  // 32 bits: up to 4 GB) as it parses the array, and zeroes them before it inflates into them.
+  // The check counts them in 64 bits ('c' arrays at a byte a value, which assimp does not size).
   void compressed_array(size_t array_at, const std::string& name, size_t record_at, std::uint64_t count,
                         std::uint64_t bytes, std::uint64_t compressed) {
-    const std::string here = what_ + ": the FBX array at byte " + std::to_string(array_at) + " (in '" + name +
-                             "' at byte " + std::to_string(record_at) + ") declares " + std::to_string(count) +
-                             " values (" + std::to_string(bytes) + " bytes)";
+    const auto here = [&] {
+      return "the FBX array at byte " + std::to_string(array_at) + " (in '" + name + "' at byte " +
+             std::to_string(record_at) + ") declares " + std::to_string(count) + " values (" + std::to_string(bytes) +
+             " bytes)";
+    };
     if (bytes > deflate_ratio_max * compressed)
-      throw Error(ErrorCode::bad_mesh,
-                  here + " in " + std::to_string(compressed) +
-                      " compressed bytes, more than deflate can hold (1032 to 1); assimp 5.2.4 would allocate and "
-                      "zero a buffer of that size (up to 4 GB) before inflating",
-                  corrupt_hint);
+      throw corrupt(what_, here() + " in " + std::to_string(compressed) + " compressed bytes, more than deflate can hold (" +
+                               std::to_string(deflate_ratio_max) +
+                               " to 1); assimp 5.2.4 would allocate and zero a buffer for them before inflating");
     declared_ += bytes;
     if (declared_ > declared_max_)
-      throw Error(ErrorCode::bad_mesh,
-                  here + ", which brings its compressed arrays to " + std::to_string(declared_) +
-                      " bytes, more than 64 times the file's " + std::to_string(bytes_.size()) +
-                      " bytes and 64 MiB: assimp 5.2.4 would allocate them all before reading a value",
-                  "the file is a zip bomb or corrupt; if it is a real mesh, export it with uncompressed arrays, or "
-                  "as OBJ or PLY");
+      throw corrupt(what_,
+                    here() + ", which brings its compressed arrays to " + std::to_string(declared_) +
+                        " bytes, more than " + std::to_string(declared_floor >> 20) + " MiB plus " +
+                        std::to_string(declared_per_file_byte_max) + " times the file's " +
+                        std::to_string(bytes_.size()) + " bytes: assimp 5.2.4 would allocate each as it parses it",
+                    "the file is a zip bomb or corrupt; if it is a real mesh, export it with uncompressed arrays, or "
+                    "as OBJ or PLY");
   }
 
   std::string_view bytes_;

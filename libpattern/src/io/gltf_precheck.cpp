@@ -6,7 +6,6 @@
 #include <optional>
 #include <string>
 #include <system_error>
-#include <utility>
 
 #include "io/little_endian.h"
 #include "io/markup_space.h"

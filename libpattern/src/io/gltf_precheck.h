@@ -18,7 +18,6 @@
 #include <string>
 #include <string_view>
 
-
 namespace pattern::detail {
 
 // A .gltf file's text.

@@ -13,6 +13,7 @@
 #include "io/assimp_precheck.h"
 #include "io/fbx_precheck.h"
 #include "io/gltf_precheck.h"
+#include "io/little_endian.h"
 #include "io/import_mesh_internal.h"
 #include "io/read_whole_file.h"
 #include "pattern/error.h"
@@ -189,8 +190,7 @@ void check_stl(std::string_view head, std::uintmax_t size, const std::string& wh
   const size_t text_start = head.find_first_not_of(" \t\r\n");
   const bool says_solid = text_start != std::string_view::npos && head.substr(text_start, 5) == "solid";
   if (size >= 84) {
-    std::uint32_t count = 0;
-    for (int k = 0; k < 4; ++k) count |= static_cast<std::uint32_t>(static_cast<unsigned char>(head[80 + k])) << (8 * k);
+    const std::uint32_t count = detail::little_endian(head, 80, 4);
     const std::uintmax_t expected = 84 + 50 * static_cast<std::uintmax_t>(count);
     if (size >= expected || says_solid) return;  // binary (perhaps padded), or ASCII: assimp decides
     throw Error(ErrorCode::bad_mesh,
@@ -226,7 +226,9 @@ void check_before_assimp(std::string_view bytes, MeshFormat format, const std::s
     case MeshFormat::three_ds: return detail::check_3ds_before_assimp(bytes, what);
     case MeshFormat::gltf: return detail::check_gltf_before_assimp(bytes, what);
     case MeshFormat::glb: return detail::check_glb_before_assimp(bytes, what);
-    case MeshFormat::stl: return;  // its size against its count: check_stl, on the file
+    case MeshFormat::stl:  // its size against its count (import_mesh checks a file from its head)
+      if (!bytes.empty()) check_stl(bytes.substr(0, 84), bytes.size(), what);
+      return;
     case MeshFormat::fbx: return detail::check_fbx_before_assimp(bytes, what);
     case MeshFormat::obj:
     case MeshFormat::off:
@@ -307,7 +309,6 @@ ImportResult import_mesh_from_memory(std::string_view bytes, MeshFormat format, 
   const std::string what(name);
   if (options.reader == ImportReader::automatic && has_own_reader(format))
     return assemble(read_own(bytes, format, what), format, options, what);
-  if (format == MeshFormat::stl && !bytes.empty()) check_stl(bytes.substr(0, 84), bytes.size(), what);
   check_before_assimp(bytes, format, what);
   return assemble(detail::read_with_assimp_memory(bytes, format, what), format, options, what);
 }

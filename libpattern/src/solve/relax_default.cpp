@@ -220,6 +220,8 @@ class DefaultSolve {
   Vec rows_gradient() const;
   bool has_nonlinear_rows() const { return friction || rest_metric; }
   void refresh_nonlinear_rows();
+  bool rows_evaluated_at(const Vec& e) const { return refreshed_at.size() == e.size() && refreshed_at == e; }
+  void set_hdiag();  // hdiag from h and the dense rows
   double barrier_mu() const { return barrier ? barrier_theta * barrier_unit : 0.0; }
   void lower_barrier();
   double merit_objective(const Vec& e) const;
@@ -294,6 +296,7 @@ class DefaultSolve {
   Vec w2;
   SpMat h;
   Vec hdiag;
+  Vec dense_diag;  // the dense rows' part of H's diagonal, |u_b|^2 per bar
   // With nonlinear rows: h without them, and those rows at eps (refresh_nonlinear_rows).
   SpMat h_fixed;
   NonlinearRows friction_at_eps;
@@ -495,8 +498,9 @@ void DefaultSolve::set_objective() {
     for (size_t j = 0; j < dense.size(); ++j)
       for (const auto& [b, c] : dense[j]->coeffs) u(b, static_cast<int>(j)) += std::abs(dense[j]->weight) * c;
   }
+  dense_diag = u.rowwise().squaredNorm();
   scale = 0;
-  for (int b = 0; b < nb; ++b) scale += h.coeff(b, b) + u.row(b).squaredNorm();
+  for (int b = 0; b < nb; ++b) scale += h.coeff(b, b) + dense_diag[b];
   // With friction, the cones' rows count at their weight as if every node were outside its
   // cone (their Hessian there, E'E): a scale of the objective's own rows that does not depend
   // on the start. With the cones at weight 10 (friction_weight), the frictionless rows' scale took 107
@@ -519,20 +523,19 @@ void DefaultSolve::set_objective() {
   h += ridge * identity;
   start_eps = eps;
   h.makeCompressed();
-  hdiag = h.diagonal();
-  for (int b = 0; b < nb && u.cols() > 0; ++b) hdiag[b] += u.row(b).squaredNorm();
+  set_hdiag();
   a_t = a.transpose();
   // The nonlinear rows' part joins at the start's strains, once start_from_flat has settled
   // them (run).
   if (has_nonlinear_rows()) h_fixed = h;
 }
 
-// The nonlinear rows at eps and the Hessian with their Gauss-Newton term, exact where the
-// cones are smooth (friction_cone.h).
+// The nonlinear rows at eps and the Hessian with their Gauss-Newton term (exact where the cones
+// are smooth, friction_cone.h) and the rest metric's curvature where that is not cut (below).
 void DefaultSolve::refresh_nonlinear_rows() {
   // linearise runs again at the same eps when a row joins the working set or the working set
   // is restored, and once more at the start: the rows, and h, are what they were.
-  if (refreshed_at.size() == eps.size() && refreshed_at == eps) return;
+  if (rows_evaluated_at(eps)) return;
   refreshed_at = eps;
   h = h_fixed;
   if (friction) {
@@ -552,14 +555,16 @@ void DefaultSolve::refresh_nonlinear_rows() {
     // sleeve's sheared ring). The 16 real-mesh cases with these rows took 251 iterations so,
     // 243 uncut and 267 with the negative curvature cut at 0.
     const SpMat jtj = SpMat(j.transpose()) * j;
-    SpMat curvature(nb, nb);
-    curvature.setIdentity();
-    curvature.diagonal() = rest_metric_at_eps.curvature.cwiseMax(-0.5 * Vec(jtj.diagonal()));
-    h += jtj + curvature;
+    const Vec curvature = rest_metric_at_eps.curvature.cwiseMax(-0.5 * Vec(jtj.diagonal()));
+    h += jtj + SpMat(curvature.asDiagonal());
   }
   h.makeCompressed();
+  set_hdiag();
+}
+
+void DefaultSolve::set_hdiag() {
   hdiag = h.diagonal();
-  for (int b = 0; b < nb && u.cols() > 0; ++b) hdiag[b] += u.row(b).squaredNorm();
+  if (u.cols() > 0) hdiag += dense_diag;
 }
 
 // The working set at the start, the start projected onto flat lengths where that is better,
@@ -594,11 +599,10 @@ double DefaultSolve::residual_norm2(const Vec& e) const {
   const Vec r = a * e - t;
   const double linear = r.dot(w2.asDiagonal() * r);
   if (!has_nonlinear_rows()) return linear;
-  const bool refreshed = refreshed_at.size() == e.size() && refreshed_at == e;
-  const double f = !friction ? 0.0 : refreshed ? friction_at_eps.value : friction_rows(*friction, e, nb, false).value;
-  const double m = !rest_metric   ? 0.0
-                   : refreshed    ? rest_metric_at_eps.value
-                                  : rest_metric_rows(*rest_metric, e, nb, false).value;
+  const bool refreshed = rows_evaluated_at(e);
+  double f = 0.0, m = 0.0;
+  if (friction) f = refreshed ? friction_at_eps.value : friction_rows(*friction, e, nb, false).value;
+  if (rest_metric) m = refreshed ? rest_metric_at_eps.value : rest_metric_rows(*rest_metric, e, nb, false).value;
   return linear + 2.0 * f + 2.0 * m;
 }
 
@@ -801,9 +805,9 @@ Vec DefaultSolve::hl_times(const Step& s, const Vec& v) const {
 // (G M^-1 G') x = rhs by conjugate gradients, from x, over the rows not marked in `dropped`
 // (empty: all rows; the dropped rows' entries of x are set to zero): true where x ends finite
 // with the residual below the right-hand side. The iteration stops where it stalls
-// (conjugate_gradients.h): the liner scene's solve took 20.6 s instead of 59.4 s, its final
-// solve in the same iterations to bit-identical lengths; where a stalled solve's multipliers
-// are taken, a nonconvex path can move (the sewn saddles, the tights: docs/solver.md item 26).
+// (conjugate_gradients.h): on the liner scene the solve's CPU halved, its final solve in the
+// same iterations to bit-identical lengths; where a stalled solve's multipliers are taken, a
+// nonconvex path can move (the sewn saddles, the tights: docs/solver.md item 26).
 bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std::vector<std::uint8_t>& dropped) {
   const auto drop = [&](Vec& v) {
     if (!dropped.empty())

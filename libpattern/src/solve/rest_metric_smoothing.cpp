@@ -11,7 +11,7 @@
 namespace pattern {
 namespace {
 
-// Triangle `face`'s map from l0_k^2 (k its corners' opposite bars) to its rest metric's
+// A triangle's map from l0_k^2 (k its corners' opposite bars) to its rest metric's
 // components (G11, G12, G22), in the pair's unfolded frame: corner k at `corner_2d[k]`.
 std::optional<Eigen::Matrix3d> metric_from_squared_lengths(const std::array<Eigen::Vector2d, 3>& corner_2d) {
   Eigen::Matrix3d m;

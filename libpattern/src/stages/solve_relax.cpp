@@ -67,7 +67,7 @@ class SolveRelaxStage final : public Stage {
         {"rest_metric_smoothing", OptionType::number, nullptr, 0.0, 1e3, {}, "",
          "default mode: weight of the rows asking each two triangles that share a bar for the same rest metric; "
          "bars of membrane width 0 carry no force, and these rows pick the least sheared rest shape where balance "
-         "and pressure leave it open (a uniformly stretched garment makes them zero); unset: " +
+         "and pressure leave it open (zero under a uniform scaling or a cylinder stretched evenly around); unset: " +
              format_number(rest_metric_smoothing_with_friction) + " where material.friction is set, 0 otherwise"},
         {"friction_weight", OptionType::number, 1.0, 1e-6, 1e6, {}, "",
          "default mode, where material.friction is set: weight of the friction cones' rows (each vertex's tangential "

@@ -1,6 +1,6 @@
 // Least-squares rows that are not linear in the strains, evaluated at a point with their
-// Jacobian: default mode's solve adds their Gauss-Newton term J'J to its Hessian and evaluates
-// them again at every iteration (the friction cones, friction_cone.h; the rest metric's
+// Jacobian: default mode's solve adds their Gauss-Newton term J'J (and their own curvature,
+// where they give it) to its Hessian and evaluates them again at every iteration (the friction cones, friction_cone.h; the rest metric's
 // smoothness, rest_metric_smoothing.h).
 #pragma once
 

@@ -75,8 +75,9 @@ struct RelaxOptions {
   // Default mode: weight of the rows asking each two triangles that share a bar for the same
   // rest metric (rest_metric_smoothing.h), relative to the traction a strain jump as large
   // would leave. Bars of membrane width 0 carry no force, so balance and pressure leave their
-  // triangles' shear open; these rows pick the least sheared rest shape. A uniformly stretched
-  // garment (Laplace's law) makes them zero. Unset: 0.005 where the garment has friction
+  // triangles' shear open; these rows pick the least sheared rest shape. A uniform scaling, or
+  // an even stretch of a cylinder (Laplace's law), makes them zero; a cone stretched evenly
+  // around does not. Unset: 0.005 where the garment has friction
   // (whose cones hold the tangential balance only weakly, so that the shear is nearly free),
   // 0 otherwise (docs/solver.md, "The rest metric's smoothness"). 0 turns them off.
   std::optional<double> rest_metric_smoothing;

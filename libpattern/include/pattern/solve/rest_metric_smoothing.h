@@ -23,7 +23,8 @@
 // neighbouring generators. They are smooth in eps; their Jacobian is exact, their Gauss-Newton
 // term positive semidefinite, and their own curvature diagonal (NonlinearRows::curvature).
 // Pairs with a needle triangle (its height under 1e-3 of the shared bar) are left out: their
-// metric's inverse would weigh rounding as much as the shape.
+// metric's inverse would weigh rounding as much as the shape; so are pairs whose triangle's map
+// to its metric is singular (corners so placed that their squared lengths do not fix it).
 #pragma once
 
 #include <Eigen/Core>
