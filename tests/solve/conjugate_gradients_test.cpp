@@ -3,24 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include "support/diagonal_operator.h"
 #include "support/random_vector.h"
 
 namespace pattern {
 namespace {
 
 using Vec = Eigen::VectorXd;
-
-// A diagonal operator: its eigenvalues are `diagonal`.
-std::function<Vec(const Vec&)> diagonal_operator(const Vec& diagonal) {
-  return [diagonal](const Vec& v) { return Vec(diagonal.cwiseProduct(v)); };
-}
-
-// `n` eigenvalues from 10^-decades to 1, spread logarithmically.
-Vec log_spread_diagonal(int n, double decades) {
-  Vec d(n);
-  for (int i = 0; i < n; ++i) d[i] = std::pow(10.0, -decades + decades * i / (n - 1));
-  return d;
-}
+using testing::diagonal_operator;
+using testing::log_spread_diagonal;
 
 Vec random_vector(int n, unsigned seed) { return testing::random_vector(n, seed, -1.0, 1.0); }
 

@@ -658,6 +658,39 @@ TEST(relax_default, slack_cylinder_with_one_strain_anchor_converges_flat_and_ten
   }
 }
 
+// solver.multipliers minres (docs/solver.md item 27) on a sewn saddle pair with 8 mm edges held
+// by one strain anchor: it converges exactly flat and tensile, the seams unstretched and the
+// anchor kept, at the optimum conjugate gradients reach (on the machine this was measured on,
+// in 16 iterations against their 38; iteration counts on these garments move with the BLAS
+// kernel, so they are not asserted).
+TEST(relax_default, minres_multipliers_reach_the_conjugate_gradients_optimum_flat_and_tensile) {
+  SaddleSpec spec;
+  spec.curvature = 0.001;
+  spec.edge_length = 8;
+  Garment g = pattern::testing::sewn_saddle_pair(spec);
+  ASSERT_FALSE(g.seams.empty());
+  add_anchor(g, 0, Vec3(0, 0, 0), 0.05, AnchorTarget::strain);
+  RelaxOptions by_minres;
+  by_minres.multipliers = MultiplierSolve::minres;
+  const RelaxResult cg = relax_lengths(g, {});
+  const RelaxResult mr = relax_lengths(g, by_minres);
+  ASSERT_TRUE(cg.converged);
+  expect_all_finite(mr);
+  EXPECT_TRUE(mr.converged);
+  EXPECT_FALSE(mr.stalled);
+  EXPECT_LT(mr.interior_point_from, 0);
+  for (size_t p = 0; p < g.pieces.size(); ++p) {
+    EXPECT_LE(mr.pieces[p].metrics.E_theta_max, 1e-9) << g.pieces[p].name;
+    EXPECT_GE(mr.pieces[p].metrics.strain_min, 0.0) << g.pieces[p].name;
+    for (int e = 0; e < g.pieces[p].topology.edge_count(); ++e)
+      if (g.pieces[p].edge_kind[e] == EdgeKind::sewn) EXPECT_EQ(mr.pieces[p].strains[e], 0.0) << "sewn bar " << e;
+  }
+  ASSERT_TRUE(mr.pieces[0].anchors.at(0).achieved.has_value());
+  EXPECT_NEAR(*mr.pieces[0].anchors[0].achieved, 0.05, 1e-12);
+  EXPECT_NEAR(mr.final_residual_norm2 / cg.final_residual_norm2, 1.0, 1e-6)
+      << mr.final_residual_norm2 << " against " << cg.final_residual_norm2;
+}
+
 // The switch on breakdowns (docs/solver.md item 12) on small generated garments: sewn saddle
 // pairs with 10 mm edges (640 bars), held by one strain anchor. Which of them breaks down three
 // KKT iterations in a row (stationarity above 1e6, bound pivoting at its cap) is not smooth in

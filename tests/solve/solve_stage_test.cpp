@@ -151,6 +151,30 @@ TEST(solve_stage, default_mode_run_reports_flat_tensile_strains_and_the_anchor_p
   EXPECT_EQ(front["equilibrium_nodes"].get<int>(), report["pieces"]["front"]["import"]["vertices"].get<int>());
 }
 
+// solver.multipliers reaches the solver: the half shells solved with MINRES for the multipliers
+// say so in the report and converge flat to the same 50 Pa; a value the option does not know is
+// a bad scene (exit 2), its message naming the option.
+TEST(solve_stage, the_multipliers_option_chooses_minres_and_refuses_an_unknown_solver) {
+  const TempDir dir;
+  const auto run = run_pressure_scene(dir, "minres", 50.0, {{"multipliers", "minres"}});
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json report = nlohmann::json::parse(run.out);
+  const nlohmann::json figures = solve_figures(report);
+  EXPECT_EQ(figures["multipliers"], "minres");
+  EXPECT_EQ(figures["converged"], true);
+  const auto& front = report["pieces"]["front"]["solve"];
+  EXPECT_LE(front["E_theta_max"].get<double>(), 1e-9);
+  EXPECT_GE(front["strain_min"].get<double>(), 0.0);
+  ASSERT_EQ(front["anchors"].size(), 1u);
+  EXPECT_NEAR(front["anchors"][0]["achieved"].get<double>(), 50.0, 1e-6);
+  const auto by_default = run_pressure_scene(dir, "cg", 50.0, nlohmann::json::object());
+  ASSERT_EQ(by_default.exit_code, 0) << by_default.err;
+  EXPECT_EQ(solve_figures(nlohmann::json::parse(by_default.out))["multipliers"], "conjugate_gradients");
+  const auto unknown = run_pressure_scene(dir, "unknown", 50.0, {{"multipliers", "lanczos"}});
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("multipliers"), std::string::npos) << unknown.err;
+}
+
 // Graduated compression through `pattern run`: two bands of the sleeve asked 0.45 mmHg below
 // and 30 Pa above, with no anchor. anchors.place says which vertices and pieces each holds,
 // solve.relax what mean it gives, and io.export what mean the patterns as cut give: the mean

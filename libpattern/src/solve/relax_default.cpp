@@ -18,6 +18,7 @@
 #include "pattern/solve/dependent_rows.h"
 #include "pattern/solve/friction_cone.h"
 #include "pattern/solve/held_set_cholesky.h"
+#include "pattern/solve/minimum_residual.h"
 #include "pattern/solve/low_rank_update.h"
 
 namespace pattern::relax_detail {
@@ -238,7 +239,7 @@ class DefaultSolve {
   Vec solve_free(const Vec& v);
   // H_L v, the dense rows' term u u' v included (s.hl holds the sparse rows' part).
   Vec hl_times(const Step& s, const Vec& v) const;
-  bool schur_cg(const Step& s, const Vec& rhs, Vec& x, const std::vector<std::uint8_t>& dropped);
+  bool schur_multipliers(const Step& s, const Vec& rhs, Vec& x, const std::vector<std::uint8_t>& dropped);
   int schur_solve(const Step& s, const Vec& rhs, Vec& x);
   bool solve_with_held(Step& s);
   void solve_step(Step& s);
@@ -802,13 +803,15 @@ Vec DefaultSolve::hl_times(const Step& s, const Vec& v) const {
   return out;
 }
 
-// (G M^-1 G') x = rhs by conjugate gradients, from x, over the rows not marked in `dropped`
-// (empty: all rows; the dropped rows' entries of x are set to zero): true where x ends finite
-// with the residual below the right-hand side. The iteration stops where it stalls
-// (conjugate_gradients.h): on the liner scene the solve's CPU halved, its final solve in the
-// same iterations to bit-identical lengths; where a stalled solve's multipliers are taken, a
-// nonconvex path can move (the sewn saddles, the tights: docs/solver.md item 26).
-bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std::vector<std::uint8_t>& dropped) {
+// (G M^-1 G') x = rhs, from x, over the rows not marked in `dropped` (empty: all rows; the
+// dropped rows' entries of x are set to zero): true where x ends finite with the residual below
+// the right-hand side. Where the working set's rows depend on the free bars the system is
+// inconsistent. Conjugate gradients then stop where they stall (conjugate_gradients.h): on the
+// liner scene the solve's CPU halved, its final solve in the same iterations to bit-identical
+// lengths; where a stalled solve's multipliers are taken, a nonconvex path can move (the sewn
+// saddles, the tights: docs/solver.md item 26). MINRES, where asked, ends there at a
+// least-squares solution or at its own stall (minimum_residual.h, docs/solver.md item 27).
+bool DefaultSolve::schur_multipliers(const Step& s, const Vec& rhs_all, Vec& x, const std::vector<std::uint8_t>& dropped) {
   const auto drop = [&](Vec& v) {
     if (!dropped.empty())
       for (int i = 0; i < v.size(); ++i)
@@ -822,6 +825,10 @@ bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std
     drop(out);
     return out;
   };
+  if (options.multipliers == MultiplierSolve::minres) {
+    const MinimumResidualResult r = minimum_residual(apply, rhs, x);
+    return x.allFinite() && r.residual_norm2 <= r.rhs_norm2;
+  }
   Vec res = rhs - con.g * solve_free(s.gt * x);
   drop(res);
   const ConjugateGradientResult cg = conjugate_gradients(apply, rhs, x, {}, &res);
@@ -832,9 +839,10 @@ bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std
 // the working set's rows are dependent on the free bars (the bound holds bars some rows need)
 // and inconsistent: on the knee sleeve with one anchor each of its 67 diverged solves had
 // dependent rows (1 to 865), none of its 67 that converged had any, and the linearised rows'
-// least-squares residual was 2e-4 to 8e5 of their values. The solve is then made again over
-// the rows a rank-revealing QR keeps (dependent_rows), the others' multipliers zero. Those
-// multipliers are taken where their conjugate gradients end below the right-hand side and
+// least-squares residual was 2e-4 to 8e5 of their values. (MINRES's residual cannot grow: it
+// ends above the right-hand side only from a start that was.) The solve is then made again
+// over the rows a rank-revealing QR keeps (dependent_rows), the others' multipliers zero.
+// Those multipliers are taken where their solve ends below the right-hand side and
 // they balance the gradient (stationarity at most unbalanced_stationarity). Where they do not,
 // the diverged ones stay: the breakdown handling reads them (not finite: back to the penalty
 // phase; finite and unbalanced: a breakdown counted). Neither replacement held up on the
@@ -842,14 +850,14 @@ bool DefaultSolve::schur_cg(const Step& s, const Vec& rhs_all, Vec& x, const std
 // 82 of 120 flat, against 95; unbalanced ones made not finite, 11.
 int DefaultSolve::schur_solve(const Step& s, const Vec& rhs, Vec& x) {
   const Vec start = x;
-  if (schur_cg(s, rhs, x, {})) return 0;
+  if (schur_multipliers(s, rhs, x, {})) return 0;
   std::vector<std::uint8_t> column_free(nb);
   for (int b = 0; b < nb; ++b) column_free[b] = !held(b);
   const std::vector<std::uint8_t> dropped = dependent_rows(con.g, column_free);
   const int count = static_cast<int>(std::count(dropped.begin(), dropped.end(), 1));
   if (count == 0) return 0;
   Vec kept = start;
-  if (!schur_cg(s, rhs, kept, dropped) || !(stationarity(s, kept) <= unbalanced_stationarity)) return 0;
+  if (!schur_multipliers(s, rhs, kept, dropped) || !(stationarity(s, kept) <= unbalanced_stationarity)) return 0;
   x = kept;
   return count;
 }
@@ -877,7 +885,7 @@ bool DefaultSolve::solve_with_held(Step& s) {
   const Vec grad_f = s.grad + hl_times(s, fixed_step);
   const Vec c_f = con.c + con.g * fixed_step;
   // delta_f = -M^-1 (grad + rho G' c + G' lambda), lambda from the Schur complement
-  // (G M^-1 G') lambda = c - G M^-1 (grad + rho G' c) by conjugate gradients.
+  // (G M^-1 G') lambda = c - G M^-1 (grad + rho G' c) (schur_multipliers).
   const Vec m_base = solve_free(grad_f + s.rho * (s.gt * c_f));
   if (s.pen) s.lambda.setZero();
   if (c_f.size() > 0 && !s.pen) s.rec.rows_dropped = schur_solve(s, c_f - con.g * m_base, s.lambda);
@@ -1259,7 +1267,7 @@ bool DefaultSolve::correct(const Step& s, LineSearch& ls, const MeritStart& star
     }
     Vec mu_soc = Vec::Zero(con.c.size());
     // Not schur_solve: its test of the multipliers' balance means nothing for a correction.
-    schur_cg(s, c_soc, mu_soc, {});
+    schur_multipliers(s, c_soc, mu_soc, {});
     Vec corrected = point - solve_free(s.gt * mu_soc);
     bool inside = corrected.allFinite();
     if (barrier)

@@ -48,6 +48,12 @@ class SolveRelaxStage final : public Stage {
         {"bounds", OptionType::choice, "active_set", std::nullopt, std::nullopt, {"active_set", "interior_point"}, "",
          "default mode: keep eps >= 0 by an active set (falling back to the interior-point method where it breaks "
          "down or stalls), or by the interior-point method from the start (for mostly slack garments)"},
+        {"multipliers", OptionType::choice, "conjugate_gradients", std::nullopt, std::nullopt,
+         {"conjugate_gradients", "minres"}, "",
+         "default mode: how each step's multipliers are solved; 'minres' ends inconsistent systems at a "
+         "least-squares solution (the tights scene in 105 iterations against 158), but cycled on two of 120 "
+         "sewn saddles where conjugate gradients' breakdowns switch to the interior-point method "
+         "(docs/solver.md item 27)"},
         {"tolerance", OptionType::number, nullptr, 0.0, 1.0, {}, "",
          "stop when ||delta||^2 is below this; unset: 1e-5 in paper mode (the paper's), 1e-12 in default mode"},
         {"developability_weight", OptionType::number, 5.0, 0.0, 1e6, {}, "",
@@ -96,6 +102,8 @@ class SolveRelaxStage final : public Stage {
     ro.mode = o.string("mode") == "paper" ? RelaxMode::paper : RelaxMode::standard;
     ro.max_iterations = o.integer("max_iterations");
     ro.bounds = o.string("bounds") == "interior_point" ? BoundMethod::interior_point : BoundMethod::active_set;
+    ro.multipliers =
+        o.string("multipliers") == "minres" ? MultiplierSolve::minres : MultiplierSolve::conjugate_gradients;
     if (o.has("tolerance")) ro.tolerance = o.number("tolerance");
     ro.developability_weight = o.number("developability_weight");
     if (o.has("initial_strain")) ro.initial_strain = o.number("initial_strain");
@@ -208,6 +216,7 @@ class SolveRelaxStage final : public Stage {
         {"friction", r.friction},
         {"rest_metric_smoothing", r.rest_metric_smoothing},
         {"backend", r.backend},
+        {"multipliers", ro.multipliers == MultiplierSolve::minres ? "minres" : "conjugate_gradients"},
         {"equilibrium_nodes", r.equilibrium_nodes},
         // Over the whole garment, each sewn node once (the pieces' figures count a seam node in
         // each of its pieces).

@@ -27,6 +27,22 @@ enum class BoundMethod {
   interior_point,
 };
 
+// Default mode: how the KKT step's multipliers solve (G M^-1 G') lambda = rhs, a system that is
+// inconsistent where the working set's rows depend on the free bars (docs/solver.md item 27).
+enum class MultiplierSolve {
+  // Conjugate gradients, stopped where they stall (conjugate_gradients.h); where they diverge
+  // the dependent rows are dropped, and their unbalanced multipliers count as breakdowns that
+  // send a stuck active set on by the interior-point method.
+  conjugate_gradients,
+  // MINRES (minimum_residual.h): the residual never grows, and an inconsistent system ends at a
+  // least-squares solution. On the tights scene 105 iterations against 158, 191 s against
+  // 556 s; the liner, the 16 real-mesh cases and bench_friction the same to rounding; but on
+  // the sewn saddles 446 of 480 converge against 450, two 10 mm ones cycle between two
+  // iterates to the iteration cap where conjugate gradients' breakdowns had switched them, and
+  // the 16 mm tights' warm-started second solve gives up (docs/solver.md item 27).
+  minres,
+};
+
 // Default mode: where the iteration starts.
 enum class RelaxStart {
   // The uniform strain that meets the pressure anchors on average (0 without anchors).
@@ -46,6 +62,7 @@ inline constexpr double rest_metric_smoothing_with_friction = 0.005;
 struct RelaxOptions {
   RelaxMode mode = RelaxMode::standard;
   BoundMethod bounds = BoundMethod::active_set;
+  MultiplierSolve multipliers = MultiplierSolve::conjugate_gradients;
   int max_iterations = 500;
   // Stop when ||delta||^2 < tolerance. Unset: 1e-5 in paper mode (the paper's), 1e-12 in default.
   std::optional<double> tolerance;
