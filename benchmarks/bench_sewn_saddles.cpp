@@ -9,7 +9,8 @@
 //
 // Usage: bench_sewn_saddles [--edges 8,10,12,15] [--curvatures 0.001,0.0015,0.002,0.0025,0.003,0.004]
 //                           [--strains 0.02,0.03,0.05,0.08,0.12] [--positions 0,10,20,30]
-//                           [--time-limit 60] [--out sewn_saddles.json]
+//                           [--time-limit 60] [--multipliers conjugate_gradients|minres]
+//                           [--out sewn_saddles.json]
 // The anchor sits at (x, 0) on the first saddle for each x of --positions (the family is
 // symmetric in x). Prints a table per edge length last; the JSON has every run.
 #include <algorithm>
@@ -42,6 +43,7 @@ struct Args {
   std::vector<double> strains{0.02, 0.03, 0.05, 0.08, 0.12};
   std::vector<double> positions{0, 10, 20, 30};
   int time_limit = 60;  // CPU seconds per solve, in a forked child
+  std::string multipliers = "conjugate_gradients";  // solver.multipliers
   std::string out = "sewn_saddles.json";
 };
 
@@ -59,12 +61,15 @@ Args parse_args(int argc, char** argv) {
   app.add_option("--time-limit", args.time_limit, "CPU seconds per solve, in a forked child")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--multipliers", args.multipliers, "how the multipliers are solved (solver.multipliers)")
+      ->check(CLI::IsMember({"conjugate_gradients", "minres"}))
+      ->capture_default_str();
   app.add_option("--out", args.out, "the JSON results")->capture_default_str();
   bench::parse_or_exit(app, argc, argv);
   return args;
 }
 
-json solve_one(double edge, double curvature, double strain, double x, int time_limit) {
+json solve_one(double edge, double curvature, double strain, double x, int time_limit, MultiplierSolve multipliers) {
   return bench::in_child(
       [&] {
         SaddleSpec spec;
@@ -73,7 +78,9 @@ json solve_one(double edge, double curvature, double strain, double x, int time_
         Garment g = testing::sewn_saddle_pair(spec);
         testing::add_anchor(g, 0, Vec3(x, 0, 0.5 * curvature * x * x), strain, AnchorTarget::strain);
         const double cpu0 = bench::cpu_now();
-        const RelaxResult r = relax_lengths(g, {});
+        RelaxOptions options;
+        options.multipliers = multipliers;
+        const RelaxResult r = relax_lengths(g, options);
         const double cpu = bench::cpu_now() - cpu0;
         double flatness = 0, strain_min = 0;
         bool first = true;
@@ -146,14 +153,17 @@ int main(int argc, char** argv) {
                     {"curvatures", args.curvatures},
                     {"strains", args.strains},
                     {"positions", args.positions},
-                    {"time_limit_cpu_seconds", args.time_limit}}},
+                    {"time_limit_cpu_seconds", args.time_limit},
+                    {"multipliers", args.multipliers}}},
                   {"runs", json::array()}};
   for (const double edge : args.edges) {
     std::cerr << "edge " << edge << " mm\n";
     for (const double curvature : args.curvatures)
       for (const double strain : args.strains)
         for (const double x : args.positions) {
-          json row = solve_one(edge, curvature, strain, x, args.time_limit);
+          json row = solve_one(edge, curvature, strain, x, args.time_limit,
+                               args.multipliers == "minres" ? MultiplierSolve::minres
+                                                            : MultiplierSolve::conjugate_gradients);
           row["edge"] = edge;
           row["curvature"] = curvature;
           row["anchor_strain"] = strain;

@@ -54,7 +54,7 @@ TEST(minimum_residual, a_well_conditioned_system_converges_to_its_tolerance) {
 // normal-equations test, well before the cap (conjugate gradients ran on to it, no closer).
 // Here: 54 iterations, the residual 3e-8 over the least-squares one, the range part within
 // 1.7e-5 of the solution's. Without taking x's part along the residual away, x's part in the
-// null space had grown to 4.5 times the right-hand side's there (6.5e14 by the cap).
+// null space had grown to 4.5 times the right-hand side's there (about 1e14 by the cap).
 TEST(minimum_residual, an_inconsistent_system_ends_at_its_least_squares_solution) {
   const Inconsistent sys;
   MinimumResidualOptions no_stall;
@@ -73,13 +73,14 @@ TEST(minimum_residual, an_inconsistent_system_ends_at_its_least_squares_solution
 }
 
 // With it (the default), the same system stops at its plateau sooner: 40 iterations, the
-// residual 4e-4 over the least-squares one, and x's null-space part taken away.
+// residual 3.3e-4 over the least-squares one (nearly all of it the cost of taking x's
+// null-space part away).
 TEST(minimum_residual, an_inconsistent_system_stops_at_its_stall_near_its_least_squares_residual) {
   const Inconsistent sys;
   Vec x = Vec::Zero(sys.n);
   const MinimumResidualResult r = minimum_residual(diagonal_operator(sys.d), sys.rhs, x);
-  EXPECT_TRUE(r.stalled || r.least_squares);
-  EXPECT_LE(r.iterations, 2 * MinimumResidualOptions{}.stall_window);
+  EXPECT_TRUE(r.stalled);
+  EXPECT_EQ(r.iterations, 2 * MinimumResidualOptions{}.stall_window);
   const Vec residual = sys.rhs - sys.d.cwiseProduct(x);
   EXPECT_NEAR(r.residual_norm2, residual.squaredNorm(), 1e-12 * sys.least_residual2());
   EXPECT_LE(residual.squaredNorm(), sys.least_residual2() * (1 + 1e-3));
@@ -130,13 +131,15 @@ TEST(minimum_residual, the_residual_never_grows) {
   }
 }
 
-// Nothing to solve: no iteration, x untouched.
-TEST(minimum_residual, a_zero_right_hand_side_leaves_x_alone) {
+// Nothing to solve: a start that already solves the system is left as it is, in no iteration.
+TEST(minimum_residual, a_start_that_solves_the_system_is_left_alone) {
   const Vec d = log_spread_diagonal(10, 1.0);
-  Vec x = Vec::Zero(10);
-  const MinimumResidualResult r = minimum_residual(diagonal_operator(d), Vec::Zero(10), x);
+  const Vec start = random_vector(10, 7);
+  const Vec rhs = d.cwiseProduct(start);
+  Vec x = start;
+  const MinimumResidualResult r = minimum_residual(diagonal_operator(d), rhs, x);
   EXPECT_EQ(r.iterations, 0);
-  EXPECT_EQ(x, Vec::Zero(10));
+  EXPECT_EQ(x, start);
 }
 
 }  // namespace

@@ -689,6 +689,43 @@ TEST(relax_default, minres_multipliers_reach_the_conjugate_gradients_optimum_fla
   EXPECT_NEAR(*mr.pieces[0].anchors[0].achieved, 0.05, 1e-12);
   EXPECT_NEAR(mr.final_residual_norm2 / cg.final_residual_norm2, 1.0, 1e-6)
       << mr.final_residual_norm2 << " against " << cg.final_residual_norm2;
+  // By another path: were the option ignored, the two solves would be the same bit for bit.
+  bool other_path = mr.history.size() != cg.history.size();
+  for (size_t i = 0; !other_path && i < mr.history.size(); ++i)
+    other_path = mr.history[i].residual_norm2 != cg.history[i].residual_norm2 ||
+                 mr.history[i].delta_norm2 != cg.history[i].delta_norm2;
+  EXPECT_TRUE(other_path) << "MINRES's solve took conjugate gradients' path exactly: was the option used?";
+}
+
+// An active set that cycles without being flat goes on by the interior-point method
+// (switch_a_cycling_active_set, docs/solver.md item 27). With MINRES for the multipliers, two
+// of these four 10 mm sewn saddle pairs cycled between two iterates to the 500-iteration cap
+// on the machine this was measured on, and the other two once the least-squares ends went to
+// the dependent rows' QR; which ones cycle moves with rounding, so all four are held to
+// converging exactly flat and tensile.
+TEST(relax_default, minres_saddles_that_cycled_converge_flat_and_tensile) {
+  struct Case {
+    double curvature, strain, x;
+  };
+  for (const Case c : {Case{0.002, 0.02, 30}, Case{0.0025, 0.12, 0}, Case{0.003, 0.02, 20}, Case{0.004, 0.08, 30}}) {
+    SCOPED_TRACE("curvature " + std::to_string(c.curvature) + ", strain " + std::to_string(c.strain) + " at (" +
+                 std::to_string(c.x) + ", 0)");
+    SaddleSpec spec;
+    spec.curvature = c.curvature;
+    spec.edge_length = 10;
+    Garment g = pattern::testing::sewn_saddle_pair(spec);
+    add_anchor(g, 0, Vec3(c.x, 0, 0.5 * c.curvature * c.x * c.x), c.strain, AnchorTarget::strain);
+    RelaxOptions o;
+    o.multipliers = MultiplierSolve::minres;
+    const RelaxResult r = relax_lengths(g, o);
+    expect_all_finite(r);
+    EXPECT_TRUE(r.converged) << r.iterations << " iterations";
+    EXPECT_LT(r.iterations, 200);
+    for (size_t p = 0; p < g.pieces.size(); ++p) {
+      EXPECT_LE(r.pieces[p].metrics.E_theta_max, 1e-9) << g.pieces[p].name;
+      EXPECT_GE(r.pieces[p].metrics.strain_min, 0.0) << g.pieces[p].name;
+    }
+  }
 }
 
 // The switch on breakdowns (docs/solver.md item 12) on small generated garments: sewn saddle

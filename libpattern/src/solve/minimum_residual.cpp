@@ -7,12 +7,13 @@ namespace pattern {
 
 namespace {
 
-// Where MINRES ends short of rhs (a least-squares end or a stall), x lies in the Krylov space
-// of A and the start residual r0, so its part in A's null space is x0's plus a multiple of
-// r0's null part, which the residual r then nearly is. That multiple grows with the iterations
-// (on a diagonal test system to 3.7 times the right-hand side's null part at a stall after 40
-// iterations, 4.5 at the least-squares end after 54, 6.5e14 by 200), so take x's part along r
-// away where that raises the squared residual by at most 0.1 % (3e-8 and 3.3e-4 there; on a
+// Where MINRES ends short of rhs (a least-squares end or a stall), x - x0 lies in the Krylov
+// space of A and the start residual r0, so x's part in A's null space is x0's plus a multiple
+// of r0's null part, which is r's null part, and r is then nearly all null part. That
+// multiple grows with the iterations (on a diagonal test system to 3.7 times the right-hand
+// side's null part at a stall after 40 iterations, 4.5 at the least-squares end after 54,
+// about 1e14 by 200), so take x's part along r away, x0's included (the shorter solution),
+// where that raises the squared residual by at most 0.1 % (3e-8 and 3.3e-4 there; on a
 // consistent system stopped by its stall over five decades it would have risen 3000-fold).
 void take_away_null_part(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& apply,
                          const Eigen::VectorXd& rhs, Eigen::VectorXd& x, MinimumResidualResult& result) {
@@ -24,7 +25,10 @@ void take_away_null_part(const std::function<Eigen::VectorXd(const Eigen::Vector
   // Taking along * r from x adds along * A r to the residual.
   const Eigen::VectorXd moved = r + along * apply(r);
   const double moved2 = moved.squaredNorm();
-  if (!(moved2 <= rr * (1 + 1e-3))) return;
+  // Nor may it take a residual below the right-hand side's over it: the multipliers' solve
+  // reads that as a failure (a review found rounding do so where rhs lies almost wholly
+  // outside the range).
+  if (!(moved2 <= rr * (1 + 1e-3)) || (rr <= result.rhs_norm2 && moved2 > result.rhs_norm2)) return;
   x -= along * r;
   result.residual_norm2 = moved2;
 }

@@ -272,6 +272,7 @@ class DefaultSolve {
   Next converge(const Step& s, const LineSearch& ls);
   Next handle_stall(const Step& s);
   Next give_up_without_progress(const Step& s);
+  Next switch_a_cycling_active_set(const Step& s);
   void restore_saved();
 
   const RelaxModel& model;
@@ -405,6 +406,7 @@ void DefaultSolve::run(bool cap_start, const Vec& given_start) {
     record(s.rec, s.it);
     next = converge(s, ls);
     if (next == Next::go_on) next = handle_stall(s);
+    if (next == Next::go_on) next = switch_a_cycling_active_set(s);
     if (next == Next::go_on) next = give_up_without_progress(s);
     if (next == Next::stop) break;
   }
@@ -839,8 +841,9 @@ bool DefaultSolve::schur_multipliers(const Step& s, const Vec& rhs_all, Vec& x, 
 // the working set's rows are dependent on the free bars (the bound holds bars some rows need)
 // and inconsistent: on the knee sleeve with one anchor each of its 67 diverged solves had
 // dependent rows (1 to 865), none of its 67 that converged had any, and the linearised rows'
-// least-squares residual was 2e-4 to 8e5 of their values. (MINRES's residual cannot grow: it
-// ends above the right-hand side only from a start that was.) The solve is then made again
+// least-squares residual was 2e-4 to 8e5 of their values. (MINRES's residual cannot grow, nor
+// its last step take it over the right-hand side's: it ends above only from a start that was.)
+// The solve is then made again
 // over the rows a rank-revealing QR keeps (dependent_rows), the others' multipliers zero.
 // Those multipliers are taken where their solve ends below the right-hand side and
 // they balance the gradient (stationarity at most unbalanced_stationarity). Where they do not,
@@ -1560,6 +1563,31 @@ Next DefaultSolve::handle_stall(const Step& s) {
       next_stall_check = it + stall_window;
     }
   }
+  return Next::go_on;
+}
+
+// An active set that is not flat can cycle: with MINRES's multipliers two 10 mm sewn saddles
+// went back and forth between two iterates (largest angle defect 2.669e-3 and 1.893e-3 rad,
+// full steps accepted both ways) from iteration 5 to the 500-iteration cap. No breakdown was
+// counted (MINRES's least-squares multipliers balance; conjugate gradients' diverged ones had
+// not, and three such breakdowns switched those garments), and the stall rule waits for flat
+// lengths. So where, over stall_window accepted KKT steps, the objective and the largest angle
+// defect have each come back to their values of two iterations before (to 1e-9 of
+// themselves: a cycle of one or two iterates), the solve goes on by the interior-point method,
+// as on breakdowns.
+Next DefaultSolve::switch_a_cycling_active_set(const Step& s) {
+  const int n = static_cast<int>(result.history.size());
+  if (barrier || s.pen || flat_enough(con) || n < stall_window + 2) return Next::go_on;
+  const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::abs(a); };
+  for (int i = n - stall_window; i < n; ++i) {
+    const RelaxIteration& now = result.history[i];
+    const RelaxIteration& before = result.history[i - 2];
+    if (now.stationarity < 0 || !(now.step_length > 0) || now.barrier != 0) return Next::go_on;
+    if (!same(now.residual_norm2, before.residual_norm2) || !same(now.max_angle_defect, before.max_angle_defect))
+      return Next::go_on;
+  }
+  enter_interior_point(s.it, 0.1, 0.01);
+  next_stall_check = s.it + stall_window;
   return Next::go_on;
 }
 

@@ -51,9 +51,8 @@ class SolveRelaxStage final : public Stage {
         {"multipliers", OptionType::choice, "conjugate_gradients", std::nullopt, std::nullopt,
          {"conjugate_gradients", "minres"}, "",
          "default mode: how each step's multipliers are solved; 'minres' ends inconsistent systems at a "
-         "least-squares solution (the tights scene in 105 iterations against 158), but cycled on two of 120 "
-         "sewn saddles where conjugate gradients' breakdowns switch to the interior-point method "
-         "(docs/solver.md item 27)"},
+         "least-squares solution (the tights scene in 105 iterations against 158), but 448 of 480 sewn "
+         "saddles converge against 450 (docs/solver.md item 27)"},
         {"tolerance", OptionType::number, nullptr, 0.0, 1.0, {}, "",
          "stop when ||delta||^2 is below this; unset: 1e-5 in paper mode (the paper's), 1e-12 in default mode"},
         {"developability_weight", OptionType::number, 5.0, 0.0, 1e6, {}, "",

@@ -38,9 +38,10 @@ struct MinimumResidualResult {
 
 // A x = rhs, in the least-squares sense, from `x`, which is updated. `apply(v)` returns A v.
 // It also stops where the Krylov space is exhausted or a value is not finite (x keeps its last
-// finite value). Where it ends short (least squares or stalled), x's part along the residual,
-// which the iterations grow in A's null space, is taken away where that costs the residual
-// at most 0.1 %.
+// finite value). `iterations` counts the updates of x (a least-squares end applies A once
+// more). Where it ends short (least squares or stalled), x's part along the residual, which the
+// iterations grow in A's null space, is taken away where that raises the squared residual by
+// at most 0.1 % and does not take it over the right-hand side's.
 MinimumResidualResult minimum_residual(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& apply,
                                        const Eigen::VectorXd& rhs, Eigen::VectorXd& x,
                                        const MinimumResidualOptions& options = {});
