@@ -701,12 +701,13 @@ TEST(relax_default, minres_multipliers_reach_the_conjugate_gradients_optimum_fla
 // (switch_a_cycling_active_set, docs/solver.md item 27). With MINRES for the multipliers, two
 // of these four 10 mm sewn saddle pairs cycled between two iterates to the 500-iteration cap
 // on the machine this was measured on, and the other two once the least-squares ends went to
-// the dependent rows' QR; which ones cycle moves with rounding, so all four are held to
-// converging exactly flat and tensile.
+// the dependent rows' QR (and one stood still, not flat); which ones do moves with rounding,
+// so all four are held to converging exactly flat and tensile, and at least one must switch.
 TEST(relax_default, minres_saddles_that_cycled_converge_flat_and_tensile) {
   struct Case {
     double curvature, strain, x;
   };
+  int switched = 0;
   for (const Case c : {Case{0.002, 0.02, 30}, Case{0.0025, 0.12, 0}, Case{0.003, 0.02, 20}, Case{0.004, 0.08, 30}}) {
     SCOPED_TRACE("curvature " + std::to_string(c.curvature) + ", strain " + std::to_string(c.strain) + " at (" +
                  std::to_string(c.x) + ", 0)");
@@ -725,7 +726,9 @@ TEST(relax_default, minres_saddles_that_cycled_converge_flat_and_tensile) {
       EXPECT_LE(r.pieces[p].metrics.E_theta_max, 1e-9) << g.pieces[p].name;
       EXPECT_GE(r.pieces[p].metrics.strain_min, 0.0) << g.pieces[p].name;
     }
+    if (r.interior_point_from >= 0) ++switched;
   }
+  EXPECT_GE(switched, 1) << "none of the four switched to the interior-point method: the test no longer covers the rule";
 }
 
 // The switch on breakdowns (docs/solver.md item 12) on small generated garments: sewn saddle

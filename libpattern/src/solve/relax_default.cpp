@@ -841,8 +841,9 @@ bool DefaultSolve::schur_multipliers(const Step& s, const Vec& rhs_all, Vec& x, 
 // the working set's rows are dependent on the free bars (the bound holds bars some rows need)
 // and inconsistent: on the knee sleeve with one anchor each of its 67 diverged solves had
 // dependent rows (1 to 865), none of its 67 that converged had any, and the linearised rows'
-// least-squares residual was 2e-4 to 8e5 of their values. (MINRES's residual cannot grow, nor
-// its last step take it over the right-hand side's: it ends above only from a start that was.)
+// least-squares residual was 2e-4 to 8e5 of their values. (MINRES's residual cannot grow, and
+// taking its null-space part away may not take it over the right-hand side's: it ends above
+// only from a start that was, or by rounding where rhs lies almost wholly outside the range.)
 // The solve is then made again
 // over the rows a rank-revealing QR keeps (dependent_rows), the others' multipliers zero.
 // Those multipliers are taken where their solve ends below the right-hand side and
@@ -1566,15 +1567,18 @@ Next DefaultSolve::handle_stall(const Step& s) {
   return Next::go_on;
 }
 
-// An active set that is not flat can cycle: with MINRES's multipliers two 10 mm sewn saddles
-// went back and forth between two iterates (largest angle defect 2.669e-3 and 1.893e-3 rad,
-// full steps accepted both ways) from iteration 5 to the 500-iteration cap. No breakdown was
+// An active set that is not flat can cycle: with MINRES's multipliers a 10 mm sewn saddle
+// went back and forth between two iterates (largest angle defect 6.352e-3 and 8.929e-3 rad,
+// full steps accepted both ways) from iteration 29 or before to the 500-iteration cap, and
+// another stood still, not flat (8.89e-4 rad), its accepted steps of 1e-24. No breakdown was
 // counted (MINRES's least-squares multipliers balance; conjugate gradients' diverged ones had
 // not, and three such breakdowns switched those garments), and the stall rule waits for flat
-// lengths. So where, over stall_window accepted KKT steps, the objective and the largest angle
+// lengths. So where the lengths
+// are not flat and, over stall_window accepted KKT steps, the objective and the largest angle
 // defect have each come back to their values of two iterations before (to 1e-9 of
-// themselves: a cycle of one or two iterates), the solve goes on by the interior-point method,
-// as on breakdowns.
+// themselves: a cycle of one or two iterates, or a standstill), the solve goes on by the
+// interior-point method, as on breakdowns. (A cycle through a blocked step has a longer
+// period in the history and is not seen.)
 Next DefaultSolve::switch_a_cycling_active_set(const Step& s) {
   const int n = static_cast<int>(result.history.size());
   if (barrier || s.pen || flat_enough(con) || n < stall_window + 2) return Next::go_on;
@@ -1588,7 +1592,7 @@ Next DefaultSolve::switch_a_cycling_active_set(const Step& s) {
   }
   enter_interior_point(s.it, 0.1, 0.01);
   next_stall_check = s.it + stall_window;
-  return Next::go_on;
+  return Next::next_iteration;
 }
 
 // In the interior-point mode no bar is on the bound, so no exchange is left to try: where the

@@ -37,8 +37,8 @@ enum class MultiplierSolve {
   // MINRES (minimum_residual.h): the residual never grows, and an inconsistent system ends at a
   // least-squares solution. On the tights scene 105 iterations against 158, 191 s against
   // 556 s; the liner, the 16 real-mesh cases and bench_friction the same to rounding; but on
-  // the sewn saddles 448 of 480 converge against 450 (two 10 mm ones cycled between two
-  // iterates until a rule switched such cycles to the interior-point method), and the 16 mm
+  // the sewn saddles 448 of 480 converge against 450 (two 10 mm ones cycled or stood still,
+  // not flat, until a rule switched such solves to the interior-point method), and the 16 mm
   // tights' warm-started second solve gives up (docs/solver.md item 27).
   minres,
 };
