@@ -112,6 +112,29 @@ TEST(minimum_residual, a_consistent_system_over_five_decades_is_stopped_early_an
   EXPECT_LT(true_residual2, 0.3 * r.rhs_norm2);
 }
 
+// From 0, the residual ends no larger than the right-hand side, even where that lies almost
+// wholly outside the range: there the null-space step, which may raise the squared residual by
+// 0.1 %, would otherwise take it over by rounding (24 of these 402 systems crossed before the
+// step was kept from it), and default mode's multipliers' solve reads an end over it as a
+// failure.
+TEST(minimum_residual, from_zero_the_residual_ends_no_larger_than_the_right_hand_side) {
+  const int n = 100, null = 50;
+  Vec d = Vec::Zero(n);
+  for (int i = 0; i < n - null; ++i) d[i] = 1.0 + 99.0 * i / (n - null - 1);
+  int cases = 0;
+  for (unsigned seed = 1; seed <= 67; ++seed)
+    for (const double range_part : {1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
+      Vec rhs = random_vector(n, seed);
+      rhs.head(n - null) *= range_part;
+      Vec x = Vec::Zero(n);
+      const MinimumResidualResult r = minimum_residual(diagonal_operator(d), rhs, x);
+      EXPECT_LE(r.residual_norm2, r.rhs_norm2) << "seed " << seed << ", range part " << range_part;
+      EXPECT_NEAR(r.residual_norm2, (rhs - d.cwiseProduct(x)).squaredNorm(), 1e-12 * r.rhs_norm2);
+      ++cases;
+    }
+  EXPECT_EQ(cases, 402);
+}
+
 // From a start x, each iterate's residual is no larger than the last one's: a warm start can
 // only be improved on.
 TEST(minimum_residual, the_residual_never_grows) {
