@@ -43,7 +43,7 @@ struct Args {
   std::vector<double> strains{0.02, 0.03, 0.05, 0.08, 0.12};
   std::vector<double> positions{0, 10, 20, 30};
   int time_limit = 60;  // CPU seconds per solve, in a forked child
-  std::string multipliers = "conjugate_gradients";  // solver.multipliers
+  MultiplierSolve multipliers = MultiplierSolve::conjugate_gradients;  // solver.multipliers
   std::string out = "sewn_saddles.json";
 };
 
@@ -61,11 +61,14 @@ Args parse_args(int argc, char** argv) {
   app.add_option("--time-limit", args.time_limit, "CPU seconds per solve, in a forked child")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--multipliers", args.multipliers, "how the multipliers are solved (solver.multipliers)")
-      ->check(CLI::IsMember({"conjugate_gradients", "minres"}))
+  std::string multipliers(to_string(args.multipliers));
+  app.add_option("--multipliers", multipliers, "how the multipliers are solved (solver.multipliers)")
+      ->check(CLI::IsMember({std::string(to_string(MultiplierSolve::conjugate_gradients)),
+                             std::string(to_string(MultiplierSolve::minres))}))
       ->capture_default_str();
   app.add_option("--out", args.out, "the JSON results")->capture_default_str();
   bench::parse_or_exit(app, argc, argv);
+  if (multipliers == to_string(MultiplierSolve::minres)) args.multipliers = MultiplierSolve::minres;
   return args;
 }
 
@@ -154,16 +157,14 @@ int main(int argc, char** argv) {
                     {"strains", args.strains},
                     {"positions", args.positions},
                     {"time_limit_cpu_seconds", args.time_limit},
-                    {"multipliers", args.multipliers}}},
+                    {"multipliers", to_string(args.multipliers)}}},
                   {"runs", json::array()}};
   for (const double edge : args.edges) {
     std::cerr << "edge " << edge << " mm\n";
     for (const double curvature : args.curvatures)
       for (const double strain : args.strains)
         for (const double x : args.positions) {
-          json row = solve_one(edge, curvature, strain, x, args.time_limit,
-                               args.multipliers == "minres" ? MultiplierSolve::minres
-                                                            : MultiplierSolve::conjugate_gradients);
+          json row = solve_one(edge, curvature, strain, x, args.time_limit, args.multipliers);
           row["edge"] = edge;
           row["curvature"] = curvature;
           row["anchor_strain"] = strain;

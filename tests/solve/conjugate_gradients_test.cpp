@@ -12,8 +12,7 @@ namespace {
 using Vec = Eigen::VectorXd;
 using testing::diagonal_operator;
 using testing::log_spread_diagonal;
-
-Vec random_vector(int n, unsigned seed) { return testing::random_vector(n, seed, -1.0, 1.0); }
+using testing::random_vector;
 
 TEST(conjugate_gradients, a_well_conditioned_system_converges_to_its_tolerance) {
   const int n = 200;

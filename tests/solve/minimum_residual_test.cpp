@@ -12,8 +12,7 @@ namespace {
 using Vec = Eigen::VectorXd;
 using testing::diagonal_operator;
 using testing::log_spread_diagonal;
-
-Vec random_vector(int n, unsigned seed) { return testing::random_vector(n, seed, -1.0, 1.0); }
+using testing::random_vector;
 
 // A diagonal system that is 0 on its last `null` entries, 1 to 100 on the others, and a
 // right-hand side with a part there: no x brings the residual under that part.

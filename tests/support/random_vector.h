@@ -1,4 +1,5 @@
-// A reproducible random vector for the tests: `n` values drawn uniformly from [lo, hi) by a
+// A reproducible random vector for the tests: `n` values drawn uniformly from [lo, hi) (by
+// default [-1, 1)) by a
 // Mersenne twister seeded with `seed`.
 #pragma once
 
@@ -7,7 +8,7 @@
 
 namespace pattern::testing {
 
-inline Eigen::VectorXd random_vector(int n, unsigned seed, double lo, double hi) {
+inline Eigen::VectorXd random_vector(int n, unsigned seed, double lo = -1.0, double hi = 1.0) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(lo, hi);
   Eigen::VectorXd v(n);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solve/residual_stall.h"
+
 namespace pattern {
 
 ConjugateGradientResult conjugate_gradients(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& apply,
@@ -15,8 +17,7 @@ ConjugateGradientResult conjugate_gradients(const std::function<Eigen::VectorXd(
   Eigen::VectorXd dir = res;
   double rr = res.squaredNorm();
   const double stop = std::max(options.absolute_tolerance2, options.relative_tolerance2 * result.rhs_norm2);
-  const int window = options.stall_window;
-  double rr_window_start = rr;
+  solve_detail::ResidualStall stall(options, result.rhs_norm2, rr);
   for (int k = 0; k < options.max_iterations && rr > stop; ++k) {
     const Eigen::VectorXd ad = apply(dir);
     const double denom = dir.dot(ad);
@@ -29,13 +30,9 @@ ConjugateGradientResult conjugate_gradients(const std::function<Eigen::VectorXd(
     const double rr_new = res.squaredNorm();
     dir = res + (rr_new / rr) * dir;
     rr = rr_new;
-    if (window > 0 && (k + 1) % window == 0) {
-      if (k + 1 >= 2 * window && rr > options.stall_factor * rr_window_start &&
-          rr > options.stalled_above * result.rhs_norm2) {
-        result.stalled = true;
-        break;
-      }
-      rr_window_start = rr;
+    if (stall.stalled(k + 1, rr)) {
+      result.stalled = true;
+      break;
     }
   }
   result.residual_norm2 = rr;

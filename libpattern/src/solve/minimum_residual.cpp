@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "solve/residual_stall.h"
+
 namespace pattern {
 
 namespace {
@@ -54,7 +56,7 @@ MinimumResidualResult minimum_residual(const std::function<Eigen::VectorXd(const
   Vec w = Vec::Zero(n), w1 = Vec::Zero(n), w2 = Vec::Zero(n);
   double beta = beta1, oldb = 0, dbar = 0, epsln = 0, phibar = beta1, tnorm2 = 0;
   double cs = -1, sn = 0;
-  double rr_window_start = beta1 * beta1;
+  solve_detail::ResidualStall stall(options, result.rhs_norm2, beta1 * beta1);
   for (int k = 0; k < options.max_iterations; ++k) {
     const Vec v = y / beta;
     y = apply(v);
@@ -96,15 +98,9 @@ MinimumResidualResult minimum_residual(const std::function<Eigen::VectorXd(const
     result.iterations = k + 1;
     result.residual_norm2 = phibar * phibar;
     if (phibar <= stop || !(beta > 0)) break;
-    const int window = options.stall_window;
-    if (window > 0 && (k + 1) % window == 0) {
-      const double rr = phibar * phibar;
-      if (k + 1 >= 2 * window && rr > options.stall_factor * rr_window_start &&
-          rr > options.stalled_above * result.rhs_norm2) {
-        result.stalled = true;
-        break;
-      }
-      rr_window_start = rr;
+    if (stall.stalled(k + 1, result.residual_norm2)) {
+      result.stalled = true;
+      break;
     }
   }
   if (result.least_squares || result.stalled) take_away_null_part(apply, rhs, x, result);

@@ -20,6 +20,14 @@
 #include "solve/restore_flatness.h"
 
 namespace pattern {
+
+std::string_view to_string(MultiplierSolve solve) {
+  switch (solve) {
+    case MultiplierSolve::conjugate_gradients: return "conjugate_gradients";
+    case MultiplierSolve::minres: return "minres";
+  }
+  return "?";
+}
 namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;

@@ -233,6 +233,7 @@ class DefaultSolve {
   bool held(int b) const { return fixed[b] || at_bound[b]; }
   bool project_flat(Vec& e, Constraints& c);
   void enter_interior_point(int it, double lift, double theta);
+  void enter_interior_point_as_on_breakdowns(int it);
   // The steps of one iteration, in order.
   Step linearise(int it);
   void assemble(Step& s, double negative_kept);
@@ -734,6 +735,13 @@ void DefaultSolve::enter_interior_point(int it, double lift, double theta) {
   rejections_in_a_row = 0;
 }
 
+// Where the active set breaks down or cycles: slack bars lifted to a tenth of the mean strain,
+// the barrier from theta 0.01, and a full window before the stall rule looks again.
+void DefaultSolve::enter_interior_point_as_on_breakdowns(int it) {
+  enter_interior_point(it, 0.1, 0.01);
+  next_stall_check = it + stall_window;
+}
+
 // The gradient, the flatness rows' penalty rho G^T G and G^T, the last step's multipliers and
 // the flatness rows' curvature at eps: what does not change while damped_step tries dampings
 // and curvature shares (assemble).
@@ -841,12 +849,11 @@ bool DefaultSolve::schur_multipliers(const Step& s, const Vec& rhs_all, Vec& x, 
 // the working set's rows are dependent on the free bars (the bound holds bars some rows need)
 // and inconsistent: on the knee sleeve with one anchor each of its 67 diverged solves had
 // dependent rows (1 to 865), none of its 67 that converged had any, and the linearised rows'
-// least-squares residual was 2e-4 to 8e5 of their values. (MINRES's residual cannot grow, and
-// taking its null-space part away may not take it over the right-hand side's: it ends above
-// only from a start that was, or by rounding where rhs lies almost wholly outside the range.)
-// The solve is then made again
-// over the rows a rank-revealing QR keeps (dependent_rows), the others' multipliers zero.
-// Those multipliers are taken where their solve ends below the right-hand side and
+// least-squares residual was 2e-4 to 8e5 of their values. (MINRES's residual cannot grow, nor
+// its null-space step take it over the right-hand side's: it ends above only from a start that
+// was, or by rounding where it hardly moved.) The solve is then made again over the rows a rank-revealing QR keeps (dependent_rows),
+// the others' multipliers zero. Those multipliers are taken where their solve ends below the
+// right-hand side and
 // they balance the gradient (stationarity at most unbalanced_stationarity). Where they do not,
 // the diverged ones stay: the breakdown handling reads them (not finite: back to the penalty
 // phase; finite and unbalanced: a breakdown counted). Neither replacement held up on the
@@ -1113,8 +1120,7 @@ Next DefaultSolve::enter_interior_point_on_breakdowns(Step& s) {
     breakdowns_in_a_row = breakdown ? breakdowns_in_a_row + 1 : 0;
   }
   if (!barrier && breakdowns_in_a_row >= 3) {
-    enter_interior_point(it, 0.1, 0.01);
-    next_stall_check = it + stall_window;
+    enter_interior_point_as_on_breakdowns(it);
     record_without_step(rec, it);
     return Next::next_iteration;
   }
@@ -1573,12 +1579,11 @@ Next DefaultSolve::handle_stall(const Step& s) {
 // another stood still, not flat (8.89e-4 rad), its accepted steps of 1e-24. No breakdown was
 // counted (MINRES's least-squares multipliers balance; conjugate gradients' diverged ones had
 // not, and three such breakdowns switched those garments), and the stall rule waits for flat
-// lengths. So where the lengths
-// are not flat and, over stall_window accepted KKT steps, the objective and the largest angle
-// defect have each come back to their values of two iterations before (to 1e-9 of
-// themselves: a cycle of one or two iterates, or a standstill), the solve goes on by the
-// interior-point method, as on breakdowns. (A cycle through a blocked step has a longer
-// period in the history and is not seen.)
+// lengths. So where the lengths are not flat and, over stall_window accepted KKT steps, the
+// objective and the largest angle defect have each come back to their values of two
+// iterations before (to 1e-9 of themselves: a cycle of one or two iterates, or a standstill),
+// the solve goes on by the interior-point method, as on breakdowns. (A cycle through a blocked
+// step has a longer period in the history and is not seen.)
 Next DefaultSolve::switch_a_cycling_active_set(const Step& s) {
   const int n = static_cast<int>(result.history.size());
   if (barrier || s.pen || flat_enough(con) || n < stall_window + 2) return Next::go_on;
@@ -1586,12 +1591,11 @@ Next DefaultSolve::switch_a_cycling_active_set(const Step& s) {
   for (int i = n - stall_window; i < n; ++i) {
     const RelaxIteration& now = result.history[i];
     const RelaxIteration& before = result.history[i - 2];
-    if (now.stationarity < 0 || !(now.step_length > 0) || now.barrier != 0) return Next::go_on;
+    if (now.stationarity < 0 || !(now.step_length > 0)) return Next::go_on;
     if (!same(now.residual_norm2, before.residual_norm2) || !same(now.max_angle_defect, before.max_angle_defect))
       return Next::go_on;
   }
-  enter_interior_point(s.it, 0.1, 0.01);
-  next_stall_check = s.it + stall_window;
+  enter_interior_point_as_on_breakdowns(s.it);
   return Next::next_iteration;
 }
 

@@ -215,7 +215,7 @@ class SolveRelaxStage final : public Stage {
         {"friction", r.friction},
         {"rest_metric_smoothing", r.rest_metric_smoothing},
         {"backend", r.backend},
-        {"multipliers", ro.multipliers == MultiplierSolve::minres ? "minres" : "conjugate_gradients"},
+        {"multipliers", std::string(to_string(ro.multipliers))},
         {"equilibrium_nodes", r.equilibrium_nodes},
         // Over the whole garment, each sewn node once (the pieces' figures count a seam node in
         // each of its pieces).

@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pattern/garment.h"
@@ -42,6 +43,8 @@ enum class MultiplierSolve {
   // tights' warm-started second solve gives up (docs/solver.md item 27).
   minres,
 };
+
+std::string_view to_string(MultiplierSolve solve);  // "conjugate_gradients" or "minres", as the scene spells it
 
 // Default mode: where the iteration starts.
 enum class RelaxStart {
